@@ -1,0 +1,54 @@
+// Command-line options shared by the subcommands that render: the volume, the
+// transfer function, the view and the caster parameters, turned into a
+// Volume and RenderParams. Kept apart from main so every caster and model
+// subcommand parses the same flags the same way.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "render_params.h"
+#include "volume.h"
+#include "volume_io.h"
+
+namespace vrw::cli {
+
+struct VolumeOptions {
+  std::string spec = "gen:ml:64";
+  std::vector<int64_t> raw_dims;
+  std::string raw_type = "uint8";
+  bool big_endian = false;
+  int64_t raw_header = 0;
+  std::vector<double> spacing;
+  std::string window;
+  double max_memory_mib = 8192;
+  void add(CLI::App& app);
+  Volume load() const;
+};
+
+struct RenderOptions {
+  std::string tf = "";  // preset name or JSON file; default depends on the volume
+  std::string opacity, color, gradient_opacity;
+  double gradient_max = 0;
+  std::string size;
+  int width = 256, height = 256;
+  double azimuth = 0, elevation = 0, zoom = 1, distance = 2;
+  bool perspective = false;
+  double step = 0.5;
+  std::string gradient = "central4", projection = "composite";
+  bool no_shading = false;
+  std::vector<std::string> lights;
+  double ambient = 0.25, diffuse = 0.7, specular_power = 24, depth_cue = 0, ert = 0.99, opaque = 0.5, xray_gain = 1;
+  int threads = 0;
+  bool bit_accurate = false;
+  std::string bits;
+  void add(CLI::App& app);
+  RenderParams build(const Volume& vol) const;
+};
+
+// "name=value,..." over FixedPointConfig fields (voxel, pos, weight, grad,
+// lut_value, lut_grad, alpha, color, ks, normal, accum).
+void apply_bits(FixedPointConfig& cfg, const std::string& spec);
+
+}  // namespace vrw::cli

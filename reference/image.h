@@ -1,0 +1,45 @@
+// Images: linear float RGBA, premultiplied (colour over black). Written and
+// compared with OpenImageIO: PNG (8-bit RGB) for viewing, EXR for float data.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace vrw {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<float> rgba;  // 4 floats per pixel, row-major, row 0 at the top
+  Image() = default;
+  Image(int w, int h) : width(w), height(h), rgba(size_t(w) * h * 4, 0.0f) {}
+  float* px(int x, int y) { return &rgba[(size_t(y) * width + x) * 4]; }
+  const float* px(int x, int y) const { return &rgba[(size_t(y) * width + x) * 4]; }
+};
+
+// Writes by extension (.png: 8-bit RGB, .exr: float RGBA, anything else OIIO
+// knows). Writes to a temporary name beside `path` and renames, so a failure
+// never leaves a half-written file. Throws output_error.
+void write_image(const Image& img, const std::string& path);
+Image read_image(const std::string& path);  // throws input_error
+
+// Write text atomically (temporary + rename). Throws output_error.
+void write_text_file(const std::string& path, const std::string& text);
+// Fail early (before a long render) if `path` cannot be created.
+void check_writable(const std::string& path);
+
+struct CompareResult {
+  double psnr = 0;        // dB over RGB in [0,1]; +inf when identical
+  double max_error = 0;   // largest channel difference
+  double mean_error = 0;
+  long long differing_pixels = 0;  // pixels with any channel differing by more than `threshold`
+  long long pixels = 0;
+};
+// Compares RGB channels with OpenImageIO. Throws input_error on a size mismatch.
+CompareResult compare_images(const Image& a, const Image& b, double threshold = 0.0);
+
+// 8-bit quantisation used for PNG output (round to nearest, clamp).
+inline unsigned char to_u8(float v) {
+  const float c = v < 0 ? 0 : (v > 1 ? 1 : v);
+  return static_cast<unsigned char>(c * 255.0f + 0.5f);
+}
+
+}  // namespace vrw

@@ -1,0 +1,394 @@
+#include "image_order.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "error.h"
+#include "parallel.h"
+
+namespace vrw {
+
+RaySegment setup_ray(const Volume& vol, const Ray& ray, double step_world) {
+  RaySegment seg;
+  // Index-space origin and direction; t stays the world distance.
+  Vec3 o{ray.origin.x / vol.spacing[0], ray.origin.y / vol.spacing[1], ray.origin.z / vol.spacing[2]};
+  Vec3 d{ray.direction.x / vol.spacing[0], ray.direction.y / vol.spacing[1], ray.direction.z / vol.spacing[2]};
+  double t_near = -std::numeric_limits<double>::infinity(), t_far = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    const double hi = vol.dims[a] - 1;
+    if (d[a] == 0) {
+      if (o[a] < 0 || o[a] > hi) return seg;
+      continue;
+    }
+    double t1 = (0 - o[a]) / d[a], t2 = (hi - o[a]) / d[a];
+    if (t1 > t2) std::swap(t1, t2);
+    t_near = std::max(t_near, t1);
+    t_far = std::min(t_far, t2);
+  }
+  t_near = std::max(t_near, 0.0);
+  if (!(t_near <= t_far)) return seg;
+  const double k0 = std::ceil(t_near / step_world), k1 = std::floor(t_far / step_world);
+  if (k1 < k0) return seg;
+  seg.count = int(k1 - k0) + 1;
+  seg.t0 = k0 * step_world;
+  seg.dt = step_world;
+  seg.p0 = o + d * seg.t0;
+  seg.dp = d * step_world;
+  return seg;
+}
+
+FrameSetup::FrameSetup(const Volume& vol, const RenderParams& p) : camera(vol, p.view) {
+  ref_length = std::min({vol.spacing[0], vol.spacing[1], vol.spacing[2]});
+  step_world = p.step * ref_length;
+  const double D = camera.diagonal();
+  for (const auto& l : p.lights)
+    light_world.push_back(camera.centre() +
+                          (camera.right() * l.position.x + camera.down() * l.position.y + camera.forward() * l.position.z) * D);
+  // Depth cue runs over the volume's bounding sphere along the view axis.
+  const double t_centre = length(camera.centre() - camera.eye());
+  cue_t_front = t_centre - D / 2;
+  cue_t_back = t_centre + D / 2;
+  depth_cue = p.depth_cue;
+}
+
+namespace {
+
+// Float classification tables: kTable+1 entries over [0,1], read with linear
+// interpolation. Exact for control points on multiples of 1/kTable; otherwise
+// the error is at most the TF's slope change within one entry.
+constexpr int kTable = 4096;
+constexpr int kGradTable = 1024;
+
+struct FloatTables {
+  std::vector<float> opacity, r, g, b, ks, grad_opacity;
+  std::vector<int> nonzero_prefix;  // prefix count of opacity entries > 0, for space leaping
+  explicit FloatTables(const TransferFunction& tf) {
+    auto fill = [](std::vector<float>& t, int n, const PiecewiseLinear& f) {
+      t.resize(size_t(n) + 2);
+      for (int i = 0; i <= n; ++i) t[size_t(i)] = float(f(double(i) / n));
+      t[size_t(n) + 1] = t[size_t(n)];  // guard for interpolation at exactly 1.0
+    };
+    fill(opacity, kTable, tf.opacity);
+    fill(r, kTable, tf.color[0]);
+    fill(g, kTable, tf.color[1]);
+    fill(b, kTable, tf.color[2]);
+    fill(ks, kTable, tf.specular);
+    fill(grad_opacity, kGradTable, tf.gradient_opacity);
+    nonzero_prefix.assign(size_t(kTable) + 3, 0);
+    for (int i = 0; i <= kTable + 1; ++i) nonzero_prefix[size_t(i) + 1] = nonzero_prefix[size_t(i)] + (opacity[size_t(i)] > 0);
+  }
+  static float lookup(const std::vector<float>& t, int n, float x) {
+    x = std::min(std::max(x, 0.0f), 1.0f) * float(n);
+    const int i = int(x);
+    const float f = x - float(i);
+    return t[size_t(i)] + (t[size_t(i) + 1] - t[size_t(i)]) * f;
+  }
+  // True when the TF opacity is zero for every value in [lo, hi] (normalised).
+  bool transparent(float lo, float hi) const {
+    const int a = std::max(0, int(lo * kTable) - 1), b = std::min(kTable + 1, int(hi * kTable) + 2);
+    return nonzero_prefix[size_t(b) + 1] - nonzero_prefix[size_t(a)] == 0;
+  }
+};
+
+// Coarse min/max over blocks of cells, for exact empty-space leaping: a
+// sample whose cell lies in a block whose value range has zero TF opacity
+// would composite with alpha exactly 0, so it is skipped.
+struct BlockRange {
+  static constexpr int kShift = 3;  // 8^3 cells per block
+  int bx = 0, by = 0, bz = 0;
+  std::vector<uint8_t> empty;
+  BlockRange(const Volume& vol, const FloatTables& t) {
+    bx = ((vol.dims[0] - 1) >> kShift) + 1;
+    by = ((vol.dims[1] - 1) >> kShift) + 1;
+    bz = ((vol.dims[2] - 1) >> kShift) + 1;
+    std::vector<uint16_t> lo(size_t(bx) * by * bz, 65535), hi(size_t(bx) * by * bz, 0);
+    // A cell (i..i+1) belongs to block i>>kShift, so a block spans voxels [8b, 8b+8].
+    for (int k = 0; k < vol.dims[2]; ++k)
+      for (int j = 0; j < vol.dims[1]; ++j)
+        for (int i = 0; i < vol.dims[0]; ++i) {
+          const uint16_t v = vol.at(i, j, k);
+          for (int ck = std::max(0, (k - 1) >> kShift); ck <= std::min(bz - 1, k >> kShift); ++ck)
+            for (int cj = std::max(0, (j - 1) >> kShift); cj <= std::min(by - 1, j >> kShift); ++cj)
+              for (int ci = std::max(0, (i - 1) >> kShift); ci <= std::min(bx - 1, i >> kShift); ++ci) {
+                const size_t b = (size_t(ck) * by + cj) * bx + ci;
+                lo[b] = std::min(lo[b], v);
+                hi[b] = std::max(hi[b], v);
+              }
+        }
+    empty.resize(lo.size());
+    for (size_t b = 0; b < lo.size(); ++b) empty[b] = t.transparent(lo[b] / 65535.0f, hi[b] / 65535.0f);
+  }
+  bool is_empty(int i, int j, int k) const {
+    // Cells outside the volume (partially outside samples) are never skipped.
+    if (i < 0 || j < 0 || k < 0) return false;
+    const int a = i >> kShift, b = j >> kShift, c = k >> kShift;
+    if (a >= bx || b >= by || c >= bz) return false;
+    return empty[(size_t(c) * by + b) * bx + a];
+  }
+};
+
+struct Voxels {
+  const uint16_t* d;
+  int nx, ny, nz;
+  size_t sy, sz;
+  explicit Voxels(const Volume& v)
+      : d(v.data.data()), nx(v.dims[0]), ny(v.dims[1]), nz(v.dims[2]), sy(size_t(v.dims[0])), sz(size_t(v.dims[0]) * v.dims[1]) {}
+  float at(int i, int j, int k) const {
+    if (unsigned(i) >= unsigned(nx) || unsigned(j) >= unsigned(ny) || unsigned(k) >= unsigned(nz)) return 0.0f;
+    return d[size_t(k) * sz + size_t(j) * sy + size_t(i)];
+  }
+  // True when [i-m, i+1+m] x ... lies inside the volume.
+  bool inside(int i, int j, int k, int m) const {
+    return i >= m && j >= m && k >= m && i + 1 + m < nx && j + 1 + m < ny && k + 1 + m < nz;
+  }
+};
+
+inline float lerp(float a, float b, float w) { return a + (b - a) * w; }
+
+struct Cell {
+  int i, j, k;
+  float fx, fy, fz;
+};
+inline Cell locate(float x, float y, float z) {
+  const float ix = std::floor(x), iy = std::floor(y), iz = std::floor(z);
+  return {int(ix), int(iy), int(iz), x - ix, y - iy, z - iz};
+}
+
+inline float trilerp(const float v[8], float fx, float fy, float fz) {
+  const float a = lerp(v[0], v[1], fx), b = lerp(v[2], v[3], fx), c = lerp(v[4], v[5], fx), d = lerp(v[6], v[7], fx);
+  return lerp(lerp(a, b, fy), lerp(c, d, fy), fz);
+}
+
+// The cell's 8 voxels V0..V7, x fastest (V0=(i,j,k), V1=(i+1,j,k), V2=(i,j+1,k) ...).
+inline void fetch8(const Voxels& vx, const Cell& c, float v[8], bool inside) {
+  if (inside) {
+    const uint16_t* p = vx.d + size_t(c.k) * vx.sz + size_t(c.j) * vx.sy + size_t(c.i);
+    v[0] = p[0];
+    v[1] = p[1];
+    v[2] = p[vx.sy];
+    v[3] = p[vx.sy + 1];
+    v[4] = p[vx.sz];
+    v[5] = p[vx.sz + 1];
+    v[6] = p[vx.sz + vx.sy];
+    v[7] = p[vx.sz + vx.sy + 1];
+    return;
+  }
+  for (int n = 0; n < 8; ++n) v[n] = vx.at(c.i + (n & 1), c.j + ((n >> 1) & 1), c.k + (n >> 2));
+}
+
+// Gradient in raw voxel units per voxel (index space).
+Vec3 gradient_raw(const Voxels& vx, GradientMode mode, const Cell& c, const float v[8]) {
+  if (mode == GradientMode::kFast) {
+    // Derivative of the tri-linear interpolant: differences of opposite face values.
+    const float gx = lerp(lerp(v[1] - v[0], v[3] - v[2], c.fy), lerp(v[5] - v[4], v[7] - v[6], c.fy), c.fz);
+    const float gy = lerp(lerp(v[2] - v[0], v[3] - v[1], c.fx), lerp(v[6] - v[4], v[7] - v[5], c.fx), c.fz);
+    const float gz = lerp(lerp(v[4] - v[0], v[5] - v[1], c.fx), lerp(v[6] - v[2], v[7] - v[3], c.fx), c.fy);
+    return {gx, gy, gz};
+  }
+  float gx[8], gy[8], gz[8];
+  for (int n = 0; n < 8; ++n) {
+    const int i = c.i + (n & 1), j = c.j + ((n >> 1) & 1), k = c.k + (n >> 2);
+    if (mode == GradientMode::kCentral4) {
+      gx[n] = 0.5f * (vx.at(i + 1, j, k) - vx.at(i - 1, j, k));
+      gy[n] = 0.5f * (vx.at(i, j + 1, k) - vx.at(i, j - 1, k));
+      gz[n] = 0.5f * (vx.at(i, j, k + 1) - vx.at(i, j, k - 1));
+    } else {
+      // Eq. 2: W = [0 .5 0; .5 1 .5; 0 .5 0] on each side, sum 3 per side,
+      // so the difference is 6x the derivative.
+      auto side = [&](int a, int axis) {
+        auto V = [&](int u, int w) {
+          return axis == 0 ? vx.at(i + a, j + u, k + w) : axis == 1 ? vx.at(i + u, j + a, k + w) : vx.at(i + u, j + w, k + a);
+        };
+        return V(0, 0) + 0.5f * (V(-1, 0) + V(1, 0) + V(0, -1) + V(0, 1));
+      };
+      gx[n] = (side(1, 0) - side(-1, 0)) * (1.0f / 6.0f);
+      gy[n] = (side(1, 1) - side(-1, 1)) * (1.0f / 6.0f);
+      gz[n] = (side(1, 2) - side(-1, 2)) * (1.0f / 6.0f);
+    }
+  }
+  return {trilerp(gx, c.fx, c.fy, c.fz), trilerp(gy, c.fx, c.fy, c.fz), trilerp(gz, c.fx, c.fy, c.fz)};
+}
+
+constexpr float kInv65535 = 1.0f / 65535.0f;
+
+struct FloatRenderer {
+  const Volume& vol;
+  const RenderParams& p;
+  FrameSetup frame;
+  FloatTables tables;
+  BlockRange blocks;
+  Voxels vx;
+  Vec3 grad_scale;  // index-space gradient -> normalised value per reference length, per axis
+  float alpha_exp;  // step / reference length, for opacity correction
+  bool leap;
+
+  FloatRenderer(const Volume& v, const RenderParams& prm)
+      : vol(v), p(prm), frame(v, prm), tables(prm.tf), blocks(v, tables), vx(v) {
+    const double r = frame.ref_length;
+    grad_scale = Vec3(r / v.spacing[0], r / v.spacing[1], r / v.spacing[2]) * (1.0 / 65535.0);
+    alpha_exp = float(frame.step_world / r);
+    leap = p.projection == Projection::kComposite || p.projection == Projection::kFirstOpaque ||
+           p.projection == Projection::kLastOpaque;
+  }
+
+  // Shaded colour of a classified sample (before compositing).
+  void shade(const Vec3& g, float gmag, const Vec3& pos_world, const Vec3& view_dir, float t, const float base[3], float ks,
+             float out[3]) const {
+    float diff = 0, spec = 0;
+    if (gmag > 0) {
+      Vec3 n = -(g / gmag);
+      const Vec3 v = -view_dir;
+      if (dot(n, v) < 0) n = -n;  // two-sided: the normal faces the viewer
+      for (size_t l = 0; l < frame.light_world.size(); ++l) {
+        const Vec3 L = normalize(frame.light_world[l] - pos_world);
+        const Vec3 H = normalize(L + v);
+        diff += float(p.lights[l].intensity * std::max(0.0, dot(n, L)));
+        spec += float(p.lights[l].intensity * std::pow(std::max(0.0, dot(n, H)), p.specular_power));
+      }
+    } else {
+      diff = 1.0f;  // no gradient: treat as fully lit, no highlight
+    }
+    const float f = float(p.ambient) + float(p.diffuse) * diff;
+    // Clamped to [0,1] as a hardware shader output is (and as the bit-accurate path does).
+    for (int c = 0; c < 3; ++c) out[c] = std::min(1.0f, base[c] * f + ks * spec);
+    apply_cue(t, out);
+  }
+  void apply_cue(float t, float c[3]) const {
+    if (p.depth_cue <= 0) return;
+    float d = float((t - frame.cue_t_front) / (frame.cue_t_back - frame.cue_t_front));
+    d = std::min(std::max(d, 0.0f), 1.0f);
+    const float cue = 1.0f - float(p.depth_cue) * d;
+    for (int k = 0; k < 3; ++k) c[k] *= cue;
+  }
+
+  void ray(int u, int v, float* out, RenderStats& st) const {
+    const Ray ray = frame.camera.ray(u, v);
+    const RaySegment seg = setup_ray(vol, ray, frame.step_world);
+    out[0] = out[1] = out[2] = out[3] = 0;
+    if (seg.count == 0) return;
+    ++st.rays;
+    const bool composite = p.projection == Projection::kComposite;
+    const bool need_gradient = p.shading || !(p.tf.gradient_opacity.points().size() == 1);
+    float C[3] = {0, 0, 0}, A = 0, vmax = 0;
+    double xsum = 0;
+    bool found = false;
+    const float ert = float(p.ert_threshold);
+    for (int k = 0; k < seg.count; ++k) {
+      const Vec3 pos = seg.p0 + seg.dp * double(k);
+      const Cell c = locate(float(pos.x), float(pos.y), float(pos.z));
+      if (leap && blocks.is_empty(c.i, c.j, c.k)) {
+        ++st.skipped;
+        continue;
+      }
+      ++st.samples;
+      float vox[8];
+      fetch8(vx, c, vox, vx.inside(c.i, c.j, c.k, 0));
+      const float s = trilerp(vox, c.fx, c.fy, c.fz) * kInv65535;
+      if (p.projection == Projection::kMip) {
+        vmax = std::max(vmax, s);
+        found = true;
+        continue;
+      }
+      if (p.projection == Projection::kWeightedSum) {
+        xsum += s;
+        continue;
+      }
+      const float a_value = FloatTables::lookup(tables.opacity, kTable, s);
+      if (a_value <= 0) continue;
+      Vec3 g{0, 0, 0};
+      float gmag = 0;
+      if (need_gradient) {
+        const Vec3 gr = gradient_raw(vx, p.gradient, c, vox);
+        g = hadamard(gr, grad_scale);
+        gmag = float(length(g));
+      }
+      const float a_raw = a_value * FloatTables::lookup(tables.grad_opacity, kGradTable, gmag / float(p.tf.gradient_max));
+      if (a_raw <= 0) continue;
+      const bool opaque = a_raw >= float(p.opaque_threshold);
+      if (!composite && !opaque) continue;
+      const float t = float(seg.t0 + seg.dt * k);
+      const float base[3] = {FloatTables::lookup(tables.r, kTable, s), FloatTables::lookup(tables.g, kTable, s),
+                             FloatTables::lookup(tables.b, kTable, s)};
+      float col[3] = {base[0], base[1], base[2]};
+      if (p.shading) {
+        const Vec3 pw{pos.x * vol.spacing[0], pos.y * vol.spacing[1], pos.z * vol.spacing[2]};
+        const Vec3 vd = frame.camera.perspective() ? normalize(pw - ray.origin) : ray.direction;
+        shade(g, gmag, pw, vd, t, base, FloatTables::lookup(tables.ks, kTable, s), col);
+      } else {
+        apply_cue(t, col);
+      }
+      if (!composite) {  // first / last opaque
+        for (int q = 0; q < 3; ++q) C[q] = col[q];
+        A = 1;
+        found = true;
+        if (p.projection == Projection::kFirstOpaque) break;
+        continue;
+      }
+      // Opacity corrected for the step length, then front-to-back "over".
+      const float a = alpha_exp == 1.0f ? a_raw : 1.0f - std::pow(1.0f - std::min(a_raw, 1.0f), alpha_exp);
+      const float w = (1.0f - A) * a;
+      for (int q = 0; q < 3; ++q) C[q] += w * col[q];
+      A += w;
+      if (A >= ert) {
+        ++st.early_terminated;
+        break;
+      }
+    }
+    if (p.projection == Projection::kMip) {
+      if (found) out[0] = out[1] = out[2] = vmax, out[3] = 1;
+      return;
+    }
+    if (p.projection == Projection::kWeightedSum) {
+      const float x = float(std::min(1.0, p.xray_gain * xsum * seg.dt / frame.camera.diagonal()));
+      out[0] = out[1] = out[2] = x;
+      out[3] = 1;
+      return;
+    }
+    for (int q = 0; q < 3; ++q) out[q] = C[q];
+    out[3] = A;
+  }
+};
+
+}  // namespace
+
+double sample_float(const Volume& vol, Vec3 p) {
+  Voxels vx(vol);
+  const Cell c = locate(float(p.x), float(p.y), float(p.z));
+  float v[8];
+  fetch8(vx, c, v, false);
+  return trilerp(v, c.fx, c.fy, c.fz) * kInv65535;
+}
+
+Vec3 gradient_float(const Volume& vol, GradientMode mode, Vec3 p) {
+  Voxels vx(vol);
+  const Cell c = locate(float(p.x), float(p.y), float(p.z));
+  float v[8];
+  fetch8(vx, c, v, false);
+  return gradient_raw(vx, mode, c, v) * (1.0 / 65535.0);
+}
+
+Image render_image_order_float(const Volume& vol, const RenderParams& p, RenderStats* stats) {
+  p.validate();
+  const auto start = std::chrono::steady_clock::now();
+  const FloatRenderer r(vol, p);
+  Image img(p.view.width, p.view.height);
+  const int threads = resolve_threads(p.threads);
+  std::vector<RenderStats> per(static_cast<size_t>(threads));
+  parallel_tiles(
+      img.width, img.height, 16, threads,
+      [&](int t, int x0, int y0, int x1, int y1) {
+        for (int y = y0; y < y1; ++y)
+          for (int x = x0; x < x1; ++x) r.ray(x, y, img.px(x, y), per[size_t(t)]);
+      },
+      p.progress);
+  if (stats) {
+    *stats = RenderStats{};
+    for (const auto& s : per) stats->add(s);
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return img;
+}
+
+}  // namespace vrw

@@ -1,0 +1,49 @@
+// The golden image-order ray caster (Levoy; VOGUE): a ray per pixel, evenly
+// spaced samples, tri-linear interpolation, VOGUE's three gradient modes, LUT
+// classification by value and gradient magnitude, Phong with up to four point
+// lights, depth cueing, front-to-back compositing with step-corrected opacity
+// and early ray termination, and Cube-3's five projection schemes.
+//
+// Two paths share the host-side ray setup: a float path (this file) and the
+// bit-accurate datapath (image_order_fixed.h) that the VOGUE model must match.
+#pragma once
+#include "image.h"
+#include "render_params.h"
+#include "volume.h"
+
+namespace vrw {
+
+// Host-side ray setup, in voxel-index space. Samples sit at world distance
+// t_k = k * step_world from the ray origin (a global lattice, so neighbouring
+// rays sample on common planes); the segment holds the k inside the box of
+// voxel centres [0, n-1]^3.
+struct RaySegment {
+  int count = 0;   // samples inside the volume (0: the ray misses)
+  Vec3 p0;         // index-space position of the first sample
+  Vec3 dp;         // index-space step between samples
+  double t0 = 0;   // world distance of the first sample from the ray origin
+  double dt = 0;   // world step
+};
+RaySegment setup_ray(const Volume& vol, const Ray& ray, double step_world);
+
+// Frame-level quantities both paths derive from the parameters.
+struct FrameSetup {
+  Camera camera;
+  double ref_length = 1;    // smallest voxel spacing: opacity is per this length
+  double step_world = 0.5;  // world distance between samples
+  std::vector<Vec3> light_world;  // light positions in world space
+  double cue_t_front = 0, cue_t_back = 1;  // depth-cue range along t
+  double depth_cue = 0;
+  FrameSetup(const Volume& vol, const RenderParams& p);
+};
+
+// Renders with the float path, or the bit-accurate one when p.bit_accurate.
+Image render_image_order(const Volume& vol, const RenderParams& p, RenderStats* stats = nullptr);
+Image render_image_order_float(const Volume& vol, const RenderParams& p, RenderStats* stats = nullptr);
+
+// Float gradient (index space, normalised value per voxel) at index-space
+// position p, exposed for tests of the three modes.
+Vec3 gradient_float(const Volume& vol, GradientMode mode, Vec3 p);
+double sample_float(const Volume& vol, Vec3 p);
+
+}  // namespace vrw

@@ -1,0 +1,197 @@
+#include "volume_io.h"
+
+#include <teem/nrrd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <sys/stat.h>
+
+#include "error.h"
+#include "generators.h"
+
+namespace vrw {
+namespace {
+
+bool host_is_little() {
+  const uint16_t one = 1;
+  uint8_t b;
+  std::memcpy(&b, &one, 1);
+  return b == 1;
+}
+
+void swap_bytes(void* data, size_t count, int size) {
+  auto* p = static_cast<uint8_t*>(data);
+  for (size_t i = 0; i < count; ++i, p += size) std::reverse(p, p + size);
+}
+
+template <typename T>
+std::array<double, 2> min_max(const T* p, size_t n) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (size_t i = 0; i < n; ++i) {
+    double v = double(p[i]);
+    if (!std::isfinite(v)) continue;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  if (!(lo <= hi)) lo = hi = 0;
+  return {lo, hi};
+}
+
+int64_t file_size(const std::string& path) {
+  struct stat st;
+  if (stat(path.c_str(), &st) != 0) return -1;
+  if (!S_ISREG(st.st_mode)) return -2;
+  return int64_t(st.st_size);
+}
+
+std::string biff_message() {
+  char* err = biffGetDone(NRRD);
+  std::string s = err ? err : "unknown teem error";
+  free(err);
+  // teem's messages span lines; keep the most specific one (the last non-empty).
+  std::vector<std::string> lines;
+  size_t start = 0;
+  while (start < s.size()) {
+    size_t end = s.find('\n', start);
+    if (end == std::string::npos) end = s.size();
+    std::string line = s.substr(start, end - start);
+    if (line.find_first_not_of(" \t") != std::string::npos) lines.push_back(line);
+    start = end + 1;
+  }
+  if (lines.empty()) return s;
+  std::string last = lines.back();
+  size_t colon = last.find("] ");
+  if (colon != std::string::npos) last = last.substr(colon + 2);
+  while (!last.empty() && last.front() == ' ') last.erase(last.begin());
+  return last;
+}
+
+}  // namespace
+
+void convert_native(Volume& v, const void* src, VoxelType type, const LoadOptions& opt) {
+  const size_t n = v.voxel_count();
+  v.source_type = type;
+  std::array<double, 2> w{};
+  switch (type) {
+    case VoxelType::kUInt8: w = {0, 255}; break;
+    case VoxelType::kUInt16: w = {0, 65535}; break;
+    case VoxelType::kInt16: w = {-32768, 32767}; break;
+    case VoxelType::kFloat32: w = min_max(static_cast<const float*>(src), n); break;
+  }
+  if (opt.window) {
+    w = *opt.window;
+    if (!std::isfinite(w[0]) || !std::isfinite(w[1]) || !(w[0] < w[1]))
+      throw param_error("window must be lo:hi with lo < hi");
+  }
+  switch (type) {
+    case VoxelType::kUInt8: fill_from_native(v, static_cast<const uint8_t*>(src), w[0], w[1]); break;
+    case VoxelType::kUInt16: fill_from_native(v, static_cast<const uint16_t*>(src), w[0], w[1]); break;
+    case VoxelType::kInt16: fill_from_native(v, static_cast<const int16_t*>(src), w[0], w[1]); break;
+    case VoxelType::kFloat32: fill_from_native(v, static_cast<const float*>(src), w[0], w[1]); break;
+  }
+}
+
+Volume load_raw(const std::string& path, const RawLayout& layout, const LoadOptions& opt) {
+  Volume v = make_volume(layout.dims, layout.spacing, path, opt.max_bytes);
+  const int tsize = voxel_type_size(layout.type);
+  const int64_t fsize = file_size(path);
+  if (fsize == -1) throw input_error(path, "cannot open file");
+  if (fsize == -2) throw input_error(path, "not a regular file");
+  const int64_t want = int64_t(v.voxel_count()) * tsize;
+  if (layout.header_bytes < 0) throw param_error("raw header bytes must not be negative");
+  const int64_t have = fsize - layout.header_bytes;
+  if (have < want)
+    throw input_error(path, "truncated raw data: " + std::to_string(have) + " bytes, " +
+                                std::to_string(want) + " expected for the given dims and type");
+  if (have > want)
+    throw input_error(path, "raw data larger than the given dims and type: " + std::to_string(have) +
+                                " bytes, " + std::to_string(want) + " expected");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw input_error(path, "cannot open file");
+  f.seekg(layout.header_bytes);
+  std::vector<uint8_t> buf{};
+  buf.resize(size_t(want));
+  f.read(reinterpret_cast<char*>(buf.data()), want);
+  if (f.gcount() != want) throw input_error(path, "read error");
+  if (tsize > 1 && layout.big_endian == host_is_little()) swap_bytes(buf.data(), v.voxel_count(), tsize);
+  convert_native(v, buf.data(), layout.type, opt);
+  return v;
+}
+
+Volume load_nrrd(const std::string& path, const LoadOptions& opt) {
+  const int64_t fsize = file_size(path);
+  if (fsize == -1) throw input_error(path, "cannot open file");
+  if (fsize == -2) throw input_error(path, "not a regular file");
+  // Read the header first, without data, to check sizes before allocating.
+  std::unique_ptr<NrrdIoState, NrrdIoState* (*)(NrrdIoState*)> nio(nrrdIoStateNew(), nrrdIoStateNix);
+  nrrdIoStateSet(nio.get(), nrrdIoStateSkipData, AIR_TRUE);
+  std::unique_ptr<Nrrd, Nrrd* (*)(Nrrd*)> hdr(nrrdNew(), nrrdNuke);
+  if (nrrdLoad(hdr.get(), path.c_str(), nio.get())) throw input_error(path, "bad NRRD header: " + biff_message());
+  if (hdr->dim != 3)
+    throw input_error(path, "NRRD dimension is " + std::to_string(hdr->dim) + ", only 3D scalar volumes are supported");
+  VoxelType type;
+  switch (hdr->type) {
+    case nrrdTypeUChar: type = VoxelType::kUInt8; break;
+    case nrrdTypeUShort: type = VoxelType::kUInt16; break;
+    case nrrdTypeShort: type = VoxelType::kInt16; break;
+    case nrrdTypeFloat: type = VoxelType::kFloat32; break;
+    default:
+      throw input_error(path, std::string("unsupported NRRD type '") + airEnumStr(nrrdType, hdr->type) +
+                                  "' (use uint8, uint16, int16 or float)");
+  }
+  std::array<int64_t, 3> dims{};
+  std::array<double, 3> spacing{};
+  for (int a = 0; a < 3; ++a) {
+    dims[a] = int64_t(hdr->axis[a].size);
+    double s = 0;
+    double vec[NRRD_SPACE_DIM_MAX];
+    int status = nrrdSpacingCalculate(hdr.get(), unsigned(a), &s, vec);
+    // "spacings:" gives s directly; "space directions:" gives the vector length.
+    // Orientation is not modelled: the volume is always axis-aligned.
+    if (status == nrrdSpacingStatusNone) s = 1.0;  // no spacing given: unit voxels
+    else if (status != nrrdSpacingStatusScalarNoSpace && status != nrrdSpacingStatusScalarWithSpace &&
+             status != nrrdSpacingStatusDirection)
+      throw input_error(path, "axis " + std::to_string(a) + " has an unusable spacing");
+    spacing[a] = s;
+  }
+  Volume v = make_volume(dims, spacing, path, opt.max_bytes);  // checks dims and spacing
+  // Teem does not complain when a detached raw data file is longer than the
+  // header says; check it here so a header that disagrees with the data fails.
+  if (nio->encoding == nrrdEncodingRaw && nio->dataFNArr->len == 1 && nio->byteSkip == 0 &&
+      nio->lineSkip == 0) {
+    std::string dn = static_cast<char**>(nio->dataFNArr->data)[0];
+    const int64_t ds = file_size(dn);
+    const int64_t want = int64_t(v.voxel_count()) * voxel_type_size(type);
+    if (ds >= 0 && dn != path && ds != want)
+      throw input_error(path, "data file " + dn + " has " + std::to_string(ds) + " bytes, the header implies " +
+                                  std::to_string(want));
+  }
+  std::unique_ptr<Nrrd, Nrrd* (*)(Nrrd*)> nrrd(nrrdNew(), nrrdNuke);
+  if (nrrdLoad(nrrd.get(), path.c_str(), nullptr)) throw input_error(path, "cannot read NRRD data: " + biff_message());
+  if (nrrdElementNumber(nrrd.get()) != v.voxel_count())
+    throw input_error(path, "NRRD data size disagrees with the header");
+  convert_native(v, nrrd->data, type, opt);  // teem has already fixed endianness
+  return v;
+}
+
+Volume load_volume(const std::string& spec, const std::optional<RawLayout>& raw, const LoadOptions& opt) {
+  if (spec.rfind("gen:", 0) == 0) return generate_volume(spec);
+  auto ends_with = [&](const char* e) {
+    size_t n = std::strlen(e);
+    return spec.size() >= n && spec.compare(spec.size() - n, n, e) == 0;
+  };
+  if (ends_with(".nrrd") || ends_with(".nhdr")) {
+    if (raw) throw param_error("raw layout options given for a NRRD file " + spec);
+    return load_nrrd(spec, opt);
+  }
+  if (!raw)
+    throw input_error(spec, "unknown volume format: give a .nrrd/.nhdr file, gen:<kind>:<n>, or a raw file "
+                            "with --raw-dims and --raw-type");
+  return load_raw(spec, *raw, opt);
+}
+
+}  // namespace vrw
