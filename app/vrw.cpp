@@ -14,6 +14,7 @@
 #include "error.h"
 #include "image.h"
 #include "image_order.h"
+#include "commands.h"
 #include "options.h"
 
 using namespace vrw;
@@ -202,6 +203,9 @@ int main(int argc, char** argv) {
   vw.add(*widths);
   rw.add(*widths);
 
+  std::vector<cli::Command> more;
+  for (cli::Registrar reg : {VRW_REGISTRARS}) reg(app, more);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -214,6 +218,8 @@ int main(int argc, char** argv) {
     if (*compare) return cmd_compare(ca, cb, threshold, min_psnr, as_json);
     if (*info) return cmd_info(vi);
     if (*widths) return cmd_widths(vw, rw);
+    for (auto& c : more)
+      if (*c.app) return c.run();
   } catch (const Error& e) {
     std::fprintf(stderr, "vrw: %s\n", e.what());
     return e.code();

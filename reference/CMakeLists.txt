@@ -6,3 +6,10 @@ target_include_directories(vrw_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${TE
 target_link_libraries(vrw_reference PUBLIC nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE PkgConfig::OIIO ${TEEM_LIBRARY} ZLIB::ZLIB)
 target_compile_options(vrw_reference PRIVATE -O3)
+
+# Further golden casters, one library each, built on vrw_reference.
+foreach(caster object_order hybrid vfray)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${caster}/CMakeLists.txt)
+    add_subdirectory(${caster})
+  endif()
+endforeach()

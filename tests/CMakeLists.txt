@@ -1,0 +1,16 @@
+include(GoogleTest)
+# vrw_add_test(name source... LIBS lib...): one GoogleTest binary; every TEST
+# becomes its own ctest entry (gtest_discover_tests), so each test that
+# elaborates a SystemC model runs in a process of its own.
+function(vrw_add_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} vrw_reference GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE VRW_DATA_DIR="${VRW_DATA_DIR}" VRW_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+file(GLOB VRW_TEST_CMAKE ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(f ${VRW_TEST_CMAKE})
+  include(${f})  # one tests/<area>.cmake per area, so areas are added without editing this file
+endforeach()
