@@ -39,6 +39,10 @@ get_filename_component(VRW_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUT
 set(VRW_DATA_DIR "${VRW_DATA_DIR}" CACHE PATH "Directory of the shared real datasets")
 
 add_subdirectory(reference)
+# SystemC support first (it lives with the benches); then models, then the benches that use them.
+add_library(vrw_sc_support testbench/common/sc_support.cpp)
+target_include_directories(vrw_sc_support PUBLIC ${CMAKE_SOURCE_DIR}/testbench/common)
+target_link_libraries(vrw_sc_support PUBLIC PkgConfig::SystemC vrw_reference)
 add_subdirectory(tlm)
 add_subdirectory(rtl_models)
 add_subdirectory(testbench)

@@ -1,0 +1,47 @@
+#include "sc_support.h"
+
+#include "error.h"
+
+namespace vrw::sc {
+namespace {
+
+void handler(const sc_core::sc_report& rep, const sc_core::sc_actions& actions) {
+  const auto sev = rep.get_severity();
+  if (sev == sc_core::SC_INFO) return;
+  if (sev == sc_core::SC_WARNING) {
+    // Warnings stay visible but do not stop a run.
+    sc_core::sc_report_handler::default_handler(rep, actions & ~(sc_core::SC_THROW | sc_core::SC_ABORT | sc_core::SC_STOP));
+    return;
+  }
+  throw Error(kExitInternal, std::string("SystemC ") + rep.get_msg_type() + ": " + rep.get_msg());
+}
+
+bool claimed = false;
+std::string claimed_by;
+
+}  // namespace
+
+void install_report_handler() { sc_core::sc_report_handler::set_handler(handler); }
+
+void claim_elaboration(const std::string& who) {
+  if (claimed || sc_core::sc_get_status() != sc_core::SC_ELABORATION)
+    throw Error(kExitInternal, "SystemC elaborates once per process: " + who + " cannot be built after " +
+                                   (claimed_by.empty() ? std::string("a started simulation") : claimed_by) +
+                                   "; run each SystemC test in its own process (ctest does)");
+  claimed = true;
+  claimed_by = who;
+}
+
+VcdTrace::VcdTrace(const std::string& path) : path_(path) {
+  if (!path.empty()) {
+    tf_ = sc_core::sc_create_vcd_trace_file(path.c_str());
+    if (!tf_) throw output_error(path + ".vcd", "cannot create VCD trace file");
+    tf_->set_time_unit(1, sc_core::SC_PS);
+  }
+}
+
+VcdTrace::~VcdTrace() {
+  if (tf_) sc_core::sc_close_vcd_trace_file(tf_);
+}
+
+}  // namespace vrw::sc

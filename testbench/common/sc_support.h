@@ -1,0 +1,40 @@
+// SystemC support shared by every bench and SystemC test.
+//
+// - SystemC reports of severity error/fatal become vrw::Error exceptions
+//   (kExitInternal), so a bench exits with one clear line and a test fails
+//   instead of the process aborting.
+// - One elaboration per process: SystemC cannot rebuild a design after
+//   sc_start. claim_elaboration() throws a clear error when a second design is
+//   built in one process (run SystemC tests through ctest, which starts one
+//   process per test, or with --gtest_filter naming one test).
+// - VcdTrace opens a VCD trace file and closes it when it goes out of scope.
+#pragma once
+#include <systemc>
+#include <string>
+
+namespace vrw::sc {
+
+void install_report_handler();
+void claim_elaboration(const std::string& who);
+
+class VcdTrace {
+ public:
+  // `path` without the .vcd suffix (SystemC appends it); empty = no tracing.
+  explicit VcdTrace(const std::string& path);
+  ~VcdTrace();
+  VcdTrace(const VcdTrace&) = delete;
+  VcdTrace& operator=(const VcdTrace&) = delete;
+  sc_core::sc_trace_file* file() const { return tf_; }
+  explicit operator bool() const { return tf_ != nullptr; }
+  std::string path() const { return path_.empty() ? "" : path_ + ".vcd"; }
+  template <typename T>
+  void trace(const T& obj, const std::string& name) {
+    if (tf_) sc_core::sc_trace(tf_, obj, name);
+  }
+
+ private:
+  sc_core::sc_trace_file* tf_ = nullptr;
+  std::string path_;
+};
+
+}  // namespace vrw::sc
