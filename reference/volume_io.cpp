@@ -145,6 +145,11 @@ Volume load_nrrd(const std::string& path, const LoadOptions& opt) {
   }
   std::array<int64_t, 3> dims{};
   std::array<double, 3> spacing{};
+  int unset = 0;
+  for (int a = 0; a < 3; ++a) unset += std::isnan(hdr->axis[a].spacing) && hdr->spaceDim == 0;
+  // teem reads "nan" as "no spacing"; a header that gives some axes a spacing
+  // and not others is a mistake, not unit voxels.
+  if (unset != 0 && unset != 3) throw input_error(path, "spacing is missing or NaN on some axes");
   for (int a = 0; a < 3; ++a) {
     dims[a] = int64_t(hdr->axis[a].size);
     double s = 0;

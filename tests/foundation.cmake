@@ -1,0 +1,7 @@
+# Foundation: volumes, transfer functions, images, the golden image-order caster, the CLI.
+vrw_add_test(test_foundation
+  ${CMAKE_CURRENT_SOURCE_DIR}/foundation/test_volume_io.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/foundation/test_image_order.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/foundation/test_images_tf.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/foundation/test_cli.cpp)
+add_dependencies(test_foundation vrw)

@@ -1,0 +1,302 @@
+// The golden image-order caster against closed-form images, on hand-made
+// cases for each projection scheme, gradients on linear fields, thread-count
+// independence, and the bit-accurate datapath against the float path.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "error.h"
+#include "generators.h"
+#include "image_order.h"
+#include "image_order_fixed.h"
+
+using namespace vrw;
+
+namespace {
+
+RenderParams unshaded(int w, int h) {
+  RenderParams p;
+  p.view.width = w;
+  p.view.height = h;
+  p.shading = false;
+  p.threads = 2;
+  return p;
+}
+
+// Samples of the ray through image centre at az=el=0 (along +z), by the
+// camera convention: origin plane at z = ext_z/2 - D, samples at t = k*step.
+std::vector<double> axis_ray_sample_z(const Volume& v, double step) {
+  const auto e = v.extent();
+  const double D = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  const double z0 = e[2] / 2 - D;
+  std::vector<double> z;
+  for (long k = long(std::ceil((0 - z0) / step)); z0 + k * step <= e[2]; ++k) z.push_back(z0 + k * step);
+  return z;
+}
+
+}  // namespace
+
+// A constant slab seen along its normal: A = 1 - (1-a)^(N*step) for N samples
+// of step-corrected opacity, which tends to 1 - (1-a)^L for a slab of length L.
+TEST(ImageOrder, ConstantSlabClosedForm) {
+  const Volume v = make_slab(33, 0.5, 0, 32);
+  for (bool fixed : {false, true}) {
+    for (double step : {0.5, 0.25, 1.0}) {
+      RenderParams p = unshaded(33, 33);
+      p.tf.opacity = PiecewiseLinear(0.3);
+      p.tf.color = {PiecewiseLinear(1.0), PiecewiseLinear(1.0), PiecewiseLinear(1.0)};
+      p.ert_threshold = 1.0;
+      p.step = step;
+      p.bit_accurate = fixed;
+      const Image img = render_image_order(v, p);
+      const size_t N = axis_ray_sample_z(v, step).size();
+      const double want = 1 - std::pow(1 - 0.3, double(N) * step);
+      const double L = 32;
+      // Float: single-precision accumulation over <= 129 samples. Bit-accurate:
+      // 12-bit opacity entries (error <= 2^-13 per sample) and 16-bit
+      // accumulators rounding once per sample bound the error by 0.01.
+      const double tol = fixed ? 0.01 : 2e-5;
+      for (int u : {10, 16, 22}) {
+        const float* px = img.px(u, 16);
+        EXPECT_NEAR(px[3], want, tol) << "step " << step << " fixed " << fixed;
+        EXPECT_NEAR(px[0], want, tol);  // colour 1, premultiplied
+        // Continuous form: within one sample's opacity of 1-(1-a)^L.
+        EXPECT_NEAR(px[3], 1 - std::pow(0.7, L), 1 - std::pow(0.7, step) + tol);
+      }
+    }
+  }
+}
+
+TEST(ImageOrder, MipOfOneBrightVoxel) {
+  const Volume v = make_point(33, 16, 16, 16);
+  for (bool fixed : {false, true}) {
+    RenderParams p = unshaded(65, 65);
+    p.projection = Projection::kMip;
+    p.step = 0.5;
+    p.bit_accurate = fixed;
+    const Image img = render_image_order(v, p);
+    const float centre = img.px(32, 32)[0];
+    // The nearest sample along z is within step/2 of the voxel; tri-linear
+    // falls off linearly, so the maximum is at least 1 - step/2.
+    EXPECT_GE(centre, 0.75f);
+    EXPECT_LE(centre, 1.0f);
+    float maxv = 0;
+    for (int y = 0; y < 65; ++y)
+      for (int x = 0; x < 65; ++x) {
+        maxv = std::max(maxv, img.px(x, y)[0]);
+        // Pixel pitch is D/65 = 0.853 voxels: pixels two away are > 1 voxel off-axis.
+        if (std::abs(x - 32) >= 2 || std::abs(y - 32) >= 2) EXPECT_EQ(img.px(x, y)[0], 0.0f) << x << "," << y;
+      }
+    EXPECT_EQ(maxv, centre);
+  }
+}
+
+TEST(ImageOrder, SphereSilhouette) {
+  const double R = 20;
+  const Volume v = make_sphere(64, R);
+  for (bool perspective : {false, true}) {
+    RenderParams p = unshaded(128, 128);
+    p.view.perspective = perspective;
+    p.view.azimuth = 37;
+    p.view.elevation = -21;
+    p.tf.opacity = PiecewiseLinear({{0, 0}, {0.45, 0}, {0.55, 1}, {1, 1}}, "step");
+    const Image img = render_image_order(v, p);
+    const Camera cam(v, p.view);
+    const double ps = cam.pixel_size();
+    long covered = 0;
+    for (int y = 0; y < 128; ++y)
+      for (int x = 0; x < 128; ++x) {
+        const float a = img.px(x, y)[3];
+        covered += a > 0.5f;
+        if (!perspective) {
+          const double r = std::hypot((x + 0.5 - 64) * ps, (y + 0.5 - 64) * ps);
+          if (r < R - 1.5) EXPECT_GT(a, 0.99f) << x << "," << y;
+          if (r > R + 1.5) EXPECT_EQ(a, 0.0f) << x << "," << y;
+        }
+      }
+    const double area = covered * ps * ps;
+    if (!perspective) {
+      EXPECT_NEAR(area, M_PI * R * R, 0.03 * M_PI * R * R);
+    } else {
+      // Eye at 2 diagonals: the silhouette of a sphere seen from distance d
+      // has angular radius asin(R/d); on the plane through the centre that is
+      // R / sqrt(1 - (R/d)^2), slightly larger than R.
+      const double d = 2 * cam.diagonal();
+      const double Rp = R / std::sqrt(1 - (R / d) * (R / d));
+      EXPECT_NEAR(area, M_PI * Rp * Rp, 0.04 * M_PI * Rp * Rp);
+      EXPECT_GT(area, M_PI * R * R);
+    }
+  }
+}
+
+TEST(ImageOrder, GradientsExactOnLinearFields) {
+  Volume v = make_volume({16, 16, 16}, {1, 1, 1}, "linear");
+  for (int k = 0; k < 16; ++k)
+    for (int j = 0; j < 16; ++j)
+      for (int i = 0; i < 16; ++i) v.data[v.index(i, j, k)] = uint16_t(1000 + 300 * i + 200 * j + 100 * k);
+  const Vec3 want{300 / 65535.0, 200 / 65535.0, 100 / 65535.0};
+  for (GradientMode m : {GradientMode::kFast, GradientMode::kCentral4, GradientMode::kStencil7}) {
+    for (int n = 0; n < 50; ++n) {
+      const Vec3 p{2.0 + (n * 0.37) - 10 * std::floor(n * 0.037), 2.5 + std::fmod(n * 0.91, 9.0), 3.0 + std::fmod(n * 1.37, 8.5)};
+      const Vec3 g = gradient_float(v, m, p);
+      EXPECT_NEAR(g.x, want.x, 2e-7) << to_string(m);
+      EXPECT_NEAR(g.y, want.y, 2e-7) << to_string(m);
+      EXPECT_NEAR(g.z, want.z, 2e-7) << to_string(m);
+      EXPECT_NEAR(sample_float(v, p), (1000 + 300 * p.x + 200 * p.y + 100 * p.z) / 65535.0, 1e-6);
+    }
+  }
+}
+
+// Two slabs along z: value 0.4 (red) from the front face to z=8, value 0.8
+// (blue) from z=20 to the back face. Samples at the faces lie fully inside.
+struct TwoSlabs : testing::TestWithParam<bool> {
+  Volume v = make_volume({32, 32, 32}, {1, 1, 1}, "two-slabs");
+  RenderParams p = unshaded(32, 32);
+  void SetUp() override {
+    for (int k = 0; k < 32; ++k)
+      for (int j = 0; j < 32; ++j)
+        for (int i = 0; i < 32; ++i)
+          v.data[v.index(i, j, k)] = k <= 8 ? uint16_t(std::lround(0.4 * 65535)) : k >= 20 ? uint16_t(std::lround(0.8 * 65535)) : 0;
+    p.tf.opacity = PiecewiseLinear({{0, 0}, {0.3, 0}, {0.35, 1}, {1, 1}}, "opacity");
+    p.tf.color = {PiecewiseLinear({{0.45, 1}, {0.55, 0}}, "r"), PiecewiseLinear(0.0),
+                  PiecewiseLinear({{0.45, 0}, {0.55, 1}}, "b")};
+    p.bit_accurate = GetParam();
+  }
+  // Independent profile along z of the tri-linear interpolant on this volume.
+  static double profile(double z) {
+    auto vox = [](int k) { return k < 0 || k > 31 ? 0.0 : (k <= 8 ? 0.4 : (k >= 20 ? 0.8 : 0.0)); };
+    const int k = int(std::floor(z));
+    const double f = z - k;
+    return vox(k) * (1 - f) + vox(k + 1) * f;
+  }
+};
+
+TEST_P(TwoSlabs, Mip) {
+  p.projection = Projection::kMip;
+  const Image img = render_image_order(v, p);
+  EXPECT_NEAR(img.px(16, 16)[0], 0.8, 2e-5);
+}
+
+TEST_P(TwoSlabs, FirstAndLastOpaque) {
+  p.projection = Projection::kFirstOpaque;
+  Image img = render_image_order(v, p);
+  EXPECT_FLOAT_EQ(img.px(16, 16)[0], 1.0f);
+  EXPECT_FLOAT_EQ(img.px(16, 16)[2], 0.0f);
+  EXPECT_FLOAT_EQ(img.px(16, 16)[3], 1.0f);
+  p.projection = Projection::kLastOpaque;
+  img = render_image_order(v, p);
+  EXPECT_FLOAT_EQ(img.px(16, 16)[0], 0.0f);
+  EXPECT_FLOAT_EQ(img.px(16, 16)[2], 1.0f);
+}
+
+TEST_P(TwoSlabs, WeightedSum) {
+  p.projection = Projection::kWeightedSum;
+  p.xray_gain = 2.0;
+  const Image img = render_image_order(v, p);
+  double sum = 0;
+  for (double z : axis_ray_sample_z(v, p.step)) sum += profile(z);
+  const double D = std::sqrt(3.0) * 31;
+  const double want = 2.0 * sum * p.step / D;
+  EXPECT_NEAR(img.px(16, 16)[0], want, p.bit_accurate ? 1e-3 : 1e-5);
+}
+
+TEST_P(TwoSlabs, CompositeFrontSlabHidesBackSlab) {
+  RenderStats st;
+  const Image img = render_image_order(v, p, &st);
+  const float* px = img.px(16, 16);
+  EXPECT_GT(px[3], 0.99f);
+  EXPECT_GT(px[0], 0.98f);
+  EXPECT_LT(px[2], 1e-3f);
+  EXPECT_EQ(st.early_terminated, st.rays);  // every ray saturates in the front slab
+}
+
+INSTANTIATE_TEST_SUITE_P(FloatAndBitAccurate, TwoSlabs, testing::Bool());
+
+TEST(ImageOrder, BitIdenticalForAnyThreadCount) {
+  const Volume v = make_marschner_lobb(48);
+  for (bool fixed : {false, true}) {
+    RenderParams p;
+    p.view.width = p.view.height = 96;
+    p.view.azimuth = 30;
+    p.view.elevation = 20;
+    p.tf = TransferFunction::preset("ml");
+    p.bit_accurate = fixed;
+    p.threads = 1;
+    const Image a = render_image_order(v, p);
+    p.threads = 2;
+    const Image b = render_image_order(v, p);
+    p.threads = 5;
+    const Image c = render_image_order(v, p);
+    ASSERT_EQ(a.rgba.size(), b.rgba.size());
+    EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0);
+    EXPECT_EQ(std::memcmp(a.rgba.data(), c.rgba.data(), a.rgba.size() * sizeof(float)), 0);
+  }
+}
+
+// What the default widths cost on Marschner-Lobb, shaded, in all three
+// gradient modes: the bit-accurate image stays within 40 dB of the float one
+// (measured about 50 dB; see the issue note), and narrowing widths costs PSNR.
+TEST(ImageOrder, BitAccurateVsFloatPsnr) {
+  const Volume v = make_marschner_lobb(64);
+  RenderParams p;
+  p.view.width = p.view.height = 128;
+  p.view.azimuth = 30;
+  p.view.elevation = 20;
+  p.tf = TransferFunction::preset("ml");
+  for (GradientMode m : {GradientMode::kFast, GradientMode::kCentral4, GradientMode::kStencil7}) {
+    p.gradient = m;
+    p.bit_accurate = false;
+    const Image f = render_image_order(v, p);
+    p.bit_accurate = true;
+    p.fixed = FixedPointConfig{};
+    const double psnr = compare_images(render_image_order(v, p), f).psnr;
+    EXPECT_GT(psnr, 40.0) << to_string(m);
+    p.fixed.weight_bits = 3;
+    p.fixed.normal_bits = 6;
+    const double coarse = compare_images(render_image_order(v, p), f).psnr;
+    EXPECT_LT(coarse, psnr - 3) << to_string(m);
+  }
+}
+
+TEST(ImageOrder, LightsDepthCueAndValidation) {
+  const Volume v = make_marschner_lobb(32);
+  RenderParams p;
+  p.view.width = p.view.height = 48;
+  p.tf = TransferFunction::preset("ml");
+  auto total = [&](const RenderParams& q) {
+    const Image img = render_image_order(v, q);
+    double s = 0;
+    for (size_t i = 0; i < img.rgba.size(); i += 4) s += img.rgba[i];
+    return s;
+  };
+  for (bool fixed : {false, true}) {
+    p.bit_accurate = fixed;
+    const double base = total(p);
+    RenderParams q = p;
+    q.depth_cue = 0.8;
+    EXPECT_LT(total(q), base * 0.9);  // depth cueing darkens
+    q = p;
+    q.lights = {Light{{1, 1, -2}, 1.0}};
+    EXPECT_NE(total(q), base);  // the light moved
+    q.lights.assign(4, Light{});
+    EXPECT_GT(total(q), base);  // four lights are brighter than one
+  }
+  p.lights.assign(5, Light{});
+  EXPECT_THROW(render_image_order(v, p), Error);
+  p.lights.assign(1, Light{});
+  p.step = 0;
+  EXPECT_THROW(render_image_order(v, p), Error);
+  p.step = 0.5;
+  p.fixed.weight_bits = 30;
+  p.bit_accurate = true;
+  EXPECT_THROW(render_image_order(v, p), Error);
+}
+
+TEST(ImageOrder, IsqrtIsExact) {
+  for (uint64_t x : {0ull, 1ull, 2ull, 3ull, 4ull, 15ull, 16ull, 17ull, 1ull << 40, (1ull << 52) + 12345, ~0ull >> 2}) {
+    const uint64_t r = isqrt64(x);
+    EXPECT_LE(r * r, x);
+    EXPECT_GT((r + 1) * (r + 1), x);
+  }
+}
