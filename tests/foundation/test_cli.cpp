@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace {
 
@@ -20,7 +21,9 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args) {
-  const std::string errf = testing::TempDir() + "vrw_cli_err.txt";
+  // Per-process names: ctest runs tests of this binary in parallel processes.
+  static int n = 0;
+  const std::string errf = testing::TempDir() + "vrw_cli_err_" + std::to_string(getpid()) + "_" + std::to_string(n++);
   const std::string cmd = kVrw + " " + args + " >/dev/null 2>" + errf;
   const int st = std::system(cmd.c_str());
   std::ifstream f(errf);
@@ -33,7 +36,7 @@ bool exists(const std::string& p) {
   return stat(p.c_str(), &st) == 0;
 }
 
-std::string tmp(const std::string& n) { return testing::TempDir() + "vrw_cli_" + n; }
+std::string tmp(const std::string& n) { return testing::TempDir() + "vrw_cli_" + std::to_string(getpid()) + "_" + n; }
 
 void write_file(const std::string& p, const std::string& s) {
   std::ofstream f(p, std::ios::binary);

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "error.h"
 #include "generators.h"
@@ -34,7 +35,8 @@ Image gradient_image(int w, int h) {
 
 TEST(Images, PngAndExrRoundTrip) {
   const Image img = gradient_image(40, 30);
-  const std::string png = testing::TempDir() + "vrw_rt.png", exr = testing::TempDir() + "vrw_rt.exr";
+  const std::string png = testing::TempDir() + "vrw_rt" + std::to_string(getpid()) + ".png",
+                    exr = testing::TempDir() + "vrw_rt" + std::to_string(getpid()) + ".exr";
   write_image(img, png);
   write_image(img, exr);
   const Image a = read_image(png), b = read_image(exr);

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <functional>
 #include <fstream>
+#include <unistd.h>
 #include <zlib.h>
 
 #include "error.h"
@@ -22,7 +23,7 @@ namespace {
 const std::string kData = VRW_DATA_DIR;
 const std::string kRegular = kData + "/regular/";
 
-std::string tmp_path(const std::string& name) { return testing::TempDir() + "vrw_" + name; }
+std::string tmp_path(const std::string& name) { return testing::TempDir() + "vrw_" + std::to_string(getpid()) + "_" + name; }
 
 void write_bytes(const std::string& path, const std::vector<uint8_t>& b) {
   std::ofstream f(path, std::ios::binary);

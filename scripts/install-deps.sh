@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages the build and tests need (run as root).
+# Skips apt entirely when everything is already installed.
+set -euo pipefail
+pkgs=(cmake g++ make pkg-config zlib1g-dev libsystemc-dev libgtest-dev libgmock-dev libopenimageio-dev
+      libteem-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev)
+missing=()
+for p in "${pkgs[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p"); done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
