@@ -88,7 +88,7 @@ struct ObjectOrderParams {
   double light_angle = 45;
   bool light_from_left = true;
   double light_intensity[2] = {0.7, 0.5};
-  double ambient = 0.2, diffuse = 0.8, specular_power = 24;
+  double ambient = 0.25, diffuse = 0.7, specular_power = 24;  // as the image-order caster
   double ert_threshold = 0.99;  // the DSP stops shading a ray at this opacity
   int threads = 0;              // 0 = all hardware threads
   int planes_per_task = 16;     // scanline planes per thread task (each task resamples 2 extra rows)
