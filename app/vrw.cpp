@@ -6,6 +6,7 @@
 // Exit codes: 0 ok, 1 images differ, 2 bad command line or parameter,
 // 3 bad input file, 4 output not writable, 5 internal error.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -41,7 +42,8 @@ json volume_json(const Volume& v) {
 double psnr_json(double p) { return std::isfinite(p) ? p : 999.0; }  // JSON has no infinity
 
 int cmd_render(const cli::VolumeOptions& vo, const cli::RenderOptions& ro, const std::string& out,
-               const std::string& exr, std::string stats_path, bool vs_float, bool quiet) {
+               const std::string& exr, std::string stats_path, bool vs_float, bool quiet, int repeat) {
+  if (repeat < 1 || repeat > 1000) throw param_error("--repeat must be in [1, 1000]");
   const Volume vol = vo.load();
   RenderParams p = ro.build(vol);
   p.progress = !quiet;
@@ -50,12 +52,24 @@ int cmd_render(const cli::VolumeOptions& vo, const cli::RenderOptions& ro, const
   check_writable(stats_path);
   if (!exr.empty()) check_writable(exr);
   RenderStats st;
-  const Image img = render_image_order(vol, p, &st);
+  Image img = render_image_order(vol, p, &st);
+  // Repeat-and-median timing for benchmarks: the image is the same each time.
+  std::vector<double> times{st.seconds};
+  for (int r = 1; r < repeat; ++r) {
+    p.progress = false;
+    RenderStats again;
+    img = render_image_order(vol, p, &again);
+    times.push_back(again.seconds);
+  }
+  std::sort(times.begin(), times.end());
+  st.seconds = times[times.size() / 2];
   json j = {{"caster", "image-order"},
             {"volume", volume_json(vol)},
             {"params", p.to_json()},
             {"stats", st.to_json()},
-            {"image", out}};
+            {"image", out},
+            {"repeat", repeat},
+            {"seconds_all", times}};
   if (vs_float && p.bit_accurate) {
     RenderParams pf = p;
     pf.bit_accurate = false;
@@ -174,6 +188,7 @@ int main(int argc, char** argv) {
   cli::RenderOptions ro;
   std::string out = "render.png", exr, stats_path;
   bool vs_float = false, quiet = false;
+  int repeat = 1;
   auto* render = app.add_subcommand("render", "Render a volume with the golden image-order caster");
   vo.add(*render);
   ro.add(*render);
@@ -182,6 +197,7 @@ int main(int argc, char** argv) {
   render->add_option("--stats", stats_path, "Stats JSON (default: output name with .json)");
   render->add_flag("--vs-float", vs_float, "Bit-accurate: also render the float path and report PSNR");
   render->add_flag("-q,--quiet", quiet, "No progress or summary");
+  render->add_option("--repeat", repeat, "Render N times and report the median time (benchmarking)");
 
   std::string ca, cb;
   double threshold = 0, min_psnr = 0;
@@ -214,7 +230,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   try {
-    if (*render) return cmd_render(vo, ro, out, exr, stats_path, vs_float, quiet);
+    if (*render) return cmd_render(vo, ro, out, exr, stats_path, vs_float, quiet, repeat);
     if (*compare) return cmd_compare(ca, cb, threshold, min_psnr, as_json);
     if (*info) return cmd_info(vi);
     if (*widths) return cmd_widths(vw, rw);

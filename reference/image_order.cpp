@@ -63,6 +63,7 @@ constexpr int kGradTable = 1024;
 
 struct FloatTables {
   std::vector<float> opacity, r, g, b, ks, grad_opacity;
+  std::vector<float> opacity_corrected;  // 1-(1-a)^(step/ref) per entry, when the gradient factor is constant
   std::vector<int> nonzero_prefix;  // prefix count of opacity entries > 0, for space leaping
   explicit FloatTables(const TransferFunction& tf) {
     auto fill = [](std::vector<float>& t, int n, const PiecewiseLinear& f) {
@@ -76,8 +77,13 @@ struct FloatTables {
     fill(b, kTable, tf.color[2]);
     fill(ks, kTable, tf.specular);
     fill(grad_opacity, kGradTable, tf.gradient_opacity);
+    opacity_corrected.resize(opacity.size());
     nonzero_prefix.assign(size_t(kTable) + 3, 0);
     for (int i = 0; i <= kTable + 1; ++i) nonzero_prefix[size_t(i) + 1] = nonzero_prefix[size_t(i)] + (opacity[size_t(i)] > 0);
+  }
+  void correct_for_step(float e) {
+    for (size_t i = 0; i < opacity.size(); ++i)
+      opacity_corrected[i] = e == 1.0f ? opacity[i] : 1.0f - std::pow(1.0f - std::min(opacity[i], 1.0f), e);
   }
   static float lookup(const std::vector<float>& t, int n, float x) {
     x = std::min(std::max(x, 0.0f), 1.0f) * float(n);
@@ -96,7 +102,7 @@ struct FloatTables {
 // sample whose cell lies in a block whose value range has zero TF opacity
 // would composite with alpha exactly 0, so it is skipped.
 struct BlockRange {
-  static constexpr int kShift = 3;  // 8^3 cells per block
+  static constexpr int kShift = 2;  // 4^3 cells per block
   int bx = 0, by = 0, bz = 0;
   std::vector<uint8_t> empty;
   BlockRange(const Volume& vol, const FloatTables& t) {
@@ -104,18 +110,23 @@ struct BlockRange {
     by = ((vol.dims[1] - 1) >> kShift) + 1;
     bz = ((vol.dims[2] - 1) >> kShift) + 1;
     std::vector<uint16_t> lo(size_t(bx) * by * bz, 65535), hi(size_t(bx) * by * bz, 0);
-    // A cell (i..i+1) belongs to block i>>kShift, so a block spans voxels [8b, 8b+8].
-    for (int k = 0; k < vol.dims[2]; ++k)
-      for (int j = 0; j < vol.dims[1]; ++j)
-        for (int i = 0; i < vol.dims[0]; ++i) {
-          const uint16_t v = vol.at(i, j, k);
-          for (int ck = std::max(0, (k - 1) >> kShift); ck <= std::min(bz - 1, k >> kShift); ++ck)
-            for (int cj = std::max(0, (j - 1) >> kShift); cj <= std::min(by - 1, j >> kShift); ++cj)
-              for (int ci = std::max(0, (i - 1) >> kShift); ci <= std::min(bx - 1, i >> kShift); ++ci) {
-                const size_t b = (size_t(ck) * by + cj) * bx + ci;
-                lo[b] = std::min(lo[b], v);
-                hi[b] = std::max(hi[b], v);
+    // A cell (i..i+1) belongs to block i>>kShift, so block b spans voxels [8b, 8b+8].
+    const int B = 1 << kShift;
+    for (int c = 0; c < bz; ++c)
+      for (int b = 0; b < by; ++b)
+        for (int a = 0; a < bx; ++a) {
+          uint16_t l = 65535, h = 0;
+          for (int k = c * B; k <= std::min(vol.dims[2] - 1, c * B + B); ++k)
+            for (int j = b * B; j <= std::min(vol.dims[1] - 1, b * B + B); ++j) {
+              const uint16_t* row = &vol.data[vol.index(0, j, k)];
+              for (int i = a * B; i <= std::min(vol.dims[0] - 1, a * B + B); ++i) {
+                l = std::min(l, row[i]);
+                h = std::max(h, row[i]);
               }
+            }
+          const size_t idx = (size_t(c) * by + b) * bx + a;
+          lo[idx] = l;
+          hi[idx] = h;
         }
     empty.resize(lo.size());
     for (size_t b = 0; b < lo.size(); ++b) empty[b] = t.transparent(lo[b] / 65535.0f, hi[b] / 65535.0f);
@@ -151,9 +162,16 @@ struct Cell {
   int i, j, k;
   float fx, fy, fz;
 };
+// floor() for x > -1 by truncation: sample positions lie within the volume up
+// to rounding, and std::floor is a library call on baseline x86-64.
+inline int floor_above_minus1(float x) { return int(x + 1.0f) - 1; }
 inline Cell locate(float x, float y, float z) {
-  const float ix = std::floor(x), iy = std::floor(y), iz = std::floor(z);
-  return {int(ix), int(iy), int(iz), x - ix, y - iy, z - iz};
+  if (x <= -1.0f || y <= -1.0f || z <= -1.0f) {  // only via the public test helpers
+    const float ix = std::floor(x), iy = std::floor(y), iz = std::floor(z);
+    return {int(ix), int(iy), int(iz), x - ix, y - iy, z - iz};
+  }
+  const int i = floor_above_minus1(x), j = floor_above_minus1(y), k = floor_above_minus1(z);
+  return {i, j, k, x - float(i), y - float(j), z - float(k)};
 }
 
 inline float trilerp(const float v[8], float fx, float fy, float fz) {
@@ -188,6 +206,18 @@ Vec3 gradient_raw(const Voxels& vx, GradientMode mode, const Cell& c, const floa
     return {gx, gy, gz};
   }
   float gx[8], gy[8], gz[8];
+  if (mode == GradientMode::kCentral4 && vx.inside(c.i, c.j, c.k, 1)) {
+    // Interior fast path: direct indexing, no bounds checks.
+    const uint16_t* b = vx.d + size_t(c.k) * vx.sz + size_t(c.j) * vx.sy + size_t(c.i);
+    const ptrdiff_t sy = ptrdiff_t(vx.sy), sz = ptrdiff_t(vx.sz);
+    for (int n = 0; n < 8; ++n) {
+      const uint16_t* q = b + (n & 1) + ((n >> 1) & 1) * sy + (n >> 2) * sz;
+      gx[n] = 0.5f * (float(q[1]) - float(q[-1]));
+      gy[n] = 0.5f * (float(q[sy]) - float(q[-sy]));
+      gz[n] = 0.5f * (float(q[sz]) - float(q[-sz]));
+    }
+    return {trilerp(gx, c.fx, c.fy, c.fz), trilerp(gy, c.fx, c.fy, c.fz), trilerp(gz, c.fx, c.fy, c.fz)};
+  }
   for (int n = 0; n < 8; ++n) {
     const int i = c.i + (n & 1), j = c.j + ((n >> 1) & 1), k = c.k + (n >> 2);
     if (mode == GradientMode::kCentral4) {
@@ -222,6 +252,9 @@ struct FloatRenderer {
   Voxels vx;
   Vec3 grad_scale;  // index-space gradient -> normalised value per reference length, per axis
   float alpha_exp;  // step / reference length, for opacity correction
+  bool grad_opacity_const;  // gradient factor is 1: opacity depends on the value only, use the corrected table
+  std::vector<float> spec_table;  // x^n over [0,1], kSpec+2 entries, read with interpolation
+  static constexpr int kSpec = 4096;
   bool leap;
 
   FloatRenderer(const Volume& v, const RenderParams& prm)
@@ -229,6 +262,11 @@ struct FloatRenderer {
     const double r = frame.ref_length;
     grad_scale = Vec3(r / v.spacing[0], r / v.spacing[1], r / v.spacing[2]) * (1.0 / 65535.0);
     alpha_exp = float(frame.step_world / r);
+    tables.correct_for_step(alpha_exp);
+    grad_opacity_const = p.tf.gradient_opacity.points().size() == 1 && p.tf.gradient_opacity.points()[0].second == 1.0;
+    spec_table.resize(kSpec + 2);
+    for (int i = 0; i <= kSpec; ++i) spec_table[size_t(i)] = float(std::pow(double(i) / kSpec, p.specular_power));
+    spec_table[kSpec + 1] = spec_table[kSpec];
     leap = p.projection == Projection::kComposite || p.projection == Projection::kFirstOpaque ||
            p.projection == Projection::kLastOpaque;
   }
@@ -245,7 +283,7 @@ struct FloatRenderer {
         const Vec3 L = normalize(frame.light_world[l] - pos_world);
         const Vec3 H = normalize(L + v);
         diff += float(p.lights[l].intensity * std::max(0.0, dot(n, L)));
-        spec += float(p.lights[l].intensity * std::pow(std::max(0.0, dot(n, H)), p.specular_power));
+        spec += float(p.lights[l].intensity) * FloatTables::lookup(spec_table, kSpec, float(dot(n, H)));
       }
     } else {
       diff = 1.0f;  // no gradient: treat as fully lit, no highlight
@@ -279,7 +317,19 @@ struct FloatRenderer {
       const Vec3 pos = seg.p0 + seg.dp * double(k);
       const Cell c = locate(float(pos.x), float(pos.y), float(pos.z));
       if (leap && blocks.is_empty(c.i, c.j, c.k)) {
-        ++st.skipped;
+        // Jump to the last sample at or before the ray leaves this block; it is
+        // examined normally, so rounding at the block face cannot skip a sample
+        // that lies outside the block. Samples strictly before it are inside.
+        double k_exit = 1e30;
+        for (int a = 0; a < 3; ++a) {
+          const int cell = a == 0 ? c.i : (a == 1 ? c.j : c.k);
+          const double lo = (cell >> BlockRange::kShift) << BlockRange::kShift, hi = lo + (1 << BlockRange::kShift);
+          if (seg.dp[a] > 0) k_exit = std::min(k_exit, (hi - seg.p0[a]) / seg.dp[a]);
+          else if (seg.dp[a] < 0) k_exit = std::min(k_exit, (lo - seg.p0[a]) / seg.dp[a]);
+        }
+        const int next = std::max(k + 1, int(std::min(k_exit, double(seg.count))));
+        st.skipped += next - k;
+        k = next - 1;
         continue;
       }
       ++st.samples;
@@ -327,7 +377,8 @@ struct FloatRenderer {
         continue;
       }
       // Opacity corrected for the step length, then front-to-back "over".
-      const float a = alpha_exp == 1.0f ? a_raw : 1.0f - std::pow(1.0f - std::min(a_raw, 1.0f), alpha_exp);
+      const float a = grad_opacity_const ? FloatTables::lookup(tables.opacity_corrected, kTable, s)
+                      : (alpha_exp == 1.0f ? a_raw : 1.0f - std::pow(1.0f - std::min(a_raw, 1.0f), alpha_exp));
       const float w = (1.0f - A) * a;
       for (int q = 0; q < 3; ++q) C[q] += w * col[q];
       A += w;

@@ -1,0 +1,155 @@
+// vrw hybrid: render with the golden hybrid (Cube-3) caster; writes the final
+// image, the base-plane image and a stats JSON.
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.h"
+#include "error.h"
+#include "hybrid.h"
+#include "image.h"
+#include "image_order.h"
+#include "options.h"
+
+namespace vrw::cli {
+
+namespace {
+
+std::string stem(const std::string& path) {
+  const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path;
+  return path.substr(0, dot);
+}
+double finite_or(double p) { return std::isfinite(p) ? p : 999.0; }
+
+// "name=bits,..." over HybridFixedConfig fields.
+void apply_hybrid_bits(HybridFixedConfig& c, const std::string& spec) {
+  std::stringstream ss(spec);
+  for (std::string item; std::getline(ss, item, ',');) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos) throw param_error("--bits: expected name=bits, got '" + item + "'");
+    const std::string n = item.substr(0, eq);
+    int v;
+    try {
+      size_t pos;
+      v = std::stoi(item.substr(eq + 1), &pos);
+      if (pos != item.size() - eq - 1) throw 0;
+    } catch (...) {
+      throw param_error("--bits: '" + item.substr(eq + 1) + "' is not an integer");
+    }
+    int* f = n == "voxel" ? &c.voxel_bits : n == "pos" ? &c.pos_frac_bits : n == "weight" ? &c.weight_bits
+           : n == "grad" ? &c.grad_bits : n == "lut_value" ? &c.lut_value_bits : n == "lut_grad" ? &c.lut_grad_bits
+           : n == "depth" ? &c.depth_frac_bits : n == "tau" ? &c.tau_bits : n == "color" ? &c.color_bits
+           : n == "ks" ? &c.ks_bits : n == "normal" ? &c.normal_bits : n == "accum" ? &c.accum_bits
+           : n == "warp" ? &c.warp_frac_bits : n == "warp_weight" ? &c.warp_weight_bits : nullptr;
+    if (!f) throw param_error("--bits: unknown hybrid width '" + n + "'");
+    *f = v;
+  }
+  if (spec.find("grad=") == std::string::npos) c.grad_bits = std::min(c.grad_bits, c.voxel_bits + 2);
+  if (spec.find("lut_value=") == std::string::npos) c.lut_value_bits = std::min(c.lut_value_bits, c.voxel_bits);
+  c.validate();
+}
+
+struct HybridCmd {
+  VolumeOptions vo;
+  RenderOptions ro;
+  std::string out = "hybrid.png", base, stats, exr, shading = "phong", rpc = "tree";
+  int slice_samples = 1, oversample = 1;
+  bool vs_float = false, vs_image_order = false, quiet = false;
+
+  int run() const {
+    const Volume vol = vo.load();
+    RenderOptions r = ro;
+    r.bits.clear();  // --bits names the hybrid's widths here, parsed below
+    HybridParams p;
+    p.render = r.build(vol);
+    p.render.progress = !quiet;
+    if (!ro.bits.empty()) {
+      apply_hybrid_bits(p.fixed, ro.bits);
+      p.render.bit_accurate = true;
+    }
+    p.slice_samples = slice_samples;
+    p.ray_oversample = oversample;
+    p.shading_model = hybrid_shading_from_string(shading);
+    if (rpc != "tree" && rpc != "sequential") throw param_error("--rpc must be tree or sequential");
+    p.rpc_order = rpc == "tree" ? RpcOrder::kTree : RpcOrder::kSequential;
+    p.validate();
+    const std::string base_path = base.empty() ? stem(out) + "_base.png" : base;
+    const std::string stats_path = stats.empty() ? stem(out) + ".json" : stats;
+    check_writable(out);
+    check_writable(base_path);
+    check_writable(stats_path);
+    if (!exr.empty()) check_writable(exr);
+    const HybridResult res = render_hybrid(vol, p);
+    nlohmann::json j = {{"caster", "hybrid"},
+                        {"volume", {{"name", vol.name}, {"dims", vol.dims}, {"spacing", vol.spacing},
+                                    {"checksum", vol.checksum()}}},
+                        {"params", p.to_json()},
+                        {"stats", res.stats.to_json()},
+                        {"image", out},
+                        {"base_image", base_path}};
+    if (vs_float && p.render.bit_accurate) {
+      HybridParams pf = p;
+      pf.render.bit_accurate = false;
+      const HybridResult f = render_hybrid(vol, pf);
+      const CompareResult c = compare_images(res.image, f.image), cb = compare_images(res.base, f.base);
+      j["vs_float"] = {{"psnr_db", finite_or(c.psnr)}, {"max_error", c.max_error},
+                       {"base_psnr_db", finite_or(cb.psnr)}};
+    }
+    if (vs_image_order) {
+      const Image io = render_image_order(vol, hybrid_equivalent_image_order(vol, p), nullptr);
+      const CompareResult c = compare_images(res.image, io);
+      j["vs_image_order"] = {{"psnr_db", finite_or(c.psnr)}, {"max_error", c.max_error}};
+    }
+    write_image(res.image, out);
+    write_image(res.base, base_path);
+    if (!exr.empty()) write_image(res.image, exr);
+    write_text_file(stats_path, j.dump(2) + "\n");
+    if (!quiet) {
+      const HybridStats& s = res.stats;
+      std::printf("hybrid %s: base plane %dx%d (major axis %s), %d samples/ray, %lld samples in %.3f s (%.1f Msamples/s)\n",
+                  p.render.bit_accurate ? "bit-accurate" : "float", s.base_width, s.base_height,
+                  j["stats"]["major_axis"].get<std::string>().c_str(), s.samples_per_ray, s.render.samples,
+                  s.render.seconds, s.render.samples_per_second() / 1e6);
+      std::printf("CFB: %lld beams, %lld voxels fetched of %lld; RPC: %d leaves, %d VCUs, %d levels\n",
+                  s.beams_fetched, s.voxels_fetched, s.volume_voxels, s.rpc_leaves, s.rpc_vcus, s.rpc_levels);
+      if (j.contains("vs_float")) std::printf("bit-accurate vs float: PSNR %.2f dB\n", j["vs_float"]["psnr_db"].get<double>());
+      if (j.contains("vs_image_order"))
+        std::printf("vs image-order caster: PSNR %.2f dB\n", j["vs_image_order"]["psnr_db"].get<double>());
+      std::printf("wrote %s, %s and %s\n", out.c_str(), base_path.c_str(), stats_path.c_str());
+    }
+    return kExitOk;
+  }
+};
+
+}  // namespace
+
+void register_hybrid(CLI::App& root, std::vector<Command>& out) {
+  auto cmd = std::make_shared<HybridCmd>();
+  CLI::App* app = root.add_subcommand(
+      "hybrid",
+      "Render with the golden hybrid (Cube-3) caster: base plane, Bresenham discrete rays, sheared interpolation, "
+      "ABC gradients, one parallel light, RPC tree, 2D warp. Parallel projection only. Non-cubic volumes are "
+      "rendered as if zero-padded to a cube (the result is the same). --bits takes the hybrid widths: voxel, pos, "
+      "weight, grad, lut_value, lut_grad, depth, tau, color, ks, normal, accum, warp, warp_weight");
+  cmd->vo.add(*app);
+  cmd->ro.add(*app);
+  app->add_option("-o,--output", cmd->out, "Final image (.png, .exr)")->capture_default_str();
+  app->add_option("--base", cmd->base, "Base-plane image (default: <output>_base.png)");
+  app->add_option("--stats", cmd->stats, "Stats JSON (default: <output>.json)");
+  app->add_option("--exr", cmd->exr, "Also write the final float image as EXR");
+  app->add_option("--slice-samples", cmd->slice_samples, "Samples per slice along the ray (1 = Cube-3)")
+      ->capture_default_str();
+  app->add_option("--ray-oversample", cmd->oversample, "Continuous rays per voxel per base-plane axis (1 = Cube-3)")
+      ->capture_default_str();
+  app->add_option("--shading-model", cmd->shading, "phong or gouraud")->capture_default_str();
+  app->add_option("--rpc", cmd->rpc, "RPC evaluation: tree (the VCU tree) or sequential (equal bit for bit)")
+      ->capture_default_str();
+  app->add_flag("--vs-float", cmd->vs_float, "Bit-accurate: also render the float path and report PSNR");
+  app->add_flag("--vs-image-order", cmd->vs_image_order, "Also render the image-order caster and report PSNR");
+  app->add_flag("-q,--quiet", cmd->quiet, "No progress or summary");
+  out.push_back({app, [cmd] { return cmd->run(); }});
+}
+
+}  // namespace vrw::cli

@@ -1,0 +1,60 @@
+#include "abc.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vrw {
+
+namespace {
+double ref_over_spacing(const HybridGeometry& g, const Volume& vol, int t) {
+  const double ref = std::min({vol.spacing[0], vol.spacing[1], vol.spacing[2]});
+  return ref / vol.spacing[size_t(g.vol_axis[size_t(t)])];
+}
+}  // namespace
+
+AbcFixedConsts abc_fixed_consts(const HybridGeometry& g, const Volume& vol, int V, int grad_bits) {
+  AbcFixedConsts c;
+  c.B = g.B;
+  c.S = g.S;
+  c.F = g.F;
+  c.DU = g.DU;
+  c.DW = g.DW;
+  c.gshift = V + 2 - grad_bits;
+  c.gmax = (int64_t(1) << (grad_bits - 1)) - 1;
+  for (int t = 0; t < 3; ++t) c.ax[t] = std::llround(ref_over_spacing(g, vol, t) * 16384.0);
+  return c;
+}
+
+void abc_gradient_fixed(const AbcBuffers<int32_t>& abc, const AbcFixedConsts& c, int ia, int k, int64_t g[3]) {
+  const int64_t gu = int64_t(c.B) * (int64_t(abc.at(1, ia + 1, k)) - abc.at(1, ia - 1, k));
+  const int64_t gw = int64_t(c.B) * (int64_t(abc.at(2, ia, k)) - abc.at(0, ia, k));
+  const int64_t gr = int64_t(c.S) * (int64_t(abc.at(1, ia, k + 1)) - abc.at(1, ia, k - 1));
+  const int64_t gm = gr - ((c.DU * gu + c.DW * gw + (int64_t(1) << (c.F - 1))) >> c.F);
+  const int64_t G[3] = {gu, gw, gm};
+  for (int a = 0; a < 3; ++a) {
+    const int64_t x = std::min(c.gmax, std::max(-c.gmax, G[a] >> c.gshift));
+    g[a] = (x * c.ax[a] + 8192) >> 14;
+  }
+}
+
+AbcFloatConsts abc_float_consts(const HybridGeometry& g, const Volume& vol) {
+  AbcFloatConsts c;
+  c.half_b = 0.5 * g.B;
+  c.half_s = 0.5 * g.S;
+  c.du = g.du;
+  c.dw = g.dw;
+  for (int t = 0; t < 3; ++t) c.ax[t] = ref_over_spacing(g, vol, t);
+  return c;
+}
+
+void abc_gradient_float(const AbcBuffers<float>& abc, const AbcFloatConsts& c, int ia, int k, double g[3]) {
+  const double gu = c.half_b * (double(abc.at(1, ia + 1, k)) - abc.at(1, ia - 1, k));
+  const double gw = c.half_b * (double(abc.at(2, ia, k)) - abc.at(0, ia, k));
+  const double gr = c.half_s * (double(abc.at(1, ia, k + 1)) - abc.at(1, ia, k - 1));
+  const double gm = gr - c.du * gu - c.dw * gw;
+  g[0] = gu * c.ax[0];
+  g[1] = gw * c.ax[1];
+  g[2] = gm * c.ax[2];
+}
+
+}  // namespace vrw

@@ -1,0 +1,365 @@
+#include "hybrid.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "abc.h"
+#include "error.h"
+#include "image_order_fixed.h"  // isqrt64
+#include "parallel.h"
+#include "prp.h"
+#include "rpc.h"
+#include "shader.h"
+#include "trilin.h"
+
+namespace vrw {
+
+Image hybrid_fixed_to_image(const BaseImageFixed& px, Projection proj, const HybridFixedConfig& cfg) {
+  Image img(px.width, px.height);
+  const double one_a = double(int64_t(1) << cfg.accum_bits);
+  const double s = proj == Projection::kMip ? 1.0 / double((1 << cfg.voxel_bits) - 1) : 1.0 / one_a;
+  for (size_t i = 0; i < img.rgba.size(); i += 4) {
+    for (int q = 0; q < 3; ++q) img.rgba[i + q] = float(double(px.rgba[i + q]) * s);
+    img.rgba[i + 3] = float(double(px.rgba[i + 3]) / one_a);
+  }
+  return img;
+}
+
+namespace {
+
+struct Band {
+  long long rays = 0, samples = 0, ert = 0, trilin = 0;
+};
+
+// Data-box mask of ray (a, b), exact in integers: position*S*2^F of sample k.
+struct MaskFixed {
+  int64_t ua = 0, wb = 0, du = 0, dw = 0, umax = 0, wmax = 0;
+  bool inside(int k) const {
+    const int64_t u = ua + k * du, w = wb + k * dw;
+    return u >= 0 && u <= umax && w >= 0 && w <= wmax;
+  }
+};
+
+struct Frame {
+  const Volume& vol;
+  const HybridParams& p;
+  Camera cam;
+  HybridGeometry g;
+  bool composite, needs_shade;
+  explicit Frame(const Volume& v, const HybridParams& hp)
+      : vol(v), p(hp), cam(v, hp.render.view),
+        g(make_hybrid_geometry(v, cam, hp.ray_oversample, hp.slice_samples, hp.fixed.pos_frac_bits)) {
+    composite = p.render.projection == Projection::kComposite;
+    needs_shade = composite || p.render.projection == Projection::kFirstOpaque ||
+                  p.render.projection == Projection::kLastOpaque;
+  }
+};
+
+// ---- bit-accurate path ----------------------------------------------------
+struct FixedPath {
+  const Frame& fr;
+  HybridShaderFixed sh;
+  RpcFixed rpc;
+  AbcFixedConsts ac;
+  std::vector<int64_t> ws;
+  std::vector<uint8_t> vi_live;  // value bins with any non-zero tau (composite) / opaque entry
+
+  explicit FixedPath(const Frame& f)
+      : fr(f), sh(f.vol, f.p, f.g, f.cam),
+        rpc(f.p.render.projection, f.p.fixed.accum_bits, f.p.fixed.depth_frac_bits, f.p.render.ert_threshold,
+            xray_scale(f)),
+        ac(abc_fixed_consts(f.g, f.vol, f.p.fixed.voxel_bits, f.p.fixed.grad_bits)),
+        ws(trilin_ray_weights(f.g.S, f.p.fixed.weight_bits)) {
+    const int gb = sh.cfg.lut_grad_bits, nv = 1 << sh.cfg.lut_value_bits;
+    vi_live.assign(size_t(nv), 0);
+    for (int vi = 0; vi < nv; ++vi)
+      for (int gi = 0; gi < (1 << gb); ++gi) {
+        const size_t li = (size_t(vi) << gb) | size_t(gi);
+        if (f.composite ? sh.tau[li] != 0 : sh.opaque[li] != 0) vi_live[size_t(vi)] = 1;
+      }
+    const int64_t tau_max = (int64_t(1) << sh.cfg.tau_bits) - 1;
+    if (((tau_max * sh.len) >> 16) < sh.psat)
+      throw param_error("hybrid: samples too short for tau_bits (raise tau_bits or lower slice samples)");
+  }
+  static uint64_t xray_scale(const Frame& f) {
+    const int V = f.p.fixed.voxel_bits, AB = f.p.fixed.accum_bits;
+    return uint64_t(std::llround(std::ldexp(f.p.render.xray_gain * f.g.sample_length / f.cam.diagonal() *
+                                                double(int64_t(1) << AB) / double((1 << V) - 1),
+                                            32)));
+  }
+
+  void band(int y0, int y1, BeamBuffer& buf, BaseImageFixed& base, Band& st) const {
+    const HybridGeometry& g = fr.g;
+    const int R = g.width() + 2, K = g.K, S = g.S, W = sh.cfg.weight_bits, V = sh.cfg.voxel_bits;
+    AbcBuffers<int32_t> abc;
+    abc.R = R;
+    abc.K = K;
+    std::vector<int32_t> tmp;
+    auto plane = [&](int b, int slot, bool count) {
+      trilin_plane_fixed(g, buf, b, count, V, W, ws, tmp, abc.plane[slot]);
+      if (count) st.trilin += int64_t(R) * K;
+    };
+    plane(g.b_min + y0 - 1, 1, y0 == 0);
+    plane(g.b_min + y0, 2, true);
+    std::vector<RpcLeaf> leaves(static_cast<size_t>(K));
+    std::vector<int64_t> lf(size_t(g.n[2])), ls(size_t(g.n[2]));
+    RpcScratch scratch;
+    const int64_t unit = (int64_t(1) << g.F) / g.B * S;  // 2^F*S/B
+    const bool gouraud = fr.p.shading_model == HybridShading::kGouraud && S > 1;
+    const bool shading = fr.p.render.shading;
+    const int64_t one_n = int64_t(1) << sh.cfg.normal_bits;
+    for (int y = y0; y < y1; ++y) {
+      const int b = g.b_min + y;
+      abc.rotate();
+      plane(b + 1, 2, y + 1 < y1 || y1 == g.height());
+      for (int a = g.a_min; a <= g.a_max; ++a) {
+        const int ia = a - g.a_min + 1;
+        const int32_t* s = &abc.plane[1][size_t(ia) * K];
+        MaskFixed mk{a * unit, b * unit, g.DU, g.DW, int64_t(g.n[0] - 1) * S << g.F, int64_t(g.n[1] - 1) * S << g.F};
+        auto light_at = [&](int k, int64_t& f, int64_t& sp) {
+          if (!shading) {
+            f = one_n, sp = 0;
+            return;
+          }
+          int64_t gr[3];
+          abc_gradient_fixed(abc, ac, ia, k, gr);
+          sh.light(gr, isqrt64(uint64_t(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2])), f, sp);
+        };
+        if (gouraud && fr.needs_shade)
+          for (int t = 0; t < g.n[2]; ++t) light_at(t * S, lf[size_t(t)], ls[size_t(t)]);
+        int valid = 0;
+        for (int k = 0; k < K; ++k) {
+          RpcLeaf& L = leaves[size_t(k)];
+          L = RpcLeaf{};
+          L.valid = mk.inside(k);
+          if (!L.valid) continue;
+          ++valid;
+          L.value = s[k];
+          if (!fr.needs_shade || !vi_live[size_t(s[k] >> (V - sh.cfg.lut_value_bits))]) continue;
+          int64_t gr[3];
+          abc_gradient_fixed(abc, ac, ia, k, gr);
+          const uint64_t mag = isqrt64(uint64_t(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]));
+          const size_t li = sh.lut_index(s[k], mag);
+          L.tau = sh.sample_tau(li);
+          L.opaque = sh.opaque[li] != 0;
+          if (fr.composite ? L.tau == 0 : !L.opaque) continue;
+          int64_t f, sp;
+          if (gouraud) {
+            const int t = k / S, ss = k % S;
+            f = ss == 0 ? lf[size_t(t)] : trilin_lerp(lf[size_t(t)], lf[size_t(t) + 1], ws[size_t(ss)], W);
+            sp = ss == 0 ? ls[size_t(t)] : trilin_lerp(ls[size_t(t)], ls[size_t(t) + 1], ws[size_t(ss)], W);
+          } else if (shading) {
+            sh.light(gr, mag, f, sp);
+          } else {
+            f = one_n, sp = 0;
+          }
+          sh.colour(s[k], f, sp, L.c);
+        }
+        const RpcPixel px = fr.p.rpc_order == RpcOrder::kTree ? rpc_tree_fixed(rpc, leaves.data(), K, scratch)
+                                                               : rpc_sequential_fixed(rpc, leaves.data(), K);
+        if (valid) ++st.rays;
+        st.samples += valid;
+        st.ert += px.terminated;
+        int64_t* o = &base.rgba[(size_t(y) * base.width + size_t(a - g.a_min)) * 4];
+        for (int q = 0; q < 4; ++q) o[q] = px.rgba[q];
+      }
+    }
+  }
+};
+
+// ---- float path -------------------------------------------------------------
+struct FloatPath {
+  const Frame& fr;
+  HybridShaderFloat sh;
+  AbcFloatConsts ac;
+  double xs;
+  explicit FloatPath(const Frame& f)
+      : fr(f), sh(f.vol, f.p, f.g, f.cam), ac(abc_float_consts(f.g, f.vol)),
+        xs(f.p.render.xray_gain * f.g.sample_length / f.cam.diagonal()) {}
+
+  void band(int y0, int y1, BeamBuffer& buf, Image& base, Band& st) const {
+    const HybridGeometry& g = fr.g;
+    const int R = g.width() + 2, K = g.K, S = g.S;
+    AbcBuffers<float> abc;
+    abc.R = R;
+    abc.K = K;
+    std::vector<float> tmp;
+    auto plane = [&](int b, int slot, bool count) {
+      trilin_plane_float(g, buf, b, count, tmp, abc.plane[slot]);
+      if (count) st.trilin += int64_t(R) * K;
+    };
+    plane(g.b_min + y0 - 1, 1, y0 == 0);
+    plane(g.b_min + y0, 2, true);
+    std::vector<RpcLeafFloat> leaves(static_cast<size_t>(K));
+    std::vector<double> lf(size_t(g.n[2])), ls(size_t(g.n[2]));
+    const bool gouraud = fr.p.shading_model == HybridShading::kGouraud && S > 1;
+    const bool shading = fr.p.render.shading;
+    const double umax = g.n[0] - 1, wmax = g.n[1] - 1;
+    for (int y = y0; y < y1; ++y) {
+      const int b = g.b_min + y;
+      abc.rotate();
+      plane(b + 1, 2, y + 1 < y1 || y1 == g.height());
+      for (int a = g.a_min; a <= g.a_max; ++a) {
+        const int ia = a - g.a_min + 1;
+        const float* s = &abc.plane[1][size_t(ia) * K];
+        auto light_at = [&](int k, double& f, double& sp) {
+          if (!shading) {
+            f = 1, sp = 0;
+            return;
+          }
+          double gr[3];
+          abc_gradient_float(abc, ac, ia, k, gr);
+          sh.light(gr, std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]), f, sp);
+        };
+        if (gouraud && fr.needs_shade)
+          for (int t = 0; t < g.n[2]; ++t) light_at(t * S, lf[size_t(t)], ls[size_t(t)]);
+        int valid = 0;
+        for (int k = 0; k < K; ++k) {
+          RpcLeafFloat& L = leaves[size_t(k)];
+          L = RpcLeafFloat{};
+          const double u = double(a) / g.B + g.du * k / S, w = double(b) / g.B + g.dw * k / S;
+          L.valid = u >= 0 && u <= umax && w >= 0 && w <= wmax;
+          if (!L.valid) continue;
+          ++valid;
+          L.value = s[k];
+          if (!fr.needs_shade) continue;
+          double gr[3];
+          abc_gradient_float(abc, ac, ia, k, gr);
+          const double mag = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
+          const double a_raw = sh.raw_alpha(s[k], mag);
+          if (a_raw <= 0) continue;
+          L.opaque = a_raw >= sh.opaque_threshold;
+          if (!fr.composite && !L.opaque) continue;
+          L.alpha = float(sh.step_alpha(a_raw));
+          double f, sp;
+          if (gouraud) {
+            const int t = k / S;
+            const double x = double(k % S) / S;
+            f = x == 0 ? lf[size_t(t)] : lf[size_t(t)] + (lf[size_t(t) + 1] - lf[size_t(t)]) * x;
+            sp = x == 0 ? ls[size_t(t)] : ls[size_t(t)] + (ls[size_t(t) + 1] - ls[size_t(t)]) * x;
+          } else if (shading) {
+            sh.light(gr, mag, f, sp);
+          } else {
+            f = 1, sp = 0;
+          }
+          sh.colour(s[k], f, sp, L.c);
+        }
+        const RpcFloatPixel px = rpc_sequential_float(fr.p.render.projection, leaves.data(), K,
+                                                      float(fr.p.render.ert_threshold), xs);
+        if (valid) ++st.rays;
+        st.samples += valid;
+        st.ert += px.terminated;
+        float* o = base.px(a - g.a_min, y);
+        for (int q = 0; q < 4; ++q) o[q] = px.rgba[q];
+      }
+    }
+  }
+};
+
+}  // namespace
+
+HybridResult render_hybrid(const Volume& vol, const HybridParams& p) {
+  p.validate();
+  const auto start = std::chrono::steady_clock::now();
+  const Frame fr(vol, p);
+  const HybridGeometry& g = fr.g;
+  HybridResult res;
+  res.geometry = g;
+  if (p.count_voxel_fetches) res.voxel_fetches.assign(vol.voxel_count(), 0);
+  uint8_t* counter = p.count_voxel_fetches ? res.voxel_fetches.data() : nullptr;
+  const int threads = resolve_threads(p.render.threads);
+  const int H = g.height(), Wd = g.width();
+  // Bands of scanlines, one per task; each band primes its ABC buffers with the
+  // scanline above it (see prp.h for why the counts stay thread-independent).
+  const int bands = std::max(1, std::min(H / 8, threads * 4));
+  const int band_h = (H + bands - 1) / bands;
+  std::vector<Band> per(static_cast<size_t>(threads));
+  std::vector<long long> beams(static_cast<size_t>(threads), 0), voxels(static_cast<size_t>(threads), 0);
+  auto run = [&](auto& path, auto& base) {
+    parallel_tiles(
+        1, H, band_h, threads,
+        [&](int t, int, int y0, int, int y1) {
+          BeamBuffer buf(vol, g, counter);
+          path.band(y0, y1, buf, base, per[size_t(t)]);
+          beams[size_t(t)] += buf.beams_fetched;
+          voxels[size_t(t)] += buf.voxels_fetched;
+        },
+        p.render.progress);
+  };
+  if (p.render.bit_accurate) {
+    const FixedPath path(fr);
+    res.base_fixed.width = Wd;
+    res.base_fixed.height = H;
+    res.base_fixed.rgba.assign(size_t(Wd) * H * 4, 0);
+    run(path, res.base_fixed);
+  } else {
+    const FloatPath path(fr);
+    res.base = Image(Wd, H);
+    run(path, res.base);
+  }
+  const auto warp_start = std::chrono::steady_clock::now();
+  const ViewParams& v = p.render.view;
+  if (p.render.bit_accurate) {
+    res.image_fixed = warp_fixed(res.base_fixed, g.warp, v.width, v.height, p.fixed.warp_frac_bits,
+                                 p.fixed.warp_weight_bits, threads);
+    res.base = hybrid_fixed_to_image(res.base_fixed, p.render.projection, p.fixed);
+    res.image = hybrid_fixed_to_image(res.image_fixed, p.render.projection, p.fixed);
+  } else {
+    res.image = warp_float(res.base, g.warp, v.width, v.height, threads);
+  }
+  const auto end = std::chrono::steady_clock::now();
+  HybridStats& st = res.stats;
+  for (size_t t = 0; t < per.size(); ++t) {
+    st.render.rays += per[t].rays;
+    st.render.samples += per[t].samples;
+    st.render.early_terminated += per[t].ert;
+    st.trilin_samples += per[t].trilin;
+    st.beams_fetched += beams[t];
+    st.voxels_fetched += voxels[t];
+  }
+  st.render.seconds = std::chrono::duration<double>(end - start).count();
+  st.warp_seconds = std::chrono::duration<double>(end - warp_start).count();
+  st.major_axis = g.major();
+  st.traversal_axes = g.vol_axis;
+  st.traversal_flip = g.flip;
+  st.du = g.du;
+  st.dw = g.dw;
+  st.DU = g.DU;
+  st.DW = g.DW;
+  st.base_width = Wd;
+  st.base_height = H;
+  st.samples_per_ray = g.K;
+  st.rpc_leaves = rpc_leaves_for(g.K);
+  st.rpc_levels = rpc_levels_for(g.K);
+  st.rpc_vcus = st.rpc_leaves - 1;
+  st.rpc_pixels = (long long)Wd * H;
+  st.prp_rows = st.beams_fetched;
+  st.volume_voxels = (long long)vol.voxel_count();
+  if (p.count_voxel_fetches) {
+    st.max_fetches_per_voxel = 0;
+    st.voxels_never_fetched = 0;
+    for (uint8_t c : res.voxel_fetches) {
+      st.max_fetches_per_voxel = std::max<int>(st.max_fetches_per_voxel, c);
+      st.voxels_never_fetched += c == 0;
+    }
+  }
+  return res;
+}
+
+}  // namespace vrw
+
+namespace vrw {
+RenderParams hybrid_equivalent_image_order(const Volume& vol, const HybridParams& p) {
+  RenderParams r = p.render;
+  const Camera cam(vol, r.view);
+  const HybridGeometry g = make_hybrid_geometry(vol, cam, p.ray_oversample, p.slice_samples, p.fixed.pos_frac_bits);
+  const double ref = std::min({vol.spacing[0], vol.spacing[1], vol.spacing[2]});
+  r.step = g.sample_length / ref;
+  r.bit_accurate = false;
+  r.gradient = GradientMode::kCentral4;
+  const Vec3 lp = r.lights.empty() ? Vec3{-1, -1, -2} : r.lights[0].position;
+  r.lights = {Light{normalize(lp) * 1e4, r.lights.empty() ? 1.0 : r.lights[0].intensity}};
+  return r;
+}
+}  // namespace vrw

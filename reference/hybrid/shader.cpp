@@ -1,0 +1,173 @@
+#include "shader.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "image_order_fixed.h"  // isqrt64
+
+namespace vrw {
+
+namespace {
+int64_t round_fixed(double v, int bits) { return std::llround(v * double(int64_t(1) << bits)); }
+}  // namespace
+
+void hybrid_light_dirs(const Camera& cam, const RenderParams& p, Vec3& L, Vec3& V) {
+  const Vec3 lp = p.lights.empty() ? Vec3{-1, -1, -2} : p.lights[0].position;
+  L = normalize(cam.right() * lp.x + cam.down() * lp.y + cam.forward() * lp.z);
+  V = -cam.forward();
+}
+
+HybridShaderFixed::HybridShaderFixed(const Volume& vol, const HybridParams& hp, const HybridGeometry& geo,
+                                     const Camera& cam)
+    : cfg(hp.fixed) {
+  const RenderParams& p = hp.render;
+  const int V_ = cfg.voxel_bits, vb = cfg.lut_value_bits, gb = cfg.lut_grad_bits, NB = cfg.normal_bits;
+  const int nv = 1 << vb, ng = 1 << gb, Q = cfg.depth_frac_bits;
+  const double tau_max = double((int64_t(1) << cfg.tau_bits) - 1);
+  tau.resize(size_t(nv) * ng);
+  opaque.resize(tau.size());
+  rgb.resize(size_t(nv) * 3);
+  ks.resize(size_t(nv));
+  // Entries hold the TF at the centre of each index bin (as the image-order LUTs).
+  for (int vi = 0; vi < nv; ++vi) {
+    const double x = (vi + 0.5) / nv;
+    const double op = p.tf.opacity(x);
+    for (int gi = 0; gi < ng; ++gi) {
+      const double a_raw = std::min(1.0, op * p.tf.gradient_opacity((gi + 0.5) / ng));
+      const double depth = a_raw >= 1.0 ? tau_max : std::min(tau_max, std::round(-std::log2(1.0 - a_raw) * double(1 << Q)));
+      tau[size_t(vi) * ng + gi] = uint32_t(depth);
+      opaque[size_t(vi) * ng + gi] = a_raw >= p.opaque_threshold && a_raw > 0;
+    }
+    for (int c = 0; c < 3; ++c) rgb[size_t(vi) * 3 + c] = uint16_t(round_fixed(p.tf.color[size_t(c)](x), cfg.color_bits));
+    ks[size_t(vi)] = uint16_t(round_fixed(p.tf.specular(x), cfg.ks_bits));
+  }
+  spec_pow.resize(1024);
+  for (int i = 0; i < 1024; ++i) spec_pow[size_t(i)] = uint32_t(round_fixed(std::pow(i / 1023.0, p.specular_power), NB));
+  const int gshift = V_ + 2 - cfg.grad_bits;
+  const double m_max = p.tf.gradient_max * double((1 << V_) - 1) * 2.0 / double(1 << gshift);
+  grad_index_scale = std::llround(double(int64_t(1) << 24) * ng / m_max);
+  ka = round_fixed(p.ambient, NB);
+  kd = round_fixed(p.diffuse, NB);
+  intensity = round_fixed(p.lights.empty() ? 1.0 : p.lights[0].intensity, NB);
+  Vec3 Lw, Vw;
+  hybrid_light_dirs(cam, p, Lw, Vw);
+  const Vec3 Lt = geo.to_traversal(Lw), Vt = geo.to_traversal(Vw), Ht = normalize(Lt + Vt);
+  for (int a = 0; a < 3; ++a) {
+    L[a] = round_fixed(Lt[a], NB);
+    V[a] = round_fixed(Vt[a], NB);
+    H[a] = round_fixed(Ht[a], NB);
+  }
+  const double ref = std::min({vol.spacing[0], vol.spacing[1], vol.spacing[2]});
+  len = round_fixed(geo.sample_length / ref, 16);
+  psat = int64_t(cfg.accum_bits + 1) << Q;
+}
+
+size_t HybridShaderFixed::lut_index(int64_t sample, uint64_t mag) const {
+  const int gb = cfg.lut_grad_bits;
+  const uint64_t gi = std::min<uint64_t>(uint64_t((1 << gb) - 1), (mag * uint64_t(grad_index_scale)) >> 24);
+  return (size_t(sample >> (cfg.voxel_bits - cfg.lut_value_bits)) << gb) | size_t(gi);
+}
+
+int64_t HybridShaderFixed::sample_tau(size_t li) const {
+  return std::min(psat, (int64_t(tau[li]) * len + (int64_t(1) << 15)) >> 16);
+}
+
+void HybridShaderFixed::light(const int64_t g[3], uint64_t mag, int64_t& f, int64_t& spec) const {
+  const int NB = cfg.normal_bits;
+  const int64_t one_n = int64_t(1) << NB;
+  int64_t diff = 0;
+  spec = 0;
+  if (mag == 0) {
+    diff = one_n;
+  } else {
+    int64_t n[3];
+    for (int a = 0; a < 3; ++a) n[a] = -(g[a] * one_n) / int64_t(mag);
+    if (n[0] * V[0] + n[1] * V[1] + n[2] * V[2] < 0)
+      for (auto& x : n) x = -x;
+    auto dot = [&](const int64_t v[3]) {
+      return std::min(one_n, std::max<int64_t>(0, (n[0] * v[0] + n[1] * v[1] + n[2] * v[2]) >> NB));
+    };
+    diff = (intensity * dot(L)) >> NB;
+    spec = (intensity * int64_t(spec_pow[size_t((dot(H) * 1023 + (one_n >> 1)) >> NB)])) >> NB;
+  }
+  f = ka + ((kd * diff) >> NB);
+}
+
+void HybridShaderFixed::colour(int64_t sample, int64_t f, int64_t spec, int64_t c[3]) const {
+  const int NB = cfg.normal_bits, AB = cfg.accum_bits;
+  const size_t vi = size_t(sample >> (cfg.voxel_bits - cfg.lut_value_bits));
+  const int64_t one_a = int64_t(1) << AB;
+  const int64_t k = int64_t(ks[vi]) << (AB - cfg.ks_bits);
+  for (int q = 0; q < 3; ++q) {
+    const int64_t col = int64_t(rgb[vi * 3 + size_t(q)]) << (AB - cfg.color_bits);
+    c[q] = std::min(one_a, ((col * f) >> NB) + ((k * spec) >> NB));
+  }
+}
+
+HybridShaderFloat::HybridShaderFloat(const Volume& vol, const HybridParams& hp, const HybridGeometry& geo,
+                                     const Camera& cam) {
+  const RenderParams& p = hp.render;
+  auto fill = [](std::vector<float>& t, int n, const PiecewiseLinear& f) {
+    t.resize(size_t(n) + 2);
+    for (int i = 0; i <= n; ++i) t[size_t(i)] = float(f(double(i) / n));
+    t[size_t(n) + 1] = t[size_t(n)];
+  };
+  fill(opacity, kTable, p.tf.opacity);
+  fill(r, kTable, p.tf.color[0]);
+  fill(g, kTable, p.tf.color[1]);
+  fill(b, kTable, p.tf.color[2]);
+  fill(ks, kTable, p.tf.specular);
+  fill(grad_opacity, kTable, p.tf.gradient_opacity);
+  const double ref = std::min({vol.spacing[0], vol.spacing[1], vol.spacing[2]});
+  alpha_exp = geo.sample_length / ref;
+  gradient_max = p.tf.gradient_max;
+  opaque_threshold = p.opaque_threshold;
+  ka = p.ambient;
+  kd = p.diffuse;
+  spec_power = p.specular_power;
+  intensity = p.lights.empty() ? 1.0 : p.lights[0].intensity;
+  Vec3 Lw, Vw;
+  hybrid_light_dirs(cam, p, Lw, Vw);
+  const Vec3 Lt = geo.to_traversal(Lw), Vt = geo.to_traversal(Vw), Ht = normalize(Lt + Vt);
+  for (int a = 0; a < 3; ++a) L[a] = Lt[a], V[a] = Vt[a], H[a] = Ht[a];
+}
+
+float HybridShaderFloat::lookup(const std::vector<float>& t, int n, float x) {
+  x = std::min(std::max(x, 0.0f), 1.0f) * float(n);
+  const int i = int(x);
+  const float f = x - float(i);
+  return t[size_t(i)] + (t[size_t(i) + 1] - t[size_t(i)]) * f;
+}
+
+double HybridShaderFloat::raw_alpha(float s, double gmag) const {
+  const float a = lookup(opacity, kTable, s);
+  if (a <= 0) return 0;
+  return a * lookup(grad_opacity, kTable, float(gmag / gradient_max));
+}
+
+double HybridShaderFloat::step_alpha(double a_raw) const {
+  return alpha_exp == 1.0 ? a_raw : 1.0 - std::pow(1.0 - std::min(a_raw, 1.0), alpha_exp);
+}
+
+void HybridShaderFloat::light(const double gr[3], double gmag, double& f, double& spec) const {
+  double diff = 0;
+  spec = 0;
+  if (gmag > 0) {
+    double n[3] = {-gr[0] / gmag, -gr[1] / gmag, -gr[2] / gmag};
+    if (n[0] * V[0] + n[1] * V[1] + n[2] * V[2] < 0)
+      for (auto& x : n) x = -x;
+    diff = intensity * std::max(0.0, n[0] * L[0] + n[1] * L[1] + n[2] * L[2]);
+    spec = intensity * std::pow(std::max(0.0, n[0] * H[0] + n[1] * H[1] + n[2] * H[2]), spec_power);
+  } else {
+    diff = 1.0;
+  }
+  f = ka + kd * diff;
+}
+
+void HybridShaderFloat::colour(float s, double f, double spec, float c[3]) const {
+  const double k = lookup(ks, kTable, s);
+  const float base[3] = {lookup(r, kTable, s), lookup(g, kTable, s), lookup(b, kTable, s)};
+  for (int q = 0; q < 3; ++q) c[q] = float(std::min(1.0, base[q] * f + k * spec));
+}
+
+}  // namespace vrw
