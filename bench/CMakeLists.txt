@@ -1,0 +1,10 @@
+# Benchmarks (Google Benchmark). Speed is measured here, never in timed tests.
+add_executable(bench_image_order bench_image_order.cpp)
+target_link_libraries(bench_image_order PRIVATE vrw_reference benchmark::benchmark)
+target_compile_definitions(bench_image_order PRIVATE VRW_DATA_DIR="${VRW_DATA_DIR}")
+set_target_properties(bench_image_order PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+foreach(b cube3_speed vfray_speed)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${b}.cmake)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/${b}.cmake)
+  endif()
+endforeach()
