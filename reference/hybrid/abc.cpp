@@ -26,9 +26,10 @@ AbcFixedConsts abc_fixed_consts(const HybridGeometry& g, const Volume& vol, int 
 }
 
 void abc_gradient_fixed(const AbcBuffers<int32_t>& abc, const AbcFixedConsts& c, int ia, int k, int64_t g[3]) {
-  const int64_t gu = int64_t(c.B) * (int64_t(abc.at(1, ia + 1, k)) - abc.at(1, ia - 1, k));
-  const int64_t gw = int64_t(c.B) * (int64_t(abc.at(2, ia, k)) - abc.at(0, ia, k));
-  const int64_t gr = int64_t(c.S) * (int64_t(abc.at(1, ia, k + 1)) - abc.at(1, ia, k - 1));
+  const int B = c.B, S = c.S;
+  const int64_t gu = int64_t(abc.at(0, ia + B, k)) - abc.at(0, ia - B, k);
+  const int64_t gw = int64_t(abc.at(B, ia, k)) - abc.at(-B, ia, k);
+  const int64_t gr = int64_t(abc.at(0, ia, k + S)) - abc.at(0, ia, k - S);
   const int64_t gm = gr - ((c.DU * gu + c.DW * gw + (int64_t(1) << (c.F - 1))) >> c.F);
   const int64_t G[3] = {gu, gw, gm};
   for (int a = 0; a < 3; ++a) {
@@ -39,8 +40,8 @@ void abc_gradient_fixed(const AbcBuffers<int32_t>& abc, const AbcFixedConsts& c,
 
 AbcFloatConsts abc_float_consts(const HybridGeometry& g, const Volume& vol) {
   AbcFloatConsts c;
-  c.half_b = 0.5 * g.B;
-  c.half_s = 0.5 * g.S;
+  c.B = g.B;
+  c.S = g.S;
   c.du = g.du;
   c.dw = g.dw;
   for (int t = 0; t < 3; ++t) c.ax[t] = ref_over_spacing(g, vol, t);
@@ -48,9 +49,10 @@ AbcFloatConsts abc_float_consts(const HybridGeometry& g, const Volume& vol) {
 }
 
 void abc_gradient_float(const AbcBuffers<float>& abc, const AbcFloatConsts& c, int ia, int k, double g[3]) {
-  const double gu = c.half_b * (double(abc.at(1, ia + 1, k)) - abc.at(1, ia - 1, k));
-  const double gw = c.half_b * (double(abc.at(2, ia, k)) - abc.at(0, ia, k));
-  const double gr = c.half_s * (double(abc.at(1, ia, k + 1)) - abc.at(1, ia, k - 1));
+  const int B = c.B, S = c.S;
+  const double gu = 0.5 * (double(abc.at(0, ia + B, k)) - abc.at(0, ia - B, k));
+  const double gw = 0.5 * (double(abc.at(B, ia, k)) - abc.at(-B, ia, k));
+  const double gr = 0.5 * (double(abc.at(0, ia, k + S)) - abc.at(0, ia, k - S));
   const double gm = gr - c.du * gu - c.dw * gw;
   g[0] = gu * c.ax[0];
   g[1] = gw * c.ax[1];

@@ -1,18 +1,28 @@
-// ABC buffers: the sample planes of the scanline above (A), the current one
-// (B) and the one below (C), and the central-difference gradient from the
-// rays left/right (same plane), above/below (planes A and C) and along the
-// current ray (Section 5.1). No voxel is read again: gradients come from
-// samples already interpolated. Samples beyond a ray's ends read 0, as voxels
-// outside the volume do.
+// ABC buffers: the sample planes of the scanlines above (A), the current one
+// (B) and below (C), and the central-difference gradient from the rays
+// left/right (same plane), above/below (planes A and C) and along the current
+// ray (Section 5.1). No voxel is read again: gradients come from samples
+// already interpolated. Samples beyond a ray's ends read 0, as voxels outside
+// the volume do.
+//
+// Reach: the differences are taken one voxel (one slice) apart, i.e. between
+// the rays B apart and the samples S apart. At B = S = 1 (Cube-3) these are
+// the immediate neighbours and the buffer is exactly the three planes A, B, C.
+// With oversampling the buffer holds 2B+1 planes (scanlines b-B .. b+B). Why
+// not the immediate neighbours then: differences 1/S or 1/B voxel apart are
+// the derivative of the piecewise-linear interpolant, which is flat inside a
+// cell and jumps across it; shading from it gets worse, not better, as
+// sampling is refined (measured: a sphere drops from 33 to 30 dB against
+// the image-order caster), while the one-voxel reach converges.
 //
 // The differences are taken in the sheared traversal frame: left/right and
-// above/below are steps of 1/B voxel along u and w at the same slice
-// position, along-ray steps of 1/S slice along (du, dw, 1). The derivative
-// along m follows by removing the shear: d/dm = d/dray - du d/du - dw d/dw.
+// above/below are steps along u and w at the same slice position, along-ray
+// steps are along (du, dw, 1). The derivative along m follows by removing
+// the shear: d/dm = d/dray - du d/du - dw d/dw.
 //
 // Bit-accurate stage, "2x-derivative" units (a unit step over one voxel = 2):
-//   Gu = B*(s[a+1][k] - s[a-1][k])            Gw = B*(C[a][k] - A[a][k])
-//   Gr = S*(s[a][k+1] - s[a][k-1])            Gm = Gr - ((DU*Gu + DW*Gw + 2^(F-1)) >> F)
+//   Gu = s[a+B][k] - s[a-B][k]                Gw = plane(b+B)[a][k] - plane(b-B)[a][k]
+//   Gr = s[a][k+S] - s[a][k-S]                Gm = Gr - ((DU*Gu + DW*Gw + 2^(F-1)) >> F)
 //   then per component g = clamp(G >> (V + 2 - grad_bits), +-(2^(grad_bits-1) - 1)),
 //   g = (g*AX + 2^13) >> 14, AX = ref_length/spacing of that axis (14-bit fraction).
 #pragma once
@@ -25,13 +35,18 @@ namespace vrw {
 
 template <typename T>
 struct AbcBuffers {
-  std::vector<T> plane[3];  // 0 = above (A), 1 = current (B), 2 = below (C)
-  int R = 0, K = 0;
-  void rotate() {  // B becomes A, C becomes B; the old A is reused for the new C
-    std::swap(plane[0], plane[1]);
-    std::swap(plane[1], plane[2]);
+  std::vector<std::vector<T>> planes;  // ring of 2B+1 planes: scanlines b-B .. b+B
+  int B = 1, R = 0, K = 0, head = 0;   // planes[head] holds scanline b-B
+  void init(int b_, int r, int k) {
+    B = b_, R = r, K = k, head = 0;
+    planes.assign(size_t(2 * B + 1), {});
   }
-  T at(int p, int ia, int k) const { return k < 0 || k >= K ? T(0) : plane[p][size_t(ia) * K + k]; }
+  // The plane that receives scanline b+B after advance().
+  std::vector<T>& incoming() { return planes[size_t((head + 2 * B) % (2 * B + 1))]; }
+  void advance() { head = (head + 1) % (2 * B + 1); }  // drop scanline b-B
+  // Plane of scanline b + d, d in [-B, B].
+  const std::vector<T>& plane(int d) const { return planes[size_t((head + B + d) % (2 * B + 1))]; }
+  T at(int d, int ia, int k) const { return k < 0 || k >= K ? T(0) : plane(d)[size_t(ia) * K + k]; }
 };
 
 struct AbcFixedConsts {
@@ -43,12 +58,14 @@ struct AbcFixedConsts {
 };
 AbcFixedConsts abc_fixed_consts(const HybridGeometry& g, const Volume& vol, int voxel_bits, int grad_bits);
 
-// Gradient of ray plane index ia, sample k (traversal frame, world-scaled).
+// Gradient of plane ray index ia, sample k of the current scanline (traversal
+// frame, world-scaled).
 void abc_gradient_fixed(const AbcBuffers<int32_t>& abc, const AbcFixedConsts& c, int ia, int k, int64_t g[3]);
 
 // Float gradient: normalised value per reference length, traversal frame.
 struct AbcFloatConsts {
-  double half_b = 0.5, half_s = 0.5, du = 0, dw = 0;
+  int B = 1, S = 1;
+  double du = 0, dw = 0;
   double ax[3] = {1, 1, 1};
 };
 AbcFloatConsts abc_float_consts(const HybridGeometry& g, const Volume& vol);

@@ -91,17 +91,21 @@ struct FixedPath {
 
   void band(int y0, int y1, BeamBuffer& buf, BaseImageFixed& base, Band& st) const {
     const HybridGeometry& g = fr.g;
-    const int R = g.width() + 2, K = g.K, S = g.S, W = sh.cfg.weight_bits, V = sh.cfg.voxel_bits;
+    const int R = g.plane_rays(), K = g.K, S = g.S, W = sh.cfg.weight_bits, V = sh.cfg.voxel_bits;
     AbcBuffers<int32_t> abc;
-    abc.R = R;
-    abc.K = K;
+    const int Bd = g.border();
+    abc.init(Bd, R, K);
     std::vector<int32_t> tmp;
-    auto plane = [&](int b, int slot, bool count) {
-      trilin_plane_fixed(g, buf, b, count, V, W, ws, tmp, abc.plane[slot]);
+    // Scanline yy (base-image row) is counted by the band that a sequential
+    // pass would fetch it in: its own rows, plus the borders of the first/last band.
+    const int Hh = g.height();
+    auto plane = [&](int yy, std::vector<int32_t>& dst) {
+      const bool count = (yy >= y0 && yy < y1) || (yy < y0 && y0 == 0) || (yy >= y1 && y1 == Hh);
+      const int b = g.b_min + yy;
+      trilin_plane_fixed(g, buf, b, count, V, W, ws, tmp, dst);
       if (count) st.trilin += int64_t(R) * K;
     };
-    plane(g.b_min + y0 - 1, 1, y0 == 0);
-    plane(g.b_min + y0, 2, true);
+    for (int d = -Bd; d < Bd; ++d) plane(y0 + d, abc.planes[size_t(Bd + d)]);
     std::vector<RpcLeaf> leaves(static_cast<size_t>(K));
     std::vector<int64_t> lf(size_t(g.n[2])), ls(size_t(g.n[2]));
     RpcScratch scratch;
@@ -111,11 +115,10 @@ struct FixedPath {
     const int64_t one_n = int64_t(1) << sh.cfg.normal_bits;
     for (int y = y0; y < y1; ++y) {
       const int b = g.b_min + y;
-      abc.rotate();
-      plane(b + 1, 2, y + 1 < y1 || y1 == g.height());
+      plane(y + Bd, abc.incoming());
       for (int a = g.a_min; a <= g.a_max; ++a) {
-        const int ia = a - g.a_min + 1;
-        const int32_t* s = &abc.plane[1][size_t(ia) * K];
+        const int ia = a - g.a_min + Bd;
+        const int32_t* s = &abc.plane(0)[size_t(ia) * K];
         MaskFixed mk{a * unit, b * unit, g.DU, g.DW, int64_t(g.n[0] - 1) * S << g.F, int64_t(g.n[1] - 1) * S << g.F};
         auto light_at = [&](int k, int64_t& f, int64_t& sp) {
           if (!shading) {
@@ -164,6 +167,7 @@ struct FixedPath {
         int64_t* o = &base.rgba[(size_t(y) * base.width + size_t(a - g.a_min)) * 4];
         for (int q = 0; q < 4; ++q) o[q] = px.rgba[q];
       }
+      abc.advance();
     }
   }
 };
@@ -180,17 +184,21 @@ struct FloatPath {
 
   void band(int y0, int y1, BeamBuffer& buf, Image& base, Band& st) const {
     const HybridGeometry& g = fr.g;
-    const int R = g.width() + 2, K = g.K, S = g.S;
+    const int R = g.plane_rays(), K = g.K, S = g.S;
     AbcBuffers<float> abc;
-    abc.R = R;
-    abc.K = K;
+    const int Bd = g.border();
+    abc.init(Bd, R, K);
     std::vector<float> tmp;
-    auto plane = [&](int b, int slot, bool count) {
-      trilin_plane_float(g, buf, b, count, tmp, abc.plane[slot]);
+    // Scanline yy (base-image row) is counted by the band that a sequential
+    // pass would fetch it in: its own rows, plus the borders of the first/last band.
+    const int Hh = g.height();
+    auto plane = [&](int yy, std::vector<float>& dst) {
+      const bool count = (yy >= y0 && yy < y1) || (yy < y0 && y0 == 0) || (yy >= y1 && y1 == Hh);
+      const int b = g.b_min + yy;
+      trilin_plane_float(g, buf, b, count, tmp, dst);
       if (count) st.trilin += int64_t(R) * K;
     };
-    plane(g.b_min + y0 - 1, 1, y0 == 0);
-    plane(g.b_min + y0, 2, true);
+    for (int d = -Bd; d < Bd; ++d) plane(y0 + d, abc.planes[size_t(Bd + d)]);
     std::vector<RpcLeafFloat> leaves(static_cast<size_t>(K));
     std::vector<double> lf(size_t(g.n[2])), ls(size_t(g.n[2]));
     const bool gouraud = fr.p.shading_model == HybridShading::kGouraud && S > 1;
@@ -198,11 +206,10 @@ struct FloatPath {
     const double umax = g.n[0] - 1, wmax = g.n[1] - 1;
     for (int y = y0; y < y1; ++y) {
       const int b = g.b_min + y;
-      abc.rotate();
-      plane(b + 1, 2, y + 1 < y1 || y1 == g.height());
+      plane(y + Bd, abc.incoming());
       for (int a = g.a_min; a <= g.a_max; ++a) {
-        const int ia = a - g.a_min + 1;
-        const float* s = &abc.plane[1][size_t(ia) * K];
+        const int ia = a - g.a_min + Bd;
+        const float* s = &abc.plane(0)[size_t(ia) * K];
         auto light_at = [&](int k, double& f, double& sp) {
           if (!shading) {
             f = 1, sp = 0;
@@ -253,6 +260,7 @@ struct FloatPath {
         float* o = base.px(a - g.a_min, y);
         for (int q = 0; q < 4; ++q) o[q] = px.rgba[q];
       }
+      abc.advance();
     }
   }
 };

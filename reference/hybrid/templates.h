@@ -53,6 +53,10 @@ struct HybridGeometry {
   double warp[2][3] = {{0, 0, 0}, {0, 0, 0}};
 
   int width() const { return a_max - a_min + 1; }
+  // Gradient neighbours: B rays beyond each end of a scanline and B scanlines
+  // beyond the base plane are interpolated too (ray index ia = a - a_min + B).
+  int border() const { return B; }
+  int plane_rays() const { return width() + 2 * B; }
   int height() const { return b_max - b_min + 1; }
   int major() const { return vol_axis[2]; }
   // World vector in traversal axes (permuted, flipped), still world units.

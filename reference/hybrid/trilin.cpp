@@ -21,7 +21,7 @@ int log2i(int x) {
 
 void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool count, int V, int W,
                         const std::vector<int64_t>& ws, std::vector<int32_t>& slice_tmp, std::vector<int32_t>& plane) {
-  const int nu = g.n[0], nm = g.n[2], R = g.width() + 2, K = g.K, S = g.S, F = g.F;
+  const int nu = g.n[0], nm = g.n[2], R = g.plane_rays(), K = g.K, S = g.S, F = g.F;
   const int64_t ray_unit = int64_t(1) << (F - log2i(g.B));  // 2^F / B
   const int64_t mask = (int64_t(1) << F) - 1;
   const int vshift = 16 - V, wshift = F - W;
@@ -34,7 +34,7 @@ void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
     const uint16_t *top, *bot;
     buf.rows(t, r, count, top, bot);
     for (int ia = 0; ia < R; ++ia) {
-      const int64_t U = int64_t(g.a_min - 1 + ia) * ray_unit + int64_t(t) * g.DU;
+      const int64_t U = int64_t(g.a_min - g.border() + ia) * ray_unit + int64_t(t) * g.DU;
       const int64_t c = U >> F, fu = (U & mask) >> wshift;
       const int64_t v00 = beam_at(top, nu, c) >> vshift, v10 = beam_at(top, nu, c + 1) >> vshift;
       const int64_t v01 = beam_at(bot, nu, c) >> vshift, v11 = beam_at(bot, nu, c + 1) >> vshift;
@@ -55,7 +55,7 @@ void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
 
 void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool count, std::vector<float>& slice_tmp,
                         std::vector<float>& plane) {
-  const int nu = g.n[0], nm = g.n[2], R = g.width() + 2, K = g.K, S = g.S;
+  const int nu = g.n[0], nm = g.n[2], R = g.plane_rays(), K = g.K, S = g.S;
   const double inv_b = 1.0 / g.B;
   slice_tmp.resize(size_t(R) * nm);
   plane.resize(size_t(R) * K);
@@ -68,7 +68,7 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
     const uint16_t *top, *bot;
     buf.rows(t, r, count, top, bot);
     for (int ia = 0; ia < R; ++ia) {
-      const double up = (g.a_min - 1 + ia) * inv_b + g.du * t;
+      const double up = (g.a_min - g.border() + ia) * inv_b + g.du * t;
       const double cf = std::floor(up);
       const int64_t c = int64_t(cf);
       const float fu = float(up - cf);

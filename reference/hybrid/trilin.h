@@ -10,9 +10,9 @@
 // two discrete rays of each PRP, never a third ray). At S = 1 every sample
 // lies on a slice and the interpolation is bilinear.
 //
-// One call computes a whole scanline plane of samples: rays a_min-1 ..
-// a_max+1 (the border rays feed the ABC gradients of their neighbours), K
-// samples each, plane[(a - a_min + 1) * K + k].
+// One call computes a whole scanline plane of samples: rays a_min-B ..
+// a_max+B (the border rays feed the ABC gradients of their neighbours), K
+// samples each, plane[(a - a_min + B) * K + k].
 //
 // Bit-accurate stage (widths V = voxel_bits, W = weight_bits, F = pos_frac_bits):
 //   U = a*2^F/B + t*DU,  i = U >> F,  fu = (U mod 2^F) >> (F - W)   (same for w, row r)
