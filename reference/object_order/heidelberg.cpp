@@ -66,6 +66,11 @@ FloatDsp::FloatDsp(const ObjectOrderParams& p, const SliceGrid& g) : p_(p), g_(g
   }
   for (int i = 0; i < 2; ++i)
     for (int a = 0; a < 3; ++a) L_[i][a] = float(lg.L[i][a]), H_[i][a] = float(lg.H[i][a]);
+  // Largest density below which the interpolated tables give zero opacity: entry i and i+1 both 0.
+  clear_below_ = -1.0f;
+  for (int i = 0; i < kTable && av_[size_t(i)] <= 0 && al_[size_t(i)] <= 0 && av_[size_t(i) + 1] <= 0 && al_[size_t(i) + 1] <= 0; ++i)
+    clear_below_ = float(i + 1) / kTable;
+  clear_below_ = std::nextafter(clear_below_, -1.0f);
 }
 
 float FloatDsp::lookup(const std::vector<float>& t, float x) const {
@@ -87,6 +92,7 @@ void FloatDsp::plane(const float* rho, const float* gx, const float* gy, float* 
     const float* rk = rho + g_.at(0, k);
     for (int u = 0; u < W; ++u) {
       const float d = rk[u];
+      if (d <= clear_below_) continue;  // both opacities are 0 up to here
       const float av = lookup(av_, d), al = heid ? lookup(al_, d) : 0.0f;
       if (av <= 0 && al <= 0) continue;
       if (av > 0 && !done[size_t(u)]) {

@@ -70,6 +70,7 @@ class FloatDsp {
   std::vector<float> av_, al_, r_, gr_, b_, ks_;  // kTable+2 entries over [0,1]
   std::vector<float> shift_, zscale_;           // per slice
   float L_[2][3], H_[2][3];
+  float clear_below_ = -1;  // densities <= this are transparent for both paths of light
 };
 
 class FixedDsp {

@@ -79,18 +79,27 @@ float FloatGeometryUnit::sample(const Vec3& P) const {
   const double fx = std::floor(P.x), fy = std::floor(P.y), fz = std::floor(P.z);
   const int i = int(fx), j = int(fy), k = int(fz);
   if (i < -1 || j < -1 || k < -1 || i >= nx || j >= ny || k >= nz) return outside_;
-  double w[8];
-  filter_weights(filter_, P.x - fx, P.y - fy, P.z - fz, w);
   const uint16_t* d = vol_.data.data();
   const size_t sy = size_t(nx), sz = size_t(nx) * ny;
-  double s = 0;
+  float v[8];
   if (i >= 0 && j >= 0 && k >= 0 && i + 1 < nx && j + 1 < ny && k + 1 < nz) {
     const uint16_t* q = d + size_t(k) * sz + size_t(j) * sy + size_t(i);
-    s = w[0] * dlut_[q[0]] + w[1] * dlut_[q[1]] + w[2] * dlut_[q[sy]] + w[3] * dlut_[q[sy + 1]] + w[4] * dlut_[q[sz]] +
-        w[5] * dlut_[q[sz + 1]] + w[6] * dlut_[q[sz + sy]] + w[7] * dlut_[q[sz + sy + 1]];
+    const size_t off[8] = {0, 1, sy, sy + 1, sz, sz + 1, sz + sy, sz + sy + 1};
+    for (int n = 0; n < 8; ++n) v[n] = dlut_[q[off[n]]];
   } else {
-    for (int n = 0; n < 8; ++n) s += w[n] * dlut_[vol_.at_or_zero(i + (n & 1), j + ((n >> 1) & 1), k + (n >> 2))];
+    for (int n = 0; n < 8; ++n) v[n] = dlut_[vol_.at_or_zero(i + (n & 1), j + ((n >> 1) & 1), k + (n >> 2))];
   }
+  if (filter_ == ResampleFilter::kTrilinear) {
+    // The same weights as filter_weights(), as lerps along x, y, z (fast path).
+    const float wx = float(P.x - fx), wy = float(P.y - fy), wz = float(P.z - fz);
+    auto lerp = [](float a, float b, float w) { return a + (b - a) * w; };
+    const float a = lerp(v[0], v[1], wx), b = lerp(v[2], v[3], wx), c = lerp(v[4], v[5], wx), e = lerp(v[6], v[7], wx);
+    return lerp(lerp(a, b, wy), lerp(c, e, wy), wz);
+  }
+  double w[8];
+  filter_weights(filter_, P.x - fx, P.y - fy, P.z - fz, w);
+  double s = 0;
+  for (int n = 0; n < 8; ++n) s += w[n] * v[n];
   return float(s);
 }
 
@@ -194,8 +203,11 @@ long long FixedGeometryUnit::row(int v, uint16_t* row) const {
   for (int u = -1; u <= g_.width; ++u) {
     Vec3 p0f, dpf;
     g_.ray(u, v, p0f, dpf);
+    // Widen the box by the worst drift of the rounded addresses from the float
+    // ray ((K+2) half-LSB steps plus the start), so the skip never changes a result.
+    const double drift = (g_.slices + 3) * std::ldexp(0.5, -cfg_.pos_frac_bits);
     int k0, k1;
-    ray_slice_range(g_, p0f, dpf, centres ? -0.5 : -1.5, centres ? 0.5 : 1.5, k0, k1);
+    ray_slice_range(g_, p0f, dpf, (centres ? -0.5 : -1.5) - drift, (centres ? 0.5 : 1.5) + drift, k0, k1);
     const RayAddress r = address(u, v);
     for (int k = -1; k <= g_.slices; ++k) {
       uint16_t& out = row[g_.at(u, k)];

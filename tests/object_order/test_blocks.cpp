@@ -204,3 +204,34 @@ TEST(Sobel, WindowMatchesRowsAndSaturatesAtSixteenBits) {
   EXPECT_EQ(gx, 200);
   EXPECT_EQ(gy, 0);
 }
+
+TEST(GeometryUnit, RowEqualsEveryLocationThroughTheDatapath) {
+  // The row function skips locations far outside the cube; a model that
+  // evaluates every location must get the same densities, at any address width.
+  const Volume vol = make_marschner_lobb(20);
+  for (int F : {8, 16}) {
+    for (DataCube cube : {DataCube::kCells, DataCube::kCentres}) {
+      ObjectOrderParams p = params_for(24, 20);
+      p.view.azimuth = 37;
+      p.view.elevation = -22;
+      p.view.zoom = 1.6;  // rays that miss, graze and cross the cube
+      p.step = F == 8 ? 0.04 : 0.3;  // 8 bits, ~900 slices: the addresses drift ~1.7 voxels
+      p.cube = cube;
+      p.fixed.pos_frac_bits = F;
+      const SliceGrid g(vol, p);
+      const FixedGeometryUnit gu(vol, p, g);
+      std::vector<uint16_t> row(g.row_size());
+      for (int v : {-1, 3, 10, 20}) {
+        gu.row(v, row.data());
+        for (int u = -1; u <= g.width; ++u) {
+          const RayAddress r = gu.address(u, v);
+          for (int k = -1; k <= g.slices; ++k) {
+            const int64_t P[3] = {r.p0[0] + (k + 1) * r.dp[0], r.p0[1] + (k + 1) * r.dp[1], r.p0[2] + (k + 1) * r.dp[2]};
+            bool t;
+            ASSERT_EQ(row[g.at(u, k)], gu.location(P, t)) << "F " << F << " u " << u << " v " << v << " k " << k;
+          }
+        }
+      }
+    }
+  }
+}
