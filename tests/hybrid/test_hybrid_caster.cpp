@@ -1,0 +1,215 @@
+// The hybrid caster end to end: thread invariance, bit-accurate vs float,
+// convergence to the golden image-order caster on Marschner-Lobb and a real
+// dataset, views along and off the axes (the 45-degree base-plane changes),
+// every projection scheme, Phong and Gouraud, non-cubic and anisotropic
+// volumes, and clear errors for what the caster does not do.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "error.h"
+#include "generators.h"
+#include "hybrid.h"
+#include "image.h"
+#include "image_order.h"
+#include "volume_io.h"
+
+namespace vrw {
+namespace {
+
+HybridParams params(const char* tf, double az, double el, int size = 128) {
+  HybridParams p;
+  p.render.tf = TransferFunction::preset(tf);
+  p.render.view.width = p.render.view.height = size;
+  p.render.view.azimuth = az;
+  p.render.view.elevation = el;
+  return p;
+}
+
+double psnr_vs_image_order(const Volume& v, const HybridParams& p) {
+  const Image h = render_hybrid(v, p).image;
+  const Image io = render_image_order(v, hybrid_equivalent_image_order(v, p), nullptr);
+  return compare_images(h, io).psnr;
+}
+
+const Volume& neghip() {
+  static const Volume v = load_volume(std::string(VRW_DATA_DIR) + "/regular/neghip_64x64x64_uint8.nhdr");
+  return v;
+}
+
+TEST(HybridCaster, BitIdenticalForAnyThreadCount) {
+  const Volume v = make_marschner_lobb(40);
+  for (bool fixed : {false, true}) {
+    HybridParams p = params("ml", 33, 21, 96);
+    p.render.bit_accurate = fixed;
+    p.slice_samples = 2;
+    p.render.threads = 1;
+    const HybridResult a = render_hybrid(v, p);
+    for (int t : {2, 3, 5}) {
+      p.render.threads = t;
+      const HybridResult b = render_hybrid(v, p);
+      EXPECT_EQ(a.image.rgba, b.image.rgba) << t;
+      EXPECT_EQ(a.base.rgba, b.base.rgba) << t;
+    }
+  }
+}
+
+TEST(HybridCaster, BitAccurateCloseToFloatAndWidthsMatter) {
+  const Volume v = make_marschner_lobb(48);
+  HybridParams p = params("ml", 30, 20);
+  p.slice_samples = 2;
+  const HybridResult f = render_hybrid(v, p);
+  p.render.bit_accurate = true;
+  const HybridResult d = render_hybrid(v, p);
+  const double full = compare_images(d.image, f.image).psnr;
+  EXPECT_GT(full, 45.0);
+  EXPECT_GT(compare_images(d.base, f.base).psnr, 45.0);
+  p.fixed.weight_bits = 2;  // coarse TRILIN weights must cost PSNR
+  const double coarse = compare_images(render_hybrid(v, p).image, f.image).psnr;
+  EXPECT_LT(coarse, full - 6.0);
+  // The bit-accurate final image is the integer warp of the integer base image.
+  const BaseImageFixed w = warp_fixed(d.base_fixed, d.geometry.warp, 128, 128, 16, 8, 1);
+  EXPECT_EQ(w.rgba, d.image_fixed.rgba);
+}
+
+// Convergence: PSNR against the image-order caster (same TF, view, sample
+// length, parallel light) rises as the hybrid's sampling is refined: along
+// the ray (slice samples S) and across it (rays per voxel B, which also
+// removes the warp's resampling of a one-ray-per-voxel base plane). It rises
+// strictly (> 0.2 dB a level) up to S=4, B=2 and then levels off (within
+// 0.3 dB) at the floor set by the two casters' different reconstructions:
+// Cube-3's sheared interpolation (bilinear in slices, linear along the ray)
+// against tri-linear, and ABC sample differences against interpolated voxel
+// central differences. Measured at 128x128, 30/20 degrees: ML 26.5, 30.9,
+// 33.2, 33.8 dB; neghip 41.3, 43.0, 45.2, 45.2 dB.
+void expect_converges(const Volume& v, const char* tf, double az, double el, double final_min) {
+  const int levels[][2] = {{1, 1}, {2, 1}, {4, 2}, {8, 4}};
+  double prev = 0;
+  for (int i = 0; i < 4; ++i) {
+    HybridParams p = params(tf, az, el);
+    p.slice_samples = levels[i][0];
+    p.ray_oversample = levels[i][1];
+    const double ps = psnr_vs_image_order(v, p);
+    if (i < 3)
+      EXPECT_GT(ps, prev + 0.2) << "S=" << levels[i][0] << " B=" << levels[i][1];
+    else
+      EXPECT_GT(ps, prev - 0.3) << "S=" << levels[i][0] << " B=" << levels[i][1];
+    prev = ps;
+  }
+  EXPECT_GT(prev, final_min);
+}
+
+TEST(HybridCaster, ConvergesToImageOrderOnMarschnerLobb) {
+  expect_converges(make_marschner_lobb(64), "ml", 30, 20, 33.0);
+}
+
+TEST(HybridCaster, ConvergesToImageOrderOnRealData) { expect_converges(neghip(), "ramp", 30, 20, 44.0); }
+
+TEST(HybridCaster, ViewsAlongAndOffTheAxesIncluding45Degrees) {
+  const Volume& v = neghip();
+  int changes = 0, last_axis = -1;
+  for (const auto& [az, el] : std::vector<std::pair<double, double>>{{0, 0},     {30, 0},    {44.9, 0}, {45, 0},
+                                                                     {45.1, 0},  {90, 0},    {135, 30}, {180, 0},
+                                                                     {225, -45}, {270, 10},  {0, 90},   {10, 44.9},
+                                                                     {10, 45.1}, {-60, -70}, {45, 35.26}}) {
+    HybridParams p = params("ramp", az, el);
+    p.slice_samples = 2;
+    const HybridResult r = render_hybrid(v, p);
+    const Image io = render_image_order(v, hybrid_equivalent_image_order(v, p), nullptr);
+    EXPECT_GT(compare_images(r.image, io).psnr, 33.0) << az << "/" << el;
+    if (last_axis >= 0 && r.stats.major_axis != last_axis) ++changes;
+    last_axis = r.stats.major_axis;
+  }
+  EXPECT_GE(changes, 5);
+  // Either side of the 45-degree switch the images agree with each other.
+  HybridParams a = params("ramp", 44.9, 0), b = params("ramp", 45.1, 0);
+  a.slice_samples = b.slice_samples = 2;
+  const HybridResult ra = render_hybrid(v, a), rb = render_hybrid(v, b);
+  EXPECT_NE(ra.stats.major_axis, rb.stats.major_axis);
+  EXPECT_GT(compare_images(ra.image, rb.image).psnr, 30.0);
+}
+
+TEST(HybridCaster, EveryProjectionSchemeMatchesImageOrder) {
+  const Volume& v = neghip();
+  const std::pair<Projection, double> schemes[] = {{Projection::kComposite, 38},
+                                                  {Projection::kMip, 33},
+                                                  {Projection::kFirstOpaque, 25},
+                                                  {Projection::kLastOpaque, 25},
+                                                  {Projection::kWeightedSum, 45}};
+  for (const auto& [proj, bound] : schemes) {
+    HybridParams p = params("ramp", 25, 15);
+    p.render.projection = proj;
+    p.slice_samples = 4;
+    p.ray_oversample = 2;
+    EXPECT_GT(psnr_vs_image_order(v, p), bound) << to_string(proj);
+    p.render.bit_accurate = true;  // and the bit-accurate path renders it too
+    EXPECT_GT(psnr_vs_image_order(v, p), bound - 1) << to_string(proj) << " bit-accurate";
+  }
+}
+
+TEST(HybridCaster, GouraudEqualsPhongAtOneSamplePerSliceAndDiffersAbove) {
+  const Volume v = make_marschner_lobb(32);
+  for (bool fixed : {false, true}) {
+    HybridParams p = params("ml", 20, 10, 64);
+    p.render.bit_accurate = fixed;
+    const Image phong1 = render_hybrid(v, p).image;
+    p.shading_model = HybridShading::kGouraud;
+    EXPECT_EQ(render_hybrid(v, p).image.rgba, phong1.rgba);
+    p.slice_samples = 4;
+    const Image gouraud4 = render_hybrid(v, p).image;
+    p.shading_model = HybridShading::kPhong;
+    const Image phong4 = render_hybrid(v, p).image;
+    const double d = compare_images(gouraud4, phong4).psnr;
+    EXPECT_TRUE(std::isfinite(d));
+    EXPECT_GT(d, 30.0);
+  }
+}
+
+TEST(HybridCaster, NonCubicAndAnisotropicVolumes) {
+  // headsq: 64x64x93 int16 with its own spacing.
+  const Volume head = load_volume(std::string(VRW_DATA_DIR) + "/regular/headsq_64x64x93_int16le.nhdr");
+  HybridParams p = params("ct", 20, 70);
+  p.slice_samples = 2;
+  EXPECT_GT(psnr_vs_image_order(head, p), 33.0);
+  Volume s = make_sphere(32, 11);
+  s.spacing = {1, 1, 2};
+  HybridParams q = params("ramp", 35, 15);
+  q.slice_samples = 2;
+  EXPECT_GT(psnr_vs_image_order(s, q), 30.0);
+}
+
+TEST(HybridCaster, StatsDescribeTheCube3Frame) {
+  const Volume v = make_marschner_lobb(32);
+  HybridParams p = params("ml", 0, 0, 64);
+  p.render.bit_accurate = true;
+  const HybridStats s = render_hybrid(v, p).stats;
+  EXPECT_EQ(s.major_axis, 2);
+  EXPECT_EQ(s.base_width, 32);   // head-on: the base plane is the volume face
+  EXPECT_EQ(s.base_height, 32);
+  EXPECT_EQ(s.samples_per_ray, 32);
+  EXPECT_EQ(s.rpc_leaves, 32);   // n leaves, n-1 VCUs, log2 n levels
+  EXPECT_EQ(s.rpc_vcus, 31);
+  EXPECT_EQ(s.rpc_levels, 5);
+  EXPECT_EQ(s.rpc_pixels, 32 * 32);
+  EXPECT_EQ(s.voxels_fetched, 32 * 32 * 32);
+  EXPECT_EQ(s.render.samples, 32LL * 32 * 32);
+}
+
+TEST(HybridCaster, RejectsWhatCube3DoesNot) {
+  const Volume v = make_sphere(16, 5);
+  HybridParams p = params("ramp", 0, 0, 32);
+  p.render.view.perspective = true;
+  EXPECT_THROW(render_hybrid(v, p), Error);
+  p = params("ramp", 0, 0, 32);
+  p.render.lights.push_back(Light{});
+  EXPECT_THROW(render_hybrid(v, p), Error);
+  p = params("ramp", 0, 0, 32);
+  p.ray_oversample = 3;
+  EXPECT_THROW(render_hybrid(v, p), Error);
+  p = params("ramp", 0, 0, 32);
+  p.fixed.tau_bits = 10;
+  EXPECT_THROW(render_hybrid(v, p), Error);
+}
+
+}  // namespace
+}  // namespace vrw
