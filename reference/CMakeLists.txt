@@ -5,7 +5,7 @@ add_library(vrw_reference
 target_include_directories(vrw_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${TEEM_INCLUDE_DIR})
 target_link_libraries(vrw_reference PUBLIC nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE PkgConfig::OIIO ${TEEM_LIBRARY} ZLIB::ZLIB)
-target_compile_options(vrw_reference PRIVATE -O3)
+target_compile_options(vrw_reference PRIVATE -O3 -g)
 
 # Further golden casters, one library each, built on vrw_reference.
 foreach(caster object_order hybrid vfray)

@@ -313,9 +313,16 @@ struct FloatRenderer {
     double xsum = 0;
     bool found = false;
     const float ert = float(p.ert_threshold);
+    // Positions in float (p0 + k*dp, not accumulated): cheap and exact enough
+    // (k*dp < 2^12 voxels keeps 2^-11 voxel resolution or better).
+    const float p0x = float(seg.p0.x), p0y = float(seg.p0.y), p0z = float(seg.p0.z);
+    const float dpx = float(seg.dp.x), dpy = float(seg.dp.y), dpz = float(seg.dp.z);
+    long long n_samples = 0, n_skipped = 0;
+    const double inv_dp[3] = {seg.dp.x != 0 ? 1 / seg.dp.x : 0, seg.dp.y != 0 ? 1 / seg.dp.y : 0,
+                              seg.dp.z != 0 ? 1 / seg.dp.z : 0};
     for (int k = 0; k < seg.count; ++k) {
-      const Vec3 pos = seg.p0 + seg.dp * double(k);
-      const Cell c = locate(float(pos.x), float(pos.y), float(pos.z));
+      const float fk = float(k);
+      const Cell c = locate(p0x + dpx * fk, p0y + dpy * fk, p0z + dpz * fk);
       if (leap && blocks.is_empty(c.i, c.j, c.k)) {
         // Jump to the last sample at or before the ray leaves this block; it is
         // examined normally, so rounding at the block face cannot skip a sample
@@ -324,15 +331,15 @@ struct FloatRenderer {
         for (int a = 0; a < 3; ++a) {
           const int cell = a == 0 ? c.i : (a == 1 ? c.j : c.k);
           const double lo = (cell >> BlockRange::kShift) << BlockRange::kShift, hi = lo + (1 << BlockRange::kShift);
-          if (seg.dp[a] > 0) k_exit = std::min(k_exit, (hi - seg.p0[a]) / seg.dp[a]);
-          else if (seg.dp[a] < 0) k_exit = std::min(k_exit, (lo - seg.p0[a]) / seg.dp[a]);
+          if (seg.dp[a] > 0) k_exit = std::min(k_exit, (hi - seg.p0[a]) * inv_dp[a]);
+          else if (seg.dp[a] < 0) k_exit = std::min(k_exit, (lo - seg.p0[a]) * inv_dp[a]);
         }
         const int next = std::max(k + 1, int(std::min(k_exit, double(seg.count))));
-        st.skipped += next - k;
+        n_skipped += next - k;
         k = next - 1;
         continue;
       }
-      ++st.samples;
+      ++n_samples;
       float vox[8];
       fetch8(vx, c, vox, vx.inside(c.i, c.j, c.k, 0));
       const float s = trilerp(vox, c.fx, c.fy, c.fz) * kInv65535;
@@ -363,6 +370,7 @@ struct FloatRenderer {
                              FloatTables::lookup(tables.b, kTable, s)};
       float col[3] = {base[0], base[1], base[2]};
       if (p.shading) {
+        const Vec3 pos = seg.p0 + seg.dp * double(k);
         const Vec3 pw{pos.x * vol.spacing[0], pos.y * vol.spacing[1], pos.z * vol.spacing[2]};
         const Vec3 vd = frame.camera.perspective() ? normalize(pw - ray.origin) : ray.direction;
         shade(g, gmag, pw, vd, t, base, FloatTables::lookup(tables.ks, kTable, s), col);
@@ -387,6 +395,8 @@ struct FloatRenderer {
         break;
       }
     }
+    st.samples += n_samples;
+    st.skipped += n_skipped;
     if (p.projection == Projection::kMip) {
       if (found) out[0] = out[1] = out[2] = vmax, out[3] = 1;
       return;
