@@ -34,9 +34,14 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 
-# Where the shared real datasets live (read in place, never copied).
-get_filename_component(VRW_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUTE)
-set(VRW_DATA_DIR "${VRW_DATA_DIR}" CACHE PATH "Directory of the shared real datasets")
+# Where the shared real datasets live (read in place, never copied): beside
+# the clone, else the workplace's shared folder.
+get_filename_component(_vrw_data "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUTE)
+if(NOT EXISTS "${_vrw_data}/README.md" AND EXISTS "/work/shared/data/README.md")
+  set(_vrw_data "/work/shared/data")
+endif()
+set(VRW_DATA_DIR "${_vrw_data}" CACHE PATH "Directory of the shared real datasets")
+message(STATUS "vrw: datasets from ${VRW_DATA_DIR}")
 
 add_subdirectory(reference)
 # SystemC support first (it lives with the benches); then models, then the benches that use them.
