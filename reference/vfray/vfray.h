@@ -74,6 +74,7 @@ struct VfrayStats {
   long long walk_failures = 0;  // walks that found no exit face (must stay 0)
   long long max_cells_per_segment = 0;
   double lighting_error_bound = 0;  // largest per-pixel bound on the colour error of the integral
+  double cpu_seconds = 0;  // process CPU time of the frame (all threads): robust on a loaded machine
   double project_seconds = 0, visible_seconds = 0, walk_seconds = 0;
   // Bytes of every data structure of the frame (the mesh lists included).
   size_t bytes_lv = 0, bytes_lc = 0, bytes_lext = 0, bytes_projected = 0, bytes_visible = 0, bytes_face_buffer = 0,
