@@ -1,0 +1,89 @@
+// Values that travel on Cube-3's wide ports: a beam of n voxels, a bus word of
+// w voxels, a ray of n samples. One sc_signal carries a whole vector, so the n
+// parallel lanes of a unit are one process over a vector (design.md), not n
+// processes. The signal value is a LaneVec; every element is traceable to VCD.
+//
+// Tracing note: sc_trace takes references to the elements of the signal's
+// current value, so every writer keeps the vector size fixed after
+// construction (the blocks construct their signals sized and check writes).
+#pragma once
+#include <systemc>
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "error.h"
+
+namespace vrw::rtl::cube3 {
+
+template <typename T>
+struct LaneVec {
+  std::vector<T> v;
+  LaneVec() = default;
+  explicit LaneVec(size_t n, T init = T()) : v(n, init) {}
+  size_t size() const { return v.size(); }
+  T& operator[](size_t i) { return v[i]; }
+  const T& operator[](size_t i) const { return v[i]; }
+  bool operator==(const LaneVec& o) const { return v == o.v; }
+};
+
+template <typename T>
+std::ostream& operator<<(std::ostream& os, const LaneVec<T>& x) {
+  os << '[';
+  for (size_t i = 0; i < x.v.size(); ++i) {
+    os << (i ? "," : "");
+    if constexpr (std::is_arithmetic_v<T>) os << +x.v[i];  // uint8_t as a number
+    else os << x.v[i];
+  }
+  return os << ']';
+}
+
+template <typename T>
+void sc_trace(sc_core::sc_trace_file* tf, const LaneVec<T>& x, const std::string& name) {
+  using sc_core::sc_trace;  // unqualified, so element types of this namespace are found too
+  for (size_t i = 0; i < x.v.size(); ++i) sc_trace(tf, x.v[i], name + "_" + std::to_string(i));
+}
+
+// What travels with a beam from the sequencer through the CFB and the Fast Bus
+// to the ray buffers: which PRP and which row (slice) of its 2D buffer, the
+// template shift that aligns the beam's discrete rays with the buffer columns,
+// and whether it is the PRP's last beam.
+struct BeamTag {
+  int prp = 0;    // PRP (base-plane scanline) index, may be negative at the border of the base plane
+  int row = 0;    // slice along the major axis = row of the ray buffer = TRILIN lane
+  int shift = 0;  // ray-buffer column of traversal u = 0 (aligns the beam with the discrete rays)
+  bool reverse = false;  // the traversal u axis runs against the volume axis: beam position p is u = n-1-p
+  bool last = false;
+  bool operator==(const BeamTag& o) const {
+    return prp == o.prp && row == o.row && shift == o.shift && reverse == o.reverse && last == o.last;
+  }
+};
+inline std::ostream& operator<<(std::ostream& os, const BeamTag& t) {
+  return os << "{prp " << t.prp << " row " << t.row << " shift " << t.shift << (t.reverse ? " rev" : "")
+            << (t.last ? " last}" : "}");
+}
+inline void sc_trace(sc_core::sc_trace_file* tf, const BeamTag& t, const std::string& name) {
+  sc_core::sc_trace(tf, t.prp, name + ".prp");
+  sc_core::sc_trace(tf, t.row, name + ".row");
+  sc_core::sc_trace(tf, t.shift, name + ".shift");
+  sc_core::sc_trace(tf, t.reverse, name + ".reverse");
+  sc_core::sc_trace(tf, t.last, name + ".last");
+}
+
+inline bool is_power_of_two(long long v) { return v > 0 && (v & (v - 1)) == 0; }
+inline int log2_exact(long long v) {
+  int l = 0;
+  while ((1ll << l) < v) ++l;
+  return l;
+}
+
+// Checks a write keeps a traced vector's size (see the tracing note above).
+template <typename T>
+void check_lanes(const LaneVec<T>& x, size_t n, const char* who) {
+  if (x.size() != n) throw Error(kExitInternal, std::string(who) + ": lane vector of size " + std::to_string(x.size()) +
+                                                    ", expected " + std::to_string(n));
+}
+
+}  // namespace vrw::rtl::cube3

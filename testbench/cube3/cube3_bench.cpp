@@ -1,0 +1,246 @@
+#include "cube3_bench.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "cube3_cfb_target.h"
+#include "error.h"
+#include "cube3_host.h"
+#include "sc_support.h"
+
+namespace vrw::bench::cube3 {
+
+using namespace vrw::rtl::cube3;
+using nlohmann::json;
+
+int default_bus_width(int n) { return std::max(1, n / 16); }
+double default_bus_mhz(int n) { return n <= 128 ? 8.0 : n <= 256 ? 33.0 : 125.0; }
+
+void Cube3Options::resolve(const Volume& vol) {
+  if (n == 0) n = cfb_size_for(vol);
+  if (bus_width == 0) bus_width = default_bus_width(n);
+  if (bus_mhz == 0) bus_mhz = default_bus_mhz(n);
+  Cube3Params cp;
+  cp.n = n, cp.bus_width = bus_width, cp.bus_mhz = bus_mhz, cp.mapping = mapping, cp.ray_buffer_slots = ray_buffer_slots;
+  cp.trace_module = trace_module, cp.trace_lane = trace_lane;
+  cp.validate("cube3");
+  host.validate("cube3 host link");
+}
+
+json Cube3Options::to_json() const {
+  return {{"n", n}, {"bus_width_voxels", bus_width}, {"bus_mhz", bus_mhz}, {"cfb_mapping", to_string(mapping)},
+          {"ray_buffer_slots", ray_buffer_slots}, {"host_link_mhz", host.clock_mhz},
+          {"host_link_bytes_per_cycle", host.bytes_per_cycle}};
+}
+
+namespace {
+json stats_json(const Cube3Stats& s) {
+  return {{"frame_cycles", s.frame_cycles},
+          {"frame_seconds", s.frame_seconds},
+          {"frame_rate_hz", s.frame_rate_hz},
+          {"fast_bus", {{"busy_cycles", s.bus_busy_cycles}, {"voxels", s.bus_voxels}, {"bytes", s.bus_bytes},
+                        {"beams", s.beams}, {"utilisation", s.bus_utilisation},
+                        {"credit_stalls", s.bus_credit_stalls}}},
+          {"cfb", {{"conflicts", s.cfb_conflicts}, {"conflict_cycles", s.cfb_conflict_cycles},
+                   {"total_conflicts", s.cfb_conflicts[0] + s.cfb_conflicts[1] + s.cfb_conflicts[2]}}},
+          {"ray_buffers", {{"rays_read", s.rays}, {"conflicts", s.ray_buffer_conflicts},
+                           {"wait_cycles", s.ray_buffer_waits}}},
+          {"trilin_samples", s.samples},
+          {"rpc", {{"pixels", s.pixels}, {"pixels_per_clock", s.rpc_pixels_per_clock},
+                   {"early_terminated", s.terminated}}}};
+}
+}  // namespace
+
+json Cube3RtlResult::to_json() const {
+  const auto& g = setup.geometry;
+  return {{"model", "cube3-rtl"},
+          {"options", options.to_json()},
+          {"geometry", {{"major_axis", g.major()}, {"traversal_axes", g.vol_axis}, {"flip", g.flip},
+                        {"DU", g.DU}, {"DW", g.DW}, {"base_width", g.width()}, {"base_height", g.height()}}},
+          {"stats", stats_json(stats)},
+          {"host_link", {{"transactions", host.transactions}, {"bytes_written", host.bytes_written},
+                         {"bytes_read", host.bytes_read}, {"load_seconds_modelled", load_seconds_modelled}}},
+          {"simulation", {{"wall_seconds", wall_seconds}, {"simulated_cycles", simulated_cycles},
+                          {"cycles_per_wall_second", sim_cycles_per_second}}},
+          {"vcd", vcd_path}};
+}
+
+Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Options opt) {
+  opt.resolve(vol);
+  Cube3RtlResult r;
+  r.options = opt;
+  r.setup = make_cube3_setup(vol, p, opt.n);
+  const auto wall0 = std::chrono::steady_clock::now();
+  vrw::sc::claim_elaboration("Cube-3 RTL bench");
+  Cube3Params cp;
+  cp.n = opt.n, cp.bus_width = opt.bus_width, cp.bus_mhz = opt.bus_mhz, cp.mapping = opt.mapping;
+  cp.ray_buffer_slots = opt.ray_buffer_slots, cp.widths = r.setup.widths;
+  cp.trace_module = opt.trace_module, cp.trace_lane = opt.trace_lane;
+  auto machine = std::make_unique<Cube3>("cube3", cp);
+  auto hif = std::make_unique<tlmc::cube3::HostInterface>("host_if", *machine, opt.host);
+  auto host = std::make_unique<Cube3Host>("host", vol, opt.n, encode_registers(r.setup.frame, opt.n, r.setup.widths),
+                                          machine->done_event());
+  host->socket.bind(hif->socket);
+  {
+    vrw::sc::VcdTrace tf(opt.vcd);
+    if (tf) machine->trace(tf);
+    sc_core::sc_start();
+    r.vcd_path = tf.path();
+  }
+  if (!host->finished) throw Error(kExitInternal, "Cube-3 bench: the simulation ended before the frame was read back");
+  r.stats = machine->stats();
+  if (host->frame_cycles != r.stats.frame_cycles) throw Error(kExitInternal, "Cube-3 bench: cycle register mismatch");
+  r.host = hif->stats();
+  r.base = host->base;
+  r.load_seconds_modelled = host->load_time.to_seconds();
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.simulated_cycles = uint64_t(std::llround(sc_core::sc_time_stamp() / machine->clk.period()));
+  // Clock edges while the frame ran are what the model's processes work on; the load phase idles.
+  r.sim_cycles_per_second = r.wall_seconds > 0 ? double(r.stats.frame_cycles) / r.wall_seconds : 0;
+  const auto& g = r.setup.geometry;
+  const ViewParams& v = p.render.view;
+  r.image = host_warp(r.base, host->base_width, host->base_height, g.warp, v.width, v.height, p.fixed.warp_frac_bits,
+                      p.fixed.warp_weight_bits);
+  r.base_image = pixels_to_image(r.base, host->base_width, host->base_height, p.render.projection, p.fixed);
+  r.final_image = pixels_to_image(r.image, v.width, v.height, p.render.projection, p.fixed);
+  return r;
+}
+
+json Cube3TlmResult::to_json() const {
+  return {{"model", "cube3-tlm"},
+          {"options", options.to_json()},
+          {"stats", {{"frame_cycles", stats.frame_cycles}, {"frame_seconds", stats.frame_seconds},
+                     {"frame_rate_hz", stats.frame_rate_hz}, {"beams", stats.beams},
+                     {"bus_busy_cycles", stats.bus_busy_cycles}, {"bus_utilisation", stats.bus_utilisation},
+                     {"bus_voxels", stats.bus_voxels}, {"credit_stall_cycles", stats.credit_stall_cycles},
+                     {"reader_wait_cycles", stats.reader_wait_cycles}, {"cfb_conflicts", stats.cfb_conflicts},
+                     {"transactions", stats.transactions}, {"quantum_syncs", stats.syncs}}},
+          {"simulation", {{"wall_seconds", wall_seconds}}}};
+}
+
+namespace {
+tlmc::cube3::TimingFrame timing_frame(const Cube3Setup& s) {
+  tlmc::cube3::TimingFrame tf;
+  tf.seq = s.frame.seq;
+  tf.rays = s.frame.abc.rays;
+  return tf;
+}
+}  // namespace
+
+Cube3TlmResult run_cube3_tlm(const Volume& vol, const HybridParams& p, Cube3Options opt, bool load) {
+  opt.resolve(vol);
+  Cube3TlmResult r;
+  r.options = opt;
+  const Cube3Setup s = make_cube3_setup(vol, p, opt.n);
+  const auto wall0 = std::chrono::steady_clock::now();
+  vrw::sc::claim_elaboration("Cube-3 TLM bench");
+  tlmc::cube3::CfbTargetParams cp{opt.n, opt.mapping, opt.bus_mhz};
+  tlmc::cube3::CfbTarget cfb("cfb", cp);
+  tlmc::cube3::TimingParams tp;
+  tp.n = opt.n, tp.bus_width = opt.bus_width, tp.bus_mhz = opt.bus_mhz, tp.mapping = opt.mapping;
+  tp.ray_buffer_slots = opt.ray_buffer_slots;
+  tlmc::cube3::Cube3Timing model("cube3_tlm", tp);
+  model.cfb.bind(cfb.socket);
+  model.configure(timing_frame(s));
+  if (load) {
+    // Host load through the CFB target's debug-free path (untimed: the frame time is what is modelled).
+    std::vector<uint16_t> row(size_t(vol.dims[0]));
+    for (int z = 0; z < vol.dims[2]; ++z)
+      for (int y = 0; y < vol.dims[1]; ++y) {
+        for (int x = 0; x < vol.dims[0]; ++x) row[size_t(x)] = vol.at(x, y, z);
+        tlm::tlm_generic_payload tx;
+        tx.set_command(tlm::TLM_WRITE_COMMAND);
+        tx.set_address(tlmc::cube3::kCfbVoxels + 2ull * uint64_t(opt.n) * (uint64_t(y) + uint64_t(opt.n) * z));
+        tx.set_data_ptr(reinterpret_cast<unsigned char*>(row.data()));
+        tx.set_data_length(unsigned(row.size() * 2));
+        tx.set_streaming_width(unsigned(row.size() * 2));
+        sc_core::sc_time d = sc_core::SC_ZERO_TIME;
+        cfb.b_transport(tx, d);
+      }
+  }
+  sc_core::sc_start();
+  if (!model.done()) throw Error(kExitInternal, "Cube-3 TLM bench: the frame did not finish");
+  r.stats = model.stats();
+  r.stats.cfb_conflicts = cfb.conflicts;
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
+}
+
+json GoldenCheck::to_json() const {
+  return {{"bit_exact", exact()}, {"base_pixels", base_pixels}, {"base_differing", base_differing},
+          {"base_max_diff", base_max_diff}, {"image_pixels", image_pixels}, {"image_differing", image_differing},
+          {"image_max_diff", image_max_diff}};
+}
+
+GoldenCheck check_against_golden(const Volume& vol, const HybridParams& p, const Cube3RtlResult& r) {
+  HybridParams gp = p;
+  gp.render.bit_accurate = true;
+  const HybridResult g = render_hybrid(vol, gp);
+  GoldenCheck c;
+  auto cmp = [](const std::vector<int64_t>& a, const std::vector<int64_t>& b, long long& px, long long& diff,
+                int64_t& mx) {
+    if (a.size() != b.size()) throw Error(kExitMismatch, "Cube-3 vs golden: image sizes differ");
+    px = (long long)(a.size() / 4);
+    for (size_t i = 0; i < a.size(); i += 4) {
+      bool d = false;
+      for (size_t q = 0; q < 4; ++q) {
+        const int64_t e = std::llabs(a[i + q] - b[i + q]);
+        mx = std::max(mx, e);
+        d |= e != 0;
+      }
+      diff += d;
+    }
+  };
+  cmp(r.base, g.base_fixed.rgba, c.base_pixels, c.base_differing, c.base_max_diff);
+  cmp(r.image, g.image_fixed.rgba, c.image_pixels, c.image_differing, c.image_max_diff);
+  return c;
+}
+
+std::vector<Table3Row> paper_table3() {
+  return {{8, 128, 30, 0, {}}, {33, 256, 30, 0, {}}, {66, 512, 15, 0, {}}, {125, 512, 30, 0, {}}};
+}
+
+std::vector<Table3Row> run_table3(std::vector<Table3Row> rows, const HybridParams& p, int bus_width) {
+  vrw::sc::claim_elaboration("Cube-3 Table 3");
+  std::vector<std::unique_ptr<tlmc::cube3::CfbTarget>> cfbs;
+  std::vector<std::unique_ptr<tlmc::cube3::Cube3Timing>> models;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    Table3Row& row = rows[i];
+    row.bus_width = bus_width > 0 ? bus_width : default_bus_width(row.n);
+    // The frame of an n^3 volume (its data do not change the timing; the CFB stays zero).
+    Volume shape;
+    shape.dims = {row.n, row.n, row.n};
+    const Cube3Setup s = make_cube3_setup(shape, p, row.n);
+    const std::string tag = "row" + std::to_string(i);
+    cfbs.push_back(std::make_unique<tlmc::cube3::CfbTarget>(
+        (tag + "_cfb").c_str(), tlmc::cube3::CfbTargetParams{row.n, CfbMapping::kSkewed, row.bus_mhz}));
+    tlmc::cube3::TimingParams tp;
+    tp.n = row.n, tp.bus_width = row.bus_width, tp.bus_mhz = row.bus_mhz;
+    models.push_back(std::make_unique<tlmc::cube3::Cube3Timing>((tag + "_cube3").c_str(), tp));
+    models.back()->cfb.bind(cfbs.back()->socket);
+    models.back()->configure(timing_frame(s));
+  }
+  sc_core::sc_start();
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (!models[i]->done()) throw Error(kExitInternal, "Table 3: a row's frame did not finish");
+    rows[i].stats = models[i]->stats();
+  }
+  return rows;
+}
+
+std::string format_table3(const std::vector<Table3Row>& rows) {
+  std::string out = "Cube-3 Table 3 from simulated cycles (TLM timing model, skewed CFB)\n";
+  out += "bus MHz  dataset  width vox/cyc  frame cycles  simulated Hz  paper Hz  error\n";
+  char line[160];
+  for (const auto& r : rows) {
+    std::snprintf(line, sizeof line, "%7.0f  %4d^3   %13d  %12llu  %12.2f  %8.0f  %+5.1f%%\n", r.bus_mhz, r.n,
+                  r.bus_width, (unsigned long long)r.stats.frame_cycles, r.stats.frame_rate_hz, r.paper_hz,
+                  100.0 * r.error());
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace vrw::bench::cube3
