@@ -230,7 +230,7 @@ struct FloatPath {
           if (!L.valid) continue;
           ++valid;
           L.value = s[k];
-          if (!fr.needs_shade) continue;
+          if (!fr.needs_shade || sh.lookup(sh.opacity, HybridShaderFloat::kTable, s[k]) <= 0) continue;
           double gr[3];
           abc_gradient_float(abc, ac, ia, k, gr);
           const double mag = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
