@@ -54,6 +54,8 @@ struct DatasetCase {
   uint64_t checksum;  // FNV-1a of the datapath voxels, recorded when the reader was verified
 };
 
+void PrintTo(const DatasetCase& c, std::ostream* os) { *os << c.file; }
+
 class RealDatasets : public testing::TestWithParam<DatasetCase> {};
 
 TEST_P(RealDatasets, LoadWithDimsSpacingAndChecksum) {
