@@ -3,5 +3,6 @@ if(TARGET vrw_cube3)
   vrw_add_sc_test(test_cube3
     ${CMAKE_CURRENT_SOURCE_DIR}/cube3/test_cube3_blocks.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/cube3/test_cube3_bench.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/cube3/test_cube3_tlm.cpp
     LIBS vrw_cube3)
 endif()

@@ -64,7 +64,12 @@ json Cube3RtlResult::to_json() const {
                          {"bytes_read", host.bytes_read}, {"load_seconds_modelled", load_seconds_modelled}}},
           {"simulation", {{"wall_seconds", wall_seconds}, {"simulated_cycles", simulated_cycles},
                           {"cycles_per_wall_second", sim_cycles_per_second}}},
-          {"vcd", vcd_path}};
+          {"vcd", vcd_path},
+          {"tlm_timing_model", have_timing ? json{{"frame_cycles", timing.frame_cycles},
+                                                  {"frame_rate_hz", timing.frame_rate_hz},
+                                                  {"difference_vs_rtl", double(timing.frame_cycles) /
+                                                                             double(stats.frame_cycles) - 1.0}}
+                                           : json(nullptr)}};
 }
 
 Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Options opt) {
@@ -83,6 +88,21 @@ Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Opti
   auto host = std::make_unique<Cube3Host>("host", vol, opt.n, encode_registers(r.setup.frame, opt.n, r.setup.widths),
                                           machine->done_event());
   host->socket.bind(hif->socket);
+  // The loosely-timed model of the same frame, elaborated beside the pin-level one (one elaboration).
+  std::unique_ptr<tlmc::cube3::CfbTarget> tcfb;
+  std::unique_ptr<tlmc::cube3::Cube3Timing> tmodel;
+  if (opt.with_timing_model) {
+    tcfb = std::make_unique<tlmc::cube3::CfbTarget>("tlm_cfb", tlmc::cube3::CfbTargetParams{opt.n, opt.mapping, opt.bus_mhz});
+    tlmc::cube3::TimingParams tp;
+    tp.n = opt.n, tp.bus_width = opt.bus_width, tp.bus_mhz = opt.bus_mhz, tp.mapping = opt.mapping;
+    tp.ray_buffer_slots = opt.ray_buffer_slots;
+    tmodel = std::make_unique<tlmc::cube3::Cube3Timing>("tlm_cube3", tp);
+    tmodel->cfb.bind(tcfb->socket);
+    tlmc::cube3::TimingFrame tf;
+    tf.seq = r.setup.frame.seq;
+    tf.rays = r.setup.frame.abc.rays;
+    tmodel->configure(tf);
+  }
   {
     vrw::sc::VcdTrace tf(opt.vcd);
     if (tf) machine->trace(tf);
@@ -93,6 +113,12 @@ Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Opti
   r.stats = machine->stats();
   if (host->frame_cycles != r.stats.frame_cycles) throw Error(kExitInternal, "Cube-3 bench: cycle register mismatch");
   r.host = hif->stats();
+  if (tmodel) {
+    if (!tmodel->done()) throw Error(kExitInternal, "Cube-3 bench: the TLM timing model did not finish");
+    r.have_timing = true;
+    r.timing = tmodel->stats();
+    r.timing.cfb_conflicts = tcfb->conflicts;
+  }
   r.base = host->base;
   r.load_seconds_modelled = host->load_time.to_seconds();
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

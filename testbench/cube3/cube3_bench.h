@@ -28,6 +28,7 @@ struct Cube3Options {
   std::string vcd;        // VCD path without .vcd; empty = none
   int trace_module = 0, trace_lane = 0;
   tlmc::cube3::HostLinkParams host;
+  bool with_timing_model = false;  // RTL bench: also run the TLM timing model on the same frame, side by side
   // Fills the defaults for a volume (n, width, clock) and validates.
   void resolve(const Volume& vol);
   nlohmann::json to_json() const;
@@ -45,6 +46,8 @@ struct Cube3RtlResult {
   double wall_seconds = 0, sim_cycles_per_second = 0, load_seconds_modelled = 0;
   uint64_t simulated_cycles = 0;  // every clock of the run (load, frame, read-back)
   std::string vcd_path;
+  bool have_timing = false;
+  tlmc::cube3::TimingStats timing;  // with_timing_model: the TLM model's frame
   nlohmann::json to_json() const;
 };
 Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Options opt);
