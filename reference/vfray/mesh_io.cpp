@@ -182,8 +182,13 @@ class VtkParser {
   // Reads `count` values of `type`, calling f(index, value).
   template <typename F>
   void values(size_t count, VtkType type, bool binary, const char* what, F&& f) {
+    values(count, type, binary, true, what, std::forward<F>(f));
+  }
+  // skip_line = false: the keyword line was already consumed.
+  template <typename F>
+  void values(size_t count, VtkType type, bool binary, bool skip_line, const char* what, F&& f) {
     if (binary) {
-      end_keyword_line();
+      if (skip_line) end_keyword_line();
       const size_t sz = size_t(vtk_size(type));
       if (count > (d_.size() - pos_) / sz)
         fail(std::string("truncated binary data: ") + what + " needs " + std::to_string(count * sz) + " bytes, " +
@@ -353,7 +358,7 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
     std::string name;
   } named, first_scalar, first_any;
   std::vector<std::string> names;
-  auto read_array = [&](const std::string& name, int64_t ncomp, int64_t ntuples, VtkType type) {
+  auto read_array = [&](const std::string& name, int64_t ncomp, int64_t ntuples, VtkType type, bool skip_line = true) {
     if (ncomp < 1 || ncomp > 64 || ntuples < 0) p.fail("bad array shape for '" + name + "'");
     if (section == kPoint && ntuples != npoints)
       p.fail("point array '" + name + "' has " + std::to_string(ntuples) + " tuples for " + std::to_string(npoints) + " points");
@@ -369,7 +374,7 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
       }
     }
     if (keep) keep->v.assign(size_t(ntuples), 0.0);
-    p.values(size_t(ncomp * ntuples), type, binary, name.c_str(), [&](size_t i, double v) {
+    p.values(size_t(ncomp * ntuples), type, binary, skip_line, name.c_str(), [&](size_t i, double v) {
       if (!keep) return;
       if (ncomp == 1) keep->v[i] = v;
       else keep->v[i / size_t(ncomp)] += v * v;
@@ -466,21 +471,22 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
     } else if (kw == "SCALARS") {
       const std::string name = p.expect_token("a scalar name");
       const VtkType t = vtk_type(p.expect_token("a scalar type"), path);
-      // Optional component count, then an optional LOOKUP_TABLE line.
-      const size_t save = p.pos();
+      // An optional component count on the same line, then (normally) a
+      // LOOKUP_TABLE line; binary data starts after whichever line is last.
+      std::string rest = p.line();
       int64_t nc = 1;
-      std::string next = p.token();
-      int64_t parsed;
-      if (!next.empty() && parse_number(std::string_view(next), parsed)) {
-        nc = parsed;
-        next.clear();
-      } else {
-        p.seek(save);
+      {
+        std::stringstream ls(rest);
+        std::string tok;
+        if (ls >> tok) {
+          if (!parse_number(std::string_view(tok), nc)) p.fail("bad component count '" + tok.substr(0, 40) + "' for '" + name + "'");
+        }
       }
-      const size_t save2 = p.pos();
-      if (p.token() == "LOOKUP_TABLE") p.token();
-      else p.seek(save2);
-      read_array(name, nc, section_n, t);
+      const size_t save = p.pos();
+      bool table = p.token() == "LOOKUP_TABLE";
+      if (table) p.token();
+      else p.seek(save);
+      read_array(name, nc, section_n, t, table);
     } else if (kw == "VECTORS" || kw == "NORMALS" || kw == "TENSORS" || kw == "TENSORS6") {
       const std::string name = p.expect_token("an array name");
       const VtkType t = vtk_type(p.expect_token("an array type"), path);
