@@ -131,6 +131,7 @@ int run(const VfrayOptions& o) {
   Image img;
   std::vector<double> times;
   for (int i = 0; i < o.repeat; ++i) {
+    img = Image();  // release the previous frame first: one image alive at a time
     img = vfray::render_vfray(mesh, p, vp, &st);
     times.push_back(st.base.seconds);
     if (i == 0 || st.base.seconds < best.base.seconds) best = st;
