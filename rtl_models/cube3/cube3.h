@@ -51,7 +51,7 @@ struct Cube3Stats {
   double bus_bytes = 0, bus_utilisation = 0;
   std::array<uint64_t, 3> cfb_conflicts{0, 0, 0}, cfb_conflict_cycles{0, 0, 0};
   uint64_t rays = 0, samples = 0, pixels = 0, terminated = 0;
-  double rpc_pixels_per_clock = 0;  // while the RPC was busy
+  double rpc_pixels_per_clock = 0;  // pixels per clock while a ray was in the RPC (1 when rays stream back to back)
   uint64_t ray_buffer_conflicts = 0, ray_buffer_waits = 0, bus_credit_stalls = 0;
 };
 

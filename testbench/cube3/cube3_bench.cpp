@@ -19,9 +19,9 @@ int default_bus_width(int n) { return std::max(1, n / 16); }
 double default_bus_mhz(int n) { return n <= 128 ? 8.0 : n <= 256 ? 33.0 : 125.0; }
 
 void Cube3Options::resolve(const Volume& vol) {
-  if (n == 0) n = cfb_size_for(vol);
-  if (bus_width == 0) bus_width = default_bus_width(n);
-  if (bus_mhz == 0) bus_mhz = default_bus_mhz(n);
+  if (n == -1) n = cfb_size_for(vol);
+  if (bus_width == -1) bus_width = default_bus_width(n);
+  if (bus_mhz == -1) bus_mhz = default_bus_mhz(n);
   Cube3Params cp;
   cp.n = n, cp.bus_width = bus_width, cp.bus_mhz = bus_mhz, cp.mapping = mapping, cp.ray_buffer_slots = ray_buffer_slots;
   cp.trace_module = trace_module, cp.trace_lane = trace_lane;
@@ -48,7 +48,8 @@ json stats_json(const Cube3Stats& s) {
           {"ray_buffers", {{"rays_read", s.rays}, {"conflicts", s.ray_buffer_conflicts},
                            {"wait_cycles", s.ray_buffer_waits}}},
           {"trilin_samples", s.samples},
-          {"rpc", {{"pixels", s.pixels}, {"pixels_per_clock", s.rpc_pixels_per_clock},
+          {"rpc", {{"pixels", s.pixels}, {"pixels_per_active_clock", s.rpc_pixels_per_clock},
+                   {"pixels_per_frame_clock", s.frame_cycles ? double(s.pixels) / double(s.frame_cycles) : 0.0},
                    {"early_terminated", s.terminated}}}};
 }
 }  // namespace

@@ -20,9 +20,10 @@
 namespace vrw::bench::cube3 {
 
 struct Cube3Options {
-  int n = 0;              // CFB edge; 0 = the smallest power of two that holds the volume
-  int bus_width = 0;      // voxels per bus cycle; 0 = n/16 (what Table 3 implies), at least 1
-  double bus_mhz = 0;     // 0 = the paper's clock for this n (Table 3: 8, 33 or 125 MHz)
+  int n = -1;             // CFB edge; -1 = the smallest power of two that holds the volume
+  int bus_width = -1;     // voxels per bus cycle; -1 = n/16 (what Table 3 implies), at least 1
+  double bus_mhz = -1;    // -1 = the paper's clock for this n (Table 3: 8, 33 or 125 MHz)
+  // (0 or other invalid values are rejected with a clear error when the blocks are built.)
   rtl::cube3::CfbMapping mapping = rtl::cube3::CfbMapping::kSkewed;
   int ray_buffer_slots = 3;
   std::string vcd;        // VCD path without .vcd; empty = none
