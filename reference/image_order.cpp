@@ -100,43 +100,83 @@ struct FloatTables {
 
 // Coarse min/max over blocks of cells, for exact empty-space leaping: a
 // sample whose cell lies in a block whose value range has zero TF opacity
-// would composite with alpha exactly 0, so it is skipped.
+// would composite with alpha exactly 0, so it is skipped. Two levels: 4^3
+// cells, and 16^3 cells (empty when all its 4^3 children are), so large empty
+// regions cost a few jumps per ray.
 struct BlockRange {
-  static constexpr int kShift = 2;  // 4^3 cells per block
-  int bx = 0, by = 0, bz = 0;
-  std::vector<uint8_t> empty;
-  BlockRange(const Volume& vol, const FloatTables& t) {
-    bx = ((vol.dims[0] - 1) >> kShift) + 1;
-    by = ((vol.dims[1] - 1) >> kShift) + 1;
-    bz = ((vol.dims[2] - 1) >> kShift) + 1;
-    std::vector<uint16_t> lo(size_t(bx) * by * bz, 65535), hi(size_t(bx) * by * bz, 0);
-    // A cell (i..i+1) belongs to block i>>kShift, so block b spans voxels [8b, 8b+8].
-    const int B = 1 << kShift;
+  static constexpr int kShift = 2, kShift1 = 4;
+  int bx = 0, by = 0, bz = 0, cx = 0, cy = 0, cz = 0;
+  std::vector<uint8_t> empty, empty1;
+  BlockRange(const Volume& vol, const FloatTables& t, int threads) {
+    const int nx = vol.dims[0], ny = vol.dims[1], nz = vol.dims[2], B = 1 << kShift;
+    bx = ((nx - 1) >> kShift) + 1;
+    by = ((ny - 1) >> kShift) + 1;
+    bz = ((nz - 1) >> kShift) + 1;
+    // A cell (i..i+1) belongs to block i>>kShift, so block a spans voxels
+    // [4a, 4a+4]. Separable: rows, then planes, then blocks; threads over z.
+    std::vector<uint16_t> rlo(size_t(nz) * ny * bx), rhi(rlo.size());
+    parallel_tiles(nz, 1, 4, threads, [&](int, int z0, int, int z1, int) {
+      for (int k = z0; k < z1; ++k)
+        for (int j = 0; j < ny; ++j) {
+          const uint16_t* row = &vol.data[vol.index(0, j, k)];
+          const size_t o = (size_t(k) * ny + j) * bx;
+          for (int a = 0; a < bx; ++a) {
+            uint16_t l = 65535, h = 0;
+            for (int i = a * B, e = std::min(nx - 1, a * B + B); i <= e; ++i) {
+              l = row[i] < l ? row[i] : l;
+              h = row[i] > h ? row[i] : h;
+            }
+            rlo[o + a] = l;
+            rhi[o + a] = h;
+          }
+        }
+    });
+    std::vector<uint16_t> plo(size_t(nz) * by * bx), phi(plo.size());
+    parallel_tiles(nz, 1, 4, threads, [&](int, int z0, int, int z1, int) {
+      for (int k = z0; k < z1; ++k)
+        for (int b = 0; b < by; ++b)
+          for (int a = 0; a < bx; ++a) {
+            uint16_t l = 65535, h = 0;
+            for (int j = b * B, e = std::min(ny - 1, b * B + B); j <= e; ++j) {
+              const size_t r = (size_t(k) * ny + j) * bx + a;
+              l = std::min(l, rlo[r]);
+              h = std::max(h, rhi[r]);
+            }
+            plo[(size_t(k) * by + b) * bx + a] = l;
+            phi[(size_t(k) * by + b) * bx + a] = h;
+          }
+    });
+    empty.assign(size_t(bx) * by * bz, 0);
     for (int c = 0; c < bz; ++c)
       for (int b = 0; b < by; ++b)
         for (int a = 0; a < bx; ++a) {
           uint16_t l = 65535, h = 0;
-          for (int k = c * B; k <= std::min(vol.dims[2] - 1, c * B + B); ++k)
-            for (int j = b * B; j <= std::min(vol.dims[1] - 1, b * B + B); ++j) {
-              const uint16_t* row = &vol.data[vol.index(0, j, k)];
-              for (int i = a * B; i <= std::min(vol.dims[0] - 1, a * B + B); ++i) {
-                l = std::min(l, row[i]);
-                h = std::max(h, row[i]);
-              }
-            }
-          const size_t idx = (size_t(c) * by + b) * bx + a;
-          lo[idx] = l;
-          hi[idx] = h;
+          for (int k = c * B, e = std::min(nz - 1, c * B + B); k <= e; ++k) {
+            const size_t r = (size_t(k) * by + b) * bx + a;
+            l = std::min(l, plo[r]);
+            h = std::max(h, phi[r]);
+          }
+          empty[(size_t(c) * by + b) * bx + a] = t.transparent(l / 65535.0f, h / 65535.0f);
         }
-    empty.resize(lo.size());
-    for (size_t b = 0; b < lo.size(); ++b) empty[b] = t.transparent(lo[b] / 65535.0f, hi[b] / 65535.0f);
+    const int R = 1 << (kShift1 - kShift);
+    cx = (bx + R - 1) / R;
+    cy = (by + R - 1) / R;
+    cz = (bz + R - 1) / R;
+    empty1.assign(size_t(cx) * cy * cz, 1);
+    for (int c = 0; c < bz; ++c)
+      for (int b = 0; b < by; ++b)
+        for (int a = 0; a < bx; ++a)
+          if (!empty[(size_t(c) * by + b) * bx + a]) empty1[(size_t(c / R) * cy + b / R) * cx + a / R] = 0;
   }
-  bool is_empty(int i, int j, int k) const {
-    // Cells outside the volume (partially outside samples) are never skipped.
-    if (i < 0 || j < 0 || k < 0) return false;
+  // The level (1: 16^3, 0: 4^3) of the largest empty block holding cell
+  // (i,j,k), or -1. Cells outside the volume (partially outside samples) are
+  // never skipped.
+  int empty_level(int i, int j, int k) const {
+    if (i < 0 || j < 0 || k < 0) return -1;
     const int a = i >> kShift, b = j >> kShift, c = k >> kShift;
-    if (a >= bx || b >= by || c >= bz) return false;
-    return empty[(size_t(c) * by + b) * bx + a];
+    if (a >= bx || b >= by || c >= bz) return -1;
+    if (empty1[(size_t(k >> kShift1) * cy + (j >> kShift1)) * cx + (i >> kShift1)]) return 1;
+    return empty[(size_t(c) * by + b) * bx + a] ? 0 : -1;
   }
 };
 
@@ -258,7 +298,7 @@ struct FloatRenderer {
   bool leap;
 
   FloatRenderer(const Volume& v, const RenderParams& prm)
-      : vol(v), p(prm), frame(v, prm), tables(prm.tf), blocks(v, tables), vx(v) {
+      : vol(v), p(prm), frame(v, prm), tables(prm.tf), blocks(v, tables, resolve_threads(prm.threads)), vx(v) {
     const double r = frame.ref_length;
     grad_scale = Vec3(r / v.spacing[0], r / v.spacing[1], r / v.spacing[2]) * (1.0 / 65535.0);
     alpha_exp = float(frame.step_world / r);
@@ -267,8 +307,8 @@ struct FloatRenderer {
     spec_table.resize(kSpec + 2);
     for (int i = 0; i <= kSpec; ++i) spec_table[size_t(i)] = float(std::pow(double(i) / kSpec, p.specular_power));
     spec_table[kSpec + 1] = spec_table[kSpec];
-    leap = p.projection == Projection::kComposite || p.projection == Projection::kFirstOpaque ||
-           p.projection == Projection::kLastOpaque;
+    leap = p.space_leaping && (p.projection == Projection::kComposite || p.projection == Projection::kFirstOpaque ||
+                               p.projection == Projection::kLastOpaque);
   }
 
   // Shaded colour of a classified sample (before compositing).
@@ -323,18 +363,22 @@ struct FloatRenderer {
     for (int k = 0; k < seg.count; ++k) {
       const float fk = float(k);
       const Cell c = locate(p0x + dpx * fk, p0y + dpy * fk, p0z + dpz * fk);
-      if (leap && blocks.is_empty(c.i, c.j, c.k)) {
-        // Jump to the last sample at or before the ray leaves this block; it is
-        // examined normally, so rounding at the block face cannot skip a sample
-        // that lies outside the block. Samples strictly before it are inside.
+      const int level = leap ? blocks.empty_level(c.i, c.j, c.k) : -1;
+      if (level >= 0) {
+        // Jump to the first sample at or after the ray leaves this block. A
+        // skipped sample that rounding put just past the block face lies within
+        // ~1e-4 voxel of it, so its value is within the block's [min, max] up to
+        // far less than the one-table-entry margin of transparent(): its
+        // opacity is still exactly 0, so the leap never changes the image.
         double k_exit = 1e30;
         for (int a = 0; a < 3; ++a) {
           const int cell = a == 0 ? c.i : (a == 1 ? c.j : c.k);
-          const double lo = (cell >> BlockRange::kShift) << BlockRange::kShift, hi = lo + (1 << BlockRange::kShift);
+          const int sh = level == 1 ? BlockRange::kShift1 : BlockRange::kShift;
+          const double lo = (cell >> sh) << sh, hi = lo + (1 << sh);
           if (seg.dp[a] > 0) k_exit = std::min(k_exit, (hi - seg.p0[a]) * inv_dp[a]);
           else if (seg.dp[a] < 0) k_exit = std::min(k_exit, (lo - seg.p0[a]) * inv_dp[a]);
         }
-        const int next = std::max(k + 1, int(std::min(k_exit, double(seg.count))));
+        const int next = std::max(k + 1, int(std::ceil(std::min(k_exit, double(seg.count)))));
         n_skipped += next - k;
         k = next - 1;
         continue;

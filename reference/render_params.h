@@ -70,6 +70,7 @@ struct RenderParams {
   double xray_gain = 1.0;         // weighted sum: mean value along the diagonal, times gain
   int threads = 0;                // 0 = all hardware threads
   bool progress = false;
+  bool space_leaping = true;      // float path: skip blocks of zero opacity (never changes the image)
   bool bit_accurate = false;
   FixedPointConfig fixed;
   void validate() const;  // throws param_error

@@ -10,6 +10,7 @@
 #include "generators.h"
 #include "image_order.h"
 #include "image_order_fixed.h"
+#include "volume_io.h"
 
 using namespace vrw;
 
@@ -291,6 +292,33 @@ TEST(ImageOrder, LightsDepthCueAndValidation) {
   p.fixed.weight_bits = 30;
   p.bit_accurate = true;
   EXPECT_THROW(render_image_order(v, p), Error);
+}
+
+// Empty-space leaping only skips samples whose opacity is exactly zero, so
+// images with and without it are bit-identical, in every view and scheme.
+TEST(ImageOrder, SpaceLeapingNeverChangesTheImage) {
+  const Volume ml = make_marschner_lobb(40);
+  const Volume neg = load_volume(std::string(VRW_DATA_DIR) + "/regular/neghip_64x64x64_uint8.nhdr");
+  for (const Volume* v : {&ml, &neg}) {
+    for (double az : {0.0, 33.0, 45.0, 90.0, 210.0}) {
+      for (Projection pr : {Projection::kComposite, Projection::kFirstOpaque, Projection::kLastOpaque}) {
+        RenderParams p;
+        p.view.width = p.view.height = 64;
+        p.view.azimuth = az;
+        p.view.elevation = az / 3;
+        p.view.perspective = az == 210.0;
+        p.projection = pr;
+        p.tf = TransferFunction::preset(v == &ml ? "ml" : "ramp");
+        RenderStats with, without;
+        const Image a = render_image_order(*v, p, &with);
+        p.space_leaping = false;
+        const Image b = render_image_order(*v, p, &without);
+        EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0) << az;
+        EXPECT_GT(with.skipped, 0) << az;  // the leap did skip something
+        EXPECT_EQ(without.skipped, 0);
+      }
+    }
+  }
 }
 
 TEST(ImageOrder, IsqrtIsExact) {
