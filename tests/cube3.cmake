@@ -5,4 +5,5 @@ if(TARGET vrw_cube3)
     ${CMAKE_CURRENT_SOURCE_DIR}/cube3/test_cube3_bench.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/cube3/test_cube3_tlm.cpp
     LIBS vrw_cube3)
+  target_compile_definitions(test_cube3 PRIVATE VRW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()

@@ -91,10 +91,10 @@ void ABCBuffer::trace(vrw::sc::VcdTrace& tf, int lane, bool wide) {
   tf.trace(out_plane, n + ".out_plane");
   tf.trace(out_ray, n + ".out_ray");
   if (wide) {
-    tf.trace(out_sample, n + ".out_sample");
-    tf.trace(out_gu, n + ".out_gu");
-    tf.trace(out_gw, n + ".out_gw");
-    tf.trace(out_gm, n + ".out_gm");
+    trace_lanes(tf, smp_, n + ".out_sample");
+    trace_lanes(tf, gu_, n + ".out_gu");
+    trace_lanes(tf, gw_, n + ".out_gw");
+    trace_lanes(tf, gm_, n + ".out_gm");
   }
   const std::string l = n + ".lane" + std::to_string(lane_);
   tf.trace(l_s_, l + ".sample");

@@ -198,7 +198,7 @@ void CFB::trace(vrw::sc::VcdTrace& tf, int module) const {
   tf.trace(beam_valid, n + ".beam_valid");
   tf.trace(beam_ready, n + ".beam_ready");
   tf.trace(beam_tag, n + ".beam_tag");
-  tf.trace(beam, n + ".beam");
+  trace_lanes(tf, assembly_, n + ".beam");  // the de-skew network's output
   if (module >= 0 && module < p_.n) {
     const std::string m = n + ".module" + std::to_string(module);
     tf.trace(mod_en_[size_t(module)], m + ".en");

@@ -76,7 +76,7 @@ void FastBus::trace(vrw::sc::VcdTrace& tf) const {
   tf.trace(beam_ready, n + ".beam_ready");
   tf.trace(wr_limit, n + ".wr_limit");
   tf.trace(bus_valid, n + ".bus_valid");
-  tf.trace(bus_data, n + ".bus_data");
+  trace_lanes(tf, word_, n + ".bus_data");
   tf.trace(bus_tag, n + ".bus_tag");
   tf.trace(bus_pos, n + ".bus_pos");
   tf.trace(bus_count, n + ".bus_count");

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "error.h"
+#include "sc_support.h"
 
 namespace vrw::rtl::cube3 {
 
@@ -44,6 +45,15 @@ template <typename T>
 void sc_trace(sc_core::sc_trace_file* tf, const LaneVec<T>& x, const std::string& name) {
   using sc_core::sc_trace;  // unqualified, so element types of this namespace are found too
   for (size_t i = 0; i < x.v.size(); ++i) sc_trace(tf, x.v[i], name + "_" + std::to_string(i));
+}
+
+// Traces the lanes of a block's own output register (a member vector whose size
+// never changes). Wide ports are traced this way rather than through the port:
+// a port is traced at the end of elaboration, before its sized initial value
+// reaches the signal, which would leave a vector of no lanes.
+template <typename T>
+void trace_lanes(vrw::sc::VcdTrace& tf, const LaneVec<T>& x, const std::string& name) {
+  if (tf.file()) sc_trace(tf.file(), x, name);
 }
 
 // What travels with a beam from the sequencer through the CFB and the Fast Bus

@@ -154,8 +154,8 @@ void RayBuffers::trace(vrw::sc::VcdTrace& tf) const {
   tf.trace(rd_valid, n + ".rd_valid");
   tf.trace(rd_plane, n + ".rd_plane");
   tf.trace(rd_col, n + ".rd_col");
-  tf.trace(rd_top, n + ".rd_top");
-  tf.trace(rd_bottom, n + ".rd_bottom");
+  trace_lanes(tf, top_, n + ".rd_top");
+  trace_lanes(tf, bottom_, n + ".rd_bottom");
   tf.trace(rd_done, n + ".rd_done");
 }
 

@@ -205,7 +205,7 @@ void RPC::trace(vrw::sc::VcdTrace& tf) {
   tf.trace(px_valid, n + ".px_valid");
   tf.trace(px_plane, n + ".px_plane");
   tf.trace(px_ray, n + ".px_ray");
-  tf.trace(px_rgba, n + ".px_rgba");
+  trace_lanes(tf, px_, n + ".px_rgba");
   tf.trace(root_depth_, n + ".root.depth");
   tf.trace(root_c_[0], n + ".root.r");
   tf.trace(root_c_[1], n + ".root.g");

@@ -130,7 +130,7 @@ void Shader::trace(vrw::sc::VcdTrace& tf, int lane, bool wide) {
   tf.trace(out_valid, n + ".out_valid");
   tf.trace(out_plane, n + ".out_plane");
   tf.trace(out_ray, n + ".out_ray");
-  if (wide) tf.trace(out_leaf, n + ".out_leaf");
+  if (wide) trace_lanes(tf, out_, n + ".out_leaf");
   const std::string l = n + ".lane" + std::to_string(lane_);
   tf.trace(l_mag_, l + ".grad_mag");
   if (tf.file()) sc_trace(tf.file(), l_leaf_, l + ".leaf");  // our overload (VcdTrace qualifies sc_core::)

@@ -80,9 +80,9 @@ void TRILIN::trace(vrw::sc::VcdTrace& tf, int lane, bool wide) {
   tf.trace(out_plane, n + ".out_plane");
   tf.trace(out_ray, n + ".out_ray");
   if (wide) {
-    tf.trace(in_top, n + ".in_top");
-    tf.trace(in_bottom, n + ".in_bottom");
-    tf.trace(out_sample, n + ".out_sample");
+    trace_lanes(tf, prev_top_, n + ".left_top");
+    trace_lanes(tf, prev_bot_, n + ".left_bottom");
+    trace_lanes(tf, out_, n + ".out_sample");
   }
   const std::string l = n + ".lane" + std::to_string(lane_);
   tf.trace(l_v00_, l + ".v00");

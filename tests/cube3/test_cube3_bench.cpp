@@ -3,6 +3,12 @@
 // with the golden hybrid caster in bit-accurate mode: bit-exact, base plane
 // and final image. Each TEST elaborates once, in its own ctest process.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
 
 #include "cube3_bench.h"
 #include "generators.h"
@@ -160,4 +166,52 @@ TEST(Cube3Bench, VolumeLargerThanTheCfbIsAClearError) {
     EXPECT_EQ(e.code(), kExitUsage);
     EXPECT_NE(std::string(e.what()).find("larger than the CFB"), std::string::npos) << e.what();
   }
+}
+
+TEST(Cube3Bench, VcdHoldsEverySignalOfTheGtkwaveSaveFile) {
+  // The save file names the bus, CFB module 0, TRILIN lane 0 and the RPC root;
+  // every one of its signals must be in the VCD the bench writes.
+  const std::string vcd = std::string(VRW_BINARY_DIR) + "/test_cube3_wave_" + std::to_string(::getpid());
+  Cube3Options o;
+  o.vcd = vcd;
+  const Volume vol = make_marschner_lobb(16);
+  const Cube3RtlResult r = run_cube3_rtl(vol, scene(30, 20, Projection::kComposite), o);
+  ASSERT_EQ(r.vcd_path, vcd + ".vcd");
+  std::ifstream f(r.vcd_path);
+  ASSERT_TRUE(f) << "VCD not written";
+  // Hierarchical names of the VCD's variables (scope path + name + range).
+  std::set<std::string> vars;
+  std::vector<std::string> scope;
+  size_t changes = 0;
+  for (std::string line; std::getline(f, line);) {
+    std::istringstream ls(line);
+    std::string tok;
+    ls >> tok;
+    if (tok == "$scope") {
+      std::string kind, name;
+      ls >> kind >> name;
+      scope.push_back(name);
+    } else if (tok == "$upscope") {
+      scope.pop_back();
+    } else if (tok == "$var") {
+      std::string kind, width, id, name, range;
+      ls >> kind >> width >> id >> name >> range;
+      std::string full;
+      for (const auto& s : scope) full += s + ".";
+      vars.insert(full + name + (range.size() && range[0] == '[' ? range : ""));
+    } else if (!tok.empty() && tok[0] == '#') {
+      ++changes;
+    }
+  }
+  EXPECT_GT(changes, r.stats.frame_cycles);  // every clock edge recorded
+  std::ifstream g(std::string(VRW_SOURCE_DIR) + "/waveforms/cube3.gtkw");
+  ASSERT_TRUE(g) << "waveforms/cube3.gtkw missing";
+  int checked = 0;
+  for (std::string line; std::getline(g, line);)
+    if (line.rfind("SystemC.", 0) == 0) {
+      EXPECT_TRUE(vars.count(line)) << "save file names " << line << ", which the VCD does not hold";
+      ++checked;
+    }
+  EXPECT_GT(checked, 30);
+  std::remove(r.vcd_path.c_str());
 }
