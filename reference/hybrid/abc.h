@@ -25,6 +25,17 @@
 //   Gr = s[a][k+S] - s[a][k-S]                Gm = Gr - ((DU*Gu + DW*Gw + 2^(F-1)) >> F)
 //   then per component g = clamp(G >> (V + 2 - grad_bits), +-(2^(grad_bits-1) - 1)),
 //   g = (g*AX + 2^13) >> 14, AX = ref_length/spacing of that axis (14-bit fraction).
+//
+// Perspective (templates.h): the rays B apart are (1 + kappa*t) voxels apart
+// at slice t (the bundle spreads), and each ray has its own slope DU(a),
+// DW(b). The cross-ray differences are rescaled to one voxel before the shear
+// removal, by a per-sample reciprocal-spread table loaded by the host:
+//   SPR[k] = 2^F + ((k*KAP) >> KX) / S     (integer division; slice position k/S)
+//   RS[k]  = (2^(F+14) + SPR[k]/2) / SPR[k]   (14-bit fraction, integer division)
+//   Gu' = (Gu*RS[k] + 2^13) >> 14,  Gw' = (Gw*RS[k] + 2^13) >> 14
+//   Gm  = Gr - ((DU(a)*Gu' + DW(b)*Gw' + 2^(F-1)) >> F)
+// then (Gu', Gw', Gm) take the same width shift, clamp and axis scale.
+// Float: gu' = gu/(1 + kappa*k/S), gw' likewise, gm = gr - du(a)*gu' - dw(b)*gw'.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -55,20 +66,27 @@ struct AbcFixedConsts {
   int gshift = 0;
   int64_t gmax = 0;
   int64_t ax[3] = {1 << 14, 1 << 14, 1 << 14};  // u, w, m
+  std::vector<int64_t> rs;  // perspective: RS[k], k = 0..K-1 (empty for parallel views)
 };
 AbcFixedConsts abc_fixed_consts(const HybridGeometry& g, const Volume& vol, int voxel_bits, int grad_bits);
 
 // Gradient of plane ray index ia, sample k of the current scanline (traversal
 // frame, world-scaled).
 void abc_gradient_fixed(const AbcBuffers<int32_t>& abc, const AbcFixedConsts& c, int ia, int k, int64_t g[3]);
+// Perspective: the same with the spread rescale and the ray's own slopes DU(a), DW(b).
+void abc_gradient_fixed_ray(const AbcBuffers<int32_t>& abc, const AbcFixedConsts& c, int ia, int k, int64_t DUr,
+                            int64_t DWr, int64_t g[3]);
 
 // Float gradient: normalised value per reference length, traversal frame.
 struct AbcFloatConsts {
   int B = 1, S = 1;
   double du = 0, dw = 0;
   double ax[3] = {1, 1, 1};
+  std::vector<double> inv_spread;  // perspective: 1/(1 + kappa*k/S) (empty for parallel views)
 };
 AbcFloatConsts abc_float_consts(const HybridGeometry& g, const Volume& vol);
 void abc_gradient_float(const AbcBuffers<float>& abc, const AbcFloatConsts& c, int ia, int k, double g[3]);
+void abc_gradient_float_ray(const AbcBuffers<float>& abc, const AbcFloatConsts& c, int ia, int k, double du, double dw,
+                            double g[3]);
 
 }  // namespace vrw

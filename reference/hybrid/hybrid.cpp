@@ -82,6 +82,15 @@ struct FixedPath {
     if (((tau_max * sh.len) >> 16) < sh.psat)
       throw param_error("hybrid: samples too short for tau_bits (raise tau_bits or lower slice samples)");
   }
+  // Perspective: the weighted-sum scale per reference length; per ray
+  // XS = (XSREF*LEN + 2^15) >> 16 (hybrid.h).
+  static uint64_t xray_scale_ref(const Frame& f) {
+    const int V = f.p.fixed.voxel_bits, AB = f.p.fixed.accum_bits;
+    const double ref = std::min({f.vol.spacing[0], f.vol.spacing[1], f.vol.spacing[2]});
+    return uint64_t(std::llround(std::ldexp(f.p.render.xray_gain * ref / f.cam.diagonal() *
+                                                double(int64_t(1) << AB) / double((1 << V) - 1),
+                                            32)));
+  }
   static uint64_t xray_scale(const Frame& f) {
     const int V = f.p.fixed.voxel_bits, AB = f.p.fixed.accum_bits;
     return uint64_t(std::llround(std::ldexp(f.p.render.xray_gain * f.g.sample_length / f.cam.diagonal() *
@@ -109,6 +118,11 @@ struct FixedPath {
     std::vector<RpcLeaf> leaves(static_cast<size_t>(K));
     std::vector<int64_t> lf(size_t(g.n[2])), ls(size_t(g.n[2]));
     RpcScratch scratch;
+    const bool persp = g.perspective;
+    RpcFixed rpc_ray = rpc;  // perspective: carries the ray's own x-ray scale
+    const RpcFixed& rpc_use = persp ? rpc_ray : rpc;
+    const uint64_t xs_ref = persp ? xray_scale_ref(fr) : 0;
+    HybridShaderFixed::Ray ray;
     const int64_t unit = (int64_t(1) << g.F) / g.B * S;  // 2^F*S/B
     const bool gouraud = fr.p.shading_model == HybridShading::kGouraud && S > 1;
     const bool shading = fr.p.render.shading;
@@ -116,18 +130,36 @@ struct FixedPath {
     for (int y = y0; y < y1; ++y) {
       const int b = g.b_min + y;
       plane(y + Bd, abc.incoming());
+      const int64_t DWb = g.ray_DW(b);
       for (int a = g.a_min; a <= g.a_max; ++a) {
         const int ia = a - g.a_min + Bd;
         const int32_t* s = &abc.plane(0)[size_t(ia) * K];
-        MaskFixed mk{a * unit, b * unit, g.DU, g.DW, int64_t(g.n[0] - 1) * S << g.F, int64_t(g.n[1] - 1) * S << g.F};
+        const int64_t DUa = g.ray_DU(a);  // DU, DW for parallel views
+        MaskFixed mk{a * unit, b * unit, DUa, DWb, int64_t(g.n[0] - 1) * S << g.F, int64_t(g.n[1] - 1) * S << g.F};
+        if (persp) {
+          sh.ray_setup(DUa, DWb, ray);
+          rpc_ray.xray_scale = (xs_ref * uint64_t(ray.len) + (uint64_t(1) << 15)) >> 16;
+        }
+        auto gradient = [&](int k, int64_t gr[3]) {
+          if (persp)
+            abc_gradient_fixed_ray(abc, ac, ia, k, DUa, DWb, gr);
+          else
+            abc_gradient_fixed(abc, ac, ia, k, gr);
+        };
+        auto shade = [&](const int64_t gr[3], uint64_t mag, int64_t& f, int64_t& sp) {
+          if (persp)
+            sh.light(gr, mag, ray.V, ray.H, f, sp);
+          else
+            sh.light(gr, mag, f, sp);
+        };
         auto light_at = [&](int k, int64_t& f, int64_t& sp) {
           if (!shading) {
             f = one_n, sp = 0;
             return;
           }
           int64_t gr[3];
-          abc_gradient_fixed(abc, ac, ia, k, gr);
-          sh.light(gr, isqrt64(uint64_t(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2])), f, sp);
+          gradient(k, gr);
+          shade(gr, isqrt64(uint64_t(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2])), f, sp);
         };
         if (gouraud && fr.needs_shade)
           for (int t = 0; t < g.n[2]; ++t) light_at(t * S, lf[size_t(t)], ls[size_t(t)]);
@@ -141,10 +173,10 @@ struct FixedPath {
           L.value = s[k];
           if (!fr.needs_shade || !vi_live[size_t(s[k] >> (V - sh.cfg.lut_value_bits))]) continue;
           int64_t gr[3];
-          abc_gradient_fixed(abc, ac, ia, k, gr);
+          gradient(k, gr);
           const uint64_t mag = isqrt64(uint64_t(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]));
           const size_t li = sh.lut_index(s[k], mag);
-          L.tau = sh.sample_tau(li);
+          L.tau = persp ? sh.sample_tau(li, ray.len) : sh.sample_tau(li);
           L.opaque = sh.opaque[li] != 0;
           if (fr.composite ? L.tau == 0 : !L.opaque) continue;
           int64_t f, sp;
@@ -153,14 +185,14 @@ struct FixedPath {
             f = ss == 0 ? lf[size_t(t)] : trilin_lerp(lf[size_t(t)], lf[size_t(t) + 1], ws[size_t(ss)], W);
             sp = ss == 0 ? ls[size_t(t)] : trilin_lerp(ls[size_t(t)], ls[size_t(t) + 1], ws[size_t(ss)], W);
           } else if (shading) {
-            sh.light(gr, mag, f, sp);
+            shade(gr, mag, f, sp);
           } else {
             f = one_n, sp = 0;
           }
           sh.colour(s[k], f, sp, L.c);
         }
-        const RpcPixel px = fr.p.rpc_order == RpcOrder::kTree ? rpc_tree_fixed(rpc, leaves.data(), K, scratch)
-                                                               : rpc_sequential_fixed(rpc, leaves.data(), K);
+        const RpcPixel px = fr.p.rpc_order == RpcOrder::kTree ? rpc_tree_fixed(rpc_use, leaves.data(), K, scratch)
+                                                               : rpc_sequential_fixed(rpc_use, leaves.data(), K);
         if (valid) ++st.rays;
         st.samples += valid;
         st.ert += px.terminated;
@@ -177,10 +209,12 @@ struct FloatPath {
   const Frame& fr;
   HybridShaderFloat sh;
   AbcFloatConsts ac;
-  double xs;
+  double xs, xs_ref;
   explicit FloatPath(const Frame& f)
       : fr(f), sh(f.vol, f.p, f.g, f.cam), ac(abc_float_consts(f.g, f.vol)),
-        xs(f.p.render.xray_gain * f.g.sample_length / f.cam.diagonal()) {}
+        xs(f.p.render.xray_gain * f.g.sample_length / f.cam.diagonal()),
+        xs_ref(f.p.render.xray_gain * std::min({f.vol.spacing[0], f.vol.spacing[1], f.vol.spacing[2]}) /
+               f.cam.diagonal()) {}
 
   void band(int y0, int y1, BeamBuffer& buf, Image& base, Band& st) const {
     const HybridGeometry& g = fr.g;
@@ -204,20 +238,41 @@ struct FloatPath {
     const bool gouraud = fr.p.shading_model == HybridShading::kGouraud && S > 1;
     const bool shading = fr.p.render.shading;
     const double umax = g.n[0] - 1, wmax = g.n[1] - 1;
+    const bool persp = g.perspective;
+    HybridShaderFloat::Ray ray;
     for (int y = y0; y < y1; ++y) {
       const int b = g.b_min + y;
       plane(y + Bd, abc.incoming());
+      const double dwb = g.ray_dw(b);
       for (int a = g.a_min; a <= g.a_max; ++a) {
         const int ia = a - g.a_min + Bd;
         const float* s = &abc.plane(0)[size_t(ia) * K];
+        const double dua = g.ray_du(a);  // du, dw for parallel views
+        double xs_ray = xs;
+        if (persp) {
+          sh.ray_setup(dua, dwb, ray);
+          xs_ray = xs_ref * ray.alpha_exp;
+        }
+        auto gradient = [&](int k, double gr[3]) {
+          if (persp)
+            abc_gradient_float_ray(abc, ac, ia, k, dua, dwb, gr);
+          else
+            abc_gradient_float(abc, ac, ia, k, gr);
+        };
+        auto shade = [&](const double gr[3], double mag, double& f, double& sp) {
+          if (persp)
+            sh.light(gr, mag, ray.V, ray.H, f, sp);
+          else
+            sh.light(gr, mag, f, sp);
+        };
         auto light_at = [&](int k, double& f, double& sp) {
           if (!shading) {
             f = 1, sp = 0;
             return;
           }
           double gr[3];
-          abc_gradient_float(abc, ac, ia, k, gr);
-          sh.light(gr, std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]), f, sp);
+          gradient(k, gr);
+          shade(gr, std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]), f, sp);
         };
         if (gouraud && fr.needs_shade)
           for (int t = 0; t < g.n[2]; ++t) light_at(t * S, lf[size_t(t)], ls[size_t(t)]);
@@ -225,20 +280,20 @@ struct FloatPath {
         for (int k = 0; k < K; ++k) {
           RpcLeafFloat& L = leaves[size_t(k)];
           L = RpcLeafFloat{};
-          const double u = double(a) / g.B + g.du * k / S, w = double(b) / g.B + g.dw * k / S;
+          const double u = double(a) / g.B + dua * k / S, w = double(b) / g.B + dwb * k / S;
           L.valid = u >= 0 && u <= umax && w >= 0 && w <= wmax;
           if (!L.valid) continue;
           ++valid;
           L.value = s[k];
           if (!fr.needs_shade || sh.lookup(sh.opacity, HybridShaderFloat::kTable, s[k]) <= 0) continue;
           double gr[3];
-          abc_gradient_float(abc, ac, ia, k, gr);
+          gradient(k, gr);
           const double mag = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
           const double a_raw = sh.raw_alpha(s[k], mag);
           if (a_raw <= 0) continue;
           L.opaque = a_raw >= sh.opaque_threshold;
           if (!fr.composite && !L.opaque) continue;
-          L.alpha = float(sh.step_alpha(a_raw));
+          L.alpha = float(persp ? HybridShaderFloat::step_alpha(a_raw, ray.alpha_exp) : sh.step_alpha(a_raw));
           double f, sp;
           if (gouraud) {
             const int t = k / S;
@@ -246,14 +301,14 @@ struct FloatPath {
             f = x == 0 ? lf[size_t(t)] : lf[size_t(t)] + (lf[size_t(t) + 1] - lf[size_t(t)]) * x;
             sp = x == 0 ? ls[size_t(t)] : ls[size_t(t)] + (ls[size_t(t) + 1] - ls[size_t(t)]) * x;
           } else if (shading) {
-            sh.light(gr, mag, f, sp);
+            shade(gr, mag, f, sp);
           } else {
             f = 1, sp = 0;
           }
           sh.colour(s[k], f, sp, L.c);
         }
         const RpcFloatPixel px = rpc_sequential_float(fr.p.render.projection, leaves.data(), K,
-                                                      float(fr.p.render.ert_threshold), xs);
+                                                      float(fr.p.render.ert_threshold), xs_ray);
         if (valid) ++st.rays;
         st.samples += valid;
         st.ert += px.terminated;
@@ -309,12 +364,15 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p) {
   const auto warp_start = std::chrono::steady_clock::now();
   const ViewParams& v = p.render.view;
   if (p.render.bit_accurate) {
-    res.image_fixed = warp_fixed(res.base_fixed, g.warp, v.width, v.height, p.fixed.warp_frac_bits,
-                                 p.fixed.warp_weight_bits, threads);
+    res.image_fixed = g.perspective ? warp_fixed_projective(res.base_fixed, g.warp_h, v.width, v.height,
+                                                            p.fixed.warp_frac_bits, p.fixed.warp_weight_bits, threads)
+                                    : warp_fixed(res.base_fixed, g.warp, v.width, v.height, p.fixed.warp_frac_bits,
+                                                 p.fixed.warp_weight_bits, threads);
     res.base = hybrid_fixed_to_image(res.base_fixed, p.render.projection, p.fixed);
     res.image = hybrid_fixed_to_image(res.image_fixed, p.render.projection, p.fixed);
   } else {
-    res.image = warp_float(res.base, g.warp, v.width, v.height, threads);
+    res.image = g.perspective ? warp_float_projective(res.base, g.warp_h, v.width, v.height, threads)
+                              : warp_float(res.base, g.warp, v.width, v.height, threads);
   }
   const auto end = std::chrono::steady_clock::now();
   HybridStats& st = res.stats;

@@ -60,6 +60,52 @@ HybridShaderFixed::HybridShaderFixed(const Volume& vol, const HybridParams& hp, 
   const double ref = std::min({vol.spacing[0], vol.spacing[1], vol.spacing[2]});
   len = round_fixed(geo.sample_length / ref, 16);
   psat = int64_t(cfg.accum_bits + 1) << Q;
+  F = geo.F;
+  S = geo.S;
+  for (int t = 0; t < 3; ++t) sp[t] = round_fixed(vol.spacing[size_t(geo.vol_axis[size_t(t)])] / ref, 12);
+  if (geo.perspective) {
+    Ray r;
+    ray_setup(0, 0, r);
+    len = r.len;
+  }
+}
+
+uint64_t hybrid_isqrt128(unsigned __int128 x) {
+  unsigned __int128 r = 0, bit = (unsigned __int128)1 << 126;
+  while (bit > x) bit >>= 2;
+  while (bit != 0) {
+    if (x >= r + bit) {
+      x -= r + bit;
+      r = (r >> 1) + bit;
+    } else {
+      r >>= 1;
+    }
+    bit >>= 2;
+  }
+  return uint64_t(r);
+}
+
+void HybridShaderFixed::ray_setup(int64_t DUr, int64_t DWr, Ray& r) const {
+  const int NB = cfg.normal_bits;
+  const int64_t D[3] = {DUr * sp[0], DWr * sp[1], (int64_t(1) << F) * sp[2]};
+  unsigned __int128 d2 = 0;
+  for (int64_t x : D) d2 += (unsigned __int128)((__int128)x * x);
+  const int64_t mag = int64_t(hybrid_isqrt128(d2));
+  const int64_t den = int64_t(S) << (F + 12);
+  r.len = int64_t(((__int128)mag * 65536 + den / 2) / den);
+  int64_t hs[3];
+  uint64_t h2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    r.V[a] = -int64_t(((__int128)D[a] << NB) / mag);
+    hs[a] = L[a] + r.V[a];
+    h2 += uint64_t(hs[a] * hs[a]);
+  }
+  const int64_t hm = int64_t(isqrt64(h2));
+  for (int a = 0; a < 3; ++a) r.H[a] = hm == 0 ? 0 : (hs[a] << NB) / hm;
+}
+
+int64_t HybridShaderFixed::sample_tau(size_t li, int64_t ray_len) const {
+  return std::min(psat, (int64_t(tau[li]) * ray_len + (int64_t(1) << 15)) >> 16);
 }
 
 size_t HybridShaderFixed::lut_index(int64_t sample, uint64_t mag) const {
@@ -73,6 +119,11 @@ int64_t HybridShaderFixed::sample_tau(size_t li) const {
 }
 
 void HybridShaderFixed::light(const int64_t g[3], uint64_t mag, int64_t& f, int64_t& spec) const {
+  light(g, mag, V, H, f, spec);
+}
+
+void HybridShaderFixed::light(const int64_t g[3], uint64_t mag, const int64_t V[3], const int64_t H[3], int64_t& f,
+                              int64_t& spec) const {
   const int NB = cfg.normal_bits;
   const int64_t one_n = int64_t(1) << NB;
   int64_t diff = 0;
@@ -130,6 +181,25 @@ HybridShaderFloat::HybridShaderFloat(const Volume& vol, const HybridParams& hp, 
   hybrid_light_dirs(cam, p, Lw, Vw);
   const Vec3 Lt = geo.to_traversal(Lw), Vt = geo.to_traversal(Vw), Ht = normalize(Lt + Vt);
   for (int a = 0; a < 3; ++a) L[a] = Lt[a], V[a] = Vt[a], H[a] = Ht[a];
+  S = geo.S;
+  for (int t = 0; t < 3; ++t) sp[t] = vol.spacing[size_t(geo.vol_axis[size_t(t)])] / ref;
+}
+
+void HybridShaderFloat::ray_setup(double du, double dw, Ray& r) const {
+  const double D[3] = {du * sp[0], dw * sp[1], sp[2]};
+  const double mag = std::sqrt(D[0] * D[0] + D[1] * D[1] + D[2] * D[2]);
+  r.alpha_exp = mag / S;
+  double hs[3];
+  for (int a = 0; a < 3; ++a) {
+    r.V[a] = -D[a] / mag;
+    hs[a] = L[a] + r.V[a];
+  }
+  const double hm = std::sqrt(hs[0] * hs[0] + hs[1] * hs[1] + hs[2] * hs[2]);
+  for (int a = 0; a < 3; ++a) r.H[a] = hm > 0 ? hs[a] / hm : 0;
+}
+
+double HybridShaderFloat::step_alpha(double a_raw, double e) {
+  return e == 1.0 ? a_raw : 1.0 - std::pow(1.0 - std::min(a_raw, 1.0), e);
 }
 
 float HybridShaderFloat::lookup(const std::vector<float>& t, int n, float x) {
@@ -150,6 +220,11 @@ double HybridShaderFloat::step_alpha(double a_raw) const {
 }
 
 void HybridShaderFloat::light(const double gr[3], double gmag, double& f, double& spec) const {
+  light(gr, gmag, V, H, f, spec);
+}
+
+void HybridShaderFloat::light(const double gr[3], double gmag, const double V[3], const double H[3], double& f,
+                              double& spec) const {
   double diff = 0;
   spec = 0;
   if (gmag > 0) {

@@ -19,6 +19,22 @@
 //   each times the light intensity >> NB; |G| = 0: diff = 2^NB, spec = 0.
 //   f = KA + (KD*diff >> NB); c = min(2^AB, (rgb << (AB-CB))*f >> NB + (ks << (AB-KB))*spec >> NB).
 //   Gouraud: f and spec at slice samples, lerp (TRILIN lerp, W bits) to the others.
+//
+// Perspective (templates.h). The viewer is at the eye, so V and H vary from ray
+// to ray, and so does the sample length (a ray's world length per slice).
+// Both are set up once per ray (a, b) from its slopes DU(a), DW(b):
+//   SP[i] = round(2^12 * spacing_i/ref) per traversal axis (u, w, m), host constants
+//   D = (DU(a)*SP_u, DW(b)*SP_w, 2^F*SP_m);  MAG = floor(sqrt(D.D))   (exact, 128-bit)
+//   LEN = (MAG*2^16 + S*2^(F+11)) / (S*2^(F+12))   (integer division: rounded, 16-bit fraction)
+//   V_i = -(D_i*2^NB) / MAG  (truncating);  Hs = L + V;  HM = floor(sqrt(Hs.Hs));
+//   H_i = Hs_i*2^NB / HM (truncating; H = 0 if HM = 0)
+// and the per-sample tau uses the ray's LEN in place of the frame's:
+//   tau = min(PSAT, (TAU[vi][gi]*LEN + 2^15) >> 16)
+// (the per-ray sample length is one multiply on the optical-depth LUT output,
+// as for parallel views). The normal flip and the diffuse/specular terms use
+// the ray's V and H; everything else is as above.
+// Float: D = (du(a)*s_u, dw(b)*s_w, s_m); len = |D|/(S*ref); V = -D/|D|;
+// H = normalize(L + V); alpha = 1 - (1 - a)^len.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -38,14 +54,26 @@ struct HybridShaderFixed {
   int64_t grad_index_scale = 0;  // GS
   int64_t ka = 0, kd = 0, intensity = 0;
   int64_t L[3] = {}, V[3] = {}, H[3] = {};  // traversal frame, NB bits
-  int64_t len = 0;                           // LEN
+  int64_t len = 0;                           // LEN (perspective: the LEN of a slope-0 ray, the shortest)
   int64_t psat = 0;
+  // Perspective.
+  int F = 16, S = 1;
+  int64_t sp[3] = {4096, 4096, 4096};  // SP
+  struct Ray {
+    int64_t len = 0;
+    int64_t V[3] = {}, H[3] = {};
+  };
+  void ray_setup(int64_t DUr, int64_t DWr, Ray& r) const;
+  int64_t sample_tau(size_t li, int64_t ray_len) const;
+  void light(const int64_t g[3], uint64_t mag, const int64_t Vr[3], const int64_t Hr[3], int64_t& f,
+             int64_t& spec) const;
   HybridShaderFixed(const Volume& vol, const HybridParams& p, const HybridGeometry& g, const Camera& cam);
   size_t lut_index(int64_t sample, uint64_t mag) const;
   int64_t sample_tau(size_t li) const;
   void light(const int64_t g[3], uint64_t mag, int64_t& f, int64_t& spec) const;
   void colour(int64_t sample, int64_t f, int64_t spec, int64_t c[3]) const;
 };
+uint64_t hybrid_isqrt128(unsigned __int128 x);  // floor(sqrt(x)), exact
 
 struct HybridShaderFloat {
   static constexpr int kTable = 4096;
@@ -54,6 +82,16 @@ struct HybridShaderFloat {
   double gradient_max = 0.5, opaque_threshold = 0.5;
   double ka = 0, kd = 0, spec_power = 1, intensity = 1;
   double L[3] = {}, V[3] = {}, H[3] = {};
+  // Perspective.
+  double sp[3] = {1, 1, 1};  // spacing/ref per traversal axis
+  int S = 1;
+  struct Ray {
+    double alpha_exp = 1;  // ray sample length / reference length
+    double V[3] = {}, H[3] = {};
+  };
+  void ray_setup(double du, double dw, Ray& r) const;
+  static double step_alpha(double a_raw, double exp);
+  void light(const double g[3], double gmag, const double Vr[3], const double Hr[3], double& f, double& spec) const;
   HybridShaderFloat(const Volume& vol, const HybridParams& p, const HybridGeometry& g, const Camera& cam);
   static float lookup(const std::vector<float>& t, int n, float x);
   double raw_alpha(float s, double gmag) const;  // TF opacity (per reference length)

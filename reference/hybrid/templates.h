@@ -24,6 +24,39 @@
 // row j: in slice t it is the beam of voxels along u at row w = j + Tw[t].
 // Continuous ray (a, b) lies between discrete rays i = floor(a/B + du t) and
 // i + 1 of the PRPs j = floor(b/B + dw t) (top) and j + 1 (bottom).
+//
+// Perspective projection (reference/camera.h: eye at `distance` diagonals
+// from the centre). The base plane is chosen as above from the central view
+// direction (forward) and the traversal axes flipped as for parallel views.
+// Rays diverge from the eye E = (eu, ew, em) (traversal index coordinates,
+// em <= -1: the eye is at least one slice in front of the base plane, else
+// param_error). Continuous ray (a, b) is the ray from E through the
+// base-plane point (a/B, b/B, 0); it is straight, and per slice it moves by
+//   du(a) = du0 + kappa*a/B,   dw(b) = dw0 + kappa*b/B,
+//   kappa = 1/(-em) (the spread of the ray bundle per slice), du0 = -eu*kappa, dw0 = -ew*kappa,
+// so the u-slope of a ray depends on a only and the w-slope on b only.
+// Fixed point (F = pos_frac_bits, KX = kSpreadExtraBits, LB = log2 B):
+//   KAP = round(kappa*2^(F+KX)),  DU0 = round(du0*2^F),  DW0 = round(dw0*2^F)
+//   DU(a) = DU0 + ((a*KAP) >> (KX + LB)),   DW(b) = DW0 + ((b*KAP) >> (KX + LB))   (floor shifts)
+//   ray (a, b) at slice t: U = a*2^F/B + t*DU(a),  W = b*2^F/B + t*DW(b)
+// i.e. each ray has its own straight template (a 3D Bresenham of its own
+// slope, DDA err += DU(a)), and in each slice the ray positions are affine in
+// the ray index up to the floor of the slope term. Slopes may be negative or
+// exceed 1 near the edges of a wide view; nothing downstream assumes 0..1.
+// Parallel views are the case KAP = 0, DU(a) = DU: the same integers as above.
+// Why per-ray straight templates rather than per-slice affine ones
+// (U = a*SU[t] + OU[t], each rounded on its own): a rounded per-slice table
+// makes the integer rays slightly bent, so the ABC along-ray difference, the
+// shear removal and the exact data-box mask would no longer follow one slope
+// per ray; with one slope per ray all three stay exactly as in the parallel
+// datapath. Fetch-once still holds: for each slice t, W(b, t) grows strictly
+// with b (DW(b) is non-decreasing, KAP >= 0), so the PRP rows a scanline needs
+// never go back up and each beam is fetched at most once per projection. With
+// the spread (1 + kappa*t > 1) rows can be skipped in the deep slices (those
+// voxels are not fetched: "at most once", not "exactly once"), as any
+// perspective caster with one ray per base-plane voxel undersamples the back;
+// ray_oversample B > 1 refines it.
+// The warp of a perspective base image is projective (warp_h, see warp.h).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -52,6 +85,25 @@ struct HybridGeometry {
   // for parallel projection: pa = warp[0][0] + warp[0][1]*x + warp[0][2]*y.
   double warp[2][3] = {{0, 0, 0}, {0, 0, 0}};
 
+  // Perspective (see the head of this file). For parallel views perspective =
+  // false, KAP = 0 and the per-ray slopes are DU, DW (du, dw).
+  bool perspective = false;
+  Vec3 eye{0, 0, 0};         // eye, traversal index coordinates (u, w, m)
+  double kappa = 0, du0 = 0, dw0 = 0;
+  int64_t KAP = 0, DU0 = 0, DW0 = 0;
+  int log2B = 0;
+  // Perspective warp: final pixel (x, y) -> base-image coordinates
+  // pa = (h[0]·(1, x, y)) / (h[2]·(1, x, y)), pb = (h[1]·(1, x, y)) / (h[2]·(1, x, y)),
+  // normalised so the denominator is 1 at the image centre. Unused (zero) for parallel views.
+  double warp_h[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+
+  // Per-ray slopes: fixed (F bits) and float.
+  int64_t ray_DU(int a) const { return perspective ? DU0 + ((int64_t(a) * KAP) >> (kSpreadExtraBits + log2B)) : DU; }
+  int64_t ray_DW(int b) const { return perspective ? DW0 + ((int64_t(b) * KAP) >> (kSpreadExtraBits + log2B)) : DW; }
+  double ray_du(int a) const { return perspective ? du0 + kappa * a / B : du; }
+  double ray_dw(int b) const { return perspective ? dw0 + kappa * b / B : dw; }
+  static constexpr int kSpreadExtraBits = 16;  // KX: extra fraction bits of KAP
+
   int width() const { return a_max - a_min + 1; }
   // Gradient neighbours: B rays beyond each end of a scanline and B scanlines
   // beyond the base plane are interpolated too (ray index ia = a - a_min + B).
@@ -66,7 +118,9 @@ struct HybridGeometry {
 };
 
 // Chooses the base plane and sets up the templates and the warp. B must be a
-// power of two no larger than 2^F. Throws param_error for perspective views.
+// power of two no larger than 2^F. Perspective views: param_error when the eye
+// is less than one slice in front of the base plane or when a final-image
+// corner's ray does not move toward +m (a field of view too wide for one base plane).
 HybridGeometry make_hybrid_geometry(const Volume& vol, const Camera& cam, int ray_oversample, int slice_samples,
                                     int pos_frac_bits);
 

@@ -27,14 +27,16 @@ void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
   const int vshift = 16 - V, wshift = F - W;
   slice_tmp.resize(size_t(R) * nm);
   plane.resize(size_t(R) * K);
+  const int64_t DWb = g.ray_DW(b);  // DW for parallel views
   for (int t = 0; t < nm; ++t) {
-    const int64_t Wp = int64_t(b) * ray_unit + int64_t(t) * g.DW;
+    const int64_t Wp = int64_t(b) * ray_unit + int64_t(t) * DWb;
     const int r = int(Wp >> F);
     const int64_t fw = (Wp & mask) >> wshift;
     const uint16_t *top, *bot;
     buf.rows(t, r, count, top, bot);
     for (int ia = 0; ia < R; ++ia) {
-      const int64_t U = int64_t(g.a_min - g.border() + ia) * ray_unit + int64_t(t) * g.DU;
+      const int a = g.a_min - g.border() + ia;
+      const int64_t U = int64_t(a) * ray_unit + int64_t(t) * g.ray_DU(a);
       const int64_t c = U >> F, fu = (U & mask) >> wshift;
       const int64_t v00 = beam_at(top, nu, c) >> vshift, v10 = beam_at(top, nu, c + 1) >> vshift;
       const int64_t v01 = beam_at(bot, nu, c) >> vshift, v11 = beam_at(bot, nu, c + 1) >> vshift;
@@ -60,15 +62,17 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
   slice_tmp.resize(size_t(R) * nm);
   plane.resize(size_t(R) * K);
   constexpr float kInv = 1.0f / 65535.0f;
+  const double dwb = g.ray_dw(b);  // dw for parallel views
   for (int t = 0; t < nm; ++t) {
-    const double wp = b * inv_b + g.dw * t;
+    const double wp = b * inv_b + dwb * t;
     const double rf = std::floor(wp);
     const int r = int(rf);
     const float fw = float(wp - rf);
     const uint16_t *top, *bot;
     buf.rows(t, r, count, top, bot);
     for (int ia = 0; ia < R; ++ia) {
-      const double up = (g.a_min - g.border() + ia) * inv_b + g.du * t;
+      const int a = g.a_min - g.border() + ia;
+      const double up = a * inv_b + g.ray_du(a) * t;
       const double cf = std::floor(up);
       const int64_t c = int64_t(cf);
       const float fu = float(up - cf);

@@ -16,6 +16,7 @@
 //
 // Bit-accurate stage (widths V = voxel_bits, W = weight_bits, F = pos_frac_bits):
 //   U = a*2^F/B + t*DU,  i = U >> F,  fu = (U mod 2^F) >> (F - W)   (same for w, row r)
+//   (perspective: DU -> DU(a), DW -> DW(b), the per-ray slopes of templates.h)
 //   v = voxel >> (16 - V), 0 outside the volume
 //   lerp(x, y, f) = x + (((y - x)*f + 2^(W-1)) >> W)
 //   slice sample  = lerp(lerp(v[i][r], v[i+1][r], fu), lerp(v[i][r+1], v[i+1][r+1], fu), fw)

@@ -61,4 +61,76 @@ BaseImageFixed warp_fixed(const BaseImageFixed& base, const double warp[2][3], i
   return out;
 }
 
+Image warp_float_projective(const Image& base, const double h[3][3], int width, int height, int threads) {
+  Image out(width, height);
+  auto at = [&](int a, int b, int q) -> float {
+    return a < 0 || b < 0 || a >= base.width || b >= base.height ? 0.0f : base.px(a, b)[q];
+  };
+  parallel_tiles(width, height, 32, threads, [&](int, int x0, int y0, int x1, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) {
+        const double den = h[2][0] + h[2][1] * x + h[2][2] * y;
+        if (!(den > 0)) continue;
+        const double pa = (h[0][0] + h[0][1] * x + h[0][2] * y) / den;
+        const double pb = (h[1][0] + h[1][1] * x + h[1][2] * y) / den;
+        const double fa0 = std::floor(pa), fb0 = std::floor(pb);
+        if (fa0 < -2 || fb0 < -2 || fa0 > base.width + 1 || fb0 > base.height + 1) continue;
+        const int a = int(fa0), b = int(fb0);
+        const float fa = float(pa - fa0), fb = float(pb - fb0);
+        float* o = out.px(x, y);
+        for (int q = 0; q < 4; ++q) {
+          const float t = at(a, b, q) + (at(a + 1, b, q) - at(a, b, q)) * fa;
+          const float u = at(a, b + 1, q) + (at(a + 1, b + 1, q) - at(a, b + 1, q)) * fa;
+          o[q] = t + (u - t) * fb;
+        }
+      }
+  });
+  return out;
+}
+
+namespace {
+__int128 floor_div(__int128 n, __int128 d) {  // d > 0
+  __int128 q = n / d;
+  if ((n % d) != 0 && n < 0) --q;
+  return q;
+}
+}  // namespace
+
+BaseImageFixed warp_fixed_projective(const BaseImageFixed& base, const double h[3][3], int width, int height, int FW,
+                                     int WW, int threads) {
+  BaseImageFixed out;
+  out.width = width;
+  out.height = height;
+  out.rgba.assign(size_t(width) * height * 4, 0);
+  const int HF = 2 * FW;
+  __int128 H[3][3];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) H[r][c] = (__int128)std::llround(std::ldexp(h[r][c], HF));
+  const int64_t mask = (int64_t(1) << FW) - 1;
+  auto at = [&](int64_t a, int64_t b, int q) -> int64_t {
+    return a < 0 || b < 0 || a >= base.width || b >= base.height ? 0 : base.px(int(a), int(b))[q];
+  };
+  parallel_tiles(width, height, 32, threads, [&](int, int x0, int y0, int x1, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) {
+        __int128 N[3];
+        for (int r = 0; r < 3; ++r) N[r] = H[r][0] + x * H[r][1] + y * H[r][2];
+        if (N[2] <= 0) continue;
+        const __int128 one = (__int128)1 << FW;
+        const __int128 qa = floor_div(N[0] * one, N[2]), qb = floor_div(N[1] * one, N[2]);
+        const __int128 lim = (__int128)1 << 62;
+        if (qa < -lim || qa > lim || qb < -lim || qb > lim) continue;
+        const int64_t pa = int64_t(qa), pb = int64_t(qb);
+        const int64_t a = pa >> FW, b = pb >> FW;
+        if (a < -2 || b < -2 || a > base.width + 1 || b > base.height + 1) continue;
+        const int64_t fa = (pa & mask) >> (FW - WW), fb = (pb & mask) >> (FW - WW);
+        int64_t* o = &out.rgba[(size_t(y) * width + x) * 4];
+        for (int q = 0; q < 4; ++q)
+          o[q] = trilin_lerp(trilin_lerp(at(a, b, q), at(a + 1, b, q), fa, WW),
+                             trilin_lerp(at(a, b + 1, q), at(a + 1, b + 1, q), fa, WW), fb, WW);
+      }
+  });
+  return out;
+}
+
 }  // namespace vrw

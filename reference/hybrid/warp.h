@@ -9,6 +9,17 @@
 //   P = P0 + x*DX + y*DY;  i = P >> FW;  f = (P mod 2^FW) >> (FW - WW)
 //   out = lerp(lerp(p[i][j], p[i+1][j], fa), lerp(p[i][j+1], p[i+1][j+1], fa), fb)
 // with the TRILIN lerp at WW bits, per channel on the integer base pixels.
+//
+// Perspective projection: a projective map (HybridGeometry::warp_h, the
+// denominator normalised to 1 at the image centre), the same bilinear
+// interpolation and borders. Bit-accurate (HF = 2*FW fraction bits for the
+// nine coefficients, 128-bit integers, floor division):
+//   Hrc = round(warp_h[r][c]*2^HF);  N_r = Hr0 + x*Hr1 + y*Hr2   (r = 0, 1, 2)
+//   N_2 <= 0: the pixel is 0 (geometry rejects views where this can happen)
+//   Pa = floor(N_0*2^FW / N_2),  Pb = floor(N_1*2^FW / N_2)
+// then i, f and the lerps exactly as for the affine warp. Why 2*FW bits: the
+// denominator's coefficients are small (~ 1/width), and at FW bits their
+// rounding would move pixels by ~0.1 base pixel across a 128-pixel image.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -28,5 +39,8 @@ Image warp_float(const Image& base, const double warp[2][3], int width, int heig
 // Integer warp; returns integer pixels (same units as the base pixels).
 BaseImageFixed warp_fixed(const BaseImageFixed& base, const double warp[2][3], int width, int height, int frac_bits,
                           int weight_bits, int threads);
+Image warp_float_projective(const Image& base, const double h[3][3], int width, int height, int threads);
+BaseImageFixed warp_fixed_projective(const BaseImageFixed& base, const double h[3][3], int width, int height,
+                                     int frac_bits, int weight_bits, int threads);
 
 }  // namespace vrw

@@ -197,10 +197,8 @@ TEST(HybridCaster, StatsDescribeTheCube3Frame) {
 
 TEST(HybridCaster, RejectsWhatCube3DoesNot) {
   const Volume v = make_sphere(16, 5);
+  // (Perspective is supported: test_hybrid_perspective.cpp.)
   HybridParams p = params("ramp", 0, 0, 32);
-  p.render.view.perspective = true;
-  EXPECT_THROW(render_hybrid(v, p), Error);
-  p = params("ramp", 0, 0, 32);
   p.render.lights.push_back(Light{});
   EXPECT_THROW(render_hybrid(v, p), Error);
   p = params("ramp", 0, 0, 32);
