@@ -130,7 +130,8 @@ void register_hybrid(CLI::App& root, std::vector<Command>& out) {
   CLI::App* app = root.add_subcommand(
       "hybrid",
       "Render with the golden hybrid (Cube-3) caster: base plane, Bresenham discrete rays, sheared interpolation, "
-      "ABC gradients, one parallel light, RPC tree, 2D warp. Parallel projection only. Non-cubic volumes are "
+      "ABC gradients, one parallel light, RPC tree, 2D warp. Parallel or perspective projection (--perspective, "
+      "--distance; per-ray templates from the eye and a projective warp). Non-cubic volumes are "
       "rendered as if zero-padded to a cube (the result is the same). --bits takes the hybrid widths: voxel, pos, "
       "weight, grad, lut_value, lut_grad, depth, tau, color, ks, normal, accum, warp, warp_weight");
   cmd->vo.add(*app);

@@ -17,6 +17,17 @@
 //          0 <= a*2^F*S/B + k*DU <= (n_u - 1)*S*2^F, same for w (exact integers)
 //   RPC    N-1 VCUs, heap order, composite by exact integer "over" (rpc.h)
 //   host   warp (warp.h)
+// Perspective views (templates.h) change these stages, and only these:
+//   host   eye, KAP, DU0, DW0; per ray (a, b) the slopes DU(a), DW(b) (templates.h)
+//   TRILIN U = a*2^F/B + t*DU(a), W = b*2^F/B + t*DW(b) (trilin.h)
+//   ABC    RS[k] spread rescale of Gu, Gw, shear removal with DU(a), DW(b) (abc.h)
+//   shader per-ray LEN, V, H (shader.h); tau uses the ray's LEN
+//   mask   0 <= a*2^F*S/B + k*DU(a) <= (n_u - 1)*S*2^F, same for w with DW(b)
+//   RPC    weighted sum: per-ray XS = (XSREF*LEN + 2^15) >> 16,
+//          XSREF = round(2^32 * gain*ref/diagonal * 2^AB/(2^V - 1))
+//   host   projective warp (warp.h)
+// With perspective = false every one of them reduces to the parallel step
+// above (the same integers; the parallel datapath is unchanged).
 // Scanlines of the base plane are processed top to bottom (b ascending); the
 // ABC buffers hold scanlines b-1, b, b+1; rays a_min-1 and a_max+1 (and the
 // scanlines outside the base plane) are computed only as gradient neighbours.
