@@ -1,6 +1,7 @@
 #include "image_order.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -180,12 +181,18 @@ struct BlockRange {
   }
 };
 
-struct Voxels {
-  const uint16_t* d;
+// Voxel access for the float path. T = uint16_t reads the datapath values;
+// T = uint8_t reads a narrowed copy of a uint8-sourced volume (every value a
+// multiple of 257), half the memory traffic for the same normalised values.
+template <typename T>
+struct VoxelsT {
+  const T* d;
   int nx, ny, nz;
   size_t sy, sz;
-  explicit Voxels(const Volume& v)
-      : d(v.data.data()), nx(v.dims[0]), ny(v.dims[1]), nz(v.dims[2]), sy(size_t(v.dims[0])), sz(size_t(v.dims[0]) * v.dims[1]) {}
+  float scale;  // raw -> normalised value
+  VoxelsT(const Volume& v, const T* data)
+      : d(data), nx(v.dims[0]), ny(v.dims[1]), nz(v.dims[2]), sy(size_t(v.dims[0])), sz(size_t(v.dims[0]) * v.dims[1]),
+        scale(1.0f / float(T(~T(0)))) {}
   float at(int i, int j, int k) const {
     if (unsigned(i) >= unsigned(nx) || unsigned(j) >= unsigned(ny) || unsigned(k) >= unsigned(nz)) return 0.0f;
     return d[size_t(k) * sz + size_t(j) * sy + size_t(i)];
@@ -220,9 +227,10 @@ inline float trilerp(const float v[8], float fx, float fy, float fz) {
 }
 
 // The cell's 8 voxels V0..V7, x fastest (V0=(i,j,k), V1=(i+1,j,k), V2=(i,j+1,k) ...).
-inline void fetch8(const Voxels& vx, const Cell& c, float v[8], bool inside) {
+template <typename Vx>
+inline void fetch8(const Vx& vx, const Cell& c, float v[8], bool inside) {
   if (inside) {
-    const uint16_t* p = vx.d + size_t(c.k) * vx.sz + size_t(c.j) * vx.sy + size_t(c.i);
+    const auto* p = vx.d + size_t(c.k) * vx.sz + size_t(c.j) * vx.sy + size_t(c.i);
     v[0] = p[0];
     v[1] = p[1];
     v[2] = p[vx.sy];
@@ -237,7 +245,8 @@ inline void fetch8(const Voxels& vx, const Cell& c, float v[8], bool inside) {
 }
 
 // Gradient in raw voxel units per voxel (index space).
-Vec3 gradient_raw(const Voxels& vx, GradientMode mode, const Cell& c, const float v[8]) {
+template <typename Vx>
+Vec3 gradient_raw(const Vx& vx, GradientMode mode, const Cell& c, const float v[8]) {
   if (mode == GradientMode::kFast) {
     // Derivative of the tri-linear interpolant: differences of opposite face values.
     const float gx = lerp(lerp(v[1] - v[0], v[3] - v[2], c.fy), lerp(v[5] - v[4], v[7] - v[6], c.fy), c.fz);
@@ -248,10 +257,10 @@ Vec3 gradient_raw(const Voxels& vx, GradientMode mode, const Cell& c, const floa
   float gx[8], gy[8], gz[8];
   if (mode == GradientMode::kCentral4 && vx.inside(c.i, c.j, c.k, 1)) {
     // Interior fast path: direct indexing, no bounds checks.
-    const uint16_t* b = vx.d + size_t(c.k) * vx.sz + size_t(c.j) * vx.sy + size_t(c.i);
+    const auto* b = vx.d + size_t(c.k) * vx.sz + size_t(c.j) * vx.sy + size_t(c.i);
     const ptrdiff_t sy = ptrdiff_t(vx.sy), sz = ptrdiff_t(vx.sz);
     for (int n = 0; n < 8; ++n) {
-      const uint16_t* q = b + (n & 1) + ((n >> 1) & 1) * sy + (n >> 2) * sz;
+      const auto* q = b + (n & 1) + ((n >> 1) & 1) * sy + (n >> 2) * sz;
       gx[n] = 0.5f * (float(q[1]) - float(q[-1]));
       gy[n] = 0.5f * (float(q[sy]) - float(q[-sy]));
       gz[n] = 0.5f * (float(q[sz]) - float(q[-sz]));
@@ -282,14 +291,16 @@ Vec3 gradient_raw(const Voxels& vx, GradientMode mode, const Cell& c, const floa
 }
 
 constexpr float kInv65535 = 1.0f / 65535.0f;
+using Voxels = VoxelsT<uint16_t>;
 
+template <typename T>
 struct FloatRenderer {
   const Volume& vol;
   const RenderParams& p;
   FrameSetup frame;
   FloatTables tables;
   BlockRange blocks;
-  Voxels vx;
+  VoxelsT<T> vx;
   Vec3 grad_scale;  // index-space gradient -> normalised value per reference length, per axis
   float alpha_exp;  // step / reference length, for opacity correction
   bool grad_opacity_const;  // gradient factor is 1: opacity depends on the value only, use the corrected table
@@ -297,10 +308,10 @@ struct FloatRenderer {
   static constexpr int kSpec = 4096;
   bool leap;
 
-  FloatRenderer(const Volume& v, const RenderParams& prm)
-      : vol(v), p(prm), frame(v, prm), tables(prm.tf), blocks(v, tables, resolve_threads(prm.threads)), vx(v) {
+  FloatRenderer(const Volume& v, const RenderParams& prm, const T* data)
+      : vol(v), p(prm), frame(v, prm), tables(prm.tf), blocks(v, tables, resolve_threads(prm.threads)), vx(v, data) {
     const double r = frame.ref_length;
-    grad_scale = Vec3(r / v.spacing[0], r / v.spacing[1], r / v.spacing[2]) * (1.0 / 65535.0);
+    grad_scale = Vec3(r / v.spacing[0], r / v.spacing[1], r / v.spacing[2]) * double(vx.scale);
     alpha_exp = float(frame.step_world / r);
     tables.correct_for_step(alpha_exp);
     grad_opacity_const = p.tf.gradient_opacity.points().size() == 1 && p.tf.gradient_opacity.points()[0].second == 1.0;
@@ -386,7 +397,7 @@ struct FloatRenderer {
       ++n_samples;
       float vox[8];
       fetch8(vx, c, vox, vx.inside(c.i, c.j, c.k, 0));
-      const float s = trilerp(vox, c.fx, c.fy, c.fz) * kInv65535;
+      const float s = trilerp(vox, c.fx, c.fy, c.fz) * vx.scale;
       if (p.projection == Projection::kMip) {
         vmax = std::max(vmax, s);
         found = true;
@@ -459,7 +470,7 @@ struct FloatRenderer {
 }  // namespace
 
 double sample_float(const Volume& vol, Vec3 p) {
-  Voxels vx(vol);
+  const Voxels vx(vol, vol.data.data());
   const Cell c = locate(float(p.x), float(p.y), float(p.z));
   float v[8];
   fetch8(vx, c, v, false);
@@ -467,17 +478,19 @@ double sample_float(const Volume& vol, Vec3 p) {
 }
 
 Vec3 gradient_float(const Volume& vol, GradientMode mode, Vec3 p) {
-  Voxels vx(vol);
+  const Voxels vx(vol, vol.data.data());
   const Cell c = locate(float(p.x), float(p.y), float(p.z));
   float v[8];
   fetch8(vx, c, v, false);
   return gradient_raw(vx, mode, c, v) * (1.0 / 65535.0);
 }
 
-Image render_image_order_float(const Volume& vol, const RenderParams& p, RenderStats* stats) {
-  p.validate();
-  const auto start = std::chrono::steady_clock::now();
-  const FloatRenderer r(vol, p);
+namespace {
+
+template <typename T>
+Image render_with(const Volume& vol, const RenderParams& p, RenderStats* stats, const T* data,
+                  std::chrono::steady_clock::time_point start) {
+  const FloatRenderer<T> r(vol, p, data);
   Image img(p.view.width, p.view.height);
   const int threads = resolve_threads(p.threads);
   std::vector<RenderStats> per(static_cast<size_t>(threads));
@@ -494,6 +507,33 @@ Image render_image_order_float(const Volume& vol, const RenderParams& p, RenderS
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return img;
+}
+
+// A uint8 copy when every datapath value is a multiple of 257 (uint8 sources).
+bool narrow_to_u8(const Volume& vol, int threads, std::vector<uint8_t>& out) {
+  if (vol.source_type != VoxelType::kUInt8) return false;
+  out.resize(vol.data.size());
+  std::atomic<bool> ok{true};
+  const int n = int((vol.data.size() + 65535) / 65536);
+  parallel_tiles(n, 1, 1, threads, [&](int, int c0, int, int c1, int) {
+    const size_t b = size_t(c0) * 65536, e = std::min(vol.data.size(), size_t(c1) * 65536);
+    for (size_t i = b; i < e; ++i) {
+      const uint16_t v = vol.data[i];
+      out[i] = uint8_t(v / 257);
+      if (v % 257) ok = false;
+    }
+  });
+  return ok;
+}
+
+}  // namespace
+
+Image render_image_order_float(const Volume& vol, const RenderParams& p, RenderStats* stats) {
+  p.validate();
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<uint8_t> narrow;
+  if (narrow_to_u8(vol, resolve_threads(p.threads), narrow)) return render_with(vol, p, stats, narrow.data(), start);
+  return render_with(vol, p, stats, vol.data.data(), start);
 }
 
 }  // namespace vrw
