@@ -73,9 +73,11 @@ void Shader::tick() {
     const int64_t one_n = int64_t(1) << NB, one_a = int64_t(1) << AB;
     const int64_t a = int64_t(f_.col0) + ia;
     const int64_t umax = int64_t(f_.nu - 1) << F, wmax = int64_t(f_.nw - 1) << F;
+    const int64_t one_f = int64_t(1) << F;
     for (int t = 0; t < p_.n; ++t) {
       Leaf& lf = out_[size_t(t)];
-      const int64_t U = (a << F) + int64_t(t) * f_.DU, Wp = (int64_t(b) << F) + int64_t(t) * f_.DW;
+      // a and b can be negative (rays left of and above the volume): multiply, do not shift.
+      const int64_t U = a * one_f + int64_t(t) * f_.DU, Wp = int64_t(b) * one_f + int64_t(t) * f_.DW;
       lf.valid = t < f_.nm && U >= 0 && U <= umax && Wp >= 0 && Wp <= wmax;
       const int64_t s = S[size_t(t)];
       lf.value = uint16_t(s);
