@@ -260,7 +260,9 @@ void register_cube3(CLI::App& root, std::vector<Command>& out) {
       "and warped on the host. Prints the frame time and rate at the bus clock. The CFB holds n^3 voxels: a volume "
       "whose dims are not n^3 is zero-padded at the high end of each axis (n defaults to the smallest power of two "
       "that holds it); a volume larger than --n is rejected. Parallel projection, one sample per slice. "
-      "--table3 prints the paper's Table 3 from simulated cycles.");
+      "--table3 prints the paper's Table 3 from simulated cycles. The model is the bit-accurate hybrid datapath; "
+      "--bits takes the hybrid widths (voxel, pos, weight, grad, lut_value, lut_grad, depth, tau, color, ks, normal, "
+      "accum, warp, warp_weight).");
   cmd->vo.add(*app);
   cmd->ro.add(*app);
   app->add_option("--n", cmd->opt.n, "CFB edge n (power of two, 4..512; default: the smallest that holds the volume)");
