@@ -152,7 +152,10 @@ TEST(Cube3Bench, WideBusIsPipelineBoundAndStillExact) {
   const Cube3RtlResult r = run_cube3_rtl(vol, p, o);
   EXPECT_TRUE(check_against_golden(vol, p, r).exact());
   EXPECT_LT(r.stats.bus_utilisation, 0.5);
-  EXPECT_GT(r.stats.ray_buffer_waits + 1, 0u);
+  // The TRILIN side reads R + 1 columns per PRP pair while the bus delivers a PRP in n cycles: the
+  // bus runs ahead until the ray-buffer ring is full and then waits for credit.
+  EXPECT_GT(r.stats.bus_credit_stalls, uint64_t(r.stats.bus_busy_cycles));
+  EXPECT_GT(r.stats.frame_cycles, 2 * r.stats.bus_busy_cycles);
   EXPECT_NEAR(double(r.timing.frame_cycles) / double(r.stats.frame_cycles), 1.0, 0.01);
 }
 
