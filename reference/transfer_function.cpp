@@ -48,13 +48,19 @@ TransferFunction TransferFunction::preset(const std::string& name) {
     tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.4, 0.0}, {0.5, 0.6}, {0.6, 0.0}, {1.0, 0.0}}, "ml opacity");
     tf.color = {PiecewiseLinear({{0.4, 1.0}, {0.6, 0.9}}, "ml red"), PiecewiseLinear({{0.4, 0.8}, {0.6, 0.9}}, "ml green"),
                 PiecewiseLinear({{0.4, 0.5}, {0.6, 1.0}}, "ml blue")};
+  } else if (name == "iso") {
+    // A soft iso-surface at 0.5: smooth enough in value to render without
+    // wood-grain at step 0.5 (the "ml" shell is deliberately hard to sample).
+    tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.42, 0.0}, {0.58, 0.85}, {1.0, 0.85}}, "iso opacity");
+    tf.color = {PiecewiseLinear({{0.4, 0.95}, {0.7, 0.6}}, "iso red"), PiecewiseLinear({{0.4, 0.75}, {0.7, 0.8}}, "iso green"),
+                PiecewiseLinear({{0.4, 0.45}, {0.7, 1.0}}, "iso blue")};
   } else if (name == "ct") {
     tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.2, 0.0}, {0.35, 0.08}, {0.5, 0.0}, {0.6, 0.5}, {1.0, 0.9}}, "ct opacity");
     tf.color = {PiecewiseLinear({{0.2, 0.9}, {0.4, 0.8}, {0.6, 1.0}}, "ct red"),
                 PiecewiseLinear({{0.2, 0.5}, {0.4, 0.6}, {0.6, 0.95}}, "ct green"),
                 PiecewiseLinear({{0.2, 0.3}, {0.4, 0.4}, {0.6, 0.85}}, "ct blue")};
   } else {
-    throw param_error("unknown transfer-function preset '" + name + "' (use ramp, ml or ct)");
+    throw param_error("unknown transfer-function preset '" + name + "' (use ramp, ml, iso or ct)");
   }
   return tf;
 }

@@ -6,5 +6,5 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
 mkdir -p out
-build/vrw render gen:ml:64 --azimuth 30 --elevation 25 --size 512x512 -o out/render.png
+build/vrw render gen:ml:64 --tf iso --azimuth 20 --elevation -50 --size 512x512 -o out/render.png
 echo "image: $(pwd)/out/render.png   stats: $(pwd)/out/render.json"
