@@ -49,7 +49,7 @@ Volume VolumeOptions::load() const {
 
 void RenderOptions::add(CLI::App& app) {
   app.add_option("--tf", tf,
-                 "Transfer function: a preset (ramp, ml, ct) or a JSON file (see README). Default: ml for gen:ml, "
+                 "Transfer function: a preset (ramp, ml, iso, ct) or a JSON file (see README). Default: ml for gen:ml, "
                  "ramp otherwise");
   app.add_option("--opacity", opacity, "Opacity points value:alpha,... in the data's native units (overrides --tf)");
   app.add_option("--color", color, "Colour points value:r:g:b,... in native units (overrides --tf)");
