@@ -18,7 +18,9 @@ function(vrw_add_sc_test name)
   add_executable(${name} ${T_UNPARSED_ARGUMENTS} ${CMAKE_SOURCE_DIR}/tests/common/sc_gtest_main.cpp)
   target_link_libraries(${name} PRIVATE ${T_LIBS} vrw_sc_support vrw_reference GTest::gtest)
   target_compile_definitions(${name} PRIVATE VRW_DATA_DIR="${VRW_DATA_DIR}" VRW_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  # SystemC's kernel keeps allocations alive to process exit; LeakSanitizer
+  # reports (and sometimes crashes on) them after the test has passed.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endfunction()
 
 file(GLOB VRW_TEST_CMAKE ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
