@@ -42,7 +42,8 @@ size_t peak_rss_bytes() {
 
 nlohmann::json VfrayStats::to_json() const {
   nlohmann::json j = base.to_json();
-  j["cells_integrated"] = base.samples;
+  j["cells_integrated"] = base.samples;  // cells walked, the transparent ones among them
+  j["transparent_cells_skipped"] = base.skipped;
   j["visible_faces"] = visible_faces;
   j["visible_set_pixels"] = visible_set_pixels;
   j["segments"] = segments;
@@ -210,6 +211,13 @@ template <typename Real>
 struct Tables {
   std::vector<Bin<Real>> bin;   // kTableBins + 1 (the last repeats the slope)
   double colour_lipschitz = 0;  // largest |d colour / ds| of the TF
+  // Scalars below zero_below lie in bins whose cumulative integrals and slopes
+  // are all zero (the TF's transparent range at the bottom): a cell whose
+  // two scalars are both below it has kappa = alpha = 0 and no emission, and
+  // adding its (signed) zeros leaves the pixel's sums bit for bit as they
+  // are, so the walk skips its lighting integral. A multiple of 1/kTableBins,
+  // so s < zero_below implies that s's bin (int(s * kTableBins), exact) is below.
+  Real zero_below = 0;
   explicit Tables(const TransferFunction& tf) {
     const int n = kTableBins;
     // Opacity is capped just below 1 so tau stays finite (an opacity of
@@ -256,6 +264,14 @@ struct Tables {
       for (size_t i = 1; i < p.size(); ++i)
         colour_lipschitz = std::max(colour_lipschitz, std::fabs((p[i].second - p[i - 1].second) / (p[i].first - p[i - 1].first)));
     }
+    int z = 0;
+    auto zero = [&](int i) {
+      for (int c = 0; c < 4; ++c)
+        if (bin[size_t(i)].node[c] != 0 || bin[size_t(i)].slope[c] != 0) return false;
+      return true;
+    };
+    while (z < n && zero(z) && zero(z + 1)) ++z;
+    zero_below = Real(z) / Real(n);
   }
   size_t bytes() const { return bin.capacity() * sizeof(Bin<Real>); }
 };
@@ -644,6 +660,8 @@ class Renderer {
     const bool composite = p_.projection == Projection::kComposite;
     const Real ert = Real(p_.ert_threshold);
     const Real lip = Real(tables_.colour_lipschitz);
+    const Real zero_below = vp_.skip_transparent ? tables_.zero_below : Real(0);
+    long long skipped = 0;
     const Real inv_unit = Real(inv_unit_);
     long long cells = 0;
     const long long max_cells = (long long)m_.lc.size();
@@ -675,7 +693,9 @@ class Renderer {
       const int32_t next = cell->n[size_t(lopp)];
       ++cells;
       Real alpha = 0;
-      if (composite) {
+      if (composite && s_in < zero_below && s_out < zero_below) {
+        ++skipped;  // transparent: alpha = 0, no emission (Tables::zero_below)
+      } else if (composite) {
         const CellLight<Real> L = integrate_cell(tables_, s_in, s_out, len * inv_unit);
         const Real w = Real(1) - Aa;
         for (int c = 0; c < 3; ++c) Cc[c] += w * L.e[c];
@@ -735,6 +755,7 @@ class Renderer {
     }
     (void)x, (void)y;
     ts.st.base.samples += cells;
+    ts.st.base.skipped += skipped;
     ts.st.max_cells_per_segment = std::max(ts.st.max_cells_per_segment, cells);
     if (failed) ++ts.st.walk_failures;
     if (kTrace) tr->failed = failed;

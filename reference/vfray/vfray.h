@@ -64,11 +64,17 @@ const char* to_string(Precision p);
 struct VfrayParams {
   Precision precision = Precision::kFloat;
   int face_buffer = 1024;  // face-buffer entries per thread (a power of two); 0 = no buffer
+  // Skip the lighting integral of cells whose scalars both lie in the TF's
+  // fully transparent range at the bottom (their contribution is exact zeros,
+  // so the image is the same bit for bit); false integrates every cell.
+  bool skip_transparent = true;
   void validate() const;
 };
 
 struct VfrayStats {
-  RenderStats base;  // rays = pixels with at least one segment; samples = cells integrated
+  // rays = pixels with at least one segment; samples = cells walked;
+  // skipped = cells of them whose lighting integral was skipped (transparent).
+  RenderStats base;
   long long visible_faces = 0, visible_set_pixels = 0, segments = 0, multi_segment_pixels = 0;
   long long face_buffer_hits = 0, face_buffer_misses = 0;
   long long walk_failures = 0;  // walks that found no exit face (must stay 0)

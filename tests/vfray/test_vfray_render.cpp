@@ -306,6 +306,37 @@ TEST(VfrayRender, BitIdenticalForAnyThreadCountAndFaceBuffer) {
   }
 }
 
+// Skipping the lighting integral of cells in the TF's transparent range at
+// the bottom is exact: the same bits as integrating every cell, in both
+// precisions, with a TF that is transparent over its lower part (where many
+// Blunt Fin cells lie) and, as a control, one with no transparent range.
+TEST(VfrayRender, SkippingTransparentCellsChangesNoBit) {
+  const TetMesh mesh = read_off(data("bluntfin_q0density.off"));
+  TransferFunction tf = tf_linear(0.5);
+  tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.15, 0.0}, {1.0, 0.6}}, "test opacity");
+  for (Precision pr : {Precision::kFloat, Precision::kDouble}) {
+    VfrayParams vp;
+    vp.precision = pr;
+    RenderParams p = params(80, 72, 40, 30, tf);
+    VfrayStats on, off;
+    vp.skip_transparent = true;
+    const Image a = render_vfray(mesh, p, vp, &on);
+    vp.skip_transparent = false;
+    const Image b = render_vfray(mesh, p, vp, &off);
+    EXPECT_TRUE(same_bits(a, b));
+    EXPECT_GT(on.base.skipped, on.base.samples / 10);  // the skip really ran on a good share of the cells
+    EXPECT_EQ(off.base.skipped, 0);
+    EXPECT_EQ(on.base.samples, off.base.samples);
+    double alpha = 0;
+    for (size_t i = 3; i < a.rgba.size(); i += 4) alpha += a.rgba[i];
+    EXPECT_GT(alpha / double(a.width * a.height), 0.05);  // and the image is not empty
+    p.tf = tf_linear(0.5);  // opacity rising from 0: no transparent range, nothing to skip
+    vp.skip_transparent = true;
+    render_vfray(mesh, p, vp, &on);
+    EXPECT_EQ(on.base.skipped, 0);
+  }
+}
+
 // The single-precision path against the double one: the SPE-style float
 // arithmetic costs less than a grey level.
 TEST(VfrayRender, FloatPathCloseToDouble) {
