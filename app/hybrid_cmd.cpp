@@ -25,27 +25,16 @@ double finite_or(double p) { return std::isfinite(p) ? p : 999.0; }
 
 // "name=bits,..." over HybridFixedConfig fields.
 void apply_hybrid_bits(HybridFixedConfig& c, const std::string& spec) {
-  std::stringstream ss(spec);
-  for (std::string item; std::getline(ss, item, ',');) {
-    const size_t eq = item.find('=');
-    if (eq == std::string::npos) throw param_error("--bits: expected name=bits, got '" + item + "'");
-    const std::string n = item.substr(0, eq);
-    int v;
-    try {
-      size_t pos;
-      v = std::stoi(item.substr(eq + 1), &pos);
-      if (pos != item.size() - eq - 1) throw 0;
-    } catch (...) {
-      throw param_error("--bits: '" + item.substr(eq + 1) + "' is not an integer");
-    }
-    int* f = n == "voxel" ? &c.voxel_bits : n == "pos" ? &c.pos_frac_bits : n == "weight" ? &c.weight_bits
-           : n == "grad" ? &c.grad_bits : n == "lut_value" ? &c.lut_value_bits : n == "lut_grad" ? &c.lut_grad_bits
-           : n == "depth" ? &c.depth_frac_bits : n == "tau" ? &c.tau_bits : n == "color" ? &c.color_bits
-           : n == "ks" ? &c.ks_bits : n == "normal" ? &c.normal_bits : n == "accum" ? &c.accum_bits
-           : n == "warp" ? &c.warp_frac_bits : n == "warp_weight" ? &c.warp_weight_bits : nullptr;
-    if (!f) throw param_error("--bits: unknown hybrid width '" + n + "'");
-    *f = v;
-  }
+  apply_named_bits(
+      spec,
+      [&](const std::string& n) -> int* {
+        return n == "voxel" ? &c.voxel_bits : n == "pos" ? &c.pos_frac_bits : n == "weight" ? &c.weight_bits
+             : n == "grad" ? &c.grad_bits : n == "lut_value" ? &c.lut_value_bits : n == "lut_grad" ? &c.lut_grad_bits
+             : n == "depth" ? &c.depth_frac_bits : n == "tau" ? &c.tau_bits : n == "color" ? &c.color_bits
+             : n == "ks" ? &c.ks_bits : n == "normal" ? &c.normal_bits : n == "accum" ? &c.accum_bits
+             : n == "warp" ? &c.warp_frac_bits : n == "warp_weight" ? &c.warp_weight_bits : nullptr;
+      },
+      "hybrid width");
   if (spec.find("grad=") == std::string::npos) c.grad_bits = std::min(c.grad_bits, c.voxel_bits + 2);
   if (spec.find("lut_value=") == std::string::npos) c.lut_value_bits = std::min(c.lut_value_bits, c.voxel_bits);
   c.validate();

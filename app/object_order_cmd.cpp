@@ -31,28 +31,17 @@ std::string stem_of(const std::string& path) {
 
 // "name=bits,..." over ObjectOrderFixedConfig fields.
 void apply_oo_bits(oo::ObjectOrderFixedConfig& cfg, const std::string& spec) {
-  std::stringstream ss(spec);
-  for (std::string item; std::getline(ss, item, ',');) {
-    const size_t eq = item.find('=');
-    if (eq == std::string::npos) throw param_error("--bits: expected name=bits, got '" + item + "'");
-    const std::string name = item.substr(0, eq);
-    int v;
-    try {
-      size_t pos;
-      v = std::stoi(item.substr(eq + 1), &pos);
-      if (pos != item.size() - eq - 1) throw 0;
-    } catch (...) {
-      throw param_error("--bits: '" + item.substr(eq + 1) + "' is not an integer");
-    }
-    int* f = name == "voxel" ? &cfg.voxel_bits : name == "pos" ? &cfg.pos_frac_bits
-           : name == "weight" ? &cfg.weight_frac_bits : name == "weight_width" ? &cfg.weight_bits
-           : name == "density" ? &cfg.density_bits : name == "grad" ? &cfg.grad_bits
-           : name == "lut_value" ? &cfg.lut_value_bits : name == "alpha" ? &cfg.alpha_bits
-           : name == "color" ? &cfg.color_bits : name == "ks" ? &cfg.ks_bits : name == "normal" ? &cfg.normal_bits
-           : name == "accum" ? &cfg.accum_bits : name == "light" ? &cfg.light_frac_bits : nullptr;
-    if (!f) throw param_error("--bits: unknown width '" + name + "'");
-    *f = v;
-  }
+  apply_named_bits(
+      spec,
+      [&](const std::string& name) -> int* {
+        return name == "voxel" ? &cfg.voxel_bits : name == "pos" ? &cfg.pos_frac_bits
+             : name == "weight" ? &cfg.weight_frac_bits : name == "weight_width" ? &cfg.weight_bits
+             : name == "density" ? &cfg.density_bits : name == "grad" ? &cfg.grad_bits
+             : name == "lut_value" ? &cfg.lut_value_bits : name == "alpha" ? &cfg.alpha_bits
+             : name == "color" ? &cfg.color_bits : name == "ks" ? &cfg.ks_bits : name == "normal" ? &cfg.normal_bits
+             : name == "accum" ? &cfg.accum_bits : name == "light" ? &cfg.light_frac_bits : nullptr;
+      },
+      "width");
   // A narrower density also narrows the gradient and LUT index unless given.
   if (spec.find("grad=") == std::string::npos) cfg.grad_bits = std::min(cfg.grad_bits, cfg.density_bits);
   if (spec.find("lut_value=") == std::string::npos) cfg.lut_value_bits = std::min(cfg.lut_value_bits, cfg.density_bits);

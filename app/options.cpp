@@ -82,7 +82,8 @@ void RenderOptions::add(CLI::App& app) {
                  "normal, accum); implies --bit-accurate");
 }
 
-void apply_bits(FixedPointConfig& cfg, const std::string& spec) {
+void apply_named_bits(const std::string& spec, const std::function<int*(const std::string&)>& field,
+                      const std::string& what) {
   std::stringstream ss(spec);
   for (std::string item; std::getline(ss, item, ',');) {
     const size_t eq = item.find('=');
@@ -96,14 +97,23 @@ void apply_bits(FixedPointConfig& cfg, const std::string& spec) {
     } catch (...) {
       throw param_error("--bits: '" + item.substr(eq + 1) + "' is not an integer");
     }
-    int* f = name == "voxel" ? &cfg.voxel_bits : name == "pos" ? &cfg.pos_frac_bits : name == "weight" ? &cfg.weight_bits
-           : name == "grad" ? &cfg.grad_bits : name == "lut_value" ? &cfg.lut_value_bits
-           : name == "lut_grad" ? &cfg.lut_grad_bits : name == "alpha" ? &cfg.alpha_bits
-           : name == "color" ? &cfg.color_bits : name == "ks" ? &cfg.ks_bits : name == "normal" ? &cfg.normal_bits
-           : name == "accum" ? &cfg.accum_bits : nullptr;
-    if (!f) throw param_error("--bits: unknown width '" + name + "'");
+    int* f = field(name);
+    if (!f) throw param_error("--bits: unknown " + what + " '" + name + "'");
     *f = v;
   }
+}
+
+void apply_bits(FixedPointConfig& cfg, const std::string& spec) {
+  apply_named_bits(
+      spec,
+      [&](const std::string& name) -> int* {
+        return name == "voxel" ? &cfg.voxel_bits : name == "pos" ? &cfg.pos_frac_bits : name == "weight" ? &cfg.weight_bits
+             : name == "grad" ? &cfg.grad_bits : name == "lut_value" ? &cfg.lut_value_bits
+             : name == "lut_grad" ? &cfg.lut_grad_bits : name == "alpha" ? &cfg.alpha_bits
+             : name == "color" ? &cfg.color_bits : name == "ks" ? &cfg.ks_bits : name == "normal" ? &cfg.normal_bits
+             : name == "accum" ? &cfg.accum_bits : nullptr;
+      },
+      "width");
   // A narrower voxel also narrows the gradient unless given explicitly.
   if (spec.find("grad=") == std::string::npos) cfg.grad_bits = std::min(cfg.grad_bits, cfg.voxel_bits + 2);
   if (spec.find("lut_value=") == std::string::npos) cfg.lut_value_bits = std::min(cfg.lut_value_bits, cfg.voxel_bits);

@@ -4,6 +4,7 @@
 // subcommand parses the same flags the same way.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +47,11 @@ struct RenderOptions {
   void add(CLI::App& app);
   RenderParams build(const Volume& vol) const;
 };
+
+// Parses "name=bits,..." and calls field(name) for the int each name sets
+// (nullptr: unknown name, reported with `what`). Shared by every caster's --bits.
+void apply_named_bits(const std::string& spec, const std::function<int*(const std::string&)>& field,
+                      const std::string& what);
 
 // "name=value,..." over FixedPointConfig fields (voxel, pos, weight, grad,
 // lut_value, lut_grad, alpha, color, ks, normal, accum).
