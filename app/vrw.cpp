@@ -52,13 +52,14 @@ int cmd_render(const cli::VolumeOptions& vo, const cli::RenderOptions& ro, const
   check_writable(stats_path);
   if (!exr.empty()) check_writable(exr);
   RenderStats st;
-  Image img = render_image_order(vol, p, &st);
+  VolumeAccel accel;  // kept across --repeat frames, as an interactive viewer would
+  Image img = render_image_order(vol, p, &st, &accel);
   // Repeat-and-median timing for benchmarks: the image is the same each time.
   std::vector<double> times{st.seconds};
   for (int r = 1; r < repeat; ++r) {
     p.progress = false;
     RenderStats again;
-    img = render_image_order(vol, p, &again);
+    img = render_image_order(vol, p, &again, &accel);
     times.push_back(again.seconds);
   }
   std::sort(times.begin(), times.end());

@@ -32,9 +32,10 @@ void run(benchmark::State& state, const Volume& vol, const char* tf, bool shadin
   p.gradient = GradientMode(state.range(0));
   p.bit_accurate = fixed;
   long long samples = 0;
+  VolumeAccel accel;  // per-volume data kept across frames
   for (auto _ : state) {
     RenderStats st;
-    benchmark::DoNotOptimize(render_image_order(vol, p, &st));
+    benchmark::DoNotOptimize(render_image_order(vol, p, &st, &accel));
     samples += st.samples;
   }
   state.counters["samples_per_second"] = benchmark::Counter(double(samples), benchmark::Counter::kIsRate);

@@ -108,11 +108,10 @@ struct BlockRange {
   static constexpr int kShift = 2, kShift1 = 4;
   int bx = 0, by = 0, bz = 0, cx = 0, cy = 0, cz = 0;
   std::vector<uint8_t> empty, empty1;
-  BlockRange(const Volume& vol, const FloatTables& t, int threads) {
+  // Per-block value range of the volume (TF independent, cacheable).
+  static void min_max(const Volume& vol, int threads, std::vector<uint16_t>& blo, std::vector<uint16_t>& bhi) {
     const int nx = vol.dims[0], ny = vol.dims[1], nz = vol.dims[2], B = 1 << kShift;
-    bx = ((nx - 1) >> kShift) + 1;
-    by = ((ny - 1) >> kShift) + 1;
-    bz = ((nz - 1) >> kShift) + 1;
+    const int bx = ((nx - 1) >> kShift) + 1, by = ((ny - 1) >> kShift) + 1, bz = ((nz - 1) >> kShift) + 1;
     // A cell (i..i+1) belongs to block i>>kShift, so block a spans voxels
     // [4a, 4a+4]. Separable: rows, then planes, then blocks; threads over z.
     std::vector<uint16_t> rlo(size_t(nz) * ny * bx), rhi(rlo.size());
@@ -147,7 +146,8 @@ struct BlockRange {
             phi[(size_t(k) * by + b) * bx + a] = h;
           }
     });
-    empty.assign(size_t(bx) * by * bz, 0);
+    blo.assign(size_t(bx) * by * bz, 0);
+    bhi.assign(blo.size(), 0);
     for (int c = 0; c < bz; ++c)
       for (int b = 0; b < by; ++b)
         for (int a = 0; a < bx; ++a) {
@@ -157,8 +157,17 @@ struct BlockRange {
             l = std::min(l, plo[r]);
             h = std::max(h, phi[r]);
           }
-          empty[(size_t(c) * by + b) * bx + a] = t.transparent(l / 65535.0f, h / 65535.0f);
+          blo[(size_t(c) * by + b) * bx + a] = l;
+          bhi[(size_t(c) * by + b) * bx + a] = h;
         }
+  }
+  // Emptiness for this frame's transfer function, at both levels.
+  BlockRange(const Volume& vol, const FloatTables& t, const std::vector<uint16_t>& blo, const std::vector<uint16_t>& bhi) {
+    bx = ((vol.dims[0] - 1) >> kShift) + 1;
+    by = ((vol.dims[1] - 1) >> kShift) + 1;
+    bz = ((vol.dims[2] - 1) >> kShift) + 1;
+    empty.resize(blo.size());
+    for (size_t b = 0; b < blo.size(); ++b) empty[b] = t.transparent(blo[b] / 65535.0f, bhi[b] / 65535.0f);
     const int R = 1 << (kShift1 - kShift);
     cx = (bx + R - 1) / R;
     cy = (by + R - 1) / R;
@@ -308,8 +317,8 @@ struct FloatRenderer {
   static constexpr int kSpec = 4096;
   bool leap;
 
-  FloatRenderer(const Volume& v, const RenderParams& prm, const T* data)
-      : vol(v), p(prm), frame(v, prm), tables(prm.tf), blocks(v, tables, resolve_threads(prm.threads)), vx(v, data) {
+  FloatRenderer(const Volume& v, const RenderParams& prm, const T* data, const VolumeAccel& accel)
+      : vol(v), p(prm), frame(v, prm), tables(prm.tf), blocks(v, tables, accel.block_lo, accel.block_hi), vx(v, data) {
     const double r = frame.ref_length;
     grad_scale = Vec3(r / v.spacing[0], r / v.spacing[1], r / v.spacing[2]) * double(vx.scale);
     alpha_exp = float(frame.step_world / r);
@@ -488,9 +497,9 @@ Vec3 gradient_float(const Volume& vol, GradientMode mode, Vec3 p) {
 namespace {
 
 template <typename T>
-Image render_with(const Volume& vol, const RenderParams& p, RenderStats* stats, const T* data,
+Image render_with(const Volume& vol, const RenderParams& p, RenderStats* stats, const T* data, const VolumeAccel& accel,
                   std::chrono::steady_clock::time_point start) {
-  const FloatRenderer<T> r(vol, p, data);
+  const FloatRenderer<T> r(vol, p, data, accel);
   Image img(p.view.width, p.view.height);
   const int threads = resolve_threads(p.threads);
   std::vector<RenderStats> per(static_cast<size_t>(threads));
@@ -528,12 +537,26 @@ bool narrow_to_u8(const Volume& vol, int threads, std::vector<uint8_t>& out) {
 
 }  // namespace
 
-Image render_image_order_float(const Volume& vol, const RenderParams& p, RenderStats* stats) {
+void VolumeAccel::build(const Volume& vol, int threads) {
+  volume = &vol;
+  voxels = vol.data.size();
+  data_ptr = vol.data.data();
+  BlockRange::min_max(vol, threads, block_lo, block_hi);
+  if (!narrow_to_u8(vol, threads, u8)) u8.clear();
+}
+
+bool VolumeAccel::matches(const Volume& vol) const {
+  return volume == &vol && voxels == vol.data.size() && data_ptr == vol.data.data();
+}
+
+Image render_image_order_float(const Volume& vol, const RenderParams& p, RenderStats* stats, VolumeAccel* cache) {
   p.validate();
   const auto start = std::chrono::steady_clock::now();
-  std::vector<uint8_t> narrow;
-  if (narrow_to_u8(vol, resolve_threads(p.threads), narrow)) return render_with(vol, p, stats, narrow.data(), start);
-  return render_with(vol, p, stats, vol.data.data(), start);
+  VolumeAccel local;
+  VolumeAccel& accel = cache ? *cache : local;
+  if (!accel.matches(vol)) accel.build(vol, resolve_threads(p.threads));
+  if (!accel.u8.empty()) return render_with(vol, p, stats, accel.u8.data(), accel, start);
+  return render_with(vol, p, stats, vol.data.data(), accel, start);
 }
 
 }  // namespace vrw

@@ -7,6 +7,9 @@
 // Two paths share the host-side ray setup: a float path (this file) and the
 // bit-accurate datapath (image_order_fixed.h) that the VOGUE model must match.
 #pragma once
+#include <cstdint>
+#include <vector>
+
 #include "image.h"
 #include "render_params.h"
 #include "volume.h"
@@ -37,9 +40,29 @@ struct FrameSetup {
   FrameSetup(const Volume& vol, const RenderParams& p);
 };
 
+// Per-volume data of the float path that does not depend on the view or the
+// TF: the block min/max for space leaping and a uint8 copy of uint8 volumes.
+// Without a cache it is rebuilt every frame (~15-30 ms at 256^3). A caller
+// rendering many frames of one volume keeps one; it must be rebuilt
+// (reset()) if the volume's voxels change, which it cannot detect.
+struct VolumeAccel {
+  std::vector<uint16_t> block_lo, block_hi;
+  std::vector<uint8_t> u8;
+  void build(const Volume& vol, int threads);
+  bool matches(const Volume& vol) const;
+  void reset() { volume = nullptr; }
+
+ private:
+  const Volume* volume = nullptr;
+  size_t voxels = 0;
+  const uint16_t* data_ptr = nullptr;
+};
+
 // Renders with the float path, or the bit-accurate one when p.bit_accurate.
-Image render_image_order(const Volume& vol, const RenderParams& p, RenderStats* stats = nullptr);
-Image render_image_order_float(const Volume& vol, const RenderParams& p, RenderStats* stats = nullptr);
+Image render_image_order(const Volume& vol, const RenderParams& p, RenderStats* stats = nullptr,
+                         VolumeAccel* cache = nullptr);
+Image render_image_order_float(const Volume& vol, const RenderParams& p, RenderStats* stats = nullptr,
+                               VolumeAccel* cache = nullptr);
 
 // Float gradient (index space, normalised value per voxel) at index-space
 // position p, exposed for tests of the three modes.

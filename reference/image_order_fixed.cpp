@@ -333,8 +333,8 @@ Image render_image_order_fixed(const Volume& vol, const RenderParams& p, RenderS
   return img;
 }
 
-Image render_image_order(const Volume& vol, const RenderParams& p, RenderStats* stats) {
-  return p.bit_accurate ? render_image_order_fixed(vol, p, stats) : render_image_order_float(vol, p, stats);
+Image render_image_order(const Volume& vol, const RenderParams& p, RenderStats* stats, VolumeAccel* cache) {
+  return p.bit_accurate ? render_image_order_fixed(vol, p, stats) : render_image_order_float(vol, p, stats, cache);
 }
 
 }  // namespace vrw
