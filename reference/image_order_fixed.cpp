@@ -15,11 +15,31 @@ uint64_t isqrt64(uint64_t x) {
   return r;
 }
 
-namespace {
-
 int64_t round_fixed(double v, int bits) { return std::llround(v * double(int64_t(1) << bits)); }
 
-}  // namespace
+void fill_color_luts(const TransferFunction& tf, int lut_value_bits, int color_bits, int ks_bits,
+                     std::vector<uint16_t>& rgb, std::vector<uint16_t>& ks) {
+  const int nv = 1 << lut_value_bits;
+  rgb.resize(size_t(nv) * 3);
+  ks.resize(size_t(nv));
+  for (int vi = 0; vi < nv; ++vi) {
+    const double x = (vi + 0.5) / nv;
+    for (int c = 0; c < 3; ++c) rgb[size_t(vi) * 3 + c] = uint16_t(round_fixed(tf.color[size_t(c)](x), color_bits));
+    ks[size_t(vi)] = uint16_t(round_fixed(tf.specular(x), ks_bits));
+  }
+}
+
+std::vector<uint32_t> specular_power_table(double power, int normal_bits) {
+  std::vector<uint32_t> t(1024);
+  for (int i = 0; i < 1024; ++i) t[size_t(i)] = uint32_t(round_fixed(std::pow(i / 1023.0, power), normal_bits));
+  return t;
+}
+
+int64_t gradient_index_scale(double gradient_max, int voxel_bits, int grad_bits, int lut_grad_bits) {
+  const int gshift = voxel_bits + 2 - grad_bits;
+  const double m_max = gradient_max * double((1 << voxel_bits) - 1) * 2.0 / double(1 << gshift);
+  return std::llround(double(int64_t(1) << 24) * (1 << lut_grad_bits) / m_max);
+}
 
 FixedFrame::FixedFrame(const Volume& vol, const RenderParams& p, const FrameSetup& frame)
     : cfg(p.fixed), gradient(p.gradient), projection(p.projection), shading(p.shading) {
@@ -31,8 +51,6 @@ FixedFrame::FixedFrame(const Volume& vol, const RenderParams& p, const FrameSetu
   // corrected for the step length here, once per frame, as a host would.
   alpha.resize(size_t(nv) * ng);
   opaque.resize(alpha.size());
-  rgb.resize(size_t(nv) * 3);
-  ks.resize(size_t(nv));
   for (int vi = 0; vi < nv; ++vi) {
     const double x = (vi + 0.5) / nv;
     const double op = p.tf.opacity(x);
@@ -42,15 +60,10 @@ FixedFrame::FixedFrame(const Volume& vol, const RenderParams& p, const FrameSetu
       alpha[size_t(vi) * ng + gi] = uint16_t(std::min<int64_t>(int64_t(1) << cfg.alpha_bits, round_fixed(a, cfg.alpha_bits)));
       opaque[size_t(vi) * ng + gi] = a_raw >= p.opaque_threshold && a_raw > 0;
     }
-    for (int c = 0; c < 3; ++c) rgb[size_t(vi) * 3 + c] = uint16_t(round_fixed(p.tf.color[size_t(c)](x), cfg.color_bits));
-    ks[size_t(vi)] = uint16_t(round_fixed(p.tf.specular(x), cfg.ks_bits));
   }
-  spec_pow.resize(1024);
-  for (int i = 0; i < 1024; ++i) spec_pow[size_t(i)] = uint32_t(round_fixed(std::pow(i / 1023.0, p.specular_power), NB));
-  // Gradient index: |G| in integer units equal to gradient_max maps to 2^gb.
-  const int gshift = V + 2 - cfg.grad_bits;
-  const double m_max = p.tf.gradient_max * double((1 << V) - 1) * 2.0 / double(1 << gshift);
-  grad_index_scale = std::llround(double(int64_t(1) << 24) * ng / m_max);
+  fill_color_luts(p.tf, vb, cfg.color_bits, cfg.ks_bits, rgb, ks);
+  spec_pow = specular_power_table(p.specular_power, NB);
+  grad_index_scale = gradient_index_scale(p.tf.gradient_max, V, cfg.grad_bits, gb);
   const double smax = std::max({vol.spacing[0], vol.spacing[1], vol.spacing[2]});
   for (int a = 0; a < 3; ++a) {
     axis_scale[a] = round_fixed(frame.ref_length / vol.spacing[size_t(a)], 14);

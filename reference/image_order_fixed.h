@@ -85,4 +85,16 @@ Image render_image_order_fixed(const Volume& vol, const RenderParams& p, RenderS
 
 uint64_t isqrt64(uint64_t x);  // floor(sqrt(x)), exact
 
+// Host-side LUT and register contents shared by the bit-accurate datapaths
+// (image order, hybrid). Entries hold the TF at the centre of each index bin.
+int64_t round_fixed(double v, int bits);  // round(v * 2^bits)
+// rgb[vi*3+c] and ks[vi] for 2^lut_value_bits bins.
+void fill_color_luts(const TransferFunction& tf, int lut_value_bits, int color_bits, int ks_bits,
+                     std::vector<uint16_t>& rgb, std::vector<uint16_t>& ks);
+// (i/1023)^power for i in [0, 1023], normal_bits fraction.
+std::vector<uint32_t> specular_power_table(double power, int normal_bits);
+// GS: |G| in integer units (2x-derivative scale after the width shift) equal
+// to gradient_max maps to 2^lut_grad_bits after (|G|*GS) >> 24.
+int64_t gradient_index_scale(double gradient_max, int voxel_bits, int grad_bits, int lut_grad_bits);
+
 }  // namespace vrw

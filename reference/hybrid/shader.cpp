@@ -7,9 +7,6 @@
 
 namespace vrw {
 
-namespace {
-int64_t round_fixed(double v, int bits) { return std::llround(v * double(int64_t(1) << bits)); }
-}  // namespace
 
 void hybrid_light_dirs(const Camera& cam, const RenderParams& p, Vec3& L, Vec3& V) {
   const Vec3 lp = p.lights.empty() ? Vec3{-1, -1, -2} : p.lights[0].position;
@@ -26,8 +23,6 @@ HybridShaderFixed::HybridShaderFixed(const Volume& vol, const HybridParams& hp, 
   const double tau_max = double((int64_t(1) << cfg.tau_bits) - 1);
   tau.resize(size_t(nv) * ng);
   opaque.resize(tau.size());
-  rgb.resize(size_t(nv) * 3);
-  ks.resize(size_t(nv));
   // Entries hold the TF at the centre of each index bin (as the image-order LUTs).
   for (int vi = 0; vi < nv; ++vi) {
     const double x = (vi + 0.5) / nv;
@@ -38,14 +33,10 @@ HybridShaderFixed::HybridShaderFixed(const Volume& vol, const HybridParams& hp, 
       tau[size_t(vi) * ng + gi] = uint32_t(depth);
       opaque[size_t(vi) * ng + gi] = a_raw >= p.opaque_threshold && a_raw > 0;
     }
-    for (int c = 0; c < 3; ++c) rgb[size_t(vi) * 3 + c] = uint16_t(round_fixed(p.tf.color[size_t(c)](x), cfg.color_bits));
-    ks[size_t(vi)] = uint16_t(round_fixed(p.tf.specular(x), cfg.ks_bits));
   }
-  spec_pow.resize(1024);
-  for (int i = 0; i < 1024; ++i) spec_pow[size_t(i)] = uint32_t(round_fixed(std::pow(i / 1023.0, p.specular_power), NB));
-  const int gshift = V_ + 2 - cfg.grad_bits;
-  const double m_max = p.tf.gradient_max * double((1 << V_) - 1) * 2.0 / double(1 << gshift);
-  grad_index_scale = std::llround(double(int64_t(1) << 24) * ng / m_max);
+  fill_color_luts(p.tf, vb, cfg.color_bits, cfg.ks_bits, rgb, ks);
+  spec_pow = specular_power_table(p.specular_power, NB);
+  grad_index_scale = gradient_index_scale(p.tf.gradient_max, V_, cfg.grad_bits, gb);
   ka = round_fixed(p.ambient, NB);
   kd = round_fixed(p.diffuse, NB);
   intensity = round_fixed(p.lights.empty() ? 1.0 : p.lights[0].intensity, NB);
