@@ -11,6 +11,7 @@
 #include "generators.h"
 #include "hybrid.h"
 #include "image.h"
+#include "hybrid_test_views.h"
 #include "image_order.h"
 #include "volume_io.h"
 
@@ -106,27 +107,13 @@ TEST(HybridCaster, ConvergesToImageOrderOnMarschnerLobb) {
 TEST(HybridCaster, ConvergesToImageOrderOnRealData) { expect_converges(neghip(), "ramp", 30, 20, 44.0); }
 
 TEST(HybridCaster, ViewsAlongAndOffTheAxesIncluding45Degrees) {
-  const Volume& v = neghip();
-  int changes = 0, last_axis = -1;
-  for (const auto& [az, el] : std::vector<std::pair<double, double>>{{0, 0},     {30, 0},    {44.9, 0}, {45, 0},
-                                                                     {45.1, 0},  {90, 0},    {135, 30}, {180, 0},
-                                                                     {225, -45}, {270, 10},  {0, 90},   {10, 44.9},
-                                                                     {10, 45.1}, {-60, -70}, {45, 35.26}}) {
-    HybridParams p = params("ramp", az, el);
-    p.slice_samples = 2;
-    const HybridResult r = render_hybrid(v, p);
-    const Image io = render_image_order(v, hybrid_equivalent_image_order(v, p), nullptr);
-    EXPECT_GT(compare_images(r.image, io).psnr, 33.0) << az << "/" << el;
-    if (last_axis >= 0 && r.stats.major_axis != last_axis) ++changes;
-    last_axis = r.stats.major_axis;
-  }
-  EXPECT_GE(changes, 5);
-  // Either side of the 45-degree switch the images agree with each other.
-  HybridParams a = params("ramp", 44.9, 0), b = params("ramp", 45.1, 0);
-  a.slice_samples = b.slice_samples = 2;
-  const HybridResult ra = render_hybrid(v, a), rb = render_hybrid(v, b);
-  EXPECT_NE(ra.stats.major_axis, rb.stats.major_axis);
-  EXPECT_GT(compare_images(ra.image, rb.image).psnr, 30.0);
+  expect_views_match_image_order(
+      neghip(),
+      {{0, 0},     {30, 0},    {44.9, 0}, {45, 0},
+       {45.1, 0},  {90, 0},    {135, 30}, {180, 0},
+       {225, -45}, {270, 10},  {0, 90},   {10, 44.9},
+       {10, 45.1}, {-60, -70}, {45, 35.26}},
+      [](double az, double el) { return params("ramp", az, el); }, 33.0, false);
 }
 
 TEST(HybridCaster, EveryProjectionSchemeMatchesImageOrder) {

@@ -1,0 +1,40 @@
+// Shared by the parallel and perspective hybrid tests: a sweep of views along
+// and off the axes, each against the golden image-order caster, counting
+// base-plane changes, and the two sides of the 45-degree switch.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include "hybrid.h"
+#include "image.h"
+#include "image_order.h"
+
+namespace vrw {
+
+inline void expect_views_match_image_order(const Volume& v, const std::vector<std::pair<double, double>>& views,
+                                           const std::function<HybridParams(double, double)>& make, double min_psnr,
+                                           bool perspective) {
+  int changes = 0, last_axis = -1;
+  for (const auto& [az, el] : views) {
+    HybridParams p = make(az, el);
+    p.slice_samples = 2;
+    const HybridResult r = render_hybrid(v, p);
+    if (perspective) EXPECT_TRUE(r.geometry.perspective);
+    const Image io = render_image_order(v, hybrid_equivalent_image_order(v, p), nullptr);
+    EXPECT_GT(compare_images(r.image, io).psnr, min_psnr) << az << "/" << el;
+    if (last_axis >= 0 && r.stats.major_axis != last_axis) ++changes;
+    last_axis = r.stats.major_axis;
+  }
+  EXPECT_GE(changes, 5);
+  // Either side of the 45-degree switch the images agree with each other.
+  HybridParams a = make(44.9, 0), b = make(45.1, 0);
+  a.slice_samples = b.slice_samples = 2;
+  const HybridResult ra = render_hybrid(v, a), rb = render_hybrid(v, b);
+  EXPECT_NE(ra.stats.major_axis, rb.stats.major_axis);
+  EXPECT_GT(compare_images(ra.image, rb.image).psnr, 30.0);
+}
+
+}  // namespace vrw
