@@ -5,25 +5,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "commands.h"
-#include "error.h"
-#include "hybrid.h"
-#include "image.h"
-#include "image_order.h"
-#include "options.h"
+#include "app/hybrid_bits.h"
+#include "app/registry.h"
+#include "reference/error.h"
+#include "reference/hybrid/hybrid.h"
+#include "reference/image.h"
+#include "reference/image_order.h"
+#include "app/options.h"
 
 namespace vrw::cli {
 
-namespace {
-
-std::string stem(const std::string& path) {
-  const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path;
-  return path.substr(0, dot);
-}
-double finite_or(double p) { return std::isfinite(p) ? p : 999.0; }
-
-// "name=bits,..." over HybridFixedConfig fields.
 void apply_hybrid_bits(HybridFixedConfig& c, const std::string& spec) {
   apply_named_bits(
       spec,
@@ -39,6 +30,10 @@ void apply_hybrid_bits(HybridFixedConfig& c, const std::string& spec) {
   if (spec.find("lut_value=") == std::string::npos) c.lut_value_bits = std::min(c.lut_value_bits, c.voxel_bits);
   c.validate();
 }
+
+namespace {
+
+double finite_or(double p) { return std::isfinite(p) ? p : 999.0; }
 
 struct HybridCmd {
   VolumeOptions vo;
@@ -64,8 +59,8 @@ struct HybridCmd {
     if (rpc != "tree" && rpc != "sequential") throw param_error("--rpc must be tree or sequential");
     p.rpc_order = rpc == "tree" ? RpcOrder::kTree : RpcOrder::kSequential;
     p.validate();
-    const std::string base_path = base.empty() ? stem(out) + "_base.png" : base;
-    const std::string stats_path = stats.empty() ? stem(out) + ".json" : stats;
+    const std::string base_path = base.empty() ? path_stem(out) + "_base.png" : base;
+    const std::string stats_path = stats.empty() ? path_stem(out) + ".json" : stats;
     check_writable(out);
     check_writable(base_path);
     check_writable(stats_path);
@@ -141,5 +136,7 @@ void register_hybrid(CLI::App& root, std::vector<Command>& out) {
   app->add_flag("-q,--quiet", cmd->quiet, "No progress or summary");
   out.push_back({app, [cmd] { return cmd->run(); }});
 }
+
+VRW_REGISTER_COMMANDS(20, register_hybrid)
 
 }  // namespace vrw::cli

@@ -8,12 +8,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "commands.h"
-#include "error.h"
-#include "image.h"
-#include "image_order.h"
-#include "object_order.h"
-#include "options.h"
+#include "app/registry.h"
+#include "reference/error.h"
+#include "reference/image.h"
+#include "reference/image_order.h"
+#include "reference/object_order/object_order.h"
+#include "app/options.h"
 
 namespace vrw::cli {
 
@@ -22,12 +22,6 @@ namespace {
 using nlohmann::json;
 
 double psnr_json(double p) { return std::isfinite(p) ? p : 999.0; }  // JSON has no infinity
-
-std::string stem_of(const std::string& path) {
-  const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path;
-  return path.substr(0, dot);
-}
 
 // "name=bits,..." over ObjectOrderFixedConfig fields.
 void apply_oo_bits(oo::ObjectOrderFixedConfig& cfg, const std::string& spec) {
@@ -122,7 +116,7 @@ int run(const State& s) {
   const Volume vol = s.vo.load();
   oo::ObjectOrderParams p = build(s, vol);
   p.progress = !s.quiet;
-  std::string stats_path = s.stats_path.empty() ? stem_of(s.out) + ".json" : s.stats_path;
+  std::string stats_path = s.stats_path.empty() ? path_stem(s.out) + ".json" : s.stats_path;
   check_writable(s.out);
   check_writable(stats_path);
   if (!s.exr.empty()) check_writable(s.exr);
@@ -230,5 +224,7 @@ void register_object_order(CLI::App& root, std::vector<Command>& out) {
   app->add_flag("-q,--quiet", s->quiet, "No progress or summary");
   out.push_back({app, [s]() { return run(*s); }});
 }
+
+VRW_REGISTER_COMMANDS(30, register_object_order)
 
 }  // namespace vrw::cli

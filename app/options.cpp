@@ -1,11 +1,17 @@
-#include "options.h"
+#include "app/options.h"
 
 #include <cmath>
 #include <sstream>
 
-#include "error.h"
+#include "reference/error.h"
 
 namespace vrw::cli {
+
+std::string path_stem(const std::string& path) {
+  const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path;
+  return path.substr(0, dot);
+}
 
 void VolumeOptions::add(CLI::App& app) {
   app.add_option("volume", spec,

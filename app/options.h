@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "render_params.h"
-#include "volume.h"
-#include "volume_io.h"
+#include "reference/render_params.h"
+#include "reference/volume.h"
+#include "reference/volume_io.h"
 
 namespace vrw::cli {
 
@@ -47,6 +47,9 @@ struct RenderOptions {
   void add(CLI::App& app);
   RenderParams build(const Volume& vol) const;
 };
+
+// The path without its extension ("out/a.png" -> "out/a"): where a command's other outputs go.
+std::string path_stem(const std::string& path);
 
 // Parses "name=bits,..." and calls field(name) for the int each name sets
 // (nullptr: unknown name, reported with `what`). Shared by every caster's --bits.

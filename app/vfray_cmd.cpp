@@ -7,15 +7,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "commands.h"
-#include "error.h"
-#include "image.h"
-#include "image_order.h"
-#include "mesh_io.h"
-#include "options.h"
-#include "parallel.h"
-#include "vfray.h"
-#include "volume_io.h"
+#include "app/registry.h"
+#include "reference/error.h"
+#include "reference/image.h"
+#include "reference/image_order.h"
+#include "reference/vfray/mesh_io.h"
+#include "app/options.h"
+#include "reference/parallel.h"
+#include "reference/vfray/vfray.h"
+#include "reference/volume_io.h"
 
 namespace vrw::cli {
 namespace {
@@ -35,12 +35,6 @@ struct VfrayOptions {
   std::string out = "vfray.png", exr, stats;
   bool quiet = false, vs_double = false, vs_image_order = false;
 };
-
-std::string stem_of(const std::string& path) {
-  const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path;
-  return path.substr(0, dot);
-}
 
 double psnr_json(double p) { return std::isfinite(p) ? p : 999.0; }
 
@@ -123,7 +117,7 @@ int run(const VfrayOptions& o) {
     return kExitOk;
   }
 
-  const std::string stats_path = o.stats.empty() ? stem_of(o.out) + ".json" : o.stats;
+  const std::string stats_path = o.stats.empty() ? path_stem(o.out) + ".json" : o.stats;
   check_writable(o.out);
   check_writable(stats_path);
   if (!o.exr.empty()) check_writable(o.exr);
@@ -226,5 +220,7 @@ void register_vfray(CLI::App& root, std::vector<Command>& out) {
   app->add_flag("-q,--quiet", o->quiet, "No summary (with --pixel: JSON)");
   out.push_back({app, [o] { return run(*o); }});
 }
+
+VRW_REGISTER_COMMANDS(40, register_vfray)
 
 }  // namespace vrw::cli

@@ -12,22 +12,16 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "error.h"
-#include "image.h"
-#include "image_order.h"
-#include "commands.h"
-#include "options.h"
+#include "reference/error.h"
+#include "reference/image.h"
+#include "reference/image_order.h"
+#include "app/registry.h"
+#include "app/options.h"
 
 using namespace vrw;
 using nlohmann::json;
 
 namespace {
-
-std::string stem_of(const std::string& path) {
-  const size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path;
-  return path.substr(0, dot);
-}
 
 json volume_json(const Volume& v) {
   return {{"name", v.name},
@@ -47,7 +41,7 @@ int cmd_render(const cli::VolumeOptions& vo, const cli::RenderOptions& ro, const
   const Volume vol = vo.load();
   RenderParams p = ro.build(vol);
   p.progress = !quiet;
-  if (stats_path.empty()) stats_path = stem_of(out) + ".json";
+  if (stats_path.empty()) stats_path = cli::path_stem(out) + ".json";
   check_writable(out);
   check_writable(stats_path);
   if (!exr.empty()) check_writable(exr);
@@ -221,7 +215,7 @@ int main(int argc, char** argv) {
   rw.add(*widths);
 
   std::vector<cli::Command> more;
-  for (cli::Registrar reg : {VRW_REGISTRARS}) reg(app, more);
+  cli::add_registered_commands(app, more);
 
   try {
     app.parse(argc, argv);

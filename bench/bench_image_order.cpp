@@ -6,9 +6,9 @@
 
 #include <memory>
 
-#include "generators.h"
-#include "image_order.h"
-#include "volume_io.h"
+#include "reference/generators.h"
+#include "reference/image_order.h"
+#include "reference/volume_io.h"
 
 using namespace vrw;
 

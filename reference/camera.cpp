@@ -1,10 +1,10 @@
-#include "camera.h"
+#include "reference/camera.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "error.h"
-#include "volume.h"
+#include "reference/error.h"
+#include "reference/volume.h"
 
 namespace vrw {
 

@@ -12,7 +12,7 @@
 // any angle when zoom = 1. Perspective: the eye sits at distance `distance`*D
 // from the centre and the field of view fits D/zoom at the centre.
 #pragma once
-#include "vec.h"
+#include "reference/vec.h"
 
 namespace vrw {
 

@@ -1,10 +1,10 @@
-#include "generators.h"
+#include "reference/generators.h"
 
 #include <cmath>
 #include <sstream>
 #include <vector>
 
-#include "error.h"
+#include "reference/error.h"
 
 namespace vrw {
 namespace {

@@ -2,7 +2,7 @@
 #pragma once
 #include <string>
 
-#include "volume.h"
+#include "reference/volume.h"
 
 namespace vrw {
 

@@ -1,4 +1,4 @@
-#include "image.h"
+#include "reference/image.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -11,7 +11,7 @@
 #include <fstream>
 #include <limits>
 
-#include "error.h"
+#include "reference/error.h"
 
 namespace vrw {
 namespace {

@@ -1,4 +1,4 @@
-#include "image_order.h"
+#include "reference/image_order.h"
 
 #include <algorithm>
 #include <atomic>
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <limits>
 
-#include "error.h"
-#include "parallel.h"
+#include "reference/error.h"
+#include "reference/parallel.h"
 
 namespace vrw {
 

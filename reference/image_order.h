@@ -10,9 +10,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "image.h"
-#include "render_params.h"
-#include "volume.h"
+#include "reference/image.h"
+#include "reference/render_params.h"
+#include "reference/volume.h"
 
 namespace vrw {
 

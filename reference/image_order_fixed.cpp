@@ -1,10 +1,10 @@
-#include "image_order_fixed.h"
+#include "reference/image_order_fixed.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
-#include "parallel.h"
+#include "reference/parallel.h"
 
 namespace vrw {
 

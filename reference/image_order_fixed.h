@@ -33,7 +33,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "image_order.h"
+#include "reference/image_order.h"
 
 namespace vrw {
 

@@ -1,4 +1,4 @@
-#include "parallel.h"
+#include "reference/parallel.h"
 
 #include <unistd.h>
 

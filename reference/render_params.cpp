@@ -1,9 +1,9 @@
-#include "render_params.h"
+#include "reference/render_params.h"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "error.h"
+#include "reference/error.h"
 
 namespace vrw {
 

@@ -7,9 +7,9 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "camera.h"
-#include "transfer_function.h"
-#include "vec.h"
+#include "reference/camera.h"
+#include "reference/transfer_function.h"
+#include "reference/vec.h"
 
 namespace vrw {
 

@@ -1,12 +1,12 @@
-#include "transfer_function.h"
+#include "reference/transfer_function.h"
 
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "error.h"
-#include "volume.h"
+#include "reference/error.h"
+#include "reference/volume.h"
 
 namespace vrw {
 

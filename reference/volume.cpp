@@ -1,9 +1,9 @@
-#include "volume.h"
+#include "reference/volume.h"
 
 #include <cmath>
 #include <limits>
 
-#include "error.h"
+#include "reference/error.h"
 
 namespace vrw {
 

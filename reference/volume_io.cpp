@@ -1,4 +1,4 @@
-#include "volume_io.h"
+#include "reference/volume_io.h"
 
 #include <teem/nrrd.h>
 
@@ -10,8 +10,8 @@
 #include <memory>
 #include <sys/stat.h>
 
-#include "error.h"
-#include "generators.h"
+#include "reference/error.h"
+#include "reference/generators.h"
 
 namespace vrw {
 namespace {

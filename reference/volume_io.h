@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "volume.h"
+#include "reference/volume.h"
 
 namespace vrw {
 

@@ -1,9 +1,8 @@
-# sc_main benches per architecture. The SystemC support they share
-# (common/sc_support.*) is built as vrw_sc_support by the top-level CMakeLists,
-# before the models that use it.
-
-foreach(arch cube3 vogue virim cell)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${arch}/CMakeLists.txt)
-    add_subdirectory(${arch})
-  endif()
-endforeach()
+# The model kit's bench pieces: SystemC support (reports, one elaboration, VCD), the simulation
+# runner, the host driver base, the table-driven register file, the golden comparison, the run
+# result (ModelRun) and the child-process helper for speed tables.
+add_library(vrw_sc_support common/sc_support.cpp)
+target_link_libraries(vrw_sc_support PUBLIC PkgConfig::SystemC vrw_reference)
+add_library(vrw_bench_common common/simulation.cpp common/host_driver.cpp common/golden_check.cpp
+  common/model_run.cpp common/child_process.cpp)
+target_link_libraries(vrw_bench_common PUBLIC vrw_sc_support vrw_tlm_common vrw_reference)

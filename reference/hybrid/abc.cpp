@@ -1,4 +1,4 @@
-#include "abc.h"
+#include "reference/hybrid/abc.h"
 
 #include <algorithm>
 #include <cmath>

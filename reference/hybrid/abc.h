@@ -40,7 +40,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "templates.h"
+#include "reference/hybrid/templates.h"
 
 namespace vrw {
 

@@ -1,17 +1,17 @@
-#include "hybrid.h"
+#include "reference/hybrid/hybrid.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
-#include "abc.h"
-#include "error.h"
-#include "image_order_fixed.h"  // isqrt64
-#include "parallel.h"
-#include "prp.h"
-#include "rpc.h"
-#include "shader.h"
-#include "trilin.h"
+#include "reference/hybrid/abc.h"
+#include "reference/error.h"
+#include "reference/image_order_fixed.h"  // isqrt64
+#include "reference/parallel.h"
+#include "reference/hybrid/prp.h"
+#include "reference/hybrid/rpc.h"
+#include "reference/hybrid/shader.h"
+#include "reference/hybrid/trilin.h"
 
 namespace vrw {
 

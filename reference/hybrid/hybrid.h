@@ -40,11 +40,11 @@
 #pragma once
 #include <vector>
 
-#include "hybrid_params.h"
-#include "image.h"
-#include "templates.h"
-#include "volume.h"
-#include "warp.h"
+#include "reference/hybrid/hybrid_params.h"
+#include "reference/image.h"
+#include "reference/hybrid/templates.h"
+#include "reference/volume.h"
+#include "reference/hybrid/warp.h"
 
 namespace vrw {
 

@@ -1,9 +1,9 @@
-#include "hybrid_params.h"
+#include "reference/hybrid/hybrid_params.h"
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
-#include "error.h"
+#include "reference/error.h"
 
 namespace vrw {
 

@@ -15,7 +15,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "render_params.h"
+#include "reference/render_params.h"
 
 namespace vrw {
 

@@ -1,4 +1,4 @@
-#include "prp.h"
+#include "reference/hybrid/prp.h"
 
 #include <algorithm>
 #include <climits>

@@ -16,8 +16,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "templates.h"
-#include "volume.h"
+#include "reference/hybrid/templates.h"
+#include "reference/volume.h"
 
 namespace vrw {
 

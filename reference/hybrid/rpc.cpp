@@ -1,4 +1,4 @@
-#include "rpc.h"
+#include "reference/hybrid/rpc.h"
 
 #include <algorithm>
 #include <cmath>

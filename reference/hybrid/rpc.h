@@ -45,7 +45,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "render_params.h"
+#include "reference/render_params.h"
 
 namespace vrw {
 

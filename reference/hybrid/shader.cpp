@@ -1,9 +1,9 @@
-#include "shader.h"
+#include "reference/hybrid/shader.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "image_order_fixed.h"  // isqrt64
+#include "reference/image_order_fixed.h"  // isqrt64
 
 namespace vrw {
 

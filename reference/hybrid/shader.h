@@ -39,8 +39,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "hybrid_params.h"
-#include "templates.h"
+#include "reference/hybrid/hybrid_params.h"
+#include "reference/hybrid/templates.h"
 
 namespace vrw {
 

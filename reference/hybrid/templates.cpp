@@ -1,9 +1,9 @@
-#include "templates.h"
+#include "reference/hybrid/templates.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "error.h"
+#include "reference/error.h"
 
 namespace vrw {
 

@@ -62,9 +62,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "camera.h"
-#include "vec.h"
-#include "volume.h"
+#include "reference/camera.h"
+#include "reference/vec.h"
+#include "reference/volume.h"
 
 namespace vrw {
 

@@ -1,4 +1,4 @@
-#include "trilin.h"
+#include "reference/hybrid/trilin.h"
 
 #include <cmath>
 

@@ -26,8 +26,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "prp.h"
-#include "templates.h"
+#include "reference/hybrid/prp.h"
+#include "reference/hybrid/templates.h"
 
 namespace vrw {
 

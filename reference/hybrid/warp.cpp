@@ -1,9 +1,9 @@
-#include "warp.h"
+#include "reference/hybrid/warp.h"
 
 #include <cmath>
 
-#include "parallel.h"
-#include "trilin.h"
+#include "reference/parallel.h"
+#include "reference/hybrid/trilin.h"
 
 namespace vrw {
 

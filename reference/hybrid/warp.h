@@ -24,8 +24,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "image.h"
-#include "templates.h"
+#include "reference/image.h"
+#include "reference/hybrid/templates.h"
 
 namespace vrw {
 

@@ -1,9 +1,9 @@
-#include "heidelberg.h"
+#include "reference/object_order/heidelberg.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "image_order_fixed.h"  // isqrt64
+#include "reference/image_order_fixed.h"  // isqrt64
 
 namespace vrw::oo {
 

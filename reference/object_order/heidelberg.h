@@ -44,8 +44,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "object_order_params.h"
-#include "resampler.h"
+#include "reference/object_order/object_order_params.h"
+#include "reference/object_order/resampler.h"
 
 namespace vrw::oo {
 

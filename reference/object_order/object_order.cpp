@@ -1,12 +1,12 @@
-#include "object_order.h"
+#include "reference/object_order/object_order.h"
 
 #include <chrono>
 #include <nlohmann/json.hpp>
 
-#include "heidelberg.h"
-#include "parallel.h"
-#include "resampler.h"
-#include "sobel.h"
+#include "reference/object_order/heidelberg.h"
+#include "reference/parallel.h"
+#include "reference/object_order/resampler.h"
+#include "reference/object_order/sobel.h"
 
 namespace vrw::oo {
 

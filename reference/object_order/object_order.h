@@ -29,10 +29,10 @@
 #pragma once
 #include <nlohmann/json_fwd.hpp>
 
-#include "image.h"
-#include "object_order_params.h"
-#include "render_params.h"
-#include "volume.h"
+#include "reference/image.h"
+#include "reference/object_order/object_order_params.h"
+#include "reference/render_params.h"
+#include "reference/volume.h"
 
 namespace vrw::oo {
 

@@ -1,9 +1,9 @@
-#include "object_order_params.h"
+#include "reference/object_order/object_order_params.h"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "error.h"
+#include "reference/error.h"
 
 namespace vrw::oo {
 

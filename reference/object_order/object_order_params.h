@@ -13,8 +13,8 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "camera.h"
-#include "transfer_function.h"
+#include "reference/camera.h"
+#include "reference/transfer_function.h"
 
 namespace vrw::oo {
 

@@ -1,4 +1,4 @@
-#include "resampler.h"
+#include "reference/object_order/resampler.h"
 
 #include <algorithm>
 #include <cmath>

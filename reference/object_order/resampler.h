@@ -31,10 +31,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "camera.h"
-#include "object_order_params.h"
-#include "volume.h"
-#include "weight_memory.h"
+#include "reference/camera.h"
+#include "reference/object_order/object_order_params.h"
+#include "reference/volume.h"
+#include "reference/object_order/weight_memory.h"
 
 namespace vrw::oo {
 

@@ -1,4 +1,4 @@
-#include "sobel.h"
+#include "reference/object_order/sobel.h"
 
 #include <algorithm>
 

@@ -1,8 +1,8 @@
-#include "weight_memory.h"
+#include "reference/object_order/weight_memory.h"
 
 #include <cmath>
 
-#include "error.h"
+#include "reference/error.h"
 
 namespace vrw::oo {
 

@@ -18,7 +18,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "object_order_params.h"
+#include "reference/object_order/object_order_params.h"
 
 namespace vrw::oo {
 

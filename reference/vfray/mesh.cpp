@@ -1,4 +1,4 @@
-#include "mesh.h"
+#include "reference/vfray/mesh.h"
 
 #include <algorithm>
 #include <chrono>
@@ -6,7 +6,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "error.h"
+#include "reference/error.h"
 
 namespace vrw::vfray {
 

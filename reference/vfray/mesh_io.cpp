@@ -1,4 +1,4 @@
-#include "mesh_io.h"
+#include "reference/vfray/mesh_io.h"
 
 #include <sys/stat.h>
 
@@ -12,7 +12,7 @@
 #include <memory>
 #include <sstream>
 
-#include "error.h"
+#include "reference/error.h"
 
 namespace vrw::vfray {
 namespace {

@@ -18,8 +18,8 @@
 #pragma once
 #include <string>
 
-#include "mesh.h"
-#include "volume.h"
+#include "reference/vfray/mesh.h"
+#include "reference/volume.h"
 
 namespace vrw::vfray {
 

@@ -1,4 +1,4 @@
-#include "vfray.h"
+#include "reference/vfray/vfray.h"
 
 #include <sys/resource.h>
 
@@ -10,9 +10,9 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "camera.h"
-#include "error.h"
-#include "parallel.h"
+#include "reference/camera.h"
+#include "reference/error.h"
+#include "reference/parallel.h"
 
 namespace vrw::vfray {
 

@@ -47,10 +47,10 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "image.h"
-#include "mesh.h"
-#include "render_params.h"
-#include "volume.h"
+#include "reference/image.h"
+#include "reference/vfray/mesh.h"
+#include "reference/render_params.h"
+#include "reference/volume.h"
 
 namespace vrw::vfray {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "error.h"
-#include "sc_support.h"
+#include "reference/error.h"
+#include "testbench/common/sc_support.h"
 
 namespace vrw::rtl {
 

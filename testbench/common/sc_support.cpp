@@ -1,9 +1,12 @@
-#include "sc_support.h"
+#include "testbench/common/sc_support.h"
 
-#include "error.h"
+#include "reference/error.h"
 
 namespace vrw::sc {
 namespace {
+
+void (*warning_hook)(const std::string&) = nullptr;
+std::exception_ptr pending;  // an exception a process threw, while SystemC reports it
 
 void handler(const sc_core::sc_report& rep, const sc_core::sc_actions& actions) {
   const auto sev = rep.get_severity();
@@ -11,6 +14,16 @@ void handler(const sc_core::sc_report& rep, const sc_core::sc_actions& actions) 
   if (sev == sc_core::SC_WARNING) {
     // Warnings stay visible but do not stop a run.
     sc_core::sc_report_handler::default_handler(rep, actions & ~(sc_core::SC_THROW | sc_core::SC_ABORT | sc_core::SC_STOP));
+    if (warning_hook) warning_hook(std::string("SystemC warning ") + rep.get_msg_type() + ": " + rep.get_msg());
+    return;
+  }
+  if (std::string(rep.get_msg_type()) == "uncaught exception" && std::current_exception()) {
+    // A process threw (a host's failed access, a block's internal error). SystemC is inside its
+    // own catch block and expects an sc_report back; keep the original exception, let the
+    // default handler throw the report, and take_pending_exception() rethrows the original
+    // after sc_start (Simulation::run does), so its message and exit code survive.
+    pending = std::current_exception();
+    sc_core::sc_report_handler::default_handler(rep, actions & ~(sc_core::SC_DISPLAY | sc_core::SC_ABORT));
     return;
   }
   throw Error(kExitInternal, std::string("SystemC ") + rep.get_msg_type() + ": " + rep.get_msg());
@@ -20,6 +33,14 @@ bool claimed = false;
 std::string claimed_by;
 
 }  // namespace
+
+std::exception_ptr take_pending_exception() {
+  std::exception_ptr p = pending;
+  pending = nullptr;
+  return p;
+}
+
+void set_warning_hook(void (*hook)(const std::string&)) { warning_hook = hook; }
 
 void install_report_handler() { sc_core::sc_report_handler::set_handler(handler); }
 

@@ -7,14 +7,22 @@
 //   sc_start. claim_elaboration() throws a clear error when a second design is
 //   built in one process (run SystemC tests through ctest, which starts one
 //   process per test, or with --gtest_filter naming one test).
+// - Warnings are printed; set_warning_hook() lets the test kit turn them into failures.
 // - VcdTrace opens a VCD trace file and closes it when it goes out of scope.
 #pragma once
 #include <systemc>
+#include <exception>
 #include <string>
 
 namespace vrw::sc {
 
 void install_report_handler();
+// The exception a SystemC process threw during sc_start, if any (see sc_support.cpp); the
+// caller of sc_start rethrows it (Simulation::run does).
+std::exception_ptr take_pending_exception();
+// Called with each SystemC warning (besides printing it). The test kit sets a hook that fails the
+// running test, so a warning in a model is a test failure; a bench leaves it unset.
+void set_warning_hook(void (*hook)(const std::string& message));
 void claim_elaboration(const std::string& who);
 
 class VcdTrace {

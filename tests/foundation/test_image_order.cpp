@@ -6,11 +6,11 @@
 #include <cmath>
 #include <cstring>
 
-#include "error.h"
-#include "generators.h"
-#include "image_order.h"
-#include "image_order_fixed.h"
-#include "volume_io.h"
+#include "reference/error.h"
+#include "reference/generators.h"
+#include "reference/image_order.h"
+#include "reference/image_order_fixed.h"
+#include "reference/volume_io.h"
 
 using namespace vrw;
 

@@ -7,10 +7,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "error.h"
-#include "generators.h"
-#include "image.h"
-#include "transfer_function.h"
+#include "reference/error.h"
+#include "reference/generators.h"
+#include "reference/image.h"
+#include "reference/transfer_function.h"
 
 using namespace vrw;
 

@@ -12,9 +12,9 @@
 #include <unistd.h>
 #include <zlib.h>
 
-#include "error.h"
-#include "generators.h"
-#include "volume_io.h"
+#include "reference/error.h"
+#include "reference/generators.h"
+#include "reference/volume_io.h"
 
 using namespace vrw;
 

@@ -8,9 +8,9 @@
 #include <utility>
 #include <vector>
 
-#include "hybrid.h"
-#include "image.h"
-#include "image_order.h"
+#include "reference/hybrid/hybrid.h"
+#include "reference/image.h"
+#include "reference/image_order.h"
 
 namespace vrw {
 

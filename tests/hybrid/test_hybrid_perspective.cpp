@@ -8,13 +8,13 @@
 
 #include <cmath>
 
-#include "error.h"
-#include "generators.h"
-#include "hybrid.h"
-#include "image.h"
-#include "hybrid_test_views.h"
-#include "image_order.h"
-#include "volume_io.h"
+#include "reference/error.h"
+#include "reference/generators.h"
+#include "reference/hybrid/hybrid.h"
+#include "reference/image.h"
+#include "tests/hybrid/hybrid_test_views.h"
+#include "reference/image_order.h"
+#include "reference/volume_io.h"
 
 namespace vrw {
 namespace {

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <random>
 
-#include "generators.h"
-#include "hybrid.h"
-#include "rpc.h"
+#include "reference/generators.h"
+#include "reference/hybrid/hybrid.h"
+#include "reference/hybrid/rpc.h"
 
 namespace vrw {
 namespace {

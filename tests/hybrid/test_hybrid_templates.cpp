@@ -5,9 +5,9 @@
 #include <cmath>
 #include <map>
 
-#include "generators.h"
-#include "hybrid.h"
-#include "templates.h"
+#include "reference/generators.h"
+#include "reference/hybrid/hybrid.h"
+#include "reference/hybrid/templates.h"
 
 namespace vrw {
 namespace {

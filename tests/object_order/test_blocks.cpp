@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "generators.h"
-#include "resampler.h"
-#include "sobel.h"
-#include "weight_memory.h"
+#include "reference/generators.h"
+#include "reference/object_order/resampler.h"
+#include "reference/object_order/sobel.h"
+#include "reference/object_order/weight_memory.h"
 
 using namespace vrw;
 using namespace vrw::oo;

@@ -8,12 +8,12 @@
 #include <cmath>
 #include <cstdio>
 
-#include "error.h"
-#include "generators.h"
-#include "image_order.h"
-#include "object_order.h"
-#include "resampler.h"
-#include "volume_io.h"
+#include "reference/error.h"
+#include "reference/generators.h"
+#include "reference/image_order.h"
+#include "reference/object_order/object_order.h"
+#include "reference/object_order/resampler.h"
+#include "reference/volume_io.h"
 
 using namespace vrw;
 using namespace vrw::oo;

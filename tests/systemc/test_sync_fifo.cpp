@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "sc_support.h"
-#include "sync_fifo.h"
+#include "testbench/common/sc_support.h"
+#include "rtl_models/common/sync_fifo.h"
 
 using namespace sc_core;
 

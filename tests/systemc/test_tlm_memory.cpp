@@ -6,9 +6,9 @@
 #include <tlm_utils/simple_initiator_socket.h>
 #include <tlm_utils/tlm_quantumkeeper.h>
 
-#include "error.h"
-#include "memory.h"
-#include "sc_support.h"
+#include "reference/error.h"
+#include "tlm/common/memory.h"
+#include "testbench/common/sc_support.h"
 
 using namespace sc_core;
 

@@ -3,8 +3,8 @@
 #include <cstring>
 #include <set>
 
-#include "error.h"
-#include "vfray_test_util.h"
+#include "reference/error.h"
+#include "tests/vfray/vfray_test_util.h"
 
 using namespace vfray_test;
 

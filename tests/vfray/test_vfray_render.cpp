@@ -4,9 +4,9 @@
 // forms, and the --pixel trace.
 #include <cstring>
 
-#include "error.h"
-#include "image_order.h"
-#include "vfray_test_util.h"
+#include "reference/error.h"
+#include "reference/image_order.h"
+#include "tests/vfray/vfray_test_util.h"
 
 using namespace vfray_test;
 

@@ -11,13 +11,13 @@
 #include <unistd.h>
 #include <vector>
 
-#include "camera.h"
-#include "image.h"
-#include "mesh.h"
-#include "mesh_io.h"
-#include "render_params.h"
-#include "vfray.h"
-#include "volume.h"
+#include "reference/camera.h"
+#include "reference/image.h"
+#include "reference/vfray/mesh.h"
+#include "reference/vfray/mesh_io.h"
+#include "reference/render_params.h"
+#include "reference/vfray/vfray.h"
+#include "reference/volume.h"
 
 namespace vfray_test {
 

@@ -1,8 +1,8 @@
-#include "memory.h"
+#include "tlm/common/memory.h"
 
 #include <cstring>
 
-#include "error.h"
+#include "reference/error.h"
 
 namespace vrw::tlmc {
 
@@ -15,7 +15,7 @@ void MemoryParams::validate(const std::string& who) const {
 
 Memory::Memory(sc_core::sc_module_name name, const MemoryParams& p) : sc_module(name), socket("socket"), p_(p) {
   p_.validate(this->name());
-  mem_.assign(size_t(p_.size_bytes), 0);
+  mem_ = BankedStorage<uint8_t>(this->name(), 1, size_t(p_.size_bytes));
   socket.register_b_transport(this, &Memory::b_transport);
   socket.register_get_direct_mem_ptr(this, &Memory::get_direct_mem_ptr);
   socket.register_transport_dbg(this, &Memory::debug_transport);
@@ -36,12 +36,12 @@ void Memory::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) 
   }
   const unsigned beats = (len + p_.bytes_per_cycle - 1) / p_.bytes_per_cycle;
   if (tx.is_read()) {
-    std::memcpy(tx.get_data_ptr(), &mem_[addr], len);
+    mem_.copy_out(addr, tx.get_data_ptr(), len);
     ++stats_.reads;
     stats_.bytes_read += len;
     delay += p_.clock * double(p_.read_latency + beats);
   } else if (tx.is_write()) {
-    std::memcpy(&mem_[addr], tx.get_data_ptr(), len);
+    mem_.copy_in(addr, tx.get_data_ptr(), len);
     ++stats_.writes;
     stats_.bytes_written += len;
     delay += p_.clock * double(p_.write_latency + beats);
@@ -53,7 +53,7 @@ void Memory::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) 
 bool Memory::get_direct_mem_ptr(tlm::tlm_generic_payload&, tlm::tlm_dmi& dmi) {
   if (!p_.dmi) return false;
   dmi.allow_read_write();
-  dmi.set_dmi_ptr(mem_.data());
+  dmi.set_dmi_ptr(mem_.raw());
   dmi.set_start_address(0);
   dmi.set_end_address(p_.size_bytes - 1);
   dmi.set_read_latency(p_.clock * double(p_.read_latency));
@@ -65,8 +65,8 @@ unsigned Memory::debug_transport(tlm::tlm_generic_payload& tx) {
   const uint64_t addr = tx.get_address();
   if (addr >= p_.size_bytes) return 0;
   const unsigned len = unsigned(std::min<uint64_t>(tx.get_data_length(), p_.size_bytes - addr));
-  if (tx.is_read()) std::memcpy(tx.get_data_ptr(), &mem_[addr], len);
-  else if (tx.is_write()) std::memcpy(&mem_[addr], tx.get_data_ptr(), len);
+  if (tx.is_read()) mem_.copy_out(addr, tx.get_data_ptr(), len);
+  else if (tx.is_write()) mem_.copy_in(addr, tx.get_data_ptr(), len);
   return len;
 }
 

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "tlm/common/storage.h"
+
 namespace vrw::tlmc {
 
 struct MemoryParams {
@@ -36,15 +38,16 @@ class Memory : public sc_core::sc_module {
   const MemoryStats& stats() const { return stats_; }
   const MemoryParams& params() const { return p_; }
   // Untimed host-side view (the functional core, kept apart from transport).
-  uint8_t* data() { return mem_.data(); }
-  const uint8_t* data() const { return mem_.data(); }
+  uint8_t* data() { return mem_.raw(); }
+  const uint8_t* data() const { return mem_.raw(); }
+  BankedStorage<uint8_t>& storage() { return mem_; }
 
  private:
   void b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay);
   bool get_direct_mem_ptr(tlm::tlm_generic_payload& tx, tlm::tlm_dmi& dmi);
   unsigned debug_transport(tlm::tlm_generic_payload& tx);
   MemoryParams p_;
-  std::vector<uint8_t> mem_;
+  BankedStorage<uint8_t> mem_;  // one bank of size_bytes
   MemoryStats stats_;
 };
 

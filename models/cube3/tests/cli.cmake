@@ -1,0 +1,7 @@
+# The command line: render through the model and check it against the golden (exit 1 on a
+# mismatch), and a volume larger than the CFB is one clear error with exit code 2.
+vrw_add_cli_test(Cube3Cli.RendersAndIsBitExact
+  COMMAND vrw cube3 gen:ml:16 --azimuth 30 --elevation 20 --check -q -o ${CMAKE_BINARY_DIR}/cube3_cli_ml16.png)
+vrw_add_cli_test(Cube3Cli.OversizedVolumeIsRejected
+  COMMAND vrw cube3 gen:ml:32 --n 16 -q -o ${CMAKE_BINARY_DIR}/cube3_cli_bad.png
+  PASS_REGEX "vrw: Cube-3 model: volume 32x32x32 is larger than the CFB \\(n = 16\\)")

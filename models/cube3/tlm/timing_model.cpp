@@ -1,0 +1,152 @@
+#include "models/cube3/tlm/timing_model.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "models/cube3/rtl_models/latency.h"
+#include "models/cube3/tlm/cfb_target.h"
+
+namespace vrw::tlmc::cube3 {
+
+void TimingParams::validate(const std::string& who) const {
+  rtl::cube3::CfbParams{n, mapping}.validate(who);
+  if (bus_width < 1 || bus_width > n) throw param_error(who + ": bus width must be 1..n voxels per cycle");
+  if (!(bus_mhz > 0) || !std::isfinite(bus_mhz)) throw param_error(who + ": bus clock must be positive");
+  if (ray_buffer_slots < 2) throw param_error(who + ": at least two ray-buffer slots");
+}
+
+namespace {
+// Validates before the members are built (the Fast Bus target takes the width).
+vrw::tlmc::ResourceParams bus_params(const TimingParams& p, const std::string& who) {
+  p.validate(who);
+  vrw::tlmc::ResourceParams r;
+  r.clock_mhz = p.bus_mhz;
+  r.bytes_per_cycle = unsigned(2 * p.bus_width);  // 16-bit voxels: ceil(n / width) cycles per beam
+  r.latency = 0;
+  return r;
+}
+}  // namespace
+
+Cube3Timing::Cube3Timing(sc_core::sc_module_name name, const TimingParams& p)
+    : sc_module(name), p_(p), fast_bus_("FastBus", bus_params(p, std::string(name))) {
+  bus_.bind(fast_bus_.socket);
+  slots_.assign(size_t(p_.ray_buffer_slots), std::vector<uint16_t>(size_t(p_.n) * size_t(2 * p_.n + 3), 0));
+  SC_THREAD(run);
+}
+
+void Cube3Timing::configure(const TimingFrame& f) {
+  if (int(f.seq.tw.size()) != p_.n || int(f.seq.tu.size()) != p_.n)
+    throw param_error(std::string(name()) + ": templates must have n entries");
+  if (f.rays < 3 || f.rays + 1 > 2 * p_.n + 3) throw param_error(std::string(name()) + ": base plane does not fit");
+  f_ = f;
+  configured_ = true;
+}
+
+void Cube3Timing::run() {
+  if (!configured_) return;
+  const auto wall0 = std::chrono::steady_clock::now();
+  namespace lat = rtl::cube3::latency;
+  const int n = p_.n, S = p_.ray_buffer_slots, L = rtl::log2_exact(n);
+  const sc_core::sc_time T(1e6 / p_.bus_mhz, sc_core::SC_PS);
+  const int first = f_.seq.first_prp, last = f_.seq.last_prp, R = f_.rays;
+  const auto& d = f_.seq.dims;
+  tlm_utils::tlm_quantumkeeper qk;  // the global quantum is the bench's (Simulation)
+  qk.reset();
+  const size_t np = size_t(last - first + 1);
+  std::vector<int64_t> loaded(np, 0), freed(np, 0);
+  std::vector<uint16_t> beam(static_cast<size_t>(n));
+  tlm::tlm_generic_payload tx, btx;
+  vrw::tlmc::CycleStamp stamp;
+  btx.set_extension(&stamp);
+  // Cycle bookkeeping (edge numbers after the start edge 0), as in the pin-level blocks.
+  int64_t cfb_next = lat::kCfbAcceptEdge, bus_free = 0, reader_free = 0;
+  std::vector<int64_t> recent(lat::kBeamsInFlight, 0);  // bus start edges of the beams in flight
+  uint64_t beam_no = 0;
+  for (int j = first; j <= last; ++j) {
+    const size_t ji = size_t(j - first);
+    const int64_t credit = j <= first + S - 1 ? 0 : freed[size_t(j - S - first)] + lat::kCreditLatency;
+    bool any = false;
+    for (int t = 0; t < d[2]; ++t) {
+      const int w = j + f_.seq.tw[size_t(t)];
+      if (w < 0 || w >= d[1]) continue;
+      // Beam read from the CFB.
+      int c[3];
+      c[f_.seq.vol_axis[1]] = f_.seq.flip[1] ? d[1] - 1 - w : w;
+      c[f_.seq.vol_axis[2]] = f_.seq.flip[2] ? d[2] - 1 - t : t;
+      const int ax = f_.seq.vol_axis[0];
+      const int c0 = c[ax == 0 ? 1 : 0], c1 = c[ax == 2 ? 1 : 2];
+      tx.set_command(tlm::TLM_READ_COMMAND);
+      tx.set_address(kCfbBeams + 2ull * n * ((uint64_t(ax) * n + c0) * n + c1));
+      tx.set_data_ptr(reinterpret_cast<unsigned char*>(beam.data()));
+      tx.set_data_length(unsigned(2 * n));
+      tx.set_streaming_width(unsigned(2 * n));
+      tx.set_byte_enable_ptr(nullptr);
+      tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+      sc_core::sc_time acc = sc_core::SC_ZERO_TIME;
+      cfb->b_transport(tx, acc);
+      if (tx.is_response_error()) throw Error(kExitInternal, std::string(name()) + ": CFB beam read failed");
+      ++stats_.transactions;
+      const int64_t m = std::llround(acc / T);
+      const int64_t acc_start = std::max(cfb_next, recent[beam_no % lat::kBeamsInFlight]);
+      const int64_t acc_done = acc_start + m - 1;
+      cfb_next = acc_done + 1;
+      // Fast Bus transfer into the PRP's ray-buffer slot: the beam is ready when the CFB has
+      // read it and its PRP has a slot (credit); the bus target grants it when the bus is free.
+      const int64_t ready = std::max(acc_done + 1, credit);
+      const int64_t unstalled = std::max<int64_t>(acc_done + 1, int64_t(fast_bus_.bank(0).free_at()));
+      stamp.ready = uint64_t(ready);
+      btx.set_command(tlm::TLM_WRITE_COMMAND);
+      btx.set_address(0);
+      btx.set_data_ptr(reinterpret_cast<unsigned char*>(beam.data()));
+      btx.set_data_length(unsigned(2 * n));
+      btx.set_streaming_width(unsigned(2 * n));
+      btx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+      sc_core::sc_time bd = sc_core::SC_ZERO_TIME;
+      bus_->b_transport(btx, bd);
+      if (btx.is_response_error()) throw Error(kExitInternal, std::string(name()) + ": Fast Bus transfer failed");
+      const int64_t start = int64_t(stamp.start);
+      stats_.credit_stall_cycles += uint64_t(std::max<int64_t>(0, start - unstalled));
+      bus_free = int64_t(stamp.end);
+      recent[beam_no % lat::kBeamsInFlight] = start;
+      ++beam_no;
+      stats_.bus_busy_cycles += stamp.end - stamp.start;
+      stats_.bus_voxels += uint64_t(n);
+      ++stats_.beams;
+      auto& slot = slots_[size_t(((j - first) % S + S) % S)];
+      const int shift = -f_.seq.tu[size_t(t)] - f_.seq.col0;
+      for (int p = 0; p < n; ++p) {
+        const int u = f_.seq.flip[0] ? d[0] - 1 - p : p;
+        if (u >= 0 && u < d[0]) slot[size_t(t) * size_t(2 * n + 3) + size_t(shift + u)] = beam[size_t(p)];
+      }
+      any = true;
+      qk.set(T * double(bus_free) - sc_core::sc_time_stamp());
+      if (qk.need_sync()) {
+        qk.sync();
+        ++stats_.syncs;
+      }
+    }
+    // Complete one edge after its last word (0: no row inside, complete at once).
+    loaded[ji] = any ? bus_free : 0;
+    if (j > first) {
+      // The reader takes the pair (j-1, j): R + 1 columns, one per clock.
+      const int64_t avail = std::max(loaded[ji - 1], loaded[ji]);
+      const int64_t rstart = std::max(reader_free, avail);
+      stats_.reader_wait_cycles += uint64_t(std::max<int64_t>(0, avail - reader_free));
+      freed[ji - 1] = rstart + R;
+      reader_free = rstart + R + lat::kReaderPairOverhead;
+    }
+  }
+  const int64_t end_edge = reader_free - lat::kReaderPairOverhead + lat::frame_tail(L);
+  stats_.frame_cycles = uint64_t(end_edge + 1);
+  qk.set(T * double(stats_.frame_cycles) - sc_core::sc_time_stamp());
+  qk.sync();
+  stats_.frame_seconds = double(stats_.frame_cycles) / (p_.bus_mhz * 1e6);
+  stats_.frame_rate_hz = 1.0 / stats_.frame_seconds;
+  stats_.bus_utilisation = double(stats_.bus_busy_cycles) / double(stats_.frame_cycles);
+  stats_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  btx.clear_extension(&stamp);
+  done_ = true;
+}
+
+}  // namespace vrw::tlmc::cube3

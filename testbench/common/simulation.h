@@ -1,0 +1,44 @@
+// The elaboration runner every bench uses: one object per simulated design.
+//
+//   Simulation sim("Cube-3 RTL bench", {vcd_stem});   // claims the process's one elaboration,
+//   ... build modules ...                              // routes SystemC reports into vrw::Error,
+//   machine.trace(sim.vcd());                          // sets the global quantum once
+//   sim.run();                                         // sc_start(); closes the VCD; wall time
+//
+// The global TLM quantum is set here, by the bench, never inside a module.
+#pragma once
+#include <systemc>
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "testbench/common/sc_support.h"
+
+namespace vrw::sc {
+
+struct SimulationOptions {
+  std::string vcd;  // VCD path without .vcd; empty: no waveform
+  sc_core::sc_time quantum = sc_core::sc_time(10, sc_core::SC_US);
+};
+
+class Simulation {
+ public:
+  Simulation(const std::string& who, const SimulationOptions& o = {});
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+  VcdTrace& vcd() { return *vcd_; }
+  // Runs to completion (sc_stop or no more events), or for `duration`; closes the VCD.
+  void run();
+  void run(const sc_core::sc_time& duration);
+  double wall_seconds() const;  // since construction (elaboration included)
+  std::string vcd_path() const { return vcd_path_; }
+
+ private:
+  std::string who_;
+  std::unique_ptr<VcdTrace> vcd_;
+  std::string vcd_path_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+}  // namespace vrw::sc
