@@ -1,0 +1,94 @@
+#include "models/virim/rtl_models/address_generator.h"
+
+#include "rtl_models/common/params.h"
+
+namespace vrw::rtl::virim {
+
+void AddressConfig::validate(const std::string& who) const {
+  check_range(who, "image width", width, 1, 4096);
+  check_range(who, "rows", rows, 3, 4098);
+  check_range(who, "slices", slices, 1, 8192);
+  check_range(who, "position fraction bits", pos_frac_bits, 8, 24);
+  check_range(who, "weight fraction bits", weight_frac_bits, 1, pos_frac_bits - 1);
+  for (int a = 0; a < 3; ++a) check_range(who, "volume dimension", dims[a], 1, 1 << 14);
+}
+
+AddressGenerator::AddressGenerator(sc_core::sc_module_name name) : ClockedBlock(name) {
+  on_clock(&AddressGenerator::tick);
+}
+
+void AddressGenerator::configure(const AddressConfig& c) {
+  c.validate(name());
+  c_ = c;
+  rays_.resize(size_t(c.width + 2) * size_t(c.rows));
+}
+
+Location AddressGenerator::split(const int64_t P[3], const AddressConfig& c) {
+  const int F = c.pos_frac_bits, b = c.weight_frac_bits;
+  const int64_t half = int64_t(1) << (F - b - 1), fmask = (int64_t(1) << F) - 1;
+  Location l;
+  int32_t base[3];
+  for (int a = 0; a < 3; ++a) {
+    const int64_t R = P[a] + half;
+    base[a] = int32_t(R >> F);
+    l.waddr = (l.waddr << b) | uint32_t((R & fmask) >> (F - b));
+  }
+  l.i = base[0], l.j = base[1], l.k = base[2];
+  if (c.centres)
+    for (int a = 0; a < 3; ++a)
+      if (P[a] < 0 || P[a] > (int64_t(c.dims[a] - 1) << F)) l.zero = true;
+  return l;
+}
+
+void AddressGenerator::tick() {
+  if (rst.read()) {
+    running_ = false;
+    q_.clear();
+  } else {
+    ++st_.cycles;
+    if (out_valid.read() && out_ready.read()) q_.pop();
+    if (start.read() && !running_) {
+      // Load the position registers from the ray memory.
+      pos_.resize(rays_.size() * 3);
+      for (size_t r = 0; r < rays_.size(); ++r)
+        for (int a = 0; a < 3; ++a) pos_[r * 3 + size_t(a)] = rays_[r].p0[a];
+      running_ = true;
+      u_ = -1, r_ = 0, k_ = -1;
+    } else if (running_) {
+      if (q_.full()) {
+        ++st_.output_stall_cycles;
+      } else {
+        const size_t ray = size_t(r_) * size_t(c_.width + 2) + size_t(u_ + 1);
+        int64_t* P = &pos_[ray * 3];
+        q_.push(split(P, c_));
+        ++st_.locations;
+        for (int a = 0; a < 3; ++a) P[a] += rays_[ray].dp[a];  // fixed-point step to slice k+1
+        if (++u_ > c_.width) {
+          u_ = -1;
+          if (++r_ == c_.rows) {
+            r_ = 0;
+            if (++k_ > c_.slices) running_ = false;
+          }
+        }
+      }
+    } else {
+      ++st_.idle_cycles;
+    }
+  }
+  out_valid.write(!q_.empty());
+  if (!q_.empty()) out_data.write(q_.front());
+  cur_u.write(u_), cur_v.write(r_), cur_k.write(k_);
+}
+
+void AddressGenerator::trace(vrw::sc::VcdTrace& tf) const {
+  const std::string n = name();
+  tf.trace(start, n + ".start");
+  tf.trace(out_valid, n + ".out_valid");
+  tf.trace(out_ready, n + ".out_ready");
+  tf.trace(out_data, n + ".out_data");
+  tf.trace(cur_u, n + ".u");
+  tf.trace(cur_v, n + ".row");
+  tf.trace(cur_k, n + ".k");
+}
+
+}  // namespace vrw::rtl::virim

@@ -1,0 +1,71 @@
+#include "models/virim/rtl_models/bus.h"
+
+#include "rtl_models/common/params.h"
+
+namespace vrw::rtl::virim {
+
+void BusParams::validate(const std::string& who) const { check_range(who, "DSPs", dsps, 1, 256); }
+
+Bus::Bus(sc_core::sc_module_name name, const BusParams& p)
+    : ClockedBlock(name), out_valid("out_valid"), out_ready("out_ready"), p_(p) {
+  p_.validate(this->name());
+  out_valid.init(size_t(p.dsps));
+  out_ready.init(size_t(p.dsps));
+  on_clock(&Bus::tick);
+}
+
+void Bus::configure(int width, int planes) {
+  check_range(name(), "width", width, 1, 4096);
+  check_range(name(), "planes", planes, 1, 4096);
+  W_ = width, P_ = planes, u_ = pl_ = 0;
+}
+
+void Bus::tick() {
+  if (rst.read()) {
+    q_.clear();
+  } else {
+    ++st_.cycles;
+    if (!q_.empty()) {
+      const int d = q_.front().dsp;
+      if (out_valid[size_t(d)].read() && out_ready[size_t(d)].read()) {
+        q_.pop();
+        ++st_.transfers;
+        st_.bytes += kWordBytes;
+      } else if (out_valid[size_t(d)].read()) {
+        ++st_.full_stall_cycles;
+      }
+    } else {
+      ++st_.idle_cycles;
+    }
+    if (in_valid.read() && in_ready.read()) {
+      Slot s{in_data.read(), pl_ % p_.dsps};
+      if (++u_ == W_) {
+        u_ = 0;
+        if (++pl_ == P_) pl_ = 0;
+      }
+      ++accepted_;
+      if (!(drop_every_ && accepted_ % drop_every_ == 0)) q_.push(s);
+    }
+  }
+  const int d = q_.empty() ? -1 : q_.front().dsp;
+  for (int i = 0; i < p_.dsps; ++i) out_valid[size_t(i)].write(i == d);
+  if (d >= 0) out_data.write(q_.front().w);
+  target.write(d);
+  in_ready.write(!q_.full());
+}
+
+BusStats Bus::stats() const {
+  BusStats s = st_;
+  s.utilisation = s.cycles ? double(s.transfers) / double(s.cycles) : 0.0;
+  return s;
+}
+
+void Bus::trace(vrw::sc::VcdTrace& tf) const {
+  const std::string n = name();
+  tf.trace(in_valid, n + ".in_valid");
+  tf.trace(in_ready, n + ".in_ready");
+  tf.trace(out_data, n + ".data");
+  tf.trace(target, n + ".target");
+}
+
+}  // namespace vrw::rtl::virim

@@ -1,0 +1,121 @@
+#include "models/virim/rtl_models/dsp_array.h"
+
+#include "rtl_models/common/params.h"
+
+namespace vrw::rtl::virim {
+
+void DspArrayParams::validate(const std::string& who) const {
+  check_range(who, "DSPs", dsps, 1, 256);
+  check_range(who, "cycles per element", cycles_per_element, 1u, 10000u);
+  check_range(who, "light pass cycles per column", light_pass_cycles, 0u, 10000u);
+}
+
+DspArray::DspArray(sc_core::sc_module_name name, const DspArrayParams& p)
+    : ClockedBlock(name), in_valid("in_valid"), in_data("in_data"), in_ready("in_ready"), p_(p) {
+  p_.validate(this->name());
+  in_valid.init(size_t(p.dsps));
+  in_data.init(size_t(p.dsps));
+  in_ready.init(size_t(p.dsps));
+  dsp_.resize(size_t(p.dsps));
+  on_clock(&DspArray::tick);
+}
+
+void DspArray::configure(int width, int slices, int planes) {
+  check_range(name(), "width", width, 1, 4096);
+  check_range(name(), "slices", slices, 1, 8192);
+  check_range(name(), "planes", planes, 1, 4096);
+  prog_.validate(name(), slices);
+  W_ = width, K_ = slices, P_ = planes;
+  run_ = std::make_unique<HeidelbergProgram>(prog_, W_, K_);
+  pixels_.assign(size_t(P_) * size_t(W_) * 4, 0);
+  const int64_t one = int64_t(1) << prog_.accum_bits;
+  for (int i = 0; i < p_.dsps; ++i) {
+    Dsp& d = dsp_[size_t(i)];
+    d = Dsp{};
+    for (int pl = i; pl < P_; pl += p_.dsps) d.planes.push_back(pl);
+    d.state.resize(d.planes.size());
+    for (auto& s : d.state) s.reset(W_, one);
+    d.finished = d.planes.empty();
+    d.st.planes = int(d.planes.size());
+  }
+  running_ = true;
+  cycle_ = 0;
+}
+
+void DspArray::receive(Dsp& d, const BusWord& w) {
+  PlaneState& s = d.state[size_t(d.pi)];
+  const int slot3 = (d.k + 1) % 3, slot2 = (d.k + 1) % 2;
+  s.rho[size_t(slot3)][size_t(d.u)] = w.rho;
+  s.gx[size_t(slot2)][size_t(d.u)] = w.gx;
+  s.gy[size_t(slot2)][size_t(d.u)] = w.gy;
+  ++d.st.elements;
+  d.busy_until = cycle_ + p_.cycles_per_element;
+  if (++d.u < W_) return;
+  d.u = 0;
+  // Slice d.k of this plane is complete: shade slice d.k - 1.
+  const int k = d.k - 1;
+  if (k >= 0 && k < K_) {
+    if (run_->slice(s, k)) {
+      const uint64_t extra = uint64_t(p_.light_pass_cycles) * uint64_t(W_);
+      d.busy_until += extra;
+      d.st.light_pass_cycles += extra;
+    }
+    if (k == K_ - 1) {
+      run_->pixels(s, &pixels_[size_t(d.planes[size_t(d.pi)]) * size_t(W_) * 4]);
+      d.st.shaded += s.shaded;
+      d.st.early_terminated += s.early_terminated;
+    }
+  }
+  if (++d.pi == int(d.planes.size())) {
+    d.pi = 0;
+    if (++d.k > K_) d.finished = true;
+  }
+}
+
+void DspArray::tick() {
+  bool all = true;
+  if (!rst.read() && running_) {
+    ++cycle_;
+    for (int i = 0; i < p_.dsps; ++i) {
+      Dsp& d = dsp_[size_t(i)];
+      const bool took = in_valid[size_t(i)].read() && in_ready[size_t(i)].read();
+      if (took) receive(d, in_data[size_t(i)].read());
+      if (cycle_ < d.busy_until) ++d.st.busy_cycles;
+      else if (!d.finished) ++d.st.starved_cycles;
+      else ++d.st.idle_cycles;
+      all = all && d.finished && cycle_ + 1 >= d.busy_until;
+    }
+  } else {
+    all = false;
+  }
+  for (int i = 0; i < p_.dsps; ++i) {
+    const Dsp& d = dsp_[size_t(i)];
+    // Ready for the next edge: idle by then and expecting words.
+    in_ready[size_t(i)].write(running_ && !d.finished && cycle_ + 1 >= d.busy_until);
+  }
+  busy0.write(running_ && cycle_ < dsp_[0].busy_until);
+  if (all) running_ = false;
+  done.write(all || (done.read() && !running_));
+}
+
+DspArrayStats DspArray::stats() const {
+  DspArrayStats s;
+  s.cycles = cycle_;
+  for (const auto& d : dsp_) {
+    s.dsp.push_back(d.st);
+    s.elements += d.st.elements;
+    s.busy_cycles += d.st.busy_cycles;
+    s.idle_cycles += d.st.idle_cycles;
+    s.starved_cycles += d.st.starved_cycles;
+  }
+  s.busy_fraction = s.cycles && !dsp_.empty() ? double(s.busy_cycles) / double(s.cycles * dsp_.size()) : 0.0;
+  return s;
+}
+
+void DspArray::trace(vrw::sc::VcdTrace& tf) const {
+  const std::string n = name();
+  tf.trace(done, n + ".done");
+  tf.trace(busy0, n + ".dsp0.busy");
+}
+
+}  // namespace vrw::rtl::virim

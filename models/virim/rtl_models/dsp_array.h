@@ -1,0 +1,95 @@
+// VIRIM's ray-casting unit (Section 3.3): n DSPs (16), each reading its own FIFO
+// asynchronously, "within 15 clock cycles the DSPs compute the interaction of light and
+// material for each volume element", one or more scanlines per DSP, results in DSP-local
+// memory. The n DSPs are one clocked process over their states.
+//
+// Each DSP holds ready high while it is idle; at an edge where its FIFO's valid and its ready
+// are high it takes the word and is busy for cycles_per_element clocks. It knows from the frame
+// registers which words come next (slice k, its planes in order, columns 0..W-1), so the word
+// itself carries no address (a dropped word shifts everything after it). When the last word of
+// slice k+1 of a plane has arrived, it shades slice k of that plane (HeidelbergProgram); the
+// light-1 pass over the plane's columns that follows costs light_pass_cycles per column more
+// (open choice: the paper's 15 cycles are per element; moving the oblique light's buffer is a
+// second loop over the plane, one interpolation per column).
+#pragma once
+#include <systemc>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "models/virim/rtl_models/dsp_program.h"
+#include "models/virim/rtl_models/types.h"
+#include "rtl_models/common/clocked.h"
+#include "testbench/common/sc_support.h"
+
+namespace vrw::rtl::virim {
+
+// DSP timing constants shared by the pin-level DSPs and any timing model.
+namespace dsp {
+constexpr unsigned kCyclesPerElement = 15;  // Section 3.3
+constexpr unsigned kLightPassCyclesPerColumn = 2;
+}  // namespace dsp
+
+struct DspArrayParams {
+  int dsps = 16;
+  unsigned cycles_per_element = dsp::kCyclesPerElement;
+  unsigned light_pass_cycles = dsp::kLightPassCyclesPerColumn;
+  void validate(const std::string& who) const;
+};
+
+struct DspStats {
+  uint64_t elements = 0, busy_cycles = 0, idle_cycles = 0, starved_cycles = 0, light_pass_cycles = 0;
+  long long shaded = 0, early_terminated = 0;
+  int planes = 0;
+};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(DspStats, elements, busy_cycles, idle_cycles, starved_cycles, light_pass_cycles,
+                                   shaded, early_terminated, planes)
+
+struct DspArrayStats {
+  uint64_t cycles = 0, elements = 0, busy_cycles = 0, idle_cycles = 0, starved_cycles = 0;
+  double busy_fraction = 0;
+  std::vector<DspStats> dsp;
+};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(DspArrayStats, cycles, elements, busy_cycles, idle_cycles, starved_cycles,
+                                   busy_fraction, dsp)
+
+class DspArray : public ClockedBlock {
+ public:
+  sc_core::sc_vector<sc_core::sc_in<bool>> in_valid;
+  sc_core::sc_vector<sc_core::sc_in<BusWord>> in_data;
+  sc_core::sc_vector<sc_core::sc_out<bool>> in_ready;
+  sc_core::sc_out<bool> done{"done"};
+  sc_core::sc_signal<bool> busy0{"busy0"};  // DSP 0 computing (traced)
+
+  DspArray(sc_core::sc_module_name name, const DspArrayParams& p);
+  // Host side: the program (tables) every DSP runs; the frame's width, slices and planes.
+  DspProgram& program() { return prog_; }
+  void configure(int width, int slices, int planes);
+  // DSP-local memory: plane p's W pixels (RGBA, accum_bits fraction).
+  const int64_t* plane_pixels(int p) const { return &pixels_[size_t(p) * size_t(W_) * 4]; }
+  DspArrayStats stats() const;
+  const DspArrayParams& params() const { return p_; }
+  void trace(vrw::sc::VcdTrace& tf) const;
+
+ private:
+  struct Dsp {
+    std::vector<int> planes;  // module planes this DSP owns, in order
+    std::vector<PlaneState> state;
+    int k = -1, pi = 0, u = 0;  // next word: slice k (from -1), plane index, column
+    uint64_t busy_until = 0;
+    bool finished = false;
+    DspStats st;
+  };
+  void tick();
+  void receive(Dsp& d, const BusWord& w);
+  DspArrayParams p_;
+  DspProgram prog_;
+  std::unique_ptr<HeidelbergProgram> run_;
+  int W_ = 1, K_ = 1, P_ = 1;
+  std::vector<Dsp> dsp_;
+  std::vector<int64_t> pixels_;
+  uint64_t cycle_ = 0;
+  bool running_ = false;
+};
+
+}  // namespace vrw::rtl::virim

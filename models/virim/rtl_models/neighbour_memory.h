@@ -1,0 +1,104 @@
+// VIRIM's eight-neighbour volume memory (Section 3.2): "data access rates of up to 640MBytes
+// per second (40MHz x 8 neighbors x 2Bytes/voxel) ... by accessing the 8 voxel neighbors
+// conflict free and by using the Fast Page Mode, alternate memory bank read-out, a 1-entry
+// cache for storing previously used data voxels, and a controller that returns 0 when the
+// address lies outside of the data cube."
+//
+// Eight banks: voxel (x, y, z) lives in bank (x&1) | (y&1)<<1 | (z&1)<<2 at word
+// (x>>1) + X*((y>>1) + Y*(z>>1)), X = ceil(nx/2), Y = ceil(ny/2). The eight neighbours of any
+// cell differ in the low bit of at least one axis from each other, so they are in eight
+// different banks: one access per bank per location, never a conflict.
+// DRAM timing per bank (Fast Page Mode): a word in the bank's open page (page_words words)
+// costs page_hit_cycles, another page page_miss_cycles (precharge + RAS + CAS). Alternate
+// bank read-out is folded into page_hit_cycles = 1: each bank is two interleaved DRAM sets
+// read alternately, so a page-mode access completes every clock (the 640 MB/s peak).
+// Each bank keeps its last word (the 1-entry cache): the same word again costs no DRAM access.
+// Voxels outside [0,n) read 0 without a DRAM access. The location's cost is the slowest of its
+// eight banks (all eight are read in parallel), at least one clock.
+// Open choices, all parameters: page size, hit/miss cycles, DRAM words per bank (4 Mbit parts:
+// 256^3 x 16 bits in 8 banks = 2 Mi words each; 16 Mbit parts: 512x512x256 = 8 Mi words).
+#pragma once
+#include <systemc>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "models/virim/rtl_models/types.h"
+#include "rtl_models/common/clocked.h"
+#include "rtl_models/common/output_queue.h"
+#include "tlm/common/storage.h"
+#include "testbench/common/sc_support.h"
+
+namespace vrw::rtl::virim {
+
+// Cycle costs shared by the pin-level memory and any timing model of it.
+namespace dram {
+constexpr unsigned kPageHitCycles = 1;   // fast page mode with alternate bank read-out: one word per clock
+constexpr unsigned kPageMissCycles = 4;  // precharge + RAS-to-CAS of an ~80 ns part at 40 MHz (100 ns)
+constexpr unsigned kPageWords = 512;     // a 256K x 16 part: 512 columns per row
+constexpr size_t kWordsPerBank4Mbit = size_t(1) << 21;  // 256^3 / 8
+}  // namespace dram
+
+struct NeighbourMemoryParams {
+  unsigned page_words = dram::kPageWords;
+  unsigned page_hit_cycles = dram::kPageHitCycles, page_miss_cycles = dram::kPageMissCycles;
+  size_t words_per_bank = dram::kWordsPerBank4Mbit;
+  bool cache = true;  // the 1-entry cache (per bank: its last word)
+  void validate(const std::string& who) const;
+};
+
+struct NeighbourMemoryStats {
+  uint64_t cycles = 0, locations = 0, bank_reads = 0, page_hits = 0, page_misses = 0, cache_hits = 0,
+           outside_voxels = 0, stall_cycles = 0, busy_cycles = 0;
+  std::vector<uint64_t> bank_page_hits, bank_page_misses;
+  double locations_per_cycle = 0;
+};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NeighbourMemoryStats, cycles, locations, bank_reads, page_hits, page_misses,
+                                   cache_hits, outside_voxels, stall_cycles, busy_cycles, bank_page_hits,
+                                   bank_page_misses, locations_per_cycle)
+
+class NeighbourMemory : public ClockedBlock {
+ public:
+  sc_core::sc_in<bool> in_valid{"in_valid"};
+  sc_core::sc_out<bool> in_ready{"in_ready"};
+  sc_core::sc_in<Location> in_data{"in_data"};
+  sc_core::sc_out<bool> out_valid{"out_valid"};
+  sc_core::sc_in<bool> out_ready{"out_ready"};
+  sc_core::sc_out<Cell> out_data{"out_data"};
+  // Traced state of bank `trace_bank`: its open page, and a pulse per page hit / miss.
+  sc_core::sc_signal<int> bank_page{"bank_page"};
+  sc_core::sc_signal<bool> bank_hit{"bank_hit"}, bank_miss{"bank_miss"};
+
+  NeighbourMemory(sc_core::sc_module_name name, const NeighbourMemoryParams& p, int trace_bank = 0);
+  // Host side: the volume dims (checked against the DRAM size) and voxel access.
+  void set_dims(int nx, int ny, int nz);
+  void write_voxel(int x, int y, int z, uint16_t v);
+  uint16_t read_voxel(int x, int y, int z) const;
+  static int bank_of(int x, int y, int z) { return (x & 1) | ((y & 1) << 1) | ((z & 1) << 2); }
+  size_t word_of(int x, int y, int z) const {
+    return size_t(x >> 1) + size_t(hx_) * (size_t(y >> 1) + size_t(hy_) * size_t(z >> 1));
+  }
+  // The cost in clocks of reading cell l now (updates open pages, caches and counters).
+  unsigned access(const Location& l, Cell& out);
+  void new_frame();  // closes the pages and empties the caches
+  NeighbourMemoryStats stats() const;
+  const NeighbourMemoryParams& params() const { return p_; }
+  void trace(vrw::sc::VcdTrace& tf) const;
+
+ private:
+  void tick();
+  NeighbourMemoryParams p_;
+  int trace_bank_;
+  int nx_ = 0, ny_ = 0, nz_ = 0, hx_ = 0, hy_ = 0;
+  tlmc::BankedStorage<uint16_t> banks_;
+  std::vector<int64_t> open_row_, cached_word_;
+  bool pending_ = false;
+  uint64_t cycle_ = 0, done_cycle_ = 0;
+  Cell pending_cell_;
+  int traced_event_ = 0;  // 1 hit, 2 miss in the traced bank at the last access
+  OutputQueue<Cell, 2> q_;
+  NeighbourMemoryStats st_;
+};
+
+}  // namespace vrw::rtl::virim

@@ -1,0 +1,68 @@
+// A one-cycle pipeline stage of the geometry unit with valid/ready on both sides: at each
+// rising edge it takes one input (when in_valid and its registered in_ready were high), runs
+// the block's function and queues the result in a two-entry output register (OutputQueue), so
+// it streams one item per clock behind a registered ready (docs/model-pattern.md). The density
+// LUT, weight memory and interpolator are stages; the Sobel is one that may emit nothing.
+#pragma once
+#include <systemc>
+#include <string>
+
+#include "rtl_models/common/clocked.h"
+#include "rtl_models/common/output_queue.h"
+#include "testbench/common/sc_support.h"
+
+namespace vrw::rtl::virim {
+
+struct StageStats {
+  uint64_t cycles = 0, items_in = 0, items_out = 0, output_stall_cycles = 0;
+};
+
+template <typename In, typename Out>
+class PipeStage : public ClockedBlock {
+ public:
+  sc_core::sc_in<bool> in_valid{"in_valid"};
+  sc_core::sc_out<bool> in_ready{"in_ready"};
+  sc_core::sc_in<In> in_data{"in_data"};
+  sc_core::sc_out<bool> out_valid{"out_valid"};
+  sc_core::sc_in<bool> out_ready{"out_ready"};
+  sc_core::sc_out<Out> out_data{"out_data"};
+
+  const StageStats& stage_stats() const { return st_; }
+  void trace_ports(vrw::sc::VcdTrace& tf, const std::string& n) const {
+    tf.trace(in_valid, n + ".in_valid");
+    tf.trace(in_ready, n + ".in_ready");
+    tf.trace(out_valid, n + ".out_valid");
+    tf.trace(out_ready, n + ".out_ready");
+    tf.trace(out_data, n + ".out_data");
+  }
+
+ protected:
+  explicit PipeStage(sc_core::sc_module_name name) : ClockedBlock(name) { on_clock(&PipeStage::tick); }
+  // The block's function: returns false when the input produces no output.
+  virtual bool process(const In& in, Out& out) = 0;
+  virtual void reset_state() {}
+
+ private:
+  void tick() {
+    if (rst.read()) {
+      q_.clear();
+      reset_state();
+    } else {
+      ++st_.cycles;
+      if (out_valid.read() && out_ready.read()) q_.pop();
+      else if (!q_.empty()) ++st_.output_stall_cycles;
+      if (in_valid.read() && in_ready.read()) {
+        ++st_.items_in;
+        Out o{};
+        if (process(in_data.read(), o)) q_.push(o), ++st_.items_out;
+      }
+    }
+    out_valid.write(!q_.empty());
+    if (!q_.empty()) out_data.write(q_.front());
+    in_ready.write(!q_.full());
+  }
+  OutputQueue<Out, 2> q_;
+  StageStats st_;
+};
+
+}  // namespace vrw::rtl::virim

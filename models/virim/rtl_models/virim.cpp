@@ -1,0 +1,187 @@
+#include "models/virim/rtl_models/virim.h"
+
+#include "rtl_models/common/params.h"
+
+namespace vrw::rtl::virim {
+
+void VirimParams::validate(const std::string& who) const {
+  check_range(who, "clock MHz", clock_mhz, 0.001, 1e4);
+  check_range(who, "FIFO depth", fifo_depth, 1u, 1u << 20);
+  check_range(who, "DSPs", dsp.dsps, 1, 256);
+  check_range(who, "traced DSP", trace_dsp, 0, dsp.dsps - 1);
+  check_range(who, "voxel bits", voxel_bits, 4, 16);
+  check_range(who, "weight fraction bits", weight_frac_bits, 1, 8);
+}
+
+nlohmann::json VirimParams::to_json() const {
+  return {{"clock_mhz", clock_mhz},
+          {"page_words", memory.page_words},
+          {"page_hit_cycles", memory.page_hit_cycles},
+          {"page_miss_cycles", memory.page_miss_cycles},
+          {"dram_words_per_bank", memory.words_per_bank},
+          {"cache", memory.cache},
+          {"fifo_depth", fifo_depth},
+          {"dsps", dsp.dsps},
+          {"dsp_cycles_per_element", dsp.cycles_per_element},
+          {"dsp_light_pass_cycles_per_column", dsp.light_pass_cycles},
+          {"host_link_mbytes_per_s", master.link_mbytes_per_s},
+          {"inject_bus_drop", inject_bus_drop},
+          {"inject_weight_fault", inject_weight_fault}};
+}
+
+Virim::Virim(sc_core::sc_module_name name, const VirimParams& p)
+    : sc_module(name),
+      p_(p),
+      clk_("clk", sc_core::sc_time(1e6 / p.clock_mhz, sc_core::SC_PS)),
+      bus_valid_("bus_valid"),
+      bus_ready_("bus_ready"),
+      dsp_valid_("dsp_valid"),
+      dsp_ready_("dsp_ready"),
+      dsp_data_("dsp_data") {
+  p_.validate(this->name());
+  p_.master.clock_mhz = p.clock_mhz;
+  ag_ = std::make_unique<AddressGenerator>("address_generator");
+  mem_ = std::make_unique<NeighbourMemory>("memory", p.memory, p.trace_bank);
+  lut_ = std::make_unique<DensityLut>("density_lut", p.voxel_bits);
+  wm_ = std::make_unique<WeightMemory>("weight_memory", p.weight_frac_bits);
+  ip_ = std::make_unique<Interpolator>("interpolator", p.weight_bits, p.density_bits);
+  sobel_ = std::make_unique<Sobel>("sobel", p.density_bits, p.grad_bits);
+  BusParams bp;
+  bp.dsps = p.dsp.dsps;
+  bus_ = std::make_unique<Bus>("bus", bp);
+  bus_->inject_drop(p.inject_bus_drop);
+  wm_->inject_wrong_address(p.inject_weight_fault);
+  dsps_ = std::make_unique<DspArray>("dsps", p.dsp);
+  master_ = std::make_unique<MasterCpu>("master_cpu", p_.master, *dsps_);
+
+  auto clock = [&](ClockedBlock& b) { b.clk(clk_), b.rst(rst_); };
+  clock(*ag_), clock(*mem_), clock(*lut_), clock(*wm_), clock(*ip_), clock(*sobel_), clock(*bus_), clock(*dsps_),
+      clock(*master_);
+  ag_->start(start_);
+  ag_mem_.bind_producer(ag_->out_valid, ag_->out_ready, ag_->out_data);
+  ag_mem_.bind_consumer(mem_->in_valid, mem_->in_ready, mem_->in_data);
+  mem_lut_.bind_producer(mem_->out_valid, mem_->out_ready, mem_->out_data);
+  mem_lut_.bind_consumer(lut_->in_valid, lut_->in_ready, lut_->in_data);
+  lut_wm_.bind_producer(lut_->out_valid, lut_->out_ready, lut_->out_data);
+  lut_wm_.bind_consumer(wm_->in_valid, wm_->in_ready, wm_->in_data);
+  wm_ip_.bind_producer(wm_->out_valid, wm_->out_ready, wm_->out_data);
+  wm_ip_.bind_consumer(ip_->in_valid, ip_->in_ready, ip_->in_data);
+  ip_sobel_.bind_producer(ip_->out_valid, ip_->out_ready, ip_->out_data);
+  ip_sobel_.bind_consumer(sobel_->in_valid, sobel_->in_ready, sobel_->in_data);
+  sobel_bus_.bind_producer(sobel_->out_valid, sobel_->out_ready, sobel_->out_data);
+  sobel_bus_.bind_consumer(bus_->in_valid, bus_->in_ready, bus_->in_data);
+  bus_->out_data(bus_data_);
+  const size_t n = size_t(p.dsp.dsps);
+  bus_valid_.init(n), bus_ready_.init(n), dsp_valid_.init(n), dsp_ready_.init(n), dsp_data_.init(n);
+  SyncFifoParams fp;
+  fp.depth = p.fifo_depth;
+  for (size_t d = 0; d < n; ++d) {
+    auto f = std::make_unique<SyncFifo<BusWord>>(("fifo_" + std::to_string(d)).c_str(), fp);
+    f->clk(clk_), f->rst(rst_);
+    bus_->out_valid[d](bus_valid_[d]);
+    bus_->out_ready[d](bus_ready_[d]);
+    f->in_valid(bus_valid_[d]), f->in_ready(bus_ready_[d]), f->in_data(bus_data_);
+    f->out_valid(dsp_valid_[d]), f->out_ready(dsp_ready_[d]), f->out_data(dsp_data_[d]);
+    dsps_->in_valid[d](dsp_valid_[d]), dsps_->in_ready[d](dsp_ready_[d]), dsps_->in_data[d](dsp_data_[d]);
+    fifos_.push_back(std::move(f));
+  }
+  dsps_->done(dsp_done_);
+  master_->dsp_done(dsp_done_);
+  master_->done(done_);
+
+  SC_METHOD(control);
+  sensitive << clk_.posedge_event();
+  dont_initialize();
+}
+
+Virim::~Virim() = default;
+
+void Virim::set_ray_shape(int width, int planes) {
+  check_range(name(), "ray table width", width, 1, 4096);
+  check_range(name(), "ray table planes", planes, 1, 4096);
+  frame_.width = width, frame_.planes = planes;
+  ag_->ray_memory().resize(ray_entries());
+}
+
+void Virim::request_start() {
+  // Decode the frame registers now, so a bad frame fails in the host's transaction.
+  const auto layout = make_register_layout(lut_bits_, slices_);
+  VirimFrame f;
+  layout.decode(regs_, f);
+  if (f.voxel_bits != p_.voxel_bits || f.weight_frac_bits != p_.weight_frac_bits || f.weight_bits != p_.weight_bits ||
+      f.dsp.density_bits != p_.density_bits || f.dsp.grad_bits != p_.grad_bits)
+    throw param_error(std::string(name()) + ": frame widths do not match the hardware's");
+  if (size_t(f.width + 2) * size_t(f.planes + 2) != ag_->ray_memory().size())
+    throw param_error(std::string(name()) + ": the ray memory holds " + std::to_string(ag_->ray_memory().size()) +
+                      " rays, the frame needs " + std::to_string(size_t(f.width + 2) * size_t(f.planes + 2)));
+  mem_->set_dims(f.dims[0], f.dims[1], f.dims[2]);
+  frame_ = f;
+  ag_->configure(f.address());
+  sobel_->configure(f.width, f.planes + 2);
+  bus_->configure(f.width, f.planes);
+  dsps_->program() = f.dsp;
+  dsps_->configure(f.width, f.slices, f.planes);
+  master_->configure(f.width, f.planes);
+  mem_->new_frame();
+  start_requested_ = true;
+  frame_done_ = false;
+}
+
+void Virim::control() {
+  ++cycle_;
+  start_.write(false);
+  if (start_requested_) {
+    start_requested_ = false;
+    running_ = true;
+    start_cycle_ = cycle_;
+    start_.write(true);
+  } else if (running_ && done_.read()) {
+    running_ = false;
+    frame_done_ = true;
+    frame_cycles_ = cycle_ - start_cycle_;
+    done_ev_.notify(sc_core::SC_ZERO_TIME);
+  }
+}
+
+std::vector<FifoStats> Virim::fifo_stats() const {
+  std::vector<FifoStats> v;
+  for (const auto& f : fifos_) {
+    const auto& s = f->stats();
+    v.push_back({s.pushes, s.pops, s.full_cycles, s.empty_cycles, s.max_occupancy});
+  }
+  return v;
+}
+
+nlohmann::json Virim::block_stats() const {
+  nlohmann::json j;
+  j["address_generator"] = ag_->stats();
+  j["memory"] = mem_->stats();
+  auto stage = [](const StageStats& s) {
+    return nlohmann::json{{"items_in", s.items_in}, {"items_out", s.items_out}, {"output_stall_cycles", s.output_stall_cycles}};
+  };
+  j["density_lut"] = stage(lut_->stage_stats());
+  j["weight_memory"] = stage(wm_->stage_stats());
+  j["interpolator"] = stage(ip_->stage_stats());
+  j["sobel"] = stage(sobel_->stage_stats());
+  j["bus"] = bus_->stats();
+  j["fifos"] = fifo_stats();
+  j["dsps"] = dsps_->stats();
+  j["master_cpu"] = master_->stats();
+  return j;
+}
+
+void Virim::trace(vrw::sc::VcdTrace& tf) const {
+  const std::string n = name();
+  tf.trace(clk_, n + ".clk");
+  tf.trace(start_, n + ".start");
+  tf.trace(done_, n + ".done");
+  ag_->trace(tf);
+  mem_->trace(tf);
+  ip_->trace(tf);
+  sobel_->trace(tf);
+  bus_->trace(tf);
+  fifos_[size_t(p_.trace_dsp)]->trace(tf);
+  dsps_->trace(tf);
+}
+
+}  // namespace vrw::rtl::virim

@@ -1,0 +1,116 @@
+// One VIRIM module at pin level: the geometry unit (address generator, eight-neighbour DRAM,
+// density LUT, weight memory, interpolator, Sobel), the 240 MB/s bus, one FIFO per DSP, the
+// DSP ray-casting unit and the local master CPU, on one clock (40 MHz). The host side
+// (tlm/host_interface.h drives it) loads the memories and LUTs, writes the frame registers,
+// starts a frame and reads the frame buffer back; everything is reloadable between frames.
+//
+//   address generator -> memory -> density LUT -> weight memory -> interpolator -> Sobel
+//     -> bus -> FIFO[d] -> DSP d -> (DSP-local memory) -> master CPU -> host
+#pragma once
+#include <systemc>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "models/virim/rtl_models/address_generator.h"
+#include "models/virim/rtl_models/bus.h"
+#include "models/virim/rtl_models/density_lut.h"
+#include "models/virim/rtl_models/dsp_array.h"
+#include "models/virim/rtl_models/interpolator.h"
+#include "models/virim/rtl_models/master_cpu.h"
+#include "models/virim/rtl_models/neighbour_memory.h"
+#include "models/virim/rtl_models/registers.h"
+#include "models/virim/rtl_models/sobel.h"
+#include "models/virim/rtl_models/weight_memory.h"
+#include "rtl_models/common/handshake.h"
+#include "rtl_models/common/sync_fifo.h"
+
+namespace vrw::rtl::virim {
+
+struct VirimParams {
+  double clock_mhz = 40;
+  NeighbourMemoryParams memory;
+  unsigned fifo_depth = 64;  // open choice: words per DSP FIFO
+  DspArrayParams dsp;
+  MasterCpuParams master;
+  int voxel_bits = 16, weight_frac_bits = 6, weight_bits = 16, density_bits = 16, grad_bits = 16;
+  int trace_bank = 0, trace_dsp = 0;
+  uint64_t inject_bus_drop = 0;      // fault injection: the bus loses every n-th word (0: never)
+  uint64_t inject_weight_fault = 0;  // fault injection: every n-th location reads weight address a^1
+  void validate(const std::string& who) const;
+  nlohmann::json to_json() const;
+};
+
+struct FifoStats {
+  uint64_t pushes = 0, pops = 0, full_cycles = 0, empty_cycles = 0;
+  unsigned max_occupancy = 0;
+};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FifoStats, pushes, pops, full_cycles, empty_cycles, max_occupancy)
+
+class Virim : public sc_core::sc_module {
+ public:
+  SC_HAS_PROCESS(Virim);
+  Virim(sc_core::sc_module_name name, const VirimParams& p);
+  ~Virim() override;
+  const VirimParams& params() const { return p_; }
+
+  // Host side (the host interface calls these).
+  void set_shape(int lut_value_bits, int slices) { lut_bits_ = lut_value_bits, slices_ = slices; }
+  std::vector<uint32_t>& register_words() { return regs_; }
+  size_t register_word_count() const { return make_register_layout(lut_bits_, slices_).words(); }
+  NeighbourMemory& memory() { return *mem_; }
+  std::vector<uint16_t>& density_table() { return lut_->table(); }
+  tlmc::BankedStorage<uint16_t>& weight_memories() { return wm_->memories(); }
+  std::vector<RayRegisters>& ray_memory() { return ag_->ray_memory(); }
+  size_t ray_entries() const { return size_t(frame_.width + 2) * size_t(frame_.planes + 2); }
+  void set_ray_shape(int width, int planes);  // sizes the ray memory before the host loads it
+  const std::vector<int64_t>& frame_buffer() const { return master_->image(); }
+  void request_start();
+  bool busy() const { return running_ || start_requested_; }
+  bool frame_done() const { return frame_done_; }
+  uint64_t frame_cycles() const { return frame_cycles_; }
+  const sc_core::sc_event& done_event() const { return done_ev_; }
+  const VirimFrame& frame() const { return frame_; }
+  sc_core::sc_time period() const { return clk_.period(); }
+
+  nlohmann::json block_stats() const;
+  AddressGeneratorStats address_stats() const { return ag_->stats(); }
+  NeighbourMemoryStats memory_stats() const { return mem_->stats(); }
+  BusStats bus_stats() const { return bus_->stats(); }
+  DspArrayStats dsp_stats() const { return dsps_->stats(); }
+  std::vector<FifoStats> fifo_stats() const;
+  MasterCpuStats master_stats() const { return master_->stats(); }
+  void trace(vrw::sc::VcdTrace& tf) const;
+
+ private:
+  void control();
+  VirimParams p_;
+  sc_core::sc_clock clk_;
+  sc_core::sc_signal<bool> rst_{"rst"}, start_{"start"}, dsp_done_{"dsp_done"}, done_{"done"};
+  Handshake<Location> ag_mem_{"ag_mem"};
+  Handshake<Cell> mem_lut_{"mem_lut"}, lut_wm_{"lut_wm"};
+  Handshake<Weighted> wm_ip_{"wm_ip"};
+  Handshake<uint16_t> ip_sobel_{"ip_sobel"};
+  Handshake<BusWord> sobel_bus_{"sobel_bus"};
+  sc_core::sc_signal<BusWord> bus_data_{"bus_data"};
+  sc_core::sc_vector<sc_core::sc_signal<bool>> bus_valid_, bus_ready_, dsp_valid_, dsp_ready_;
+  sc_core::sc_vector<sc_core::sc_signal<BusWord>> dsp_data_;
+  std::unique_ptr<AddressGenerator> ag_;
+  std::unique_ptr<NeighbourMemory> mem_;
+  std::unique_ptr<DensityLut> lut_;
+  std::unique_ptr<WeightMemory> wm_;
+  std::unique_ptr<Interpolator> ip_;
+  std::unique_ptr<Sobel> sobel_;
+  std::unique_ptr<Bus> bus_;
+  std::vector<std::unique_ptr<SyncFifo<BusWord>>> fifos_;
+  std::unique_ptr<DspArray> dsps_;
+  std::unique_ptr<MasterCpu> master_;
+  std::vector<uint32_t> regs_;
+  int lut_bits_ = 12, slices_ = 1;
+  VirimFrame frame_;
+  bool start_requested_ = false, running_ = false, frame_done_ = false;
+  uint64_t cycle_ = 0, start_cycle_ = 0, frame_cycles_ = 0;
+  sc_core::sc_event done_ev_;
+};
+
+}  // namespace vrw::rtl::virim

@@ -1,0 +1,21 @@
+#include "models/virim/rtl_models/weight_memory.h"
+
+#include "rtl_models/common/params.h"
+
+namespace vrw::rtl::virim {
+
+WeightMemory::WeightMemory(sc_core::sc_module_name name, int b) : PipeStage(name) {
+  check_range(this->name(), "weight fraction bits", b, 1, 8);
+  mem_ = tlmc::BankedStorage<uint16_t>(this->name(), 8, size_t(1) << (3 * b));
+}
+
+bool WeightMemory::process(const Cell& in, Weighted& out) {
+  out.d = in.v;
+  out.zero = in.zero;
+  ++count_;
+  const uint32_t a = fault_every_ && count_ % fault_every_ == 0 ? in.waddr ^ 1u : in.waddr;
+  for (int n = 0; n < 8; ++n) out.w[size_t(n)] = mem_.read(size_t(n), a);
+  return true;
+}
+
+}  // namespace vrw::rtl::virim

@@ -1,0 +1,30 @@
+// VIRIM's weight memories (Section 3.2): eight memories of 256K x 16, one per neighbour V0..V7,
+// addressed by the three 6-bit fractional parts of the resample location; the host loads the
+// filter (tri-linear, a local sinc, ...). 2^(3b) entries each, b = weight_frac_bits.
+// The stage pairs the eight densities of a location with the eight weights at its address.
+#pragma once
+#include <cstdint>
+
+#include "models/virim/rtl_models/pipe_stage.h"
+#include "models/virim/rtl_models/types.h"
+#include "tlm/common/storage.h"
+
+namespace vrw::rtl::virim {
+
+class WeightMemory : public PipeStage<Cell, Weighted> {
+ public:
+  WeightMemory(sc_core::sc_module_name name, int weight_frac_bits = 6);
+  // Host side: memory n holds weight V_n of every address.
+  tlmc::BankedStorage<uint16_t>& memories() { return mem_; }
+  uint32_t entries() const { return uint32_t(mem_.words()); }
+  // Fault injection: every n-th location reads the weights of address a ^ 1 (0 = never).
+  void inject_wrong_address(uint64_t every) { fault_every_ = every; }
+  void trace(vrw::sc::VcdTrace& tf) const { trace_ports(tf, name()); }
+
+ private:
+  bool process(const Cell& in, Weighted& out) override;
+  tlmc::BankedStorage<uint16_t> mem_;
+  uint64_t fault_every_ = 0, count_ = 0;
+};
+
+}  // namespace vrw::rtl::virim

@@ -1,0 +1,54 @@
+// VIRIM benches: render a frame through `modules` pin-level VIRIM modules (each one geometry
+// unit and one ray-casting unit, the volume replicated in each, the frame split into bands of
+// planes), each driven by its host over TLM; check the image against the golden object-order
+// caster's bit-accurate path. One elaboration per process: call run_virim once per process.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "models/virim/rtl_models/virim.h"
+#include "models/virim/tlm/host_interface.h"
+#include "reference/object_order/object_order_params.h"
+#include "reference/volume.h"
+#include "testbench/common/model_run.h"
+
+namespace vrw::bench::virim {
+
+struct VirimOptions {
+  rtl::virim::VirimParams hw;
+  int modules = 1;
+  tlmc::virim::HostLinkParams host;
+  std::string vcd;  // without .vcd; module 0 is traced
+  bool check = false;
+  void validate() const;
+  nlohmann::json to_json() const;
+};
+
+// The model's parameters for the object-order params (bit-accurate widths must match the
+// hardware's: voxel, weight, density and gradient widths come from p.fixed).
+void apply_widths(rtl::virim::VirimParams& hw, const oo::ObjectOrderParams& p);
+// Throws param_error (one line) when the volume does not fit the DRAM.
+void check_volume_fits(const rtl::virim::NeighbourMemoryParams& m, const Volume& vol);
+
+// The golden's bit-accurate image as integers (RGBA, accum_bits fraction).
+std::vector<int64_t> golden_pixels(const Volume& vol, const oo::ObjectOrderParams& p);
+
+ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o);
+
+// Table 1 (Section 3.4). One rule for every row: view azimuth 30, elevation 20; one ray and
+// one slice per voxel spacing (image edge = ceil(volume diagonal), step 1 voxel); ramp TF;
+// Heidelberg shading with two lights; the default hardware (40 MHz, 16 DSPs x 15 cycles).
+struct Table1Row {
+  int modules;
+  const char* file;  // under the data directory
+  const char* dataset;
+  double paper_hz;
+};
+extern const Table1Row kTable1[3];
+oo::ObjectOrderParams table1_params(const Volume& vol);
+ModelRun run_table1_row(const Table1Row& row, const std::string& data_dir, VirimOptions base);
+
+// Why the frame takes as long as it does, from the run's stats (ModelRun::details["explain"]).
+nlohmann::json explain(const ModelRun& r);
+
+}  // namespace vrw::bench::virim
