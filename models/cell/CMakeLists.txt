@@ -1,0 +1,1 @@
+vrw_add_model(cell GOLDEN vrw_vfray)

@@ -1,0 +1,12 @@
+# The command line: render a small mesh through the Cell model and check it bit for bit
+# against the golden VF-Ray float path (exit 1 on a mismatch); bad parameters are one line, exit 2.
+vrw_add_cli_test(CellCli.RendersAndIsBitExact
+  COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 32x32 --azimuth 30 --elevation 20 --spes 2 --check -q
+          -o ${CMAKE_BINARY_DIR}/cell_cli_tetra.png)
+vrw_add_cli_test(CellCli.TooManySpesIsOneLine
+  COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --spes 7 --physical-spes 6 -q -o ${CMAKE_BINARY_DIR}/cell_cli_bad.png
+  PASS_REGEX "cell: SPEs 7 must be between 1 and 6")
+vrw_add_cli_test(CellCli.VcdIsWritten
+  COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 16x16 --spes 2 --vcd ${CMAKE_BINARY_DIR}/cell_cli.vcd
+          -o ${CMAKE_BINARY_DIR}/cell_cli_vcd.png
+  PASS_REGEX "cell_cli.vcd")

@@ -1,0 +1,103 @@
+// A Synergistic Processor Element: the SPU (an in-order dual-issue core whose time is what its
+// code executes, core.h), its 256 KB local store (local_store.h) and its MFC: the DMA command
+// queue (16 entries), mfc_get / mfc_put with the size and alignment rules, tag groups and tag
+// waits, and the mailboxes to the PPE ([HB] ch.3, ch.19). The SPE program is a function run in
+// the SPE's thread; it reaches main memory only through mfc_get / mfc_put, which go as TLM-2.0
+// transactions to the bus target (EIB + MIC, bus.h).
+#pragma once
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "models/cell/tlm/bus.h"
+#include "models/cell/tlm/core.h"
+#include "models/cell/tlm/local_store.h"
+#include "models/cell/tlm/params.h"
+#include "testbench/common/sc_support.h"
+
+namespace vrw::cellbe {
+
+struct SpeStats {
+  uint64_t busy_cycles = 0, dma_wait_cycles = 0, idle_cycles = 0, total_cycles = 0;
+  uint64_t dma_gets = 0, dma_puts = 0, dma_bytes = 0, dma_not_128_aligned = 0;
+  uint64_t queue_full_stalls = 0, tag_waits = 0;
+  int max_queue_depth = 0;
+  uint32_t ls_high_water = 0;
+  uint64_t rays = 0, cells = 0, hazards = 0, mailbox_reads = 0, mailbox_writes = 0;
+  CoreStats core;
+};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CoreStats, instructions, even, odd, dual_issued, dependency_stall_cycles, branches,
+                                   branch_misses, branch_miss_cycles)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SpeStats, busy_cycles, dma_wait_cycles, idle_cycles, total_cycles, dma_gets,
+                                   dma_puts, dma_bytes, dma_not_128_aligned, queue_full_stalls, tag_waits,
+                                   max_queue_depth, ls_high_water, rays, cells, hazards, mailbox_reads,
+                                   mailbox_writes, core)
+
+// SPE state for the waveform.
+enum SpeState : int { kIdle = 0, kComputing = 1, kTagWait = 2, kMailboxWait = 3, kDone = 4 };
+
+class Spe : public sc_core::sc_module {
+ public:
+  tlm_utils::simple_initiator_socket<Spe> socket{"mfc"};
+  sc_core::sc_fifo<uint32_t> in_mbox, out_mbox;  // PPE -> SPE (4 entries), SPE -> PPE (1 entry)
+  using Program = std::function<void(Spe&)>;
+
+  SC_HAS_PROCESS(Spe);
+  Spe(sc_core::sc_module_name name, int index, const CellParams& p);
+  int index() const { return index_; }
+  int stop() const { return kSpeStop[index_]; }
+  const CellParams& params() const { return p_; }
+  void set_program(Program prog) { program_ = std::move(prog); }
+  // Hazards: an error (default) or counted (fault-injection runs read the stale bytes).
+  void set_hazards_fatal(bool fatal) { hazards_fatal_ = fatal; }
+  const std::vector<Hazard>& hazards() const { return hazards_; }
+
+  // --- what the SPE program calls ---
+  Core& spu() { return spu_; }
+  LocalStore& ls() { return ls_; }
+  // mfc_get: main memory [ea, ea+size) -> local store lsa, tag group `tag`.
+  void mfc_get(uint32_t lsa, uint64_t ea, uint32_t size, int tag) { command(true, lsa, ea, size, tag); }
+  void mfc_put(uint32_t lsa, uint64_t ea, uint32_t size, int tag) { command(false, lsa, ea, size, tag); }
+  // mfc_write_tag_mask + mfc_read_tag_status_all: block until every command of the tags is done.
+  void tag_wait(uint32_t mask);
+  // A load from the local store (lqd: odd pipe, 6 cycles), checked against pending DMA; returns
+  // the bytes and sets *ready to the cycle the value is in a register.
+  const uint8_t* load(uint32_t lsa, uint32_t bytes, uint64_t addr_ready, uint64_t* ready);
+  uint8_t* store(uint32_t lsa, uint32_t bytes, uint64_t data_ready);
+  uint32_t read_mailbox();           // spu_read_in_mbox: blocks while empty
+  void write_mailbox(uint32_t v);    // spu_write_out_mbox: blocks while full
+  SpeStats stats() const;
+  void count_ray(uint64_t cells) { ++st_.rays, st_.cells += cells; }
+  void trace(sc::VcdTrace& vcd);
+  uint64_t done_cycle() const { return done_cycle_; }
+
+ private:
+  void run();
+  void sync();  // SystemC time catches up with the SPU's cycle
+  void command(bool get, uint32_t lsa, uint64_t ea, uint32_t size, int tag);
+  void hazard(const Hazard& h);
+  void set_state(int s);
+  int index_;
+  CellParams p_;
+  Core spu_;
+  LocalStore ls_;
+  Program program_;
+  bool hazards_fatal_ = true;
+  std::vector<Hazard> hazards_;
+  struct Cmd {
+    uint64_t complete;
+    int tag;
+  };
+  std::vector<Cmd> queue_;
+  SpeStats st_;
+  uint64_t start_cycle_ = 0, done_cycle_ = 0;
+  sc_core::sc_signal<int> state_sig_{"state"}, queue_sig_{"mfc_queue"};
+  int state_ = kIdle;
+};
+
+}  // namespace vrw::cellbe
