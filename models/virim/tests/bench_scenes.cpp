@@ -6,11 +6,9 @@
 #include "models/virim/testbench/bench.h"
 #include "reference/generators.h"
 #include "reference/volume_io.h"
-#include "tests/common/sc_test_kit.h"
 
 using namespace vrw;
 using namespace vrw::bench::virim;
-using vrw::test::ScTest;
 
 namespace {
 
@@ -42,7 +40,7 @@ VirimOptions checked(int modules = 1) {
 
 }  // namespace
 
-TEST_F(ScTest, MarschnerLobb16TrilinearHeidelbergBitExact) {
+TEST(VirimBench, MarschnerLobb16TrilinearHeidelbergBitExact) {
   const auto r = run_virim(make_marschner_lobb(16), view(20, 18, 30, 20), checked());
   expect_exact(r);
   EXPECT_TRUE(r.details["window"]["boxed"].get<bool>());
@@ -50,14 +48,14 @@ TEST_F(ScTest, MarschnerLobb16TrilinearHeidelbergBitExact) {
   EXPECT_EQ(r.blocks["dsps"]["elements"].get<long long>(), r.details["dsp_elements"].get<long long>());
 }
 
-TEST_F(ScTest, MarschnerLobb24SincPhongOffAxisBitExact) {
+TEST(VirimBench, MarschnerLobb24SincPhongOffAxisBitExact) {
   auto p = view(24, 20, -130, 55, 0.7);
   p.filter = oo::ResampleFilter::kSinc;
   p.shading = oo::ShadingModel::kPhong;
   expect_exact(run_virim(make_marschner_lobb(24), p, checked()));
 }
 
-TEST_F(ScTest, PerspectiveLightFromTheRightCentresCubeBitExact) {
+TEST(VirimBench, PerspectiveLightFromTheRightCentresCubeBitExact) {
   auto p = view(22, 22, 75, -30, 0.8);
   p.cube = oo::DataCube::kCentres;
   p.view.perspective = true;
@@ -66,7 +64,7 @@ TEST_F(ScTest, PerspectiveLightFromTheRightCentresCubeBitExact) {
   expect_exact(run_virim(make_marschner_lobb(20), p, checked()));
 }
 
-TEST_F(ScTest, NeghipRealDataThreeModulesSmallFifosBitExact) {
+TEST(VirimBench, NeghipRealDataThreeModulesSmallFifosBitExact) {
   const Volume vol = load_volume(std::string(VRW_DATA_DIR) + "/regular/neghip_64x64x64_uint8.nhdr");
   auto p = view(24, 24, 40, 25, 2.0);
   p.tf = TransferFunction::preset("ramp");
@@ -79,7 +77,7 @@ TEST_F(ScTest, NeghipRealDataThreeModulesSmallFifosBitExact) {
   EXPECT_GT(r.blocks["bus"]["full_stall_cycles"].get<long long>(), 0);
 }
 
-TEST_F(ScTest, VisibleOutsideUsesTheWholeGridBitExact) {
+TEST(VirimBench, VisibleOutsideUsesTheWholeGridBitExact) {
   // A density LUT that lifts 0 to 0.3 makes the outside of the data cube visible (kCells reads
   // dlut[0] there), so the host hands the hardware the whole grid instead of the box.
   auto p = view(16, 14, 20, 10, 1.0);
@@ -90,7 +88,7 @@ TEST_F(ScTest, VisibleOutsideUsesTheWholeGridBitExact) {
   EXPECT_FALSE(cells.details["window"]["boxed"].get<bool>());
 }
 
-TEST_F(ScTest, FaultInjectionAWrongWeightAddressChangesTheImage) {
+TEST(VirimBench, FaultInjectionAWrongWeightAddressChangesTheImage) {
   VirimOptions o = checked();
   o.hw.inject_weight_fault = 101;  // one location in 101 reads the weights of the neighbouring fraction
   const auto r = run_virim(make_marschner_lobb(16), view(20, 18, 30, 20), o);
@@ -99,7 +97,7 @@ TEST_F(ScTest, FaultInjectionAWrongWeightAddressChangesTheImage) {
   EXPECT_GT(r.golden->images[0].differing, 0);
 }
 
-TEST_F(ScTest, FaultInjectionALostBusWordStopsTheFrame) {
+TEST(VirimBench, FaultInjectionALostBusWordStopsTheFrame) {
   VirimOptions o = checked();
   o.hw.inject_bus_drop = 997;  // the bus loses one word in 997: a DSP waits for it forever
   try {

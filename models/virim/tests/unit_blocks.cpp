@@ -31,10 +31,11 @@ using vrw::test::StreamDriver;
 using vrw::test::StreamMonitor;
 
 namespace {
+class VirimBlocks : public ScTest {};
 sc_time period() { return sc_time(25, SC_NS); }
 }  // namespace
 
-TEST_F(ScTest, AddressSequenceMatchesGoldenResamplerPositions) {
+TEST_F(VirimBlocks, AddressSequenceMatchesGoldenResamplerPositions) {
   const Volume vol = make_marschner_lobb(16);
   oo::ObjectOrderParams p;
   p.view.width = 9, p.view.height = 7, p.view.azimuth = 30, p.view.elevation = 20;
@@ -88,7 +89,7 @@ TEST_F(ScTest, AddressSequenceMatchesGoldenResamplerPositions) {
   EXPECT_GT(ag.stats().output_stall_cycles, 0u);  // the back-pressure held it up
 }
 
-TEST_F(ScTest, EightNeighboursAreConflictFreeAndReadTheVolume) {
+TEST_F(VirimBlocks, EightNeighboursAreConflictFreeAndReadTheVolume) {
   // Every cell's eight neighbours sit in eight different banks.
   for (int k = -1; k < 9; ++k)
     for (int j = -1; j < 9; ++j)
@@ -135,7 +136,7 @@ TEST_F(ScTest, EightNeighboursAreConflictFreeAndReadTheVolume) {
     }
 }
 
-TEST_F(ScTest, FastPageModeTimingOnAHandMadeStream) {
+TEST_F(VirimBlocks, FastPageModeTimingOnAHandMadeStream) {
   sc_clock clk("clk", period());
   sc_signal<bool> rst("rst");
   NeighbourMemoryParams mp;
@@ -179,7 +180,7 @@ TEST_F(ScTest, FastPageModeTimingOnAHandMadeStream) {
   EXPECT_EQ(st.outside_voxels, 7u + 8u);
 }
 
-TEST_F(ScTest, WeightsSumToOneSoAConstantFieldIsReproduced) {
+TEST_F(VirimBlocks, WeightsSumToOneSoAConstantFieldIsReproduced) {
   sc_clock clk("clk", period());
   sc_signal<bool> rst("rst");
   WeightMemory wm("wm", 6);
@@ -223,7 +224,7 @@ TEST_F(ScTest, WeightsSumToOneSoAConstantFieldIsReproduced) {
   for (size_t t = 0; t < stream.size(); ++t) ASSERT_EQ(mon.received[t], stream[t].v[0]) << t;
 }
 
-TEST_F(ScTest, SobelMatchesTheGoldenOnItsLineBuffers) {
+TEST_F(VirimBlocks, SobelMatchesTheGoldenOnItsLineBuffers) {
   const int W = 7, R = 6, slices = 2;
   sc_clock clk("clk", period());
   sc_signal<bool> rst("rst");
@@ -258,7 +259,7 @@ TEST_F(ScTest, SobelMatchesTheGoldenOnItsLineBuffers) {
       }
 }
 
-TEST_F(ScTest, DspFifoFullEmptyAndBackPressure) {
+TEST_F(VirimBlocks, DspFifoFullEmptyAndBackPressure) {
   sc_clock clk("clk", period());
   sc_signal<bool> rst("rst");
   vrw::rtl::SyncFifoParams fp;
@@ -283,7 +284,7 @@ TEST_F(ScTest, DspFifoFullEmptyAndBackPressure) {
   EXPECT_GT(fifo.stats().empty_cycles, 5u);
 }
 
-TEST_F(ScTest, InvalidParametersAreRejectedWithOneLine) {
+TEST_F(VirimBlocks, InvalidParametersAreRejectedWithOneLine) {
   auto msg = [](auto fn) {
     try {
       fn();
