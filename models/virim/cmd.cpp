@@ -30,10 +30,10 @@ struct VirimCmd {
   double light_angle = 45;
   bool light_right = false, table1 = false, no_cache = false, no_box = false;
   int dsps = 16;
-  unsigned fifo = 64, cpe = 15, light_pass = 2, page_words = 512, hit = 1, miss = 4;
+  unsigned fifo = 512, cpe = 15, light_pass = 1, page_words = 512, hit = 1, miss = 4;
   size_t dram_words = size_t(1) << 21;
   double link_mbps = 40;
-  std::string data_dir;
+  std::string data_dir, layout = "brick";
   uint64_t drop = 0;
 };
 
@@ -70,6 +70,8 @@ VirimOptions options(const VirimCmd& s) {
   o.hw.memory.page_miss_cycles = s.miss;
   o.hw.memory.words_per_bank = s.dram_words;
   o.hw.memory.cache = !s.no_cache;
+  if (s.layout != "brick" && s.layout != "linear") throw param_error("--dram-layout must be brick or linear");
+  o.hw.memory.layout = s.layout == "brick" ? rtl::virim::DramLayout::kBrick : rtl::virim::DramLayout::kLinear;
   o.hw.master.link_mbytes_per_s = s.link_mbps;
   o.hw.inject_bus_drop = s.drop;
   o.vcd = s.out.vcd_stem();
@@ -80,7 +82,7 @@ VirimOptions options(const VirimCmd& s) {
 int run_table1(const VirimCmd& s) {
   std::string data = s.data_dir;
   if (data.empty()) data = std::getenv("VRW_DATA_DIR") ? std::getenv("VRW_DATA_DIR") : "../shared/data";
-  std::printf("VIRIM Table 1 from simulated time (view 30/20, image edge = volume diagonal, step 1 voxel, ramp TF)\n");
+  std::printf("VIRIM Table 1 from simulated time (view 45/0, image edge = volume diagonal, step 1 voxel, ramp TF)\n");
   std::printf("%-8s %-12s %-26s %12s %14s %9s %7s %7s %s\n", "modules", "dataset", "window (W x planes x K)",
               "elements", "frame cycles", "sim Hz", "paper", "diff", "bounded by");
   int bad = 0;
@@ -155,6 +157,8 @@ void register_virim(CLI::App& root, std::vector<Command>& cmds) {
   app->add_option("--dram-words", s->dram_words, "DRAM words per bank (2^21: 4 Mbit parts, 256^3; 2^23: 16 Mbit)")
       ->capture_default_str();
   app->add_flag("--no-cache", s->no_cache, "Disable the memory's 1-entry cache");
+  app->add_option("--dram-layout", s->layout, "DRAM pages: brick (8x8x8 words per page) or linear (x rows)")
+      ->capture_default_str();
   app->add_option("--clock", s->opt.hw.clock_mhz, "Module clock, MHz")->capture_default_str();
   app->add_option("--host-link", s->link_mbps, "Master CPU to host bandwidth, MB/s")->capture_default_str();
   app->add_option("--trace-bank", s->opt.hw.trace_bank, "Memory bank traced in the VCD")->capture_default_str();

@@ -27,7 +27,7 @@ namespace vrw::rtl::virim {
 // DSP timing constants shared by the pin-level DSPs and any timing model.
 namespace dsp {
 constexpr unsigned kCyclesPerElement = 15;  // Section 3.3
-constexpr unsigned kLightPassCyclesPerColumn = 2;
+constexpr unsigned kLightPassCyclesPerColumn = 1;  // one multiply-accumulate per column
 }  // namespace dsp
 
 struct DspArrayParams {

@@ -13,6 +13,23 @@ void NeighbourMemoryParams::validate(const std::string& who) const {
   check_range<size_t>(who, "DRAM words per bank", words_per_bank, 1, size_t(1) << 28);
 }
 
+namespace {
+void brick_bits(unsigned page_words, int& bx, int& by, int& bz) {
+  int p = 0;
+  while ((1u << p) < page_words) ++p;
+  bx = (p + 2) / 3, by = (p + 1) / 3, bz = p / 3;
+}
+size_t ceil_div(size_t a, size_t b) { return (a + b - 1) / b; }
+}  // namespace
+
+size_t NeighbourMemoryParams::words_needed(int nx, int ny, int nz) const {
+  const size_t hx = size_t(nx + 1) / 2, hy = size_t(ny + 1) / 2, hz = size_t(nz + 1) / 2;
+  if (layout == DramLayout::kLinear) return hx * hy * hz;
+  int bx, by, bz;
+  brick_bits(page_words, bx, by, bz);
+  return ceil_div(hx, size_t(1) << bx) * ceil_div(hy, size_t(1) << by) * ceil_div(hz, size_t(1) << bz) * page_words;
+}
+
 NeighbourMemory::NeighbourMemory(sc_core::sc_module_name name, const NeighbourMemoryParams& p, int trace_bank)
     : ClockedBlock(name), p_(p), trace_bank_(trace_bank) {
   p_.validate(this->name());
@@ -25,13 +42,16 @@ NeighbourMemory::NeighbourMemory(sc_core::sc_module_name name, const NeighbourMe
 }
 
 void NeighbourMemory::set_dims(int nx, int ny, int nz) {
-  const int hx = (nx + 1) / 2, hy = (ny + 1) / 2, hz = (nz + 1) / 2;
-  const size_t need = size_t(hx) * size_t(hy) * size_t(hz);
+  const int hx = (nx + 1) / 2, hy = (ny + 1) / 2;
+  const size_t need = p_.words_needed(nx, ny, nz);
   if (nx < 1 || ny < 1 || nz < 1 || need > p_.words_per_bank)
     throw param_error(std::string(name()) + ": volume " + std::to_string(nx) + "x" + std::to_string(ny) + "x" +
                       std::to_string(nz) + " needs " + std::to_string(need) + " words per bank, the DRAM holds " +
                       std::to_string(p_.words_per_bank));
   nx_ = nx, ny_ = ny, nz_ = nz, hx_ = hx, hy_ = hy;
+  brick_bits(p_.page_words, bx_, by_, bz_);
+  bricks_x_ = ceil_div(size_t(hx), size_t(1) << bx_);
+  bricks_y_ = ceil_div(size_t(hy), size_t(1) << by_);
 }
 
 void NeighbourMemory::write_voxel(int x, int y, int z, uint16_t v) { banks_.write(size_t(bank_of(x, y, z)), word_of(x, y, z), v); }

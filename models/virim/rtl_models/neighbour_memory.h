@@ -4,8 +4,13 @@
 // cache for storing previously used data voxels, and a controller that returns 0 when the
 // address lies outside of the data cube."
 //
-// Eight banks: voxel (x, y, z) lives in bank (x&1) | (y&1)<<1 | (z&1)<<2 at word
-// (x>>1) + X*((y>>1) + Y*(z>>1)), X = ceil(nx/2), Y = ceil(ny/2). The eight neighbours of any
+// Eight banks: voxel (x, y, z) lives in bank (x&1) | (y&1)<<1 | (z&1)<<2 at the bank word of
+// (x>>1, y>>1, z>>1). Open choice, a parameter: how those word coordinates map to DRAM rows.
+// kBrick (default): a DRAM page holds a brick of bank words (512 words = 8x8x8, i.e. 16^3
+// voxels of the volume over the eight banks), the row address is the brick, the column the
+// offset in it - the address wiring keeps page hits high along any ray direction. kLinear: x
+// fastest, a page is page_words consecutive words of an x row (many misses when the scanlines
+// cross z). The eight neighbours of any
 // cell differ in the low bit of at least one axis from each other, so they are in eight
 // different banks: one access per bank per location, never a conflict.
 // DRAM timing per bank (Fast Page Mode): a word in the bank's open page (page_words words)
@@ -40,12 +45,17 @@ constexpr unsigned kPageWords = 512;     // a 256K x 16 part: 512 columns per ro
 constexpr size_t kWordsPerBank4Mbit = size_t(1) << 21;  // 256^3 / 8
 }  // namespace dram
 
+enum class DramLayout : int { kBrick = 0, kLinear = 1 };
+
 struct NeighbourMemoryParams {
   unsigned page_words = dram::kPageWords;
+  DramLayout layout = DramLayout::kBrick;
   unsigned page_hit_cycles = dram::kPageHitCycles, page_miss_cycles = dram::kPageMissCycles;
   size_t words_per_bank = dram::kWordsPerBank4Mbit;
   bool cache = true;  // the 1-entry cache (per bank: its last word)
   void validate(const std::string& who) const;
+  // DRAM words per bank a volume needs (bricks are padded).
+  size_t words_needed(int nx, int ny, int nz) const;
 };
 
 struct NeighbourMemoryStats {
@@ -77,7 +87,12 @@ class NeighbourMemory : public ClockedBlock {
   uint16_t read_voxel(int x, int y, int z) const;
   static int bank_of(int x, int y, int z) { return (x & 1) | ((y & 1) << 1) | ((z & 1) << 2); }
   size_t word_of(int x, int y, int z) const {
-    return size_t(x >> 1) + size_t(hx_) * (size_t(y >> 1) + size_t(hy_) * size_t(z >> 1));
+    const size_t a = size_t(x >> 1), b = size_t(y >> 1), c = size_t(z >> 1);
+    if (p_.layout == DramLayout::kLinear) return a + size_t(hx_) * (b + size_t(hy_) * c);
+    const size_t page = (a >> bx_) + bricks_x_ * ((b >> by_) + bricks_y_ * (c >> bz_));
+    const size_t off = (a & ((size_t(1) << bx_) - 1)) | ((b & ((size_t(1) << by_) - 1)) << bx_) |
+                       ((c & ((size_t(1) << bz_) - 1)) << (bx_ + by_));
+    return page * p_.page_words + off;
   }
   // The cost in clocks of reading cell l now (updates open pages, caches and counters).
   unsigned access(const Location& l, Cell& out);
@@ -91,6 +106,8 @@ class NeighbourMemory : public ClockedBlock {
   NeighbourMemoryParams p_;
   int trace_bank_;
   int nx_ = 0, ny_ = 0, nz_ = 0, hx_ = 0, hy_ = 0;
+  int bx_ = 0, by_ = 0, bz_ = 0;  // brick edge bits per axis (page_words = 2^(bx+by+bz))
+  size_t bricks_x_ = 1, bricks_y_ = 1;
   tlmc::BankedStorage<uint16_t> banks_;
   std::vector<int64_t> open_row_, cached_word_;
   bool pending_ = false;

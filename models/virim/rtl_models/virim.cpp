@@ -16,6 +16,7 @@ void VirimParams::validate(const std::string& who) const {
 nlohmann::json VirimParams::to_json() const {
   return {{"clock_mhz", clock_mhz},
           {"page_words", memory.page_words},
+          {"dram_layout", memory.layout == DramLayout::kBrick ? "brick" : "linear"},
           {"page_hit_cycles", memory.page_hit_cycles},
           {"page_miss_cycles", memory.page_miss_cycles},
           {"dram_words_per_bank", memory.words_per_bank},

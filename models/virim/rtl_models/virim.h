@@ -30,7 +30,11 @@ namespace vrw::rtl::virim {
 struct VirimParams {
   double clock_mhz = 40;
   NeighbourMemoryParams memory;
-  unsigned fifo_depth = 64;  // open choice: words per DSP FIFO
+  // Open choice: words per DSP FIFO. The geometry unit streams a plane's row of a slice (W
+  // words) to one DSP before the next plane's; a FIFO shallower than a row makes the bus wait on
+  // that one DSP while the others starve. 512 holds a row of the largest resampled volume
+  // (512^3, Section 3.2).
+  unsigned fifo_depth = 512;
   DspArrayParams dsp;
   MasterCpuParams master;
   int voxel_bits = 16, weight_frac_bits = 6, weight_bits = 16, density_bits = 16, grad_bits = 16;

@@ -37,7 +37,7 @@ void apply_widths(rtl::virim::VirimParams& hw, const oo::ObjectOrderParams& p) {
 }
 
 void check_volume_fits(const rtl::virim::NeighbourMemoryParams& m, const Volume& vol) {
-  const size_t need = size_t((vol.dims[0] + 1) / 2) * size_t((vol.dims[1] + 1) / 2) * size_t((vol.dims[2] + 1) / 2);
+  const size_t need = m.words_needed(vol.dims[0], vol.dims[1], vol.dims[2]);
   if (need > m.words_per_bank)
     throw param_error("virim: volume " + std::to_string(vol.dims[0]) + "x" + std::to_string(vol.dims[1]) + "x" +
                       std::to_string(vol.dims[2]) + " does not fit the DRAM (" + std::to_string(need) +
@@ -159,7 +159,7 @@ oo::ObjectOrderParams table1_params(const Volume& vol) {
   const double diag = std::sqrt(double(vol.dims[0]) * vol.dims[0] + double(vol.dims[1]) * vol.dims[1] +
                                 double(vol.dims[2]) * vol.dims[2]);
   p.view.width = p.view.height = int(std::ceil(diag));
-  p.view.azimuth = 30, p.view.elevation = 20;
+  p.view.azimuth = 45, p.view.elevation = 0;
   p.step = 1;
   p.tf = TransferFunction::preset("ramp");
   p.bit_accurate = true;

@@ -35,7 +35,8 @@ std::vector<int64_t> golden_pixels(const Volume& vol, const oo::ObjectOrderParam
 
 ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o);
 
-// Table 1 (Section 3.4). One rule for every row: view azimuth 30, elevation 20; one ray and
+// Table 1 (Section 3.4). One rule for every row: a 45-degree rotation about one axis (azimuth
+// 45, elevation 0: the resampled box is about twice the data); one ray and
 // one slice per voxel spacing (image edge = ceil(volume diagonal), step 1 voxel); ramp TF;
 // Heidelberg shading with two lights; the default hardware (40 MHz, 16 DSPs x 15 cycles).
 struct Table1Row {

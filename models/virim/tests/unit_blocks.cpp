@@ -105,7 +105,7 @@ TEST_F(VirimBlocks, EightNeighboursAreConflictFreeAndReadTheVolume) {
   sc_clock clk("clk", period());
   sc_signal<bool> rst("rst");
   NeighbourMemoryParams mp;
-  mp.words_per_bank = 64;
+  mp.words_per_bank = 512;  // one 8x8x8-word brick
   NeighbourMemory mem("mem", mp);
   mem.set_dims(8, 8, 8);
   for (int z = 0; z < 8; ++z)
@@ -141,6 +141,7 @@ TEST_F(VirimBlocks, FastPageModeTimingOnAHandMadeStream) {
   sc_signal<bool> rst("rst");
   NeighbourMemoryParams mp;
   mp.page_words = 4, mp.page_hit_cycles = 1, mp.page_miss_cycles = 5, mp.words_per_bank = 64;
+  mp.layout = DramLayout::kLinear;  // the hand-made stream below is laid out for linear pages
   NeighbourMemory mem("mem", mp);
   mem.set_dims(8, 8, 8);  // X = Y = 4 words per bank row: word = (x>>1) + 4*((y>>1) + 4*(z>>1))
   auto L = [](int i, int j, int k) {
