@@ -9,10 +9,10 @@
 //    the data's own resolution. The view is along z; the time does not depend on the data
 //    (no ray terminates early: the volume is empty, so every point is composited).
 //  - Clock: the fast mode takes one point per clock plus one clock of ray setup per ray, so
-//    2.5 Hz needs 2.5 x (simulated fast-mode frame cycles) per second. The frame has 65,025
-//    rays (255 x 255: the pixel centres on the volume's faces miss it) of about 253 points on
-//    the global sample lattice, 16,516,114 cycles: 41.3 MHz, taken as 41 MHz (kDefaultClockMhz;
-//    the test checks the derivation).
+//    2.5 Hz needs 2.5 x (simulated fast-mode frame cycles) per second. The frame has 64,516
+//    rays (254 x 254: the pixel centres on the volume's faces miss it) of 255 points on the
+//    global sample lattice (16,451,580 points), 16,516,114 cycles: 41.3 MHz, taken as 41 MHz
+//    (kDefaultClockMhz; the test checks the derivation).
 // With that clock the 4- and 7-access columns are predictions, not fits: 4 accesses per point
 // at one access per clock give about 1/4 of the rate (0.62 Hz); the 7-access mode is bound by
 // REX's stencil unit, which evaluates Eq. 2 for one cell corner per clock, 8 clocks per point,
