@@ -24,9 +24,10 @@ using namespace vrw::bench::cell;
 struct CellCmd {
   std::string mesh, scalar, window, tf, opacity, color, size;
   double azimuth = 0, elevation = 0, zoom = 1, ert = 0.99, unit_length = 0;
-  int spes = 6, physical = 8, table_size = 128;
+  int spes = 6, physical = 8, table_size = 256;
   double core_mhz = 3200;
   int mbox_cycles = -1;
+  double ppe_ops = 0;
   bool ppe_only = false, table2 = false, table3 = false;
   ModelOutputOptions out;
 
@@ -66,6 +67,7 @@ struct CellCmd {
     o.machine.physical_spes = physical;
     o.machine.core_mhz = core_mhz;
     if (mbox_cycles >= 0) o.machine.sw.ppe_mbox_status_cycles = o.machine.sw.ppe_mbox_write_cycles = mbox_cycles;
+    if (ppe_ops > 0) o.machine.ppe.ops_per_instruction = ppe_ops;
     o.ppe_only = ppe_only;
     o.vcd = out.vcd_stem();
     o.validate();
@@ -135,6 +137,7 @@ void register_cell(CLI::App& root, std::vector<Command>& cmds) {
   app->add_option("--physical-spes", c->physical, "SPEs on the die (8)")->capture_default_str();
   app->add_option("--core-mhz", c->core_mhz, "Core clock in MHz")->capture_default_str();
   app->add_option("--mailbox-cycles", c->mbox_cycles, "PPE cycles per libspe2 mailbox system call (default 1500)");
+  app->add_option("--ppe-ops-per-instruction", c->ppe_ops, "PPE instructions per kernel operation (the baseline C++ code; calibrated 11)");
   app->add_flag("--ppe-only", c->ppe_only, "The PPE-only baseline (Table II divides by it)");
   app->add_flag("--table2", c->table2, "Table II: speed-ups for 1..6 SPEs over the PPE-only baseline, Blunt Fin and Oxygen Post");
   app->add_flag("--table3", c->table3, "Table III: seconds against image size for 6 SPEs, 256^2..1K^2, linear fit");

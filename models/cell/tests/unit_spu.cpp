@@ -73,10 +73,17 @@ TEST(CellSpu, SixtyFourBitProductIsAnEmulatedSequence) {
   const I4 r = o.imul64(a, b);
   EXPECT_EQ(r.v[0], -(int64_t(1) << 59));
   EXPECT_EQ(c.stats().instructions, 9u);  // 4 partial products + 5 to add them with carries
-  Core p(ppe_core());
+  CoreParams pp = ppe_core();
+  pp.ops_per_instruction = 1;
+  Core p(pp);
   Ops op(p);
   op.imul64(a, b);
   EXPECT_EQ(p.stats().instructions, 1u);  // mulld on the PPE
+  // The calibrated PPE baseline issues ops_per_instruction instructions per operation.
+  Core p11(ppe_core());
+  Ops o11(p11);
+  for (int i = 0; i < 10; ++i) o11.imul64(a, b);
+  EXPECT_EQ(p11.stats().instructions, uint64_t(10 * ppe_core().ops_per_instruction));
 }
 
 TEST(CellSpu, ValuesAreRoundedLikeTheGoldenFloatPath) {

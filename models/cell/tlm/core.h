@@ -49,6 +49,14 @@ class Core {
       paired_ = false;
     }
     if (t > cycle_ + 1) st_.dependency_stall_cycles += t - cycle_ - 1;
+    // Extra instructions of the same operation (ops_per_instruction > 1): issue slots only.
+    if (p_.ops_per_instruction > 1.0) {
+      extra_ += p_.ops_per_instruction - 1.0;
+      const uint64_t whole = uint64_t(extra_);
+      extra_ -= double(whole);
+      t += whole;
+      st_.instructions += whole;
+    }
     last_ = t;
     last_pipe_ = pipe;
     cycle_ = t;
@@ -86,6 +94,7 @@ class Core {
  private:
   CoreParams p_;
   uint64_t cycle_ = 0, last_ = 0;
+  double extra_ = 0;
   Pipe last_pipe_ = Pipe::kEven;
   bool paired_ = true;
   std::vector<uint8_t> predictor_;

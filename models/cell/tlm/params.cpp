@@ -58,6 +58,7 @@ void CoreParams::validate(const std::string& who) const {
   rtl::check_power_of_two(who, "L1 ways", l1_ways, 1, 64);
   rtl::check_power_of_two(who, "L2 ways", l2_ways, 1, 64);
   check_range(who, "L2 hit", l2_hit, 1, 1000);
+  check_range(who, "instructions per operation", ops_per_instruction, 1.0, 100.0);
 }
 
 CoreParams spu_core() { return CoreParams{}; }
@@ -78,6 +79,7 @@ CoreParams ppe_core() {
   c.branch_miss = 23;
   c.branch_predictor = true;
   c.mul64_native = true;
+  c.ops_per_instruction = 11.0;  // CALIBRATED: Table II, Blunt Fin, 1 SPE = 1.56 at 128^2 (README)
   return c;
 }
 

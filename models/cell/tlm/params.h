@@ -71,6 +71,12 @@ struct CoreParams {
   int dp_stall = 6;         // [HB] app. B: DP ops stall issue 6 cycles on the SPU
   int branch_miss = 18;     // [PAPER] IV ("around 20"), [HB] 3.1: 18-cycle mispredict, no predictor
   bool branch_predictor = false;  // SPU: static (not taken unless hinted); PPE: has a predictor
+  // Instructions the core issues per operation of the kernel as written on this layer. 1 on the
+  // SPU (the kernel is the SPE code). On the PPE the baseline is the original scalar C++ VF-Ray
+  // (classes, accessors, calls, no software pipelining: [PAPER] VI says the Cell code was
+  // vectorised and de-branched from it), which issues several instructions for each of these
+  // operations. CHOICE, CALIBRATED on one point: Blunt Fin, 1 SPE, Table II (see README).
+  double ops_per_instruction = 1.0;
   bool mul64_native = false;      // PPE: mulld; the SPU multiplies 16 x 16 bits and emulates 64-bit products
   // PPE only: cache hierarchy ([PAPER] III: 32 KB L1 D, 512 KB L2; [HB] ch.6 "Cache management").
   int l1_bytes = 32768, l2_bytes = 524288, line_bytes = 128, l1_ways = 4, l2_ways = 8;
