@@ -6,12 +6,12 @@
 #include <sstream>
 
 #include "app/hybrid_bits.h"
+#include "app/options.h"
 #include "app/registry.h"
 #include "reference/error.h"
 #include "reference/hybrid/hybrid.h"
 #include "reference/image.h"
 #include "reference/image_order.h"
-#include "app/options.h"
 
 namespace vrw::cli {
 
@@ -19,11 +19,21 @@ void apply_hybrid_bits(HybridFixedConfig& c, const std::string& spec) {
   apply_named_bits(
       spec,
       [&](const std::string& n) -> int* {
-        return n == "voxel" ? &c.voxel_bits : n == "pos" ? &c.pos_frac_bits : n == "weight" ? &c.weight_bits
-             : n == "grad" ? &c.grad_bits : n == "lut_value" ? &c.lut_value_bits : n == "lut_grad" ? &c.lut_grad_bits
-             : n == "depth" ? &c.depth_frac_bits : n == "tau" ? &c.tau_bits : n == "color" ? &c.color_bits
-             : n == "ks" ? &c.ks_bits : n == "normal" ? &c.normal_bits : n == "accum" ? &c.accum_bits
-             : n == "warp" ? &c.warp_frac_bits : n == "warp_weight" ? &c.warp_weight_bits : nullptr;
+        return n == "voxel"         ? &c.voxel_bits
+               : n == "pos"         ? &c.pos_frac_bits
+               : n == "weight"      ? &c.weight_bits
+               : n == "grad"        ? &c.grad_bits
+               : n == "lut_value"   ? &c.lut_value_bits
+               : n == "lut_grad"    ? &c.lut_grad_bits
+               : n == "depth"       ? &c.depth_frac_bits
+               : n == "tau"         ? &c.tau_bits
+               : n == "color"       ? &c.color_bits
+               : n == "ks"          ? &c.ks_bits
+               : n == "normal"      ? &c.normal_bits
+               : n == "accum"       ? &c.accum_bits
+               : n == "warp"        ? &c.warp_frac_bits
+               : n == "warp_weight" ? &c.warp_weight_bits
+                                    : nullptr;
       },
       "hybrid width");
   if (spec.find("grad=") == std::string::npos) c.grad_bits = std::min(c.grad_bits, c.voxel_bits + 2);
@@ -66,20 +76,20 @@ struct HybridCmd {
     check_writable(stats_path);
     if (!exr.empty()) check_writable(exr);
     const HybridResult res = render_hybrid(vol, p);
-    nlohmann::json j = {{"caster", "hybrid"},
-                        {"volume", {{"name", vol.name}, {"dims", vol.dims}, {"spacing", vol.spacing},
-                                    {"checksum", vol.checksum()}}},
-                        {"params", p.to_json()},
-                        {"stats", res.stats.to_json()},
-                        {"image", out},
-                        {"base_image", base_path}};
+    nlohmann::json j = {
+        {"caster", "hybrid"},
+        {"volume", {{"name", vol.name}, {"dims", vol.dims}, {"spacing", vol.spacing}, {"checksum", vol.checksum()}}},
+        {"params", p.to_json()},
+        {"stats", res.stats.to_json()},
+        {"image", out},
+        {"base_image", base_path}};
     if (vs_float && p.render.bit_accurate) {
       HybridParams pf = p;
       pf.render.bit_accurate = false;
       const HybridResult f = render_hybrid(vol, pf);
       const CompareResult c = compare_images(res.image, f.image), cb = compare_images(res.base, f.base);
-      j["vs_float"] = {{"psnr_db", finite_or(c.psnr)}, {"max_error", c.max_error},
-                       {"base_psnr_db", finite_or(cb.psnr)}};
+      j["vs_float"] = {
+          {"psnr_db", finite_or(c.psnr)}, {"max_error", c.max_error}, {"base_psnr_db", finite_or(cb.psnr)}};
     }
     if (vs_image_order) {
       const Image io = render_image_order(vol, hybrid_equivalent_image_order(vol, p), nullptr);
@@ -92,13 +102,15 @@ struct HybridCmd {
     write_text_file(stats_path, j.dump(2) + "\n");
     if (!quiet) {
       const HybridStats& s = res.stats;
-      std::printf("hybrid %s: base plane %dx%d (major axis %s), %d samples/ray, %lld samples in %.3f s (%.1f Msamples/s)\n",
-                  p.render.bit_accurate ? "bit-accurate" : "float", s.base_width, s.base_height,
-                  j["stats"]["major_axis"].get<std::string>().c_str(), s.samples_per_ray, s.render.samples,
-                  s.render.seconds, s.render.samples_per_second() / 1e6);
-      std::printf("CFB: %lld beams, %lld voxels fetched of %lld; RPC: %d leaves, %d VCUs, %d levels\n",
-                  s.beams_fetched, s.voxels_fetched, s.volume_voxels, s.rpc_leaves, s.rpc_vcus, s.rpc_levels);
-      if (j.contains("vs_float")) std::printf("bit-accurate vs float: PSNR %.2f dB\n", j["vs_float"]["psnr_db"].get<double>());
+      std::printf(
+          "hybrid %s: base plane %dx%d (major axis %s), %d samples/ray, %lld samples in %.3f s (%.1f Msamples/s)\n",
+          p.render.bit_accurate ? "bit-accurate" : "float", s.base_width, s.base_height,
+          j["stats"]["major_axis"].get<std::string>().c_str(), s.samples_per_ray, s.render.samples, s.render.seconds,
+          s.render.samples_per_second() / 1e6);
+      std::printf("CFB: %lld beams, %lld voxels fetched of %lld; RPC: %d leaves, %d VCUs, %d levels\n", s.beams_fetched,
+                  s.voxels_fetched, s.volume_voxels, s.rpc_leaves, s.rpc_vcus, s.rpc_levels);
+      if (j.contains("vs_float"))
+        std::printf("bit-accurate vs float: PSNR %.2f dB\n", j["vs_float"]["psnr_db"].get<double>());
       if (j.contains("vs_image_order"))
         std::printf("vs image-order caster: PSNR %.2f dB\n", j["vs_image_order"]["psnr_db"].get<double>());
       std::printf("wrote %s, %s and %s\n", out.c_str(), base_path.c_str(), stats_path.c_str());

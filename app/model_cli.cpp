@@ -13,7 +13,8 @@ namespace vrw::cli {
 void ModelOutputOptions::add(CLI::App& app, const std::string& default_out, const std::string& golden,
                              const std::string& gtkw) {
   out = default_out;
-  app.add_option("-o,--output", out, "Final image (.png 8-bit, .exr float); other images beside it as <stem>_<role>.png")
+  app.add_option("-o,--output", out,
+                 "Final image (.png 8-bit, .exr float); other images beside it as <stem>_<role>.png")
       ->capture_default_str();
   app.add_option("--stats", stats, "Stats JSON (default: <output stem>.json)");
   app.add_option("--vcd", vcd, "Write a VCD waveform to this file (open it with " + gtkw + ")");
@@ -33,7 +34,8 @@ std::string ModelOutputOptions::image_path(const std::string& role) const {
 std::string ModelOutputOptions::vcd_stem() const { return vcd.empty() ? "" : path_stem(vcd); }
 
 void ModelOutputOptions::check_writable_outputs(const std::vector<std::string>& roles) const {
-  if (repeat < 1 || repeat > 100) throw param_error("--repeat " + std::to_string(repeat) + " must be between 1 and 100");
+  if (repeat < 1 || repeat > 100)
+    throw param_error("--repeat " + std::to_string(repeat) + " must be between 1 and 100");
   for (const auto& r : roles) check_writable(image_path(r));
   check_writable(stats_path());
   if (!vcd.empty()) check_writable(vcd_stem() + ".vcd");

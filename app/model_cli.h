@@ -17,9 +17,9 @@ struct ModelOutputOptions {
   int repeat = 1;
   // `golden` names what --check compares with; `gtkw` the waveform save file for --vcd's help.
   void add(CLI::App& app, const std::string& default_out, const std::string& golden, const std::string& gtkw);
-  std::string stats_path() const;                    // --stats, or <output stem>.json
+  std::string stats_path() const;                         // --stats, or <output stem>.json
   std::string image_path(const std::string& role) const;  // "image": -o; else <stem>_<role>.png
-  std::string vcd_stem() const;                      // --vcd without .vcd ("" without --vcd)
+  std::string vcd_stem() const;                           // --vcd without .vcd ("" without --vcd)
   // Refuses unwritable outputs before anything is simulated (and validates --repeat).
   void check_writable_outputs(const std::vector<std::string>& roles) const;
 };

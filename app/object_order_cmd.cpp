@@ -8,12 +8,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/options.h"
 #include "app/registry.h"
 #include "reference/error.h"
 #include "reference/image.h"
 #include "reference/image_order.h"
 #include "reference/object_order/object_order.h"
-#include "app/options.h"
 
 namespace vrw::cli {
 
@@ -28,12 +28,20 @@ void apply_oo_bits(oo::ObjectOrderFixedConfig& cfg, const std::string& spec) {
   apply_named_bits(
       spec,
       [&](const std::string& name) -> int* {
-        return name == "voxel" ? &cfg.voxel_bits : name == "pos" ? &cfg.pos_frac_bits
-             : name == "weight" ? &cfg.weight_frac_bits : name == "weight_width" ? &cfg.weight_bits
-             : name == "density" ? &cfg.density_bits : name == "grad" ? &cfg.grad_bits
-             : name == "lut_value" ? &cfg.lut_value_bits : name == "alpha" ? &cfg.alpha_bits
-             : name == "color" ? &cfg.color_bits : name == "ks" ? &cfg.ks_bits : name == "normal" ? &cfg.normal_bits
-             : name == "accum" ? &cfg.accum_bits : name == "light" ? &cfg.light_frac_bits : nullptr;
+        return name == "voxel"          ? &cfg.voxel_bits
+               : name == "pos"          ? &cfg.pos_frac_bits
+               : name == "weight"       ? &cfg.weight_frac_bits
+               : name == "weight_width" ? &cfg.weight_bits
+               : name == "density"      ? &cfg.density_bits
+               : name == "grad"         ? &cfg.grad_bits
+               : name == "lut_value"    ? &cfg.lut_value_bits
+               : name == "alpha"        ? &cfg.alpha_bits
+               : name == "color"        ? &cfg.color_bits
+               : name == "ks"           ? &cfg.ks_bits
+               : name == "normal"       ? &cfg.normal_bits
+               : name == "accum"        ? &cfg.accum_bits
+               : name == "light"        ? &cfg.light_frac_bits
+                                        : nullptr;
       },
       "width");
   // A narrower density also narrows the gradient and LUT index unless given.
@@ -45,8 +53,8 @@ void apply_oo_bits(oo::ObjectOrderFixedConfig& cfg, const std::string& spec) {
 struct State {
   VolumeOptions vo;
   RenderOptions ro;
-  std::string out = "object_order.png", exr, stats_path, filter = "trilinear", shading = "heidelberg",
-              cube = "cells", zgrad = "central", bits, density, sweep;
+  std::string out = "object_order.png", exr, stats_path, filter = "trilinear", shading = "heidelberg", cube = "cells",
+              zgrad = "central", bits, density, sweep;
   double light_angle = 45;
   std::vector<double> intensity;
   bool light_right = false, vs_float = false, vs_image_order = false, quiet = false;
@@ -123,11 +131,12 @@ int run(const State& s) {
   const std::vector<int> sweep = s.sweep.empty() ? std::vector<int>{} : parse_int_list(s.sweep, "--sweep-weight-bits");
   oo::ObjectOrderStats st;
   const Image img = oo::render_object_order(vol, p, &st);
-  json j = {{"caster", "object-order"},
-            {"volume", {{"name", vol.name}, {"dims", vol.dims}, {"spacing", vol.spacing}, {"checksum", vol.checksum()}}},
-            {"params", p.to_json()},
-            {"stats", st.to_json()},
-            {"image", s.out}};
+  json j = {
+      {"caster", "object-order"},
+      {"volume", {{"name", vol.name}, {"dims", vol.dims}, {"spacing", vol.spacing}, {"checksum", vol.checksum()}}},
+      {"params", p.to_json()},
+      {"stats", st.to_json()},
+      {"image", s.out}};
   std::unique_ptr<Image> ref;
   auto float_ref = [&]() -> const Image& {
     if (!ref) {
@@ -140,7 +149,8 @@ int run(const State& s) {
   };
   if (s.vs_float && p.bit_accurate) {
     const CompareResult c = compare_images(img, float_ref());
-    j["vs_float"] = {{"psnr_db", psnr_json(c.psnr)}, {"max_error", c.max_error}, {"differing_pixels", c.differing_pixels}};
+    j["vs_float"] = {
+        {"psnr_db", psnr_json(c.psnr)}, {"max_error", c.max_error}, {"differing_pixels", c.differing_pixels}};
   }
   if (!sweep.empty()) {
     json rows = json::array();
@@ -152,7 +162,8 @@ int run(const State& s) {
       q.validate();
       const CompareResult c = compare_images(oo::render_object_order(vol, q, nullptr), float_ref());
       rows.push_back({{"weight_frac_bits", b}, {"psnr_db", psnr_json(c.psnr)}, {"max_error", c.max_error}});
-      if (!s.quiet) std::printf("weight fraction bits %2d: PSNR vs float %.2f dB, max error %.4f\n", b, c.psnr, c.max_error);
+      if (!s.quiet)
+        std::printf("weight fraction bits %2d: PSNR vs float %.2f dB, max error %.4f\n", b, c.psnr, c.max_error);
     }
     j["weight_sweep"] = rows;
   }
@@ -165,18 +176,22 @@ int run(const State& s) {
     rp.progress = false;
     const Image io = render_image_order(vol, rp, nullptr);
     const CompareResult c = compare_images(img, io);
-    j["vs_image_order"] = {{"psnr_db", psnr_json(c.psnr)}, {"max_error", c.max_error}, {"comparable", p.shading == oo::ShadingModel::kNone && p.cube == oo::DataCube::kCentres}};
+    j["vs_image_order"] = {{"psnr_db", psnr_json(c.psnr)},
+                           {"max_error", c.max_error},
+                           {"comparable", p.shading == oo::ShadingModel::kNone && p.cube == oo::DataCube::kCentres}};
   }
   write_image(img, s.out);
   if (!s.exr.empty()) write_image(img, s.exr);
   write_text_file(stats_path, j.dump(2) + "\n");
   if (!s.quiet) {
-    std::printf("object-order %s (%s, %s): %dx%d x %d slices, %lld locations, %lld touching the data, %lld shaded in %.3f s "
-                "(%.1f M locations/s)\n",
-                p.bit_accurate ? "bit-accurate" : "float", oo::to_string(p.shading), oo::to_string(p.filter), img.width,
-                img.height, st.slices, st.locations, st.render.samples, st.shaded, st.render.seconds,
-                st.render.seconds > 0 ? st.locations / st.render.seconds / 1e6 : 0.0);
-    if (j.contains("vs_float")) std::printf("bit-accurate vs float: PSNR %.2f dB\n", j["vs_float"]["psnr_db"].get<double>());
+    std::printf(
+        "object-order %s (%s, %s): %dx%d x %d slices, %lld locations, %lld touching the data, %lld shaded in %.3f s "
+        "(%.1f M locations/s)\n",
+        p.bit_accurate ? "bit-accurate" : "float", oo::to_string(p.shading), oo::to_string(p.filter), img.width,
+        img.height, st.slices, st.locations, st.render.samples, st.shaded, st.render.seconds,
+        st.render.seconds > 0 ? st.locations / st.render.seconds / 1e6 : 0.0);
+    if (j.contains("vs_float"))
+      std::printf("bit-accurate vs float: PSNR %.2f dB\n", j["vs_float"]["psnr_db"].get<double>());
     if (j.contains("vs_image_order"))
       std::printf("vs image-order (unshaded): PSNR %.2f dB\n", j["vs_image_order"]["psnr_db"].get<double>());
     std::printf("wrote %s%s%s and %s\n", s.out.c_str(), s.exr.empty() ? "" : ", ", s.exr.c_str(), stats_path.c_str());
@@ -209,9 +224,11 @@ void register_object_order(CLI::App& root, std::vector<Command>& out) {
                   "as image order)")
       ->capture_default_str();
   app->add_option("--z-gradient", s->zgrad, "Along-ray gradient in the DSP: central or none")->capture_default_str();
-  app->add_option("--light-angle", s->light_angle, "Angle of the second light to the view, degrees")->capture_default_str();
+  app->add_option("--light-angle", s->light_angle, "Angle of the second light to the view, degrees")
+      ->capture_default_str();
   app->add_flag("--light-right", s->light_right, "Second light from the right (default left)");
-  app->add_option("--light-intensity", s->intensity, "Intensities of the two lights i0,i1 (default 0.7,0.5)")->delimiter(',');
+  app->add_option("--light-intensity", s->intensity, "Intensities of the two lights i0,i1 (default 0.7,0.5)")
+      ->delimiter(',');
   app->add_option("--density", s->density, "Density LUT points value:density,... (value native, density 0..1)");
   app->add_option("--weight-bits", s->weight_bits, "Weight-memory address bits per axis (implies --bit-accurate)");
   app->add_option("--bits", s->bits,
@@ -219,7 +236,8 @@ void register_object_order(CLI::App& root, std::vector<Command>& out) {
                   "color, ks, normal, accum, light); implies --bit-accurate");
   app->add_option("--planes-per-task", s->planes, "Scanline planes per thread task")->capture_default_str();
   app->add_flag("--vs-float", s->vs_float, "Bit-accurate: also render the float path and report PSNR");
-  app->add_option("--sweep-weight-bits", s->sweep, "Weight fraction bits to sweep, e.g. 4,5,6,8: PSNR of each vs float");
+  app->add_option("--sweep-weight-bits", s->sweep,
+                  "Weight fraction bits to sweep, e.g. 4,5,6,8: PSNR of each vs float");
   app->add_flag("--vs-image-order", s->vs_image_order, "Also render the image-order caster unshaded and report PSNR");
   app->add_flag("-q,--quiet", s->quiet, "No progress or summary");
   out.push_back({app, [s]() { return run(*s); }});

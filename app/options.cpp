@@ -59,7 +59,8 @@ void RenderOptions::add(CLI::App& app) {
                  "ramp otherwise");
   app.add_option("--opacity", opacity, "Opacity points value:alpha,... in the data's native units (overrides --tf)");
   app.add_option("--color", color, "Colour points value:r:g:b,... in native units (overrides --tf)");
-  app.add_option("--gradient-opacity", gradient_opacity, "Gradient-opacity points g:factor,... (g = |grad|/gradient-max)");
+  app.add_option("--gradient-opacity", gradient_opacity,
+                 "Gradient-opacity points g:factor,... (g = |grad|/gradient-max)");
   app.add_option("--gradient-max", gradient_max, "Gradient magnitude (normalised value per voxel) mapped to 1");
   app.add_option("--size", size, "Image size WxH (default 256x256)");
   app.add_option("--azimuth", azimuth, "View azimuth in degrees (turns from +z toward +x)");
@@ -68,8 +69,10 @@ void RenderOptions::add(CLI::App& app) {
   app.add_flag("--perspective", perspective, "Perspective projection (default orthographic)");
   app.add_option("--distance", distance, "Perspective eye distance in volume diagonals");
   app.add_option("--step", step, "Sample distance in voxels (of the smallest spacing)")->capture_default_str();
-  app.add_option("--gradient", gradient, "Gradient mode: fast (8 voxels), central4 (32), stencil7 (56)")->capture_default_str();
-  app.add_option("--projection", projection, "composite, mip, first-opaque, last-opaque, weighted-sum")->capture_default_str();
+  app.add_option("--gradient", gradient, "Gradient mode: fast (8 voxels), central4 (32), stencil7 (56)")
+      ->capture_default_str();
+  app.add_option("--projection", projection, "composite, mip, first-opaque, last-opaque, weighted-sum")
+      ->capture_default_str();
   app.add_flag("--no-shading", no_shading, "Unshaded: classified colour only");
   app.add_option("--light", lights,
                  "Point light x,y,z[,intensity] in the camera frame (right, down, forward) in volume diagonals "
@@ -79,7 +82,8 @@ void RenderOptions::add(CLI::App& app) {
   app.add_option("--specular-power", specular_power, "Phong exponent")->capture_default_str();
   app.add_option("--depth-cue", depth_cue, "Depth cueing strength 0..1 (1: the back is black)");
   app.add_option("--ert", ert, "Early ray termination opacity")->capture_default_str();
-  app.add_option("--opaque-threshold", opaque, "Opacity that counts as opaque for first/last-opaque")->capture_default_str();
+  app.add_option("--opaque-threshold", opaque, "Opacity that counts as opaque for first/last-opaque")
+      ->capture_default_str();
   app.add_option("--xray-gain", xray_gain, "Gain of the weighted-sum projection");
   app.add_option("--threads", threads, "Threads (0: all cores)");
   app.add_flag("--bit-accurate", bit_accurate, "Use the bit-accurate integer datapath");
@@ -113,11 +117,18 @@ void apply_bits(FixedPointConfig& cfg, const std::string& spec) {
   apply_named_bits(
       spec,
       [&](const std::string& name) -> int* {
-        return name == "voxel" ? &cfg.voxel_bits : name == "pos" ? &cfg.pos_frac_bits : name == "weight" ? &cfg.weight_bits
-             : name == "grad" ? &cfg.grad_bits : name == "lut_value" ? &cfg.lut_value_bits
-             : name == "lut_grad" ? &cfg.lut_grad_bits : name == "alpha" ? &cfg.alpha_bits
-             : name == "color" ? &cfg.color_bits : name == "ks" ? &cfg.ks_bits : name == "normal" ? &cfg.normal_bits
-             : name == "accum" ? &cfg.accum_bits : nullptr;
+        return name == "voxel"       ? &cfg.voxel_bits
+               : name == "pos"       ? &cfg.pos_frac_bits
+               : name == "weight"    ? &cfg.weight_bits
+               : name == "grad"      ? &cfg.grad_bits
+               : name == "lut_value" ? &cfg.lut_value_bits
+               : name == "lut_grad"  ? &cfg.lut_grad_bits
+               : name == "alpha"     ? &cfg.alpha_bits
+               : name == "color"     ? &cfg.color_bits
+               : name == "ks"        ? &cfg.ks_bits
+               : name == "normal"    ? &cfg.normal_bits
+               : name == "accum"     ? &cfg.accum_bits
+                                     : nullptr;
       },
       "width");
   // A narrower voxel also narrows the gradient unless given explicitly.

@@ -23,7 +23,7 @@ struct VolumeOptions {
   int64_t raw_header = 0;
   std::vector<double> spacing;
   std::string window;
-  double max_memory_mib = 8192;
+  double max_memory_mib = 4096;  // what a laptop survives
   void add(CLI::App& app);
   Volume load() const;
 };

@@ -24,7 +24,7 @@ void add_registered_commands(CLI::App& root, std::vector<Command>& out);
 
 }  // namespace vrw::cli
 
-#define VRW_REGISTER_COMMANDS(order, fn) \
-  namespace {                            \
+#define VRW_REGISTER_COMMANDS(order, fn)                                          \
+  namespace {                                                                     \
   const bool vrw_registered_##fn = ::vrw::cli::register_commands(order, #fn, fn); \
   }

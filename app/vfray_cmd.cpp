@@ -7,13 +7,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/options.h"
 #include "app/registry.h"
 #include "reference/error.h"
 #include "reference/image.h"
 #include "reference/image_order.h"
-#include "reference/vfray/mesh_io.h"
-#include "app/options.h"
 #include "reference/parallel.h"
+#include "reference/vfray/mesh_io.h"
 #include "reference/vfray/vfray.h"
 #include "reference/volume_io.h"
 
@@ -91,9 +91,12 @@ int run(const VfrayOptions& o) {
   RenderParams p = r.build(from_volume ? vol : frame);
   p.progress = false;
   vfray::VfrayParams vp;
-  if (o.precision == "float") vp.precision = vfray::Precision::kFloat;
-  else if (o.precision == "double") vp.precision = vfray::Precision::kDouble;
-  else throw param_error("--precision must be float or double");
+  if (o.precision == "float")
+    vp.precision = vfray::Precision::kFloat;
+  else if (o.precision == "double")
+    vp.precision = vfray::Precision::kDouble;
+  else
+    throw param_error("--precision must be float or double");
   vp.face_buffer = o.face_buffer;
   vp.validate();
 
@@ -103,13 +106,13 @@ int run(const VfrayOptions& o) {
       std::cout << tr.to_json().dump() << "\n";
       return kExitOk;
     }
-    std::printf("pixel (%d, %d): %zu segment(s), rgba %.6f %.6f %.6f %.6f\n", tr.x, tr.y, tr.segments.size(), tr.rgba[0],
-                tr.rgba[1], tr.rgba[2], tr.rgba[3]);
+    std::printf("pixel (%d, %d): %zu segment(s), rgba %.6f %.6f %.6f %.6f\n", tr.x, tr.y, tr.segments.size(),
+                tr.rgba[0], tr.rgba[1], tr.rgba[2], tr.rgba[3]);
     for (const auto& s : tr.segments) {
       std::printf("segment entering by external face %d%s: rgba %.6f %.6f %.6f %.6f\n", s.entry_face,
                   s.failed ? " (WALK FAILED)" : "", s.rgba[0], s.rgba[1], s.rgba[2], s.rgba[3]);
-      std::printf("  %9s %5s %9s %12s %12s %9s %9s %10s %10s\n", "cell", "exit", "next", "t_in", "t_out", "s_in", "s_out",
-                  "alpha", "acc");
+      std::printf("  %9s %5s %9s %12s %12s %9s %9s %10s %10s\n", "cell", "exit", "next", "t_in", "t_out", "s_in",
+                  "s_out", "alpha", "acc");
       for (const auto& t : s.steps)
         std::printf("  %9d %5d %9d %12.6f %12.6f %9.6f %9.6f %10.3e %10.6f\n", t.cell, t.exit_face, t.next_cell, t.t_in,
                     t.t_out, t.s_in, t.s_out, t.alpha, t.accumulated);
@@ -158,21 +161,27 @@ int run(const VfrayOptions& o) {
     RenderStats ist;
     const Image ref = render_image_order(vol, pi, &ist);
     const CompareResult c = compare_images(img, ref);
-    j["vs_image_order"] = {{"psnr_db", psnr_json(c.psnr)}, {"max_error", c.max_error}, {"mean_error", c.mean_error},
-                           {"step", p.step}, {"image_order_seconds", ist.seconds}};
+    j["vs_image_order"] = {{"psnr_db", psnr_json(c.psnr)},
+                           {"max_error", c.max_error},
+                           {"mean_error", c.mean_error},
+                           {"step", p.step},
+                           {"image_order_seconds", ist.seconds}};
   }
   write_image(img, o.out);
   if (!o.exr.empty()) write_image(img, o.exr);
   write_text_file(stats_path, j.dump(2) + "\n");
   if (!o.quiet) {
-    std::printf("vfray %s: %s, %zu cells, %dx%d, %lld rays, %lld cells integrated in %.3f s, %.3f s CPU (best of %d; %.3f s preprocessing)\n",
-                vfray::to_string(vp.precision), mesh.name.c_str(), mesh.lc.size(), img.width, img.height, best.base.rays,
-                best.base.samples, best.base.seconds, best.cpu_seconds, o.repeat, mesh.preprocess_seconds);
+    std::printf(
+        "vfray %s: %s, %zu cells, %dx%d, %lld rays, %lld cells integrated in %.3f s, %.3f s CPU (best of %d; %.3f s "
+        "preprocessing)\n",
+        vfray::to_string(vp.precision), mesh.name.c_str(), mesh.lc.size(), img.width, img.height, best.base.rays,
+        best.base.samples, best.base.seconds, best.cpu_seconds, o.repeat, mesh.preprocess_seconds);
     std::printf("memory: data structures %.2f MiB (L_v %.2f, L_c %.2f, L_ext %.2f, image %.2f), peak RSS %.2f MiB\n",
                 best.bytes_total() / 1048576.0, best.bytes_lv / 1048576.0, best.bytes_lc / 1048576.0,
                 best.bytes_lext / 1048576.0, best.bytes_image / 1048576.0, rss_rendered / 1048576.0);
     if (best.walk_failures) std::printf("WARNING: %lld ray walks failed\n", best.walk_failures);
-    if (j.contains("vs_double")) std::printf("float vs double: PSNR %.2f dB\n", j["vs_double"]["psnr_db"].get<double>());
+    if (j.contains("vs_double"))
+      std::printf("float vs double: PSNR %.2f dB\n", j["vs_double"]["psnr_db"].get<double>());
     if (j.contains("vs_image_order"))
       std::printf("vs image order (step %g): PSNR %.2f dB\n", p.step, j["vs_image_order"]["psnr_db"].get<double>());
     std::printf("wrote %s%s%s and %s\n", o.out.c_str(), o.exr.empty() ? "" : ", ", o.exr.c_str(), stats_path.c_str());
@@ -184,11 +193,13 @@ int run(const VfrayOptions& o) {
 
 void register_vfray(CLI::App& root, std::vector<Command>& out) {
   auto o = std::make_shared<VfrayOptions>();
-  auto* app = root.add_subcommand("vfray", "Render a tetrahedral mesh with the golden VF-Ray caster (visible faces raycasting)");
+  auto* app = root.add_subcommand("vfray",
+                                  "Render a tetrahedral mesh with the golden VF-Ray caster (visible faces raycasting)");
   app->add_option("mesh", o->mesh,
                   "A .off or legacy .vtk tetrahedral mesh, or a volume (gen:..., .nrrd/.nhdr) split into tetrahedra")
       ->required();
-  app->add_option("--scalar", o->scalar, "VTK point array to render (default: the first point scalar; vectors: magnitude)");
+  app->add_option("--scalar", o->scalar,
+                  "VTK point array to render (default: the first point scalar; vectors: magnitude)");
   app->add_option("--window", o->window, "Native scalar window lo:hi mapped to the TF domain [0,1] (default: min:max)");
   app->add_option("--unit-length", o->unit_length,
                   "World length the TF opacity is per (default: mean cell edge; split volumes: the voxel spacing)");
@@ -206,10 +217,13 @@ void register_vfray(CLI::App& root, std::vector<Command>& out) {
   app->add_option("--ert", o->ert, "Early ray termination opacity")->capture_default_str();
   app->add_option("--xray-gain", o->xray_gain, "Gain of the weighted-sum projection");
   app->add_option("--threads", o->threads, "Threads (0: all cores)");
-  app->add_option("--precision", o->precision, "float (single precision, as the SPEs) or double")->capture_default_str();
-  app->add_option("--face-buffer", o->face_buffer, "Face-buffer entries per thread (power of two; 0: none)")->capture_default_str();
+  app->add_option("--precision", o->precision, "float (single precision, as the SPEs) or double")
+      ->capture_default_str();
+  app->add_option("--face-buffer", o->face_buffer, "Face-buffer entries per thread (power of two; 0: none)")
+      ->capture_default_str();
   app->add_option("--repeat", o->repeat, "Render this many times and report the fastest (benchmarking)");
-  app->add_option("--pixel", o->pixel, "Trace the ray of pixel X Y: cells, entry/exit parameters (no image)")->expected(2);
+  app->add_option("--pixel", o->pixel, "Trace the ray of pixel X Y: cells, entry/exit parameters (no image)")
+      ->expected(2);
   app->add_option("-o,--output", o->out, "Output image (.png 8-bit, .exr float)")->capture_default_str();
   app->add_option("--exr", o->exr, "Also write the float image as EXR");
   app->add_option("--stats", o->stats, "Stats JSON (default: output name with .json)");

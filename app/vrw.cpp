@@ -12,11 +12,11 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "app/options.h"
+#include "app/registry.h"
 #include "reference/error.h"
 #include "reference/image.h"
 #include "reference/image_order.h"
-#include "app/registry.h"
-#include "app/options.h"
 
 using namespace vrw;
 using nlohmann::json;
@@ -70,7 +70,8 @@ int cmd_render(const cli::VolumeOptions& vo, const cli::RenderOptions& ro, const
     pf.bit_accurate = false;
     const Image ref = render_image_order(vol, pf, nullptr);
     const CompareResult c = compare_images(img, ref);
-    j["vs_float"] = {{"psnr_db", psnr_json(c.psnr)}, {"max_error", c.max_error}, {"differing_pixels", c.differing_pixels}};
+    j["vs_float"] = {
+        {"psnr_db", psnr_json(c.psnr)}, {"max_error", c.max_error}, {"differing_pixels", c.differing_pixels}};
   }
   write_image(img, out);
   if (!exr.empty()) write_image(img, exr);
@@ -79,7 +80,8 @@ int cmd_render(const cli::VolumeOptions& vo, const cli::RenderOptions& ro, const
     std::printf("image-order %s: %dx%d, %lld rays, %lld samples in %.3f s (%.1f Msamples/s)\n",
                 p.bit_accurate ? "bit-accurate" : "float", img.width, img.height, st.rays, st.samples, st.seconds,
                 st.samples_per_second() / 1e6);
-    if (j.contains("vs_float")) std::printf("bit-accurate vs float: PSNR %.2f dB\n", j["vs_float"]["psnr_db"].get<double>());
+    if (j.contains("vs_float"))
+      std::printf("bit-accurate vs float: PSNR %.2f dB\n", j["vs_float"]["psnr_db"].get<double>());
     std::printf("wrote %s%s%s and %s\n", out.c_str(), exr.empty() ? "" : ", ", exr.c_str(), stats_path.c_str());
   }
   return kExitOk;
@@ -95,8 +97,9 @@ int cmd_compare(const std::string& a, const std::string& b, double threshold, do
   }
   const bool same = min_psnr > 0 ? c.psnr >= min_psnr : c.differing_pixels == 0;
   if (as_json) {
-    std::cout << json{{"psnr_db", psnr_json(c.psnr)}, {"max_error", c.max_error}, {"mean_error", c.mean_error},
-                      {"differing_pixels", c.differing_pixels}, {"pixels", c.pixels}, {"match", same}}
+    std::cout << json{{"psnr_db", psnr_json(c.psnr)}, {"max_error", c.max_error},
+                      {"mean_error", c.mean_error},   {"differing_pixels", c.differing_pixels},
+                      {"pixels", c.pixels},           {"match", same}}
                      .dump(2)
               << "\n";
   } else {

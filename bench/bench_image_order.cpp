@@ -16,7 +16,8 @@ namespace {
 
 const Volume& bonsai() {
   static std::unique_ptr<Volume> v;
-  if (!v) v = std::make_unique<Volume>(load_volume(std::string(VRW_DATA_DIR) + "/regular/bonsai_256x256x256_uint8.nhdr"));
+  if (!v)
+    v = std::make_unique<Volume>(load_volume(std::string(VRW_DATA_DIR) + "/regular/bonsai_256x256x256_uint8.nhdr"));
   return *v;
 }
 const Volume& ml() {

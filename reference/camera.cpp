@@ -30,7 +30,8 @@ Camera::Camera(const Volume& vol, const ViewParams& view, Vec3 right, Vec3 down,
   auto near = [](double a, double b) { return std::fabs(a - b) < 1e-6; };
   if (!near(length(right), 1) || !near(length(down), 1) || !near(length(forward), 1) || !near(dot(right, down), 0) ||
       !near(dot(right, forward), 0) || !near(dot(down, forward), 0) || !near(dot(cross(right, down), forward), 1))
-    throw param_error("view matrix must be a rotation (orthonormal rows right, down, forward with right x down = forward)");
+    throw param_error(
+        "view matrix must be a rotation (orthonormal rows right, down, forward with right x down = forward)");
   right_ = right;
   down_ = down;
   forward_ = forward;

@@ -122,8 +122,8 @@ Image read_image(const std::string& path) {
 
 CompareResult compare_images(const Image& a, const Image& b, double threshold) {
   if (a.width != b.width || a.height != b.height)
-    throw Error(kExitInput, "image sizes differ: " + std::to_string(a.width) + "x" + std::to_string(a.height) +
-                                " vs " + std::to_string(b.width) + "x" + std::to_string(b.height));
+    throw Error(kExitInput, "image sizes differ: " + std::to_string(a.width) + "x" + std::to_string(a.height) + " vs " +
+                                std::to_string(b.width) + "x" + std::to_string(b.height));
   OIIO::ImageBuf A = to_buf(a, 3), B = to_buf(b, 3);
   // OIIO counts a pixel as failing when a channel differs by more than failthresh.
   const auto r = OIIO::ImageBufAlgo::compare(A, B, float(threshold), float(threshold));

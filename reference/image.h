@@ -27,8 +27,8 @@ void write_text_file(const std::string& path, const std::string& text);
 void check_writable(const std::string& path);
 
 struct CompareResult {
-  double psnr = 0;        // dB over RGB in [0,1]; +inf when identical
-  double max_error = 0;   // largest channel difference
+  double psnr = 0;       // dB over RGB in [0,1]; +inf when identical
+  double max_error = 0;  // largest channel difference
   double mean_error = 0;
   long long differing_pixels = 0;  // pixels with any channel differing by more than `threshold`
   long long pixels = 0;

@@ -45,8 +45,9 @@ FrameSetup::FrameSetup(const Volume& vol, const RenderParams& p) : camera(vol, p
   step_world = p.step * ref_length;
   const double D = camera.diagonal();
   for (const auto& l : p.lights)
-    light_world.push_back(camera.centre() +
-                          (camera.right() * l.position.x + camera.down() * l.position.y + camera.forward() * l.position.z) * D);
+    light_world.push_back(
+        camera.centre() +
+        (camera.right() * l.position.x + camera.down() * l.position.y + camera.forward() * l.position.z) * D);
   // Depth cue runs over the volume's bounding sphere along the view axis.
   const double t_centre = length(camera.centre() - camera.eye());
   cue_t_front = t_centre - D / 2;
@@ -65,7 +66,7 @@ constexpr int kGradTable = 1024;
 struct FloatTables {
   std::vector<float> opacity, r, g, b, ks, grad_opacity;
   std::vector<float> opacity_corrected;  // 1-(1-a)^(step/ref) per entry, when the gradient factor is constant
-  std::vector<int> nonzero_prefix;  // prefix count of opacity entries > 0, for space leaping
+  std::vector<int> nonzero_prefix;       // prefix count of opacity entries > 0, for space leaping
   explicit FloatTables(const TransferFunction& tf) {
     auto fill = [](std::vector<float>& t, int n, const PiecewiseLinear& f) {
       t.resize(size_t(n) + 2);
@@ -80,7 +81,8 @@ struct FloatTables {
     fill(grad_opacity, kGradTable, tf.gradient_opacity);
     opacity_corrected.resize(opacity.size());
     nonzero_prefix.assign(size_t(kTable) + 3, 0);
-    for (int i = 0; i <= kTable + 1; ++i) nonzero_prefix[size_t(i) + 1] = nonzero_prefix[size_t(i)] + (opacity[size_t(i)] > 0);
+    for (int i = 0; i <= kTable + 1; ++i)
+      nonzero_prefix[size_t(i) + 1] = nonzero_prefix[size_t(i)] + (opacity[size_t(i)] > 0);
   }
   void correct_for_step(float e) {
     for (size_t i = 0; i < opacity.size(); ++i)
@@ -162,7 +164,8 @@ struct BlockRange {
         }
   }
   // Emptiness for this frame's transfer function, at both levels.
-  BlockRange(const Volume& vol, const FloatTables& t, const std::vector<uint16_t>& blo, const std::vector<uint16_t>& bhi) {
+  BlockRange(const Volume& vol, const FloatTables& t, const std::vector<uint16_t>& blo,
+             const std::vector<uint16_t>& bhi) {
     bx = ((vol.dims[0] - 1) >> kShift) + 1;
     by = ((vol.dims[1] - 1) >> kShift) + 1;
     bz = ((vol.dims[2] - 1) >> kShift) + 1;
@@ -200,7 +203,12 @@ struct VoxelsT {
   size_t sy, sz;
   float scale;  // raw -> normalised value
   VoxelsT(const Volume& v, const T* data)
-      : d(data), nx(v.dims[0]), ny(v.dims[1]), nz(v.dims[2]), sy(size_t(v.dims[0])), sz(size_t(v.dims[0]) * v.dims[1]),
+      : d(data),
+        nx(v.dims[0]),
+        ny(v.dims[1]),
+        nz(v.dims[2]),
+        sy(size_t(v.dims[0])),
+        sz(size_t(v.dims[0]) * v.dims[1]),
         scale(1.0f / float(T(~T(0)))) {}
   float at(int i, int j, int k) const {
     if (unsigned(i) >= unsigned(nx) || unsigned(j) >= unsigned(ny) || unsigned(k) >= unsigned(nz)) return 0.0f;
@@ -287,7 +295,9 @@ Vec3 gradient_raw(const Vx& vx, GradientMode mode, const Cell& c, const float v[
       // so the difference is 6x the derivative.
       auto side = [&](int a, int axis) {
         auto V = [&](int u, int w) {
-          return axis == 0 ? vx.at(i + a, j + u, k + w) : axis == 1 ? vx.at(i + u, j + a, k + w) : vx.at(i + u, j + w, k + a);
+          return axis == 0   ? vx.at(i + a, j + u, k + w)
+                 : axis == 1 ? vx.at(i + u, j + a, k + w)
+                             : vx.at(i + u, j + w, k + a);
         };
         return V(0, 0) + 0.5f * (V(-1, 0) + V(1, 0) + V(0, -1) + V(0, 1));
       };
@@ -310,9 +320,9 @@ struct FloatRenderer {
   FloatTables tables;
   BlockRange blocks;
   VoxelsT<T> vx;
-  Vec3 grad_scale;  // index-space gradient -> normalised value per reference length, per axis
-  float alpha_exp;  // step / reference length, for opacity correction
-  bool grad_opacity_const;  // gradient factor is 1: opacity depends on the value only, use the corrected table
+  Vec3 grad_scale;                // index-space gradient -> normalised value per reference length, per axis
+  float alpha_exp;                // step / reference length, for opacity correction
+  bool grad_opacity_const;        // gradient factor is 1: opacity depends on the value only, use the corrected table
   std::vector<float> spec_table;  // x^n over [0,1], kSpec+2 entries, read with interpolation
   static constexpr int kSpec = 4096;
   bool leap;
@@ -332,8 +342,8 @@ struct FloatRenderer {
   }
 
   // Shaded colour of a classified sample (before compositing).
-  void shade(const Vec3& g, float gmag, const Vec3& pos_world, const Vec3& view_dir, float t, const float base[3], float ks,
-             float out[3]) const {
+  void shade(const Vec3& g, float gmag, const Vec3& pos_world, const Vec3& view_dir, float t, const float base[3],
+             float ks, float out[3]) const {
     float diff = 0, spec = 0;
     if (gmag > 0) {
       Vec3 n = -(g / gmag);
@@ -395,8 +405,10 @@ struct FloatRenderer {
           const int cell = a == 0 ? c.i : (a == 1 ? c.j : c.k);
           const int sh = level == 1 ? BlockRange::kShift1 : BlockRange::kShift;
           const double lo = (cell >> sh) << sh, hi = lo + (1 << sh);
-          if (seg.dp[a] > 0) k_exit = std::min(k_exit, (hi - seg.p0[a]) * inv_dp[a]);
-          else if (seg.dp[a] < 0) k_exit = std::min(k_exit, (lo - seg.p0[a]) * inv_dp[a]);
+          if (seg.dp[a] > 0)
+            k_exit = std::min(k_exit, (hi - seg.p0[a]) * inv_dp[a]);
+          else if (seg.dp[a] < 0)
+            k_exit = std::min(k_exit, (lo - seg.p0[a]) * inv_dp[a]);
         }
         const int next = std::max(k + 1, int(std::ceil(std::min(k_exit, double(seg.count)))));
         n_skipped += next - k;
@@ -425,7 +437,8 @@ struct FloatRenderer {
         g = hadamard(gr, grad_scale);
         gmag = float(length(g));
       }
-      const float a_raw = a_value * FloatTables::lookup(tables.grad_opacity, kGradTable, gmag / float(p.tf.gradient_max));
+      const float a_raw =
+          a_value * FloatTables::lookup(tables.grad_opacity, kGradTable, gmag / float(p.tf.gradient_max));
       if (a_raw <= 0) continue;
       const bool opaque = a_raw >= float(p.opaque_threshold);
       if (!composite && !opaque) continue;
@@ -449,8 +462,9 @@ struct FloatRenderer {
         continue;
       }
       // Opacity corrected for the step length, then front-to-back "over".
-      const float a = grad_opacity_const ? FloatTables::lookup(tables.opacity_corrected, kTable, s)
-                      : (alpha_exp == 1.0f ? a_raw : 1.0f - std::pow(1.0f - std::min(a_raw, 1.0f), alpha_exp));
+      const float a = grad_opacity_const
+                          ? FloatTables::lookup(tables.opacity_corrected, kTable, s)
+                          : (alpha_exp == 1.0f ? a_raw : 1.0f - std::pow(1.0f - std::min(a_raw, 1.0f), alpha_exp));
       const float w = (1.0f - A) * a;
       for (int q = 0; q < 3; ++q) C[q] += w * col[q];
       A += w;

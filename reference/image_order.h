@@ -21,20 +21,20 @@ namespace vrw {
 // rays sample on common planes); the segment holds the k inside the box of
 // voxel centres [0, n-1]^3.
 struct RaySegment {
-  int count = 0;   // samples inside the volume (0: the ray misses)
-  Vec3 p0;         // index-space position of the first sample
-  Vec3 dp;         // index-space step between samples
-  double t0 = 0;   // world distance of the first sample from the ray origin
-  double dt = 0;   // world step
+  int count = 0;  // samples inside the volume (0: the ray misses)
+  Vec3 p0;        // index-space position of the first sample
+  Vec3 dp;        // index-space step between samples
+  double t0 = 0;  // world distance of the first sample from the ray origin
+  double dt = 0;  // world step
 };
 RaySegment setup_ray(const Volume& vol, const Ray& ray, double step_world);
 
 // Frame-level quantities both paths derive from the parameters.
 struct FrameSetup {
   Camera camera;
-  double ref_length = 1;    // smallest voxel spacing: opacity is per this length
-  double step_world = 0.5;  // world distance between samples
-  std::vector<Vec3> light_world;  // light positions in world space
+  double ref_length = 1;                   // smallest voxel spacing: opacity is per this length
+  double step_world = 0.5;                 // world distance between samples
+  std::vector<Vec3> light_world;           // light positions in world space
   double cue_t_front = 0, cue_t_back = 1;  // depth-cue range along t
   double depth_cue = 0;
   FrameSetup(const Volume& vol, const RenderParams& p);

@@ -57,7 +57,8 @@ FixedFrame::FixedFrame(const Volume& vol, const RenderParams& p, const FrameSetu
     for (int gi = 0; gi < ng; ++gi) {
       const double a_raw = op * p.tf.gradient_opacity((gi + 0.5) / ng);
       const double a = 1.0 - std::pow(1.0 - std::min(1.0, a_raw), r);
-      alpha[size_t(vi) * ng + gi] = uint16_t(std::min<int64_t>(int64_t(1) << cfg.alpha_bits, round_fixed(a, cfg.alpha_bits)));
+      alpha[size_t(vi) * ng + gi] =
+          uint16_t(std::min<int64_t>(int64_t(1) << cfg.alpha_bits, round_fixed(a, cfg.alpha_bits)));
       opaque[size_t(vi) * ng + gi] = a_raw >= p.opaque_threshold && a_raw > 0;
     }
   }
@@ -85,8 +86,8 @@ FixedFrame::FixedFrame(const Volume& vol, const RenderParams& p, const FrameSetu
   depth_cue = p.depth_cue > 0;
   ert = round_fixed(p.ert_threshold, cfg.accum_bits);
   xray_scale = uint64_t(std::llround(std::ldexp(p.xray_gain * frame.step_world / frame.camera.diagonal() *
-                                                   double(int64_t(1) << cfg.accum_bits) / double((1 << V) - 1),
-                                               32)));
+                                                    double(int64_t(1) << cfg.accum_bits) / double((1 << V) - 1),
+                                                32)));
 }
 
 FixedRay make_fixed_ray(const FixedFrame& ff, const FrameSetup& frame, const RaySegment& seg) {
@@ -116,9 +117,18 @@ struct Datapath {
   const int64_t gmin, gmax;
 
   Datapath(const FixedFrame& f, const Volume& v)
-      : ff(f), vol(v), F(f.cfg.pos_frac_bits), W(f.cfg.weight_bits), V(f.cfg.voxel_bits), NB(f.cfg.normal_bits),
-        AB(f.cfg.accum_bits), one_n(int64_t(1) << NB), one_a(int64_t(1) << AB), vshift(16 - V),
-        gshift(V + 2 - f.cfg.grad_bits), gmin(-(int64_t(1) << (f.cfg.grad_bits - 1))),
+      : ff(f),
+        vol(v),
+        F(f.cfg.pos_frac_bits),
+        W(f.cfg.weight_bits),
+        V(f.cfg.voxel_bits),
+        NB(f.cfg.normal_bits),
+        AB(f.cfg.accum_bits),
+        one_n(int64_t(1) << NB),
+        one_a(int64_t(1) << AB),
+        vshift(16 - V),
+        gshift(V + 2 - f.cfg.grad_bits),
+        gmin(-(int64_t(1) << (f.cfg.grad_bits - 1))),
         gmax((int64_t(1) << (f.cfg.grad_bits - 1)) - 1) {}
 
   int64_t voxel(int i, int j, int k) const { return int64_t(vol.at_or_zero(i, j, k) >> vshift); }
@@ -149,9 +159,13 @@ struct Datapath {
         } else {
           for (int axis = 0; axis < 3; ++axis) {
             auto V_ = [&](int a, int u, int t) {
-              return axis == 0 ? voxel(i + a, j + u, k + t) : axis == 1 ? voxel(i + u, j + a, k + t) : voxel(i + u, j + t, k + a);
+              return axis == 0   ? voxel(i + a, j + u, k + t)
+                     : axis == 1 ? voxel(i + u, j + a, k + t)
+                                 : voxel(i + u, j + t, k + a);
             };
-            auto side = [&](int a) { return 2 * V_(a, 0, 0) + V_(a, -1, 0) + V_(a, 1, 0) + V_(a, 0, -1) + V_(a, 0, 1); };
+            auto side = [&](int a) {
+              return 2 * V_(a, 0, 0) + V_(a, -1, 0) + V_(a, 1, 0) + V_(a, 0, -1) + V_(a, 0, 1);
+            };
             c[axis][n] = side(1) - side(-1);
           }
         }

@@ -43,25 +43,25 @@ struct FixedFrame {
   Projection projection = Projection::kComposite;
   bool shading = true;
   // LUTs, loaded by the host.
-  std::vector<uint16_t> alpha;   // [vi << lut_grad_bits | gi]
-  std::vector<uint8_t> opaque;   // same index
-  std::vector<uint16_t> rgb;     // [vi*3 + c]
-  std::vector<uint16_t> ks;      // [vi]
+  std::vector<uint16_t> alpha;     // [vi << lut_grad_bits | gi]
+  std::vector<uint8_t> opaque;     // same index
+  std::vector<uint16_t> rgb;       // [vi*3 + c]
+  std::vector<uint16_t> ks;        // [vi]
   std::vector<uint32_t> spec_pow;  // 1024 entries, normal_bits fraction
   // Registers.
-  int64_t grad_index_scale = 0;  // GS
-  int64_t axis_scale[3] = {1 << 14, 1 << 14, 1 << 14};     // AX: reference/spacing, 14-bit fraction
-  int64_t world_scale[3] = {1 << 14, 1 << 14, 1 << 14};    // spacing/max spacing, 14-bit fraction
-  int64_t ka = 0, kd = 0;        // normal_bits fraction
+  int64_t grad_index_scale = 0;                          // GS
+  int64_t axis_scale[3] = {1 << 14, 1 << 14, 1 << 14};   // AX: reference/spacing, 14-bit fraction
+  int64_t world_scale[3] = {1 << 14, 1 << 14, 1 << 14};  // spacing/max spacing, 14-bit fraction
+  int64_t ka = 0, kd = 0;                                // normal_bits fraction
   int num_lights = 0;
   int64_t light_pos[4][3] = {};  // index space, pos_frac_bits fraction
   int64_t light_intensity[4] = {};
   bool perspective = false;
-  int64_t view_vec[3] = {};      // orthographic: unit vector toward the viewer, normal_bits
-  int64_t eye_pos[3] = {};       // perspective: index space, pos_frac_bits
+  int64_t view_vec[3] = {};  // orthographic: unit vector toward the viewer, normal_bits
+  int64_t eye_pos[3] = {};   // perspective: index space, pos_frac_bits
   bool depth_cue = false;
-  int64_t ert = 0;               // accum_bits fraction
-  uint64_t xray_scale = 0;       // XS
+  int64_t ert = 0;          // accum_bits fraction
+  uint64_t xray_scale = 0;  // XS
   FixedFrame(const Volume& vol, const RenderParams& p, const FrameSetup& frame);
 };
 

@@ -18,8 +18,8 @@ int resolve_threads(int requested) {
   return hw ? int(hw) : 1;
 }
 
-void parallel_tiles(int w, int h, int tile, int threads,
-                    const std::function<void(int, int, int, int, int)>& fn, bool progress) {
+void parallel_tiles(int w, int h, int tile, int threads, const std::function<void(int, int, int, int, int)>& fn,
+                    bool progress) {
   const int tx = (w + tile - 1) / tile, ty = (h + tile - 1) / tile;
   const int total = tx * ty;
   threads = std::max(1, std::min(resolve_threads(threads), total));

@@ -12,7 +12,7 @@ int resolve_threads(int requested);
 // Calls fn(thread_index, x0, y0, x1, y1) for every tile of the w x h image
 // (half-open ranges). With `progress`, prints a percentage to stderr when it is
 // a terminal.
-void parallel_tiles(int w, int h, int tile, int threads,
-                    const std::function<void(int, int, int, int, int)>& fn, bool progress = false);
+void parallel_tiles(int w, int h, int tile, int threads, const std::function<void(int, int, int, int, int)>& fn,
+                    bool progress = false);
 
 }  // namespace vrw

@@ -1,6 +1,7 @@
 #include "reference/render_params.h"
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "reference/error.h"
@@ -25,29 +26,40 @@ Projection projection_from_string(const std::string& s) {
 
 const char* to_string(GradientMode m) {
   switch (m) {
-    case GradientMode::kFast: return "fast";
-    case GradientMode::kCentral4: return "central4";
-    case GradientMode::kStencil7: return "stencil7";
+    case GradientMode::kFast:
+      return "fast";
+    case GradientMode::kCentral4:
+      return "central4";
+    case GradientMode::kStencil7:
+      return "stencil7";
   }
   return "?";
 }
 
 const char* to_string(Projection p) {
   switch (p) {
-    case Projection::kComposite: return "composite";
-    case Projection::kMip: return "mip";
-    case Projection::kFirstOpaque: return "first-opaque";
-    case Projection::kLastOpaque: return "last-opaque";
-    case Projection::kWeightedSum: return "weighted-sum";
+    case Projection::kComposite:
+      return "composite";
+    case Projection::kMip:
+      return "mip";
+    case Projection::kFirstOpaque:
+      return "first-opaque";
+    case Projection::kLastOpaque:
+      return "last-opaque";
+    case Projection::kWeightedSum:
+      return "weighted-sum";
   }
   return "?";
 }
 
 int gradient_accesses(GradientMode m) {
   switch (m) {
-    case GradientMode::kFast: return 1;
-    case GradientMode::kCentral4: return 4;
-    case GradientMode::kStencil7: return 7;
+    case GradientMode::kFast:
+      return 1;
+    case GradientMode::kCentral4:
+      return 4;
+    case GradientMode::kStencil7:
+      return 7;
   }
   return 0;
 }
@@ -55,8 +67,8 @@ int gradient_accesses(GradientMode m) {
 void FixedPointConfig::validate() const {
   auto range = [](const char* name, int v, int lo, int hi) {
     if (v < lo || v > hi)
-      throw param_error(std::string(name) + " is " + std::to_string(v) + ", must be in [" + std::to_string(lo) +
-                        ", " + std::to_string(hi) + "]");
+      throw param_error(std::string(name) + " is " + std::to_string(v) + ", must be in [" + std::to_string(lo) + ", " +
+                        std::to_string(hi) + "]");
   };
   range("voxel_bits", voxel_bits, 4, 16);
   range("pos_frac_bits", pos_frac_bits, 4, 24);
@@ -72,15 +84,19 @@ void FixedPointConfig::validate() const {
 }
 
 nlohmann::json FixedPointConfig::to_json() const {
-  return {{"voxel_bits", voxel_bits},   {"pos_frac_bits", pos_frac_bits}, {"weight_bits", weight_bits},
+  return {{"voxel_bits", voxel_bits},   {"pos_frac_bits", pos_frac_bits},   {"weight_bits", weight_bits},
           {"grad_bits", grad_bits},     {"lut_value_bits", lut_value_bits}, {"lut_grad_bits", lut_grad_bits},
-          {"alpha_bits", alpha_bits},   {"color_bits", color_bits},     {"ks_bits", ks_bits},
+          {"alpha_bits", alpha_bits},   {"color_bits", color_bits},         {"ks_bits", ks_bits},
           {"normal_bits", normal_bits}, {"accum_bits", accum_bits}};
 }
 
 void RenderParams::validate() const {
   view.validate();
-  if (!std::isfinite(step) || step <= 0 || step > 1000) throw param_error("step must be positive (in voxels)");
+  if (!std::isfinite(step) || step < 1e-3 || step > 1000) {
+    char b[96];
+    std::snprintf(b, sizeof b, "step %g must be between 0.001 and 1000 voxels", step);
+    throw param_error(b);
+  }
   if (lights.size() > 4) throw param_error("at most four lights are supported");
   for (const auto& l : lights)
     if (!std::isfinite(l.position.x) || !std::isfinite(l.position.y) || !std::isfinite(l.position.z) ||
@@ -104,7 +120,8 @@ void RenderParams::validate() const {
 
 nlohmann::json RenderParams::to_json() const {
   nlohmann::json lj = nlohmann::json::array();
-  for (const auto& l : lights) lj.push_back({{"position", {l.position.x, l.position.y, l.position.z}}, {"intensity", l.intensity}});
+  for (const auto& l : lights)
+    lj.push_back({{"position", {l.position.x, l.position.y, l.position.z}}, {"intensity", l.intensity}});
   nlohmann::json j = {{"width", view.width},
                       {"height", view.height},
                       {"azimuth", view.azimuth},

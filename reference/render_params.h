@@ -70,7 +70,7 @@ struct RenderParams {
   double xray_gain = 1.0;         // weighted sum: mean value along the diagonal, times gain
   int threads = 0;                // 0 = all hardware threads
   bool progress = false;
-  bool space_leaping = true;      // float path: skip blocks of zero opacity (never changes the image)
+  bool space_leaping = true;  // float path: skip blocks of zero opacity (never changes the image)
   bool bit_accurate = false;
   FixedPointConfig fixed;
   void validate() const;  // throws param_error
@@ -80,10 +80,10 @@ struct RenderParams {
 // Per-frame statistics of a caster.
 struct RenderStats {
   double seconds = 0;
-  long long rays = 0;        // rays that hit the volume
-  long long samples = 0;     // samples taken (skipped empty space not counted)
+  long long rays = 0;     // rays that hit the volume
+  long long samples = 0;  // samples taken (skipped empty space not counted)
   long long early_terminated = 0;
-  long long skipped = 0;     // samples skipped by empty-space leaping
+  long long skipped = 0;  // samples skipped by empty-space leaping
   double samples_per_second() const { return seconds > 0 ? samples / seconds : 0; }
   void add(const RenderStats& o) {
     rays += o.rays;

@@ -19,8 +19,7 @@ PiecewiseLinear::PiecewiseLinear(std::vector<std::pair<double, double>> pts, con
       throw param_error(what + ": point " + std::to_string(i) + " has position " + std::to_string(x) +
                         " outside the value range");
     if (!std::isfinite(y) || y < 0 || y > 1)
-      throw param_error(what + ": point " + std::to_string(i) + " has value " + std::to_string(y) +
-                        " outside [0, 1]");
+      throw param_error(what + ": point " + std::to_string(i) + " has value " + std::to_string(y) + " outside [0, 1]");
     if (i > 0 && !(x > pts_[i - 1].first))
       throw param_error(what + ": points out of order at point " + std::to_string(i) +
                         " (positions must strictly increase)");
@@ -46,16 +45,19 @@ TransferFunction TransferFunction::preset(const std::string& name) {
                 PiecewiseLinear({{0.0, 0.4}, {1.0, 0.8}}, "ramp blue")};
   } else if (name == "ml") {
     tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.4, 0.0}, {0.5, 0.6}, {0.6, 0.0}, {1.0, 0.0}}, "ml opacity");
-    tf.color = {PiecewiseLinear({{0.4, 1.0}, {0.6, 0.9}}, "ml red"), PiecewiseLinear({{0.4, 0.8}, {0.6, 0.9}}, "ml green"),
+    tf.color = {PiecewiseLinear({{0.4, 1.0}, {0.6, 0.9}}, "ml red"),
+                PiecewiseLinear({{0.4, 0.8}, {0.6, 0.9}}, "ml green"),
                 PiecewiseLinear({{0.4, 0.5}, {0.6, 1.0}}, "ml blue")};
   } else if (name == "iso") {
     // A soft iso-surface at 0.5: smooth enough in value to render without
     // wood-grain at step 0.5 (the "ml" shell is deliberately hard to sample).
     tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.42, 0.0}, {0.58, 0.85}, {1.0, 0.85}}, "iso opacity");
-    tf.color = {PiecewiseLinear({{0.4, 0.95}, {0.7, 0.6}}, "iso red"), PiecewiseLinear({{0.4, 0.75}, {0.7, 0.8}}, "iso green"),
+    tf.color = {PiecewiseLinear({{0.4, 0.95}, {0.7, 0.6}}, "iso red"),
+                PiecewiseLinear({{0.4, 0.75}, {0.7, 0.8}}, "iso green"),
                 PiecewiseLinear({{0.4, 0.45}, {0.7, 1.0}}, "iso blue")};
   } else if (name == "ct") {
-    tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.2, 0.0}, {0.35, 0.08}, {0.5, 0.0}, {0.6, 0.5}, {1.0, 0.9}}, "ct opacity");
+    tf.opacity =
+        PiecewiseLinear({{0.0, 0.0}, {0.2, 0.0}, {0.35, 0.08}, {0.5, 0.0}, {0.6, 0.5}, {1.0, 0.9}}, "ct opacity");
     tf.color = {PiecewiseLinear({{0.2, 0.9}, {0.4, 0.8}, {0.6, 1.0}}, "ct red"),
                 PiecewiseLinear({{0.2, 0.5}, {0.4, 0.6}, {0.6, 0.95}}, "ct green"),
                 PiecewiseLinear({{0.2, 0.3}, {0.4, 0.4}, {0.6, 0.85}}, "ct blue")};
@@ -67,8 +69,8 @@ TransferFunction TransferFunction::preset(const std::string& name) {
 
 namespace {
 
-PiecewiseLinear curve_from_json(const nlohmann::json& arr, int channel, bool value_axis, const Volume* vol,
-                                bool native, const std::string& what) {
+PiecewiseLinear curve_from_json(const nlohmann::json& arr, int channel, bool value_axis, const Volume* vol, bool native,
+                                const std::string& what) {
   if (!arr.is_array() || arr.empty()) throw param_error(what + ": expected a non-empty array of points");
   std::vector<std::pair<double, double>> pts;
   for (const auto& p : arr) {
@@ -108,7 +110,8 @@ TransferFunction TransferFunction::from_json(const nlohmann::json& j, const Volu
   try {
     if (j.contains("opacity")) tf.opacity = curve_from_json(j["opacity"], 0, true, vol, native, what + " opacity");
     if (j.contains("color"))
-      for (int c = 0; c < 3; ++c) tf.color[size_t(c)] = curve_from_json(j["color"], c, true, vol, native, what + " color");
+      for (int c = 0; c < 3; ++c)
+        tf.color[size_t(c)] = curve_from_json(j["color"], c, true, vol, native, what + " color");
     const char* channel_keys[3] = {"red", "green", "blue"};  // per-channel form, as to_json() writes
     for (int c = 0; c < 3; ++c)
       if (j.contains(channel_keys[c]))

@@ -9,10 +9,14 @@ namespace vrw {
 
 const char* to_string(VoxelType t) {
   switch (t) {
-    case VoxelType::kUInt8: return "uint8";
-    case VoxelType::kUInt16: return "uint16";
-    case VoxelType::kInt16: return "int16";
-    case VoxelType::kFloat32: return "float32";
+    case VoxelType::kUInt8:
+      return "uint8";
+    case VoxelType::kUInt16:
+      return "uint16";
+    case VoxelType::kInt16:
+      return "int16";
+    case VoxelType::kFloat32:
+      return "float32";
   }
   return "?";
 }
@@ -27,10 +31,13 @@ VoxelType voxel_type_from_string(const std::string& s) {
 
 int voxel_type_size(VoxelType t) {
   switch (t) {
-    case VoxelType::kUInt8: return 1;
+    case VoxelType::kUInt8:
+      return 1;
     case VoxelType::kUInt16:
-    case VoxelType::kInt16: return 2;
-    case VoxelType::kFloat32: return 4;
+    case VoxelType::kInt16:
+      return 2;
+    case VoxelType::kFloat32:
+      return 4;
   }
   return 0;
 }
@@ -57,20 +64,19 @@ std::array<double, 3> Volume::extent() const {
 void check_spacing(const std::array<double, 3>& s, const std::string& what) {
   for (int a = 0; a < 3; ++a) {
     if (!std::isfinite(s[a]) || s[a] <= 0)
-      throw input_error(what, "spacing must be finite and positive (axis " + std::to_string(a) +
-                                  " is " + std::to_string(s[a]) + ")");
+      throw input_error(
+          what, "spacing must be finite and positive (axis " + std::to_string(a) + " is " + std::to_string(s[a]) + ")");
   }
 }
 
-Volume make_volume(std::array<int64_t, 3> dims, std::array<double, 3> spacing,
-                   const std::string& what, size_t max_bytes) {
+uint64_t check_volume_shape(const std::array<int64_t, 3>& dims, const std::array<double, 3>& spacing,
+                            const std::string& what, size_t max_bytes) {
   uint64_t count = 1;
   for (int a = 0; a < 3; ++a) {
     if (dims[a] < 1)
-      throw input_error(what, "dimension " + std::to_string(a) + " is " + std::to_string(dims[a]) +
-                                  " (must be at least 1)");
-    if (dims[a] > std::numeric_limits<int>::max() ||
-        count > std::numeric_limits<uint64_t>::max() / uint64_t(dims[a]))
+      throw input_error(what,
+                        "dimension " + std::to_string(a) + " is " + std::to_string(dims[a]) + " (must be at least 1)");
+    if (dims[a] > std::numeric_limits<int>::max() || count > std::numeric_limits<uint64_t>::max() / uint64_t(dims[a]))
       throw input_error(what, "dimensions overflow");
     count *= uint64_t(dims[a]);
   }
@@ -78,6 +84,12 @@ Volume make_volume(std::array<int64_t, 3> dims, std::array<double, 3> spacing,
     throw input_error(what, "volume of " + std::to_string(count) + " voxels exceeds the " +
                                 std::to_string(max_bytes >> 20) + " MiB limit");
   check_spacing(spacing, what);
+  return count;
+}
+
+Volume make_volume(std::array<int64_t, 3> dims, std::array<double, 3> spacing, const std::string& what,
+                   size_t max_bytes) {
+  const uint64_t count = check_volume_shape(dims, spacing, what, max_bytes);
   Volume v;
   v.dims = {int(dims[0]), int(dims[1]), int(dims[2])};
   v.spacing = spacing;

@@ -36,9 +36,7 @@ struct Volume {
   std::string name;
 
   size_t voxel_count() const { return size_t(dims[0]) * dims[1] * dims[2]; }
-  size_t index(int i, int j, int k) const {
-    return (size_t(k) * dims[1] + j) * dims[0] + i;
-  }
+  size_t index(int i, int j, int k) const { return (size_t(k) * dims[1] + j) * dims[0] + i; }
   uint16_t at(int i, int j, int k) const { return data[index(i, j, k)]; }
   // Zero outside the data cube, as VIRIM's memory controller does.
   uint16_t at_or_zero(int i, int j, int k) const {
@@ -55,8 +53,12 @@ struct Volume {
 
 // Allocate a zeroed volume after checking that the size is sane: every dim >= 1,
 // the product does not overflow and fits max_bytes. `what` names the source.
-Volume make_volume(std::array<int64_t, 3> dims, std::array<double, 3> spacing,
-                   const std::string& what, size_t max_bytes = size_t(8) << 30);
+// Checks dims (at least 1, no overflow, within max_bytes of 16-bit voxels) and spacing without
+// allocating; returns the voxel count. Readers call it before they trust a file's sizes.
+uint64_t check_volume_shape(const std::array<int64_t, 3>& dims, const std::array<double, 3>& spacing,
+                            const std::string& what, size_t max_bytes);
+Volume make_volume(std::array<int64_t, 3> dims, std::array<double, 3> spacing, const std::string& what,
+                   size_t max_bytes = size_t(4) << 30);
 void check_spacing(const std::array<double, 3>& s, const std::string& what);
 
 // Convert native samples to datapath values with the given window.

@@ -1,14 +1,15 @@
 #include "reference/volume_io.h"
 
 #include <teem/nrrd.h>
+#include <zlib.h>
 
+#include <sys/stat.h>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <memory>
-#include <sys/stat.h>
 
 #include "reference/error.h"
 #include "reference/generators.h"
@@ -26,6 +27,65 @@ bool host_is_little() {
 void swap_bytes(void* data, size_t count, int size) {
   auto* p = static_cast<uint8_t*>(data);
   for (size_t i = 0; i < count; ++i, p += size) std::reverse(p, p + size);
+}
+
+// The directory part of a path ("" for a bare name), with its trailing slash.
+std::string dir_of(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? "" : path.substr(0, slash + 1);
+}
+
+// Inflates the gzip stream that starts `offset` bytes into `file` without keeping it, to check
+// it before anything is allocated: its decompressed length (counted up to `limit` + 1 bytes, so
+// a small file that claims a huge size costs nothing), whether it ended properly, and whether
+// bytes follow its end.
+struct GzipInfo {
+  uint64_t out_bytes = 0;
+  bool complete = false;
+  uint64_t trailing = 0;
+};
+GzipInfo inspect_gzip(const std::string& file, uint64_t offset, uint64_t limit) {
+  GzipInfo g;
+  std::ifstream f(file, std::ios::binary);
+  if (!f) return g;
+  f.seekg(std::streamoff(offset));
+  z_stream zs{};
+  if (inflateInit2(&zs, 15 + 16) != Z_OK) return g;
+  std::vector<unsigned char> in(1 << 16), out(1 << 16);
+  int ret = Z_OK;
+  while (ret != Z_STREAM_END && g.out_bytes <= limit) {
+    if (zs.avail_in == 0) {
+      f.read(reinterpret_cast<char*>(in.data()), std::streamsize(in.size()));
+      zs.avail_in = uInt(f.gcount());
+      zs.next_in = in.data();
+      if (zs.avail_in == 0) break;  // the file ended before the stream
+    }
+    zs.avail_out = uInt(out.size());
+    zs.next_out = out.data();
+    ret = inflate(&zs, Z_NO_FLUSH);
+    g.out_bytes += out.size() - zs.avail_out;
+    if (ret != Z_OK && ret != Z_STREAM_END) break;
+  }
+  g.complete = ret == Z_STREAM_END;
+  if (g.complete) {
+    g.trailing = zs.avail_in;
+    char c;
+    while (f.get(c)) ++g.trailing;
+  }
+  inflateEnd(&zs);
+  return g;
+}
+
+// Where an attached NRRD's data begins: after the blank line that ends the header.
+int64_t attached_data_offset(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::string line;
+  int64_t pos = 0;
+  while (std::getline(f, line)) {
+    pos += int64_t(line.size()) + 1;
+    if (line.empty() || line == "\r") return pos;
+  }
+  return -1;
 }
 
 template <typename T>
@@ -77,10 +137,18 @@ void convert_native(Volume& v, const void* src, VoxelType type, const LoadOption
   v.source_type = type;
   std::array<double, 2> w{};
   switch (type) {
-    case VoxelType::kUInt8: w = {0, 255}; break;
-    case VoxelType::kUInt16: w = {0, 65535}; break;
-    case VoxelType::kInt16: w = {-32768, 32767}; break;
-    case VoxelType::kFloat32: w = min_max(static_cast<const float*>(src), n); break;
+    case VoxelType::kUInt8:
+      w = {0, 255};
+      break;
+    case VoxelType::kUInt16:
+      w = {0, 65535};
+      break;
+    case VoxelType::kInt16:
+      w = {-32768, 32767};
+      break;
+    case VoxelType::kFloat32:
+      w = min_max(static_cast<const float*>(src), n);
+      break;
   }
   if (opt.window) {
     w = *opt.window;
@@ -88,28 +156,38 @@ void convert_native(Volume& v, const void* src, VoxelType type, const LoadOption
       throw param_error("window must be lo:hi with lo < hi");
   }
   switch (type) {
-    case VoxelType::kUInt8: fill_from_native(v, static_cast<const uint8_t*>(src), w[0], w[1]); break;
-    case VoxelType::kUInt16: fill_from_native(v, static_cast<const uint16_t*>(src), w[0], w[1]); break;
-    case VoxelType::kInt16: fill_from_native(v, static_cast<const int16_t*>(src), w[0], w[1]); break;
-    case VoxelType::kFloat32: fill_from_native(v, static_cast<const float*>(src), w[0], w[1]); break;
+    case VoxelType::kUInt8:
+      fill_from_native(v, static_cast<const uint8_t*>(src), w[0], w[1]);
+      break;
+    case VoxelType::kUInt16:
+      fill_from_native(v, static_cast<const uint16_t*>(src), w[0], w[1]);
+      break;
+    case VoxelType::kInt16:
+      fill_from_native(v, static_cast<const int16_t*>(src), w[0], w[1]);
+      break;
+    case VoxelType::kFloat32:
+      fill_from_native(v, static_cast<const float*>(src), w[0], w[1]);
+      break;
   }
 }
 
 Volume load_raw(const std::string& path, const RawLayout& layout, const LoadOptions& opt) {
-  Volume v = make_volume(layout.dims, layout.spacing, path, opt.max_bytes);
+  // Sizes are checked against the file before anything is allocated.
+  const uint64_t count = check_volume_shape(layout.dims, layout.spacing, path, opt.max_bytes);
   const int tsize = voxel_type_size(layout.type);
   const int64_t fsize = file_size(path);
   if (fsize == -1) throw input_error(path, "cannot open file");
   if (fsize == -2) throw input_error(path, "not a regular file");
-  const int64_t want = int64_t(v.voxel_count()) * tsize;
+  const int64_t want = int64_t(count) * tsize;
   if (layout.header_bytes < 0) throw param_error("raw header bytes must not be negative");
   const int64_t have = fsize - layout.header_bytes;
   if (have < want)
-    throw input_error(path, "truncated raw data: " + std::to_string(have) + " bytes, " +
-                                std::to_string(want) + " expected for the given dims and type");
+    throw input_error(path, "truncated raw data: " + std::to_string(have) + " bytes, " + std::to_string(want) +
+                                " expected for the given dims and type");
   if (have > want)
-    throw input_error(path, "raw data larger than the given dims and type: " + std::to_string(have) +
-                                " bytes, " + std::to_string(want) + " expected");
+    throw input_error(path, "raw data larger than the given dims and type: " + std::to_string(have) + " bytes, " +
+                                std::to_string(want) + " expected");
+  Volume v = make_volume(layout.dims, layout.spacing, path, opt.max_bytes);
   std::ifstream f(path, std::ios::binary);
   if (!f) throw input_error(path, "cannot open file");
   f.seekg(layout.header_bytes);
@@ -135,10 +213,18 @@ Volume load_nrrd(const std::string& path, const LoadOptions& opt) {
     throw input_error(path, "NRRD dimension is " + std::to_string(hdr->dim) + ", only 3D scalar volumes are supported");
   VoxelType type;
   switch (hdr->type) {
-    case nrrdTypeUChar: type = VoxelType::kUInt8; break;
-    case nrrdTypeUShort: type = VoxelType::kUInt16; break;
-    case nrrdTypeShort: type = VoxelType::kInt16; break;
-    case nrrdTypeFloat: type = VoxelType::kFloat32; break;
+    case nrrdTypeUChar:
+      type = VoxelType::kUInt8;
+      break;
+    case nrrdTypeUShort:
+      type = VoxelType::kUInt16;
+      break;
+    case nrrdTypeShort:
+      type = VoxelType::kInt16;
+      break;
+    case nrrdTypeFloat:
+      type = VoxelType::kFloat32;
+      break;
     default:
       throw input_error(path, std::string("unsupported NRRD type '") + airEnumStr(nrrdType, hdr->type) +
                                   "' (use uint8, uint16, int16 or float)");
@@ -157,24 +243,47 @@ Volume load_nrrd(const std::string& path, const LoadOptions& opt) {
     int status = nrrdSpacingCalculate(hdr.get(), unsigned(a), &s, vec);
     // "spacings:" gives s directly; "space directions:" gives the vector length.
     // Orientation is not modelled: the volume is always axis-aligned.
-    if (status == nrrdSpacingStatusNone) s = 1.0;  // no spacing given: unit voxels
+    if (status == nrrdSpacingStatusNone)
+      s = 1.0;  // no spacing given: unit voxels
     else if (status != nrrdSpacingStatusScalarNoSpace && status != nrrdSpacingStatusScalarWithSpace &&
              status != nrrdSpacingStatusDirection)
       throw input_error(path, "axis " + std::to_string(a) + " has an unusable spacing");
     spacing[a] = s;
   }
-  Volume v = make_volume(dims, spacing, path, opt.max_bytes);  // checks dims and spacing
-  // Teem does not complain when a detached raw data file is longer than the
-  // header says; check it here so a header that disagrees with the data fails.
-  if (nio->encoding == nrrdEncodingRaw && nio->dataFNArr->len == 1 && nio->byteSkip == 0 &&
-      nio->lineSkip == 0) {
-    std::string dn = static_cast<char**>(nio->dataFNArr->data)[0];
-    const int64_t ds = file_size(dn);
-    const int64_t want = int64_t(v.voxel_count()) * voxel_type_size(type);
-    if (ds >= 0 && dn != path && ds != want)
-      throw input_error(path, "data file " + dn + " has " + std::to_string(ds) + " bytes, the header implies " +
-                                  std::to_string(want));
+  const uint64_t count = check_volume_shape(dims, spacing, path, opt.max_bytes);  // no allocation yet
+  const int64_t want = int64_t(count) * voxel_type_size(type);
+  // Teem does not complain when a detached raw data file is longer than the header says, nor
+  // when a gzip stream is followed by junk, and it would allocate what a header claims before
+  // finding the data short: check the data against the header here, before allocating. A
+  // detached data file is named relative to the header's directory.
+  const bool detached = nio->dataFNArr->len == 1;
+  std::string dn = path;
+  int64_t offset = 0;
+  if (detached) {
+    dn = static_cast<char**>(nio->dataFNArr->data)[0];
+    if (!dn.empty() && dn[0] != '/') dn = dir_of(path) + dn;
+  } else if (nio->dataFNArr->len == 0) {
+    offset = attached_data_offset(path);
   }
+  if (nio->dataFNArr->len <= 1 && nio->byteSkip == 0 && nio->lineSkip == 0 && offset >= 0) {
+    if (nio->encoding == nrrdEncodingRaw && detached) {
+      const int64_t ds = file_size(dn);
+      if (ds == -1) throw input_error(path, "data file " + dn + " cannot be opened");
+      if (ds != want)
+        throw input_error(path, "data file " + dn + " has " + std::to_string(ds) + " bytes, the header implies " +
+                                    std::to_string(want));
+    } else if (nio->encoding == nrrdEncodingGzip) {
+      const GzipInfo g = inspect_gzip(dn, uint64_t(offset), uint64_t(want));
+      if (g.out_bytes != uint64_t(want))
+        throw input_error(path, "gzip data " + std::string(g.out_bytes > uint64_t(want) ? "holds more than" : "holds " +
+                                    std::to_string(g.out_bytes) + " bytes, not") + " the " + std::to_string(want) +
+                                    " bytes the header implies");
+      if (!g.complete) throw input_error(path, "gzip data stream is truncated or corrupt");
+      if (g.trailing > 0)
+        throw input_error(path, "gzip data is followed by " + std::to_string(g.trailing) + " bytes of junk");
+    }
+  }
+  Volume v = make_volume(dims, spacing, path, opt.max_bytes);
   std::unique_ptr<Nrrd, Nrrd* (*)(Nrrd*)> nrrd(nrrdNew(), nrrdNuke);
   if (nrrdLoad(nrrd.get(), path.c_str(), nullptr)) throw input_error(path, "cannot read NRRD data: " + biff_message());
   if (nrrdElementNumber(nrrd.get()) != v.voxel_count())
@@ -184,7 +293,11 @@ Volume load_nrrd(const std::string& path, const LoadOptions& opt) {
 }
 
 Volume load_volume(const std::string& spec, const std::optional<RawLayout>& raw, const LoadOptions& opt) {
-  if (spec.rfind("gen:", 0) == 0) return generate_volume(spec);
+  if (spec.rfind("gen:", 0) == 0) {
+    if (opt.window) throw param_error("--window applies to volumes read from files (gen: volumes are generated in "
+                                      "the 16-bit datapath range)");
+    return generate_volume(spec);
+  }
   auto ends_with = [&](const char* e) {
     size_t n = std::strlen(e);
     return spec.size() >= n && spec.compare(spec.size() - n, n, e) == 0;
@@ -194,8 +307,9 @@ Volume load_volume(const std::string& spec, const std::optional<RawLayout>& raw,
     return load_nrrd(spec, opt);
   }
   if (!raw)
-    throw input_error(spec, "unknown volume format: give a .nrrd/.nhdr file, gen:<kind>:<n>, or a raw file "
-                            "with --raw-dims and --raw-type");
+    throw input_error(spec,
+                      "unknown volume format: give a .nrrd/.nhdr file, gen:<kind>:<n>, or a raw file "
+                      "with --raw-dims and --raw-type");
   return load_raw(spec, *raw, opt);
 }
 

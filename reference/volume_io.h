@@ -19,7 +19,7 @@ struct RawLayout {
 
 struct LoadOptions {
   std::optional<std::array<double, 2>> window;  // native [lo, hi] -> [0, 65535]
-  size_t max_bytes = size_t(8) << 30;            // refuse volumes larger than this
+  size_t max_bytes = size_t(4) << 30;           // refuse volumes larger than this
 };
 
 // Raw file: its size must equal header_bytes + product(dims) * type size exactly.
@@ -27,8 +27,7 @@ Volume load_raw(const std::string& path, const RawLayout& layout, const LoadOpti
 // NRRD with attached (.nrrd) or detached (.nhdr) header, raw or gzip encoding.
 Volume load_nrrd(const std::string& path, const LoadOptions& opt = {});
 // Dispatch: "gen:..." -> generator, .nrrd/.nhdr -> NRRD, else raw (layout required).
-Volume load_volume(const std::string& spec, const std::optional<RawLayout>& raw = {},
-                   const LoadOptions& opt = {});
+Volume load_volume(const std::string& spec, const std::optional<RawLayout>& raw = {}, const LoadOptions& opt = {});
 
 // Convert native samples (as read from disk, host order) into v.
 void convert_native(Volume& v, const void* src, VoxelType type, const LoadOptions& opt);

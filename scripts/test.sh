@@ -6,4 +6,5 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
 cd build
-ctest --output-on-failure -j"$(nproc)" --timeout 900
+# Each test carries its label's timeout (cmake/VrwKit.cmake); pick a level with -L unit|bench|paper-table|cli|slow.
+ctest --output-on-failure -j"$(nproc)" "$@"

@@ -51,9 +51,10 @@ struct Cube3Cmd {
     const auto rows = bench::cube3::run_table3(paper_table3(), p, width);
     std::printf("%s", format_table3(rows).c_str());
     if (width == -1)
-      std::printf("bus width: n/16 voxels per cycle (n bits: a 16-bit voxel per 16 modules per cycle); each frame "
-                  "fetches all n^2 beams once, so frame cycles = 16 n^2 + pipeline tail, and the rate is bound by "
-                  "the Fast Bus as the paper says\n");
+      std::printf(
+          "bus width: n/16 voxels per cycle (n bits: a 16-bit voxel per 16 modules per cycle); each frame "
+          "fetches all n^2 beams once, so frame cycles = 16 n^2 + pipeline tail, and the rate is bound by "
+          "the Fast Bus as the paper says\n");
     else
       std::printf("bus width: %d voxels per cycle for every row\n", width);
     bool ok = true;
@@ -158,27 +159,33 @@ void register_cube3(CLI::App& root, std::vector<Command>& out) {
   cmd->ro.add(*app);
   cmd->out.add(*app, "cube3.png", "golden hybrid caster (base plane and final image)", "waveforms/cube3.gtkw");
   app->add_option("--n", cmd->opt.n, "CFB edge n (power of two, 4..512; default: the smallest that holds the volume)")
-      ->check(CLI::PositiveNumber);
-  app->add_option("--bus-width", cmd->opt.bus_width, "Fast Bus width in voxels per cycle (default n/16, as Table 3 implies)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 512));
+  app->add_option("--bus-width", cmd->opt.bus_width,
+                  "Fast Bus width in voxels per cycle (default n/16, as Table 3 implies)")
+      ->check(CLI::Range(1, 512));
   app->add_option("--bus-mhz", cmd->opt.bus_mhz, "Fast Bus clock in MHz (default: Table 3's for this n: 8, 33 or 125)")
-      ->check(CLI::PositiveNumber);
-  app->add_option("--mapping", cmd->mapping, "CFB mapping: skewed (k=(x+y+z) mod n) or naive (k=z)")->capture_default_str();
-  app->add_option("--ray-buffer-slots", cmd->opt.ray_buffer_slots, "PRP slots in the ray buffers")->capture_default_str();
+      ->check(CLI::Range(0.001, 100000.0));
+  app->add_option("--mapping", cmd->mapping, "CFB mapping: skewed (k=(x+y+z) mod n) or naive (k=z)")
+      ->capture_default_str();
+  app->add_option("--ray-buffer-slots", cmd->opt.ray_buffer_slots, "PRP slots in the ray buffers")
+      ->capture_default_str();
   app->add_option("--model", cmd->model, "rtl (pin level, image + timing) or tlm (loosely timed, timing only)")
       ->capture_default_str();
-  app->add_option("--trace-module", cmd->opt.trace_module, "CFB memory module traced in the VCD")->capture_default_str();
-  app->add_option("--trace-lane", cmd->opt.trace_lane, "TRILIN/ABC/shader lane traced in the VCD")->capture_default_str();
+  app->add_option("--trace-module", cmd->opt.trace_module, "CFB memory module traced in the VCD")
+      ->capture_default_str();
+  app->add_option("--trace-lane", cmd->opt.trace_lane, "TRILIN/ABC/shader lane traced in the VCD")
+      ->capture_default_str();
   app->add_flag("--table3", cmd->table3,
                 "Print Table 3 (bus clock, dataset, frame rate) from simulated cycles, at --bus-width if given");
   app->add_option("--table3-bus-width", cmd->table3_width, "Table 3 with this bus width for every row")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 512));
   out.push_back({app, [cmd] { return cmd->run(); }});
 
   auto sp = std::make_shared<SpeedCmd>();
-  CLI::App* speed = root.add_subcommand(
-      "cube3-speed", "Simulation speed of the Cube-3 models: cycles per wall second and wall time per frame "
-                     "(Marschner-Lobb, one run per size, each in a child process)");
+  CLI::App* speed =
+      root.add_subcommand("cube3-speed",
+                          "Simulation speed of the Cube-3 models: cycles per wall second and wall time per frame "
+                          "(Marschner-Lobb, one run per size, each in a child process)");
   speed->add_option("--rtl-sizes", sp->rtl_sizes, "n for the pin-level model")->delimiter(',')->capture_default_str();
   speed->add_option("--tlm-sizes", sp->tlm_sizes, "n for the TLM timing model")->delimiter(',')->capture_default_str();
   speed->add_option("--azimuth", sp->azimuth, "View azimuth")->capture_default_str();

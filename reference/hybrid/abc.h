@@ -66,7 +66,7 @@ struct AbcFixedConsts {
   int gshift = 0;
   int64_t gmax = 0;
   int64_t ax[3] = {1 << 14, 1 << 14, 1 << 14};  // u, w, m
-  std::vector<int64_t> rs;  // perspective: RS[k], k = 0..K-1 (empty for parallel views)
+  std::vector<int64_t> rs;                      // perspective: RS[k], k = 0..K-1 (empty for parallel views)
 };
 AbcFixedConsts abc_fixed_consts(const HybridGeometry& g, const Volume& vol, int voxel_bits, int grad_bits);
 

@@ -4,14 +4,14 @@
 #include <chrono>
 #include <cmath>
 
-#include "reference/hybrid/abc.h"
 #include "reference/error.h"
-#include "reference/image_order_fixed.h"  // isqrt64
-#include "reference/parallel.h"
+#include "reference/hybrid/abc.h"
 #include "reference/hybrid/prp.h"
 #include "reference/hybrid/rpc.h"
 #include "reference/hybrid/shader.h"
 #include "reference/hybrid/trilin.h"
+#include "reference/image_order_fixed.h"  // isqrt64
+#include "reference/parallel.h"
 
 namespace vrw {
 
@@ -48,11 +48,13 @@ struct Frame {
   HybridGeometry g;
   bool composite, needs_shade;
   explicit Frame(const Volume& v, const HybridParams& hp)
-      : vol(v), p(hp), cam(v, hp.render.view),
+      : vol(v),
+        p(hp),
+        cam(v, hp.render.view),
         g(make_hybrid_geometry(v, cam, hp.ray_oversample, hp.slice_samples, hp.fixed.pos_frac_bits)) {
     composite = p.render.projection == Projection::kComposite;
-    needs_shade = composite || p.render.projection == Projection::kFirstOpaque ||
-                  p.render.projection == Projection::kLastOpaque;
+    needs_shade =
+        composite || p.render.projection == Projection::kFirstOpaque || p.render.projection == Projection::kLastOpaque;
   }
 };
 
@@ -66,7 +68,8 @@ struct FixedPath {
   std::vector<uint8_t> vi_live;  // value bins with any non-zero tau (composite) / opaque entry
 
   explicit FixedPath(const Frame& f)
-      : fr(f), sh(f.vol, f.p, f.g, f.cam),
+      : fr(f),
+        sh(f.vol, f.p, f.g, f.cam),
         rpc(f.p.render.projection, f.p.fixed.accum_bits, f.p.fixed.depth_frac_bits, f.p.render.ert_threshold,
             xray_scale(f)),
         ac(abc_fixed_consts(f.g, f.vol, f.p.fixed.voxel_bits, f.p.fixed.grad_bits)),
@@ -87,15 +90,14 @@ struct FixedPath {
   static uint64_t xray_scale_ref(const Frame& f) {
     const int V = f.p.fixed.voxel_bits, AB = f.p.fixed.accum_bits;
     const double ref = std::min({f.vol.spacing[0], f.vol.spacing[1], f.vol.spacing[2]});
-    return uint64_t(std::llround(std::ldexp(f.p.render.xray_gain * ref / f.cam.diagonal() *
-                                                double(int64_t(1) << AB) / double((1 << V) - 1),
-                                            32)));
+    return uint64_t(std::llround(std::ldexp(
+        f.p.render.xray_gain * ref / f.cam.diagonal() * double(int64_t(1) << AB) / double((1 << V) - 1), 32)));
   }
   static uint64_t xray_scale(const Frame& f) {
     const int V = f.p.fixed.voxel_bits, AB = f.p.fixed.accum_bits;
-    return uint64_t(std::llround(std::ldexp(f.p.render.xray_gain * f.g.sample_length / f.cam.diagonal() *
-                                                double(int64_t(1) << AB) / double((1 << V) - 1),
-                                            32)));
+    return uint64_t(std::llround(std::ldexp(
+        f.p.render.xray_gain * f.g.sample_length / f.cam.diagonal() * double(int64_t(1) << AB) / double((1 << V) - 1),
+        32)));
   }
 
   void band(int y0, int y1, BeamBuffer& buf, BaseImageFixed& base, Band& st) const {
@@ -192,7 +194,7 @@ struct FixedPath {
           sh.colour(s[k], f, sp, L.c);
         }
         const RpcPixel px = fr.p.rpc_order == RpcOrder::kTree ? rpc_tree_fixed(rpc_use, leaves.data(), K, scratch)
-                                                               : rpc_sequential_fixed(rpc_use, leaves.data(), K);
+                                                              : rpc_sequential_fixed(rpc_use, leaves.data(), K);
         if (valid) ++st.rays;
         st.samples += valid;
         st.ert += px.terminated;
@@ -211,7 +213,9 @@ struct FloatPath {
   AbcFloatConsts ac;
   double xs, xs_ref;
   explicit FloatPath(const Frame& f)
-      : fr(f), sh(f.vol, f.p, f.g, f.cam), ac(abc_float_consts(f.g, f.vol)),
+      : fr(f),
+        sh(f.vol, f.p, f.g, f.cam),
+        ac(abc_float_consts(f.g, f.vol)),
         xs(f.p.render.xray_gain * f.g.sample_length / f.cam.diagonal()),
         xs_ref(f.p.render.xray_gain * std::min({f.vol.spacing[0], f.vol.spacing[1], f.vol.spacing[2]}) /
                f.cam.diagonal()) {}
@@ -307,8 +311,8 @@ struct FloatPath {
           }
           sh.colour(s[k], f, sp, L.c);
         }
-        const RpcFloatPixel px = rpc_sequential_float(fr.p.render.projection, leaves.data(), K,
-                                                      float(fr.p.render.ert_threshold), xs_ray);
+        const RpcFloatPixel px =
+            rpc_sequential_float(fr.p.render.projection, leaves.data(), K, float(fr.p.render.ert_threshold), xs_ray);
         if (valid) ++st.rays;
         st.samples += valid;
         st.ert += px.terminated;

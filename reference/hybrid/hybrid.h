@@ -41,16 +41,16 @@
 #include <vector>
 
 #include "reference/hybrid/hybrid_params.h"
-#include "reference/image.h"
 #include "reference/hybrid/templates.h"
-#include "reference/volume.h"
 #include "reference/hybrid/warp.h"
+#include "reference/image.h"
+#include "reference/volume.h"
 
 namespace vrw {
 
 struct HybridResult {
-  Image image;  // final image (view plane)
-  Image base;   // base-plane image (width x height of the geometry)
+  Image image;                             // final image (view plane)
+  Image base;                              // base-plane image (width x height of the geometry)
   BaseImageFixed base_fixed, image_fixed;  // bit-accurate path: integer pixels (AB bits; MIP RGB: V bits)
   HybridGeometry geometry;
   HybridStats stats;

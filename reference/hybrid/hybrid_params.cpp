@@ -41,22 +41,26 @@ void HybridFixedConfig::validate() const {
 }
 
 nlohmann::json HybridFixedConfig::to_json() const {
-  return {{"voxel_bits", voxel_bits},         {"pos_frac_bits", pos_frac_bits},   {"weight_bits", weight_bits},
-          {"grad_bits", grad_bits},           {"lut_value_bits", lut_value_bits}, {"lut_grad_bits", lut_grad_bits},
-          {"depth_frac_bits", depth_frac_bits}, {"tau_bits", tau_bits},           {"color_bits", color_bits},
-          {"ks_bits", ks_bits},               {"normal_bits", normal_bits},       {"accum_bits", accum_bits},
-          {"warp_frac_bits", warp_frac_bits}, {"warp_weight_bits", warp_weight_bits}};
+  return {{"voxel_bits", voxel_bits},           {"pos_frac_bits", pos_frac_bits},
+          {"weight_bits", weight_bits},         {"grad_bits", grad_bits},
+          {"lut_value_bits", lut_value_bits},   {"lut_grad_bits", lut_grad_bits},
+          {"depth_frac_bits", depth_frac_bits}, {"tau_bits", tau_bits},
+          {"color_bits", color_bits},           {"ks_bits", ks_bits},
+          {"normal_bits", normal_bits},         {"accum_bits", accum_bits},
+          {"warp_frac_bits", warp_frac_bits},   {"warp_weight_bits", warp_weight_bits}};
 }
 
 void HybridParams::validate() const {
   render.validate();
-  if (render.lights.size() > 1) throw param_error("hybrid caster: Cube-3 has one parallel light (give at most one --light)");
+  if (render.lights.size() > 1)
+    throw param_error("hybrid caster: Cube-3 has one parallel light (give at most one --light)");
   if (render.depth_cue != 0) throw param_error("hybrid caster: depth cueing is not part of Cube-3's pipeline");
   if (slice_samples < 1 || slice_samples > 64) throw param_error("slice samples must be in [1, 64]");
   if (ray_oversample < 1 || ray_oversample > 16 || (ray_oversample & (ray_oversample - 1)) != 0)
     throw param_error("ray oversampling must be 1, 2, 4, 8 or 16");
   fixed.validate();
-  if ((1 << 6) * ray_oversample > (1 << fixed.pos_frac_bits)) throw param_error("pos_frac_bits too small for the oversampling");
+  if ((1 << 6) * ray_oversample > (1 << fixed.pos_frac_bits))
+    throw param_error("pos_frac_bits too small for the oversampling");
 }
 
 nlohmann::json HybridParams::to_json() const {
@@ -76,7 +80,8 @@ nlohmann::json HybridParams::to_json() const {
 nlohmann::json HybridStats::to_json() const {
   static const char* names = "xyz";
   std::string axes;
-  for (int t = 0; t < 3; ++t) axes += std::string(traversal_flip[size_t(t)] ? "-" : "+") + names[traversal_axes[size_t(t)]];
+  for (int t = 0; t < 3; ++t)
+    axes += std::string(traversal_flip[size_t(t)] ? "-" : "+") + names[traversal_axes[size_t(t)]];
   nlohmann::json j = render.to_json();
   j.update({{"major_axis", std::string(1, names[major_axis])},
             {"traversal_uwm", axes},

@@ -75,14 +75,14 @@ struct HybridParams {
 struct HybridStats {
   RenderStats render;  // seconds (whole frame), rays with samples, samples, early_terminated (ERT cut)
   int major_axis = 2;  // volume axis the rays step along (base plane perpendicular to it)
-  std::array<int, 3> traversal_axes{0, 1, 2};     // volume axes of u, w, m
+  std::array<int, 3> traversal_axes{0, 1, 2};  // volume axes of u, w, m
   std::array<bool, 3> traversal_flip{false, false, false};
-  double du = 0, dw = 0;      // ray slope per slice
-  int64_t DU = 0, DW = 0;     // fixed templates (pos_frac_bits)
+  double du = 0, dw = 0;   // ray slope per slice
+  int64_t DU = 0, DW = 0;  // fixed templates (pos_frac_bits)
   int base_width = 0, base_height = 0;
-  int samples_per_ray = 0;    // K
+  int samples_per_ray = 0;  // K
   int rpc_leaves = 0, rpc_levels = 0, rpc_vcus = 0;
-  long long rpc_pixels = 0;   // base-plane pixels reduced by the RPC
+  long long rpc_pixels = 0;      // base-plane pixels reduced by the RPC
   long long beams_fetched = 0;   // CFB beams (n voxels along u) read over the Fast Bus
   long long voxels_fetched = 0;  // voxels inside the volume carried by those beams
   long long prp_rows = 0;        // distinct (slice, row) beams = beams_fetched

@@ -48,8 +48,8 @@ RpcPixel finish(const RpcFixed& r, int64_t v[4], bool found, uint64_t xsum) {
       if (found) px.rgba[0] = px.rgba[1] = px.rgba[2] = v[0], px.rgba[3] = one;
       break;
     case Projection::kWeightedSum: {
-      const int64_t x = int64_t(std::min<unsigned __int128>(
-          (unsigned __int128)one, ((unsigned __int128)xsum * r.xray_scale) >> 32));
+      const int64_t x =
+          int64_t(std::min<unsigned __int128>((unsigned __int128)one, ((unsigned __int128)xsum * r.xray_scale) >> 32));
       px.rgba[0] = px.rgba[1] = px.rgba[2] = x;
       px.rgba[3] = one;
       break;

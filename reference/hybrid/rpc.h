@@ -87,7 +87,7 @@ RpcPixel rpc_tree_fixed(const RpcFixed& rpc, const RpcLeaf* leaves, int count, R
 RpcPixel rpc_sequential_fixed(const RpcFixed& rpc, const RpcLeaf* leaves, int count);
 
 struct RpcLeafFloat {
-  float alpha = 0;           // step-corrected opacity
+  float alpha = 0;  // step-corrected opacity
   float c[3] = {0, 0, 0};
   float value = 0;
   bool opaque = false, valid = false;

@@ -7,7 +7,6 @@
 
 namespace vrw {
 
-
 void hybrid_light_dirs(const Camera& cam, const RenderParams& p, Vec3& L, Vec3& V) {
   const Vec3 lp = p.lights.empty() ? Vec3{-1, -1, -2} : p.lights[0].position;
   L = normalize(cam.right() * lp.x + cam.down() * lp.y + cam.forward() * lp.z);
@@ -29,7 +28,8 @@ HybridShaderFixed::HybridShaderFixed(const Volume& vol, const HybridParams& hp, 
     const double op = p.tf.opacity(x);
     for (int gi = 0; gi < ng; ++gi) {
       const double a_raw = std::min(1.0, op * p.tf.gradient_opacity((gi + 0.5) / ng));
-      const double depth = a_raw >= 1.0 ? tau_max : std::min(tau_max, std::round(-std::log2(1.0 - a_raw) * double(1 << Q)));
+      const double depth =
+          a_raw >= 1.0 ? tau_max : std::min(tau_max, std::round(-std::log2(1.0 - a_raw) * double(1 << Q)));
       tau[size_t(vi) * ng + gi] = uint32_t(depth);
       opaque[size_t(vi) * ng + gi] = a_raw >= p.opaque_threshold && a_raw > 0;
     }
@@ -87,12 +87,12 @@ void HybridShaderFixed::ray_setup(int64_t DUr, int64_t DWr, Ray& r) const {
   int64_t hs[3];
   uint64_t h2 = 0;
   for (int a = 0; a < 3; ++a) {
-    r.V[a] = -int64_t(((__int128)D[a] << NB) / mag);
+    r.V[a] = -int64_t(((__int128)D[a] * ((__int128)1 << NB)) / mag);  // D may be negative: multiply, not shift
     hs[a] = L[a] + r.V[a];
     h2 += uint64_t(hs[a] * hs[a]);
   }
   const int64_t hm = int64_t(isqrt64(h2));
-  for (int a = 0; a < 3; ++a) r.H[a] = hm == 0 ? 0 : (hs[a] << NB) / hm;
+  for (int a = 0; a < 3; ++a) r.H[a] = hm == 0 ? 0 : hs[a] * (int64_t(1) << NB) / hm;
 }
 
 int64_t HybridShaderFixed::sample_tau(size_t li, int64_t ray_len) const {

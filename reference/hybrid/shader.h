@@ -46,15 +46,15 @@ namespace vrw {
 
 struct HybridShaderFixed {
   HybridFixedConfig cfg;
-  std::vector<uint32_t> tau;     // [vi << lut_grad_bits | gi]
-  std::vector<uint8_t> opaque;   // same index
-  std::vector<uint16_t> rgb;     // [vi*3 + c]
-  std::vector<uint16_t> ks;      // [vi]
+  std::vector<uint32_t> tau;       // [vi << lut_grad_bits | gi]
+  std::vector<uint8_t> opaque;     // same index
+  std::vector<uint16_t> rgb;       // [vi*3 + c]
+  std::vector<uint16_t> ks;        // [vi]
   std::vector<uint32_t> spec_pow;  // 1024 entries
-  int64_t grad_index_scale = 0;  // GS
+  int64_t grad_index_scale = 0;    // GS
   int64_t ka = 0, kd = 0, intensity = 0;
   int64_t L[3] = {}, V[3] = {}, H[3] = {};  // traversal frame, NB bits
-  int64_t len = 0;                           // LEN (perspective: the LEN of a slope-0 ray, the shortest)
+  int64_t len = 0;                          // LEN (perspective: the LEN of a slope-0 ray, the shortest)
   int64_t psat = 0;
   // Perspective.
   int F = 16, S = 1;

@@ -67,8 +67,9 @@ void setup_perspective(const Volume& vol, const Camera& cam, HybridGeometry& g) 
   g.perspective = true;
   g.eye = traversal_point(vol, g, cam.eye());
   if (!(g.eye[2] <= -1.0))
-    throw param_error("hybrid caster: the perspective eye must be at least one slice in front of the base plane "
-                      "(raise --distance)");
+    throw param_error(
+        "hybrid caster: the perspective eye must be at least one slice in front of the base plane "
+        "(raise --distance)");
   g.kappa = 1.0 / -g.eye[2];
   g.du0 = -g.eye[0] * g.kappa;
   g.dw0 = -g.eye[1] * g.kappa;
@@ -128,8 +129,9 @@ void setup_perspective(const Volume& vol, const Camera& cam, HybridGeometry& g) 
   for (int y : {0, cam.height() - 1})
     for (int x : {0, cam.width() - 1})
       if (!(h[2][0] + h[2][1] * x + h[2][2] * y > 1e-3))
-        throw param_error("hybrid caster: perspective field of view too wide for one base plane (raise --distance or "
-                          "--zoom)");
+        throw param_error(
+            "hybrid caster: perspective field of view too wide for one base plane (raise --distance or "
+            "--zoom)");
 }
 
 }  // namespace

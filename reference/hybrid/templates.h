@@ -71,16 +71,16 @@ namespace vrw {
 struct HybridGeometry {
   std::array<int, 3> vol_axis{0, 1, 2};  // volume axis of traversal u, w, m
   std::array<bool, 3> flip{false, false, false};
-  std::array<int, 3> n{1, 1, 1};         // dims along u, w, m
-  double du = 0, dw = 0;                 // slope per slice, in [0, 1]
+  std::array<int, 3> n{1, 1, 1};  // dims along u, w, m
+  double du = 0, dw = 0;          // slope per slice, in [0, 1]
   int B = 1, S = 1, F = 16;
-  int64_t DU = 0, DW = 0;                // fixed slopes, F fractional bits
-  double slice_length = 1;               // world length of a ray per slice
-  double sample_length = 1;              // slice_length / S
+  int64_t DU = 0, DW = 0;                          // fixed slopes, F fractional bits
+  double slice_length = 1;                         // world length of a ray per slice
+  double sample_length = 1;                        // slice_length / S
   int a_min = 0, a_max = 0, b_min = 0, b_max = 0;  // continuous rays with samples inside
-  int K = 1;                             // samples per ray: (n_m - 1)*S + 1
-  int64_t origin = 0;                    // linear voxel index of traversal (0,0,0)
-  std::array<int64_t, 3> stride{0, 0, 0};  // linear index step per traversal axis (signed)
+  int K = 1;                                       // samples per ray: (n_m - 1)*S + 1
+  int64_t origin = 0;                              // linear voxel index of traversal (0,0,0)
+  std::array<int64_t, 3> stride{0, 0, 0};          // linear index step per traversal axis (signed)
   // Warp: final pixel centre (x, y) -> base-image coordinates (pa, pb), affine
   // for parallel projection: pa = warp[0][0] + warp[0][1]*x + warp[0][2]*y.
   double warp[2][3] = {{0, 0, 0}, {0, 0, 0}};
@@ -88,7 +88,7 @@ struct HybridGeometry {
   // Perspective (see the head of this file). For parallel views perspective =
   // false, KAP = 0 and the per-ray slopes are DU, DW (du, dw).
   bool perspective = false;
-  Vec3 eye{0, 0, 0};         // eye, traversal index coordinates (u, w, m)
+  Vec3 eye{0, 0, 0};  // eye, traversal index coordinates (u, w, m)
   double kappa = 0, du0 = 0, dw0 = 0;
   int64_t KAP = 0, DU0 = 0, DW0 = 0;
   int log2B = 0;

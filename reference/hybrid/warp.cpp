@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "reference/parallel.h"
 #include "reference/hybrid/trilin.h"
+#include "reference/parallel.h"
 
 namespace vrw {
 

@@ -24,8 +24,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "reference/image.h"
 #include "reference/hybrid/templates.h"
+#include "reference/image.h"
 
 namespace vrw {
 

@@ -68,7 +68,9 @@ FloatDsp::FloatDsp(const ObjectOrderParams& p, const SliceGrid& g) : p_(p), g_(g
     for (int a = 0; a < 3; ++a) L_[i][a] = float(lg.L[i][a]), H_[i][a] = float(lg.H[i][a]);
   // Largest density below which the interpolated tables give zero opacity: entry i and i+1 both 0.
   clear_below_ = -1.0f;
-  for (int i = 0; i < kTable && av_[size_t(i)] <= 0 && al_[size_t(i)] <= 0 && av_[size_t(i) + 1] <= 0 && al_[size_t(i) + 1] <= 0; ++i)
+  for (int i = 0;
+       i < kTable && av_[size_t(i)] <= 0 && al_[size_t(i)] <= 0 && av_[size_t(i) + 1] <= 0 && al_[size_t(i) + 1] <= 0;
+       ++i)
     clear_below_ = float(i + 1) / kTable;
   clear_below_ = std::nextafter(clear_below_, -1.0f);
 }
@@ -100,7 +102,8 @@ void FloatDsp::plane(const float* rho, const float* gx, const float* gy, float* 
         float c[3] = {base[0], base[1], base[2]};
         if (lit) {
           const size_t gi = size_t(k) * W + u;
-          const float g[3] = {gx[gi], gy[gi], 0.5f * (rho[g_.at(u, k + 1)] - rho[g_.at(u, k - 1)]) * zscale_[size_t(k)]};
+          const float g[3] = {gx[gi], gy[gi],
+                              0.5f * (rho[g_.at(u, k + 1)] - rho[g_.at(u, k - 1)]) * zscale_[size_t(k)]};
           const float mag = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
           const float e[2] = {heid ? I[0] * (1.0f - A[size_t(u)]) : I[0], heid ? I[1] * T1[size_t(u)] : I[1]};
           float diff = 0, spec = 0;
@@ -140,7 +143,8 @@ void FloatDsp::plane(const float* rho, const float* gx, const float* gy, float* 
       for (int u = 0; u < W; ++u) {
         const float x = float(u) - s, fi = std::floor(x), f = x - fi;
         const int i = int(fi);
-        const float a = (i >= 0 && i < W) ? T1[size_t(i)] : 1.0f, b = (i + 1 >= 0 && i + 1 < W) ? T1[size_t(i + 1)] : 1.0f;
+        const float a = (i >= 0 && i < W) ? T1[size_t(i)] : 1.0f,
+                    b = (i + 1 >= 0 && i + 1 < W) ? T1[size_t(i + 1)] : 1.0f;
         next[size_t(u)] = a + (b - a) * f;
       }
       T1.swap(next);
@@ -173,13 +177,16 @@ FixedDsp::FixedDsp(const ObjectOrderParams& p, const SliceGrid& g)
   for (int vi = 0; vi < nv; ++vi) {
     const double x = (vi + 0.5) / nv, op = p.tf.opacity(x);
     alpha_view[size_t(vi)] = uint16_t(std::min(amax, round_fixed(corrected(op, rv), cfg.alpha_bits)));
-    alpha_light[size_t(vi)] =
-        model == ShadingModel::kHeidelberg ? uint16_t(std::min(amax, round_fixed(corrected(op, rl), cfg.alpha_bits))) : 0;
-    for (int c = 0; c < 3; ++c) rgb[size_t(vi) * 3 + c] = uint16_t(round_fixed(p.tf.color[size_t(c)](x), cfg.color_bits));
+    alpha_light[size_t(vi)] = model == ShadingModel::kHeidelberg
+                                  ? uint16_t(std::min(amax, round_fixed(corrected(op, rl), cfg.alpha_bits)))
+                                  : 0;
+    for (int c = 0; c < 3; ++c)
+      rgb[size_t(vi) * 3 + c] = uint16_t(round_fixed(p.tf.color[size_t(c)](x), cfg.color_bits));
     ks[size_t(vi)] = uint16_t(round_fixed(p.tf.specular(x), cfg.ks_bits));
   }
   spec_pow.resize(1024);
-  for (int i = 0; i < 1024; ++i) spec_pow[size_t(i)] = uint32_t(round_fixed(std::pow(i / 1023.0, p.specular_power), NB));
+  for (int i = 0; i < 1024; ++i)
+    spec_pow[size_t(i)] = uint32_t(round_fixed(std::pow(i / 1023.0, p.specular_power), NB));
   ka = round_fixed(p.ambient, NB);
   kd = round_fixed(p.diffuse, NB);
   for (int l = 0; l < 2; ++l) {
@@ -272,7 +279,8 @@ void FixedDsp::plane(const uint16_t* rho, const int16_t* gx, const int16_t* gy, 
       const int64_t s = shift[size_t(k)];
       for (int u = 0; u < W; ++u) {
         const int64_t x = (int64_t(u) << LF) - s, i = x >> LF, f = x & lmask;
-        const int64_t a = (i >= 0 && i < W) ? T1[size_t(i)] : one_a, b = (i + 1 >= 0 && i + 1 < W) ? T1[size_t(i + 1)] : one_a;
+        const int64_t a = (i >= 0 && i < W) ? T1[size_t(i)] : one_a,
+                      b = (i + 1 >= 0 && i + 1 < W) ? T1[size_t(i + 1)] : one_a;
         next[size_t(u)] = (a * (one_l - f) + b * f + (one_l >> 1)) >> LF;
       }
       T1.swap(next);

@@ -50,8 +50,8 @@
 namespace vrw::oo {
 
 struct PlaneStats {
-  long long shaded = 0;           // samples shaded and composited
-  long long rays = 0;             // rays with at least one composited sample
+  long long shaded = 0;  // samples shaded and composited
+  long long rays = 0;    // rays with at least one composited sample
   long long early_terminated = 0;
 };
 
@@ -68,7 +68,7 @@ class FloatDsp {
   const ObjectOrderParams& p_;
   const SliceGrid& g_;
   std::vector<float> av_, al_, r_, gr_, b_, ks_;  // kTable+2 entries over [0,1]
-  std::vector<float> shift_, zscale_;           // per slice
+  std::vector<float> shift_, zscale_;             // per slice
   float L_[2][3], H_[2][3];
   float clear_below_ = -1;  // densities <= this are transparent for both paths of light
 };

@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "reference/object_order/heidelberg.h"
-#include "reference/parallel.h"
 #include "reference/object_order/resampler.h"
 #include "reference/object_order/sobel.h"
+#include "reference/parallel.h"
 
 namespace vrw::oo {
 
@@ -31,7 +31,9 @@ struct FloatPipe {
   FloatDsp dsp;
   FloatPipe(const Volume& vol, const ObjectOrderParams& p, const SliceGrid& g) : gu(vol, p, g), dsp(p, g) {}
   long long row(int v, D* r) const { return gu.row(v, r); }
-  void sobel(const D* a, const D* b, const D* c, int W, int K, G* gx, G* gy) const { sobel_float(a, b, c, W, K, gx, gy); }
+  void sobel(const D* a, const D* b, const D* c, int W, int K, G* gx, G* gy) const {
+    sobel_float(a, b, c, W, K, gx, gy);
+  }
   void plane(const D* rho, const G* gx, const G* gy, float* out, int W, PlaneStats& st) const {
     dsp.plane(rho, gx, gy, out, st);
     (void)W;

@@ -37,12 +37,12 @@
 namespace vrw::oo {
 
 struct ObjectOrderStats {
-  RenderStats render;           // rays: with a composited sample; samples: locations touching the data
-  long long locations = 0;      // resample locations produced (with the Sobel/along-ray borders)
-  long long shaded = 0;         // samples the DSPs shaded and composited
-  long long planes = 0;         // scanline planes
-  long long rows_resampled = 0; // rows of locations, counting each band's two border rows
-  int slices = 0;               // K
+  RenderStats render;            // rays: with a composited sample; samples: locations touching the data
+  long long locations = 0;       // resample locations produced (with the Sobel/along-ray borders)
+  long long shaded = 0;          // samples the DSPs shaded and composited
+  long long planes = 0;          // scanline planes
+  long long rows_resampled = 0;  // rows of locations, counting each band's two border rows
+  int slices = 0;                // K
   nlohmann::json to_json() const;
 };
 

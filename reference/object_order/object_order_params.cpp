@@ -38,8 +38,8 @@ const char* to_string(ZGradient z) { return z == ZGradient::kCentral ? "central"
 void ObjectOrderFixedConfig::validate() const {
   auto range = [](const char* name, int v, int lo, int hi) {
     if (v < lo || v > hi)
-      throw param_error(std::string(name) + " is " + std::to_string(v) + ", must be in [" + std::to_string(lo) +
-                        ", " + std::to_string(hi) + "]");
+      throw param_error(std::string(name) + " is " + std::to_string(v) + ", must be in [" + std::to_string(lo) + ", " +
+                        std::to_string(hi) + "]");
   };
   range("voxel_bits", voxel_bits, 4, 16);
   range("pos_frac_bits", pos_frac_bits, 8, 24);
@@ -58,10 +58,18 @@ void ObjectOrderFixedConfig::validate() const {
 }
 
 nlohmann::json ObjectOrderFixedConfig::to_json() const {
-  return {{"voxel_bits", voxel_bits},       {"pos_frac_bits", pos_frac_bits}, {"weight_frac_bits", weight_frac_bits},
-          {"weight_bits", weight_bits},     {"density_bits", density_bits},   {"grad_bits", grad_bits},
-          {"lut_value_bits", lut_value_bits}, {"alpha_bits", alpha_bits},     {"color_bits", color_bits},
-          {"ks_bits", ks_bits},             {"normal_bits", normal_bits},     {"accum_bits", accum_bits},
+  return {{"voxel_bits", voxel_bits},
+          {"pos_frac_bits", pos_frac_bits},
+          {"weight_frac_bits", weight_frac_bits},
+          {"weight_bits", weight_bits},
+          {"density_bits", density_bits},
+          {"grad_bits", grad_bits},
+          {"lut_value_bits", lut_value_bits},
+          {"alpha_bits", alpha_bits},
+          {"color_bits", color_bits},
+          {"ks_bits", ks_bits},
+          {"normal_bits", normal_bits},
+          {"accum_bits", accum_bits},
           {"light_frac_bits", light_frac_bits}};
 }
 

@@ -54,20 +54,20 @@ const char* to_string(ZGradient z);
 // Widths of the bit-accurate datapath. Unit-range quantities with b fractional
 // bits are integers in [0, 2^b].
 struct ObjectOrderFixedConfig {
-  int voxel_bits = 16;        // VIRIM's 16-bit voxels; narrower uses the top bits
-  int pos_frac_bits = 16;     // address generator: fractional bits of resample positions
-  int weight_frac_bits = 6;   // weight-memory address bits per axis (6: 2^18 = 256K entries)
-  int weight_bits = 16;       // each stored weight (the "x16"); weight_bits-1 fractional bits
-  int density_bits = 16;      // density LUT output and interpolated density
-  int grad_bits = 16;         // signed Sobel X/Y outputs
-  int lut_value_bits = 12;    // DSP classification LUT index bits from the density
-  int alpha_bits = 12;        // opacity LUT entries
-  int color_bits = 8;         // RGB LUT entries (per channel)
-  int ks_bits = 8;            // specular coefficient LUT entries
-  int normal_bits = 12;       // fractional bits of unit vectors, dot products, light terms
-  int accum_bits = 16;        // colour, opacity and light-transmittance accumulators
-  int light_frac_bits = 12;   // fraction of the oblique light's per-slice column shift
-  void validate() const;      // throws param_error naming the width
+  int voxel_bits = 16;       // VIRIM's 16-bit voxels; narrower uses the top bits
+  int pos_frac_bits = 16;    // address generator: fractional bits of resample positions
+  int weight_frac_bits = 6;  // weight-memory address bits per axis (6: 2^18 = 256K entries)
+  int weight_bits = 16;      // each stored weight (the "x16"); weight_bits-1 fractional bits
+  int density_bits = 16;     // density LUT output and interpolated density
+  int grad_bits = 16;        // signed Sobel X/Y outputs
+  int lut_value_bits = 12;   // DSP classification LUT index bits from the density
+  int alpha_bits = 12;       // opacity LUT entries
+  int color_bits = 8;        // RGB LUT entries (per channel)
+  int ks_bits = 8;           // specular coefficient LUT entries
+  int normal_bits = 12;      // fractional bits of unit vectors, dot products, light terms
+  int accum_bits = 16;       // colour, opacity and light-transmittance accumulators
+  int light_frac_bits = 12;  // fraction of the oblique light's per-slice column shift
+  void validate() const;     // throws param_error naming the width
   nlohmann::json to_json() const;
 };
 
@@ -89,9 +89,9 @@ struct ObjectOrderParams {
   bool light_from_left = true;
   double light_intensity[2] = {0.7, 0.5};
   double ambient = 0.25, diffuse = 0.7, specular_power = 24;  // as the image-order caster
-  double ert_threshold = 0.99;  // the DSP stops shading a ray at this opacity
-  int threads = 0;              // 0 = all hardware threads
-  int planes_per_task = 16;     // scanline planes per thread task (each task resamples 2 extra rows)
+  double ert_threshold = 0.99;                                // the DSP stops shading a ray at this opacity
+  int threads = 0;                                            // 0 = all hardware threads
+  int planes_per_task = 16;  // scanline planes per thread task (each task resamples 2 extra rows)
   bool progress = false;
   bool bit_accurate = false;
   ObjectOrderFixedConfig fixed;

@@ -33,17 +33,17 @@
 
 #include "reference/camera.h"
 #include "reference/object_order/object_order_params.h"
-#include "reference/volume.h"
 #include "reference/object_order/weight_memory.h"
+#include "reference/volume.h"
 
 namespace vrw::oo {
 
 struct SliceGrid {
   Camera camera;
   int width = 0, height = 0, slices = 0;  // W, H, K
-  double dt = 0.5;         // world distance between slices along every ray
-  double t_centre = 0;     // ray parameter of the volume centre's depth
-  double ref_length = 1;   // smallest spacing: TF opacity is per this length
+  double dt = 0.5;                        // world distance between slices along every ray
+  double t_centre = 0;                    // ray parameter of the volume centre's depth
+  double ref_length = 1;                  // smallest spacing: TF opacity is per this length
   std::array<double, 3> spacing{1, 1, 1};
   std::array<int, 3> dims{1, 1, 1};
   SliceGrid(const Volume& vol, const ObjectOrderParams& p);

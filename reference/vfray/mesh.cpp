@@ -34,7 +34,8 @@ nlohmann::json TetMesh::to_json() const {
 }
 
 double signed_volume6(const TetMesh& m, const Cell& c) {
-  const Vertex &a = m.lv[size_t(c.v[0])], &b = m.lv[size_t(c.v[1])], &d = m.lv[size_t(c.v[2])], &e = m.lv[size_t(c.v[3])];
+  const Vertex &a = m.lv[size_t(c.v[0])], &b = m.lv[size_t(c.v[1])], &d = m.lv[size_t(c.v[2])],
+               &e = m.lv[size_t(c.v[3])];
   const double ux = double(b.x) - a.x, uy = double(b.y) - a.y, uz = double(b.z) - a.z;
   const double vx = double(d.x) - a.x, vy = double(d.y) - a.y, vz = double(d.z) - a.z;
   const double wx = double(e.x) - a.x, wy = double(e.y) - a.y, wz = double(e.z) - a.z;
@@ -70,9 +71,8 @@ void orient_boundary(TetMesh& m) {
       const uint32_t lo = std::min(a, b), hi = std::max(a, b);
       edges.push_back({(uint64_t(lo) << 32) | hi, uint32_t(f), a < b ? 1u : 0u});
     }
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
-    return x.key != y.key ? x.key < y.key : x.face < y.face;
-  });
+  std::sort(edges.begin(), edges.end(),
+            [](const Edge& x, const Edge& y) { return x.key != y.key ? x.key < y.key : x.face < y.face; });
   // Up to three links per face: (other face, whether the flips must differ).
   std::vector<std::array<int32_t, 3>> link(ne, {-1, -1, -1});
   std::vector<uint8_t> nlink(ne, 0), differ(ne * 3, 0);
@@ -136,7 +136,8 @@ void orient_boundary(TetMesh& m) {
 
 void build_connectivity(TetMesh& m) {
   const size_t nv = m.lv.size(), nt = m.lc.size();
-  if (nt > kMaxCells) throw input_error(m.name, "too many cells (" + std::to_string(nt) + ", at most " + std::to_string(kMaxCells) + ")");
+  if (nt > kMaxCells)
+    throw input_error(m.name, "too many cells (" + std::to_string(nt) + ", at most " + std::to_string(kMaxCells) + ")");
   auto face_of = [&](uint32_t f, uint32_t out[3]) {
     const Cell& c = m.lc[f >> 2];
     const int j = int(f & 3);
@@ -179,11 +180,11 @@ void build_connectivity(TetMesh& m) {
       while (j < keyed.size() && keyed[j].first == keyed[i].first) ++j;
       if (j - i > 2) {
         const uint64_t k = keyed[i].first;
-        throw input_error(m.name, "face (" + std::to_string(v) + ", " + std::to_string(k >> 32) + ", " +
-                                      std::to_string(k & 0xffffffffu) + ") is shared by " + std::to_string(j - i) +
-                                      " cells (" + std::to_string(keyed[i].second >> 2) + ", " +
-                                      std::to_string(keyed[i + 1].second >> 2) + ", " +
-                                      std::to_string(keyed[i + 2].second >> 2) + ", ...); at most two may share a face");
+        throw input_error(
+            m.name, "face (" + std::to_string(v) + ", " + std::to_string(k >> 32) + ", " +
+                        std::to_string(k & 0xffffffffu) + ") is shared by " + std::to_string(j - i) + " cells (" +
+                        std::to_string(keyed[i].second >> 2) + ", " + std::to_string(keyed[i + 1].second >> 2) + ", " +
+                        std::to_string(keyed[i + 2].second >> 2) + ", ...); at most two may share a face");
       }
       const uint32_t f0 = keyed[i].second;
       if (j - i == 2) {
@@ -207,7 +208,8 @@ void build_connectivity(TetMesh& m) {
 void finish_mesh(TetMesh& m, const MeshOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string& what = m.name;
-  if (m.lv.size() < 4) throw input_error(what, "a mesh needs at least 4 vertices (has " + std::to_string(m.lv.size()) + ")");
+  if (m.lv.size() < 4)
+    throw input_error(what, "a mesh needs at least 4 vertices (has " + std::to_string(m.lv.size()) + ")");
   if (m.lc.empty()) throw input_error(what, "the mesh has no cells");
   if (m.lv.size() > size_t(std::numeric_limits<int32_t>::max()))
     throw input_error(what, "too many vertices (" + std::to_string(m.lv.size()) + ")");
@@ -251,11 +253,13 @@ void finish_mesh(TetMesh& m, const MeshOptions& opt) {
   std::array<double, 3> lo{m.lv[0].x, m.lv[0].y, m.lv[0].z}, hi = lo;
   for (const Vertex& p : m.lv) {
     const double q[3] = {p.x, p.y, p.z};
-    for (int a = 0; a < 3; ++a) lo[size_t(a)] = std::min(lo[size_t(a)], q[a]), hi[size_t(a)] = std::max(hi[size_t(a)], q[a]);
+    for (int a = 0; a < 3; ++a)
+      lo[size_t(a)] = std::min(lo[size_t(a)], q[a]), hi[size_t(a)] = std::max(hi[size_t(a)], q[a]);
   }
   m.bbox_min = lo;
   m.bbox_max = hi;
-  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                (hi[2] - lo[2]) * (hi[2] - lo[2]));
   if (!(diag > 0)) throw input_error(what, "all vertices coincide");
   m.zero_volume_cells = m.negative_cells = 0;
   double edge_sum = 0;
@@ -267,7 +271,8 @@ void finish_mesh(TetMesh& m, const MeshOptions& opt) {
       for (int i = 0; i < 4; ++i)
         for (int j = i + 1; j < 4; ++j) {
           const Vertex &a = m.lv[size_t(c.v[size_t(i)])], &b = m.lv[size_t(c.v[size_t(j)])];
-          edge_sum += std::sqrt(double(a.x - b.x) * (a.x - b.x) + double(a.y - b.y) * (a.y - b.y) + double(a.z - b.z) * (a.z - b.z));
+          edge_sum += std::sqrt(double(a.x - b.x) * (a.x - b.x) + double(a.y - b.y) * (a.y - b.y) +
+                                double(a.z - b.z) * (a.z - b.z));
         }
   }
   if (opt.unit_length > 0) {

@@ -51,11 +51,11 @@ inline constexpr int kFaceVerts[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2,
 inline constexpr size_t kMaxCells = (size_t(1) << 29) - 1;
 
 struct TetMesh {
-  std::vector<Vertex> lv;      // L_v
-  std::vector<Cell> lc;        // L_c
-  std::vector<ExtFace> lext;   // L_ext
-  std::string name;            // file name or generator spec, for messages
-  std::string scalar_name;     // which scalar the mesh carries
+  std::vector<Vertex> lv;               // L_v
+  std::vector<Cell> lc;                 // L_c
+  std::vector<ExtFace> lext;            // L_ext
+  std::string name;                     // file name or generator spec, for messages
+  std::string scalar_name;              // which scalar the mesh carries
   double window_lo = 0, window_hi = 1;  // native scalar values mapped to 0 and 1
   std::array<double, 3> bbox_min{0, 0, 0}, bbox_max{0, 0, 0};
   // Opacity in the transfer function is per this world length (the regular

@@ -26,7 +26,8 @@ long long file_size(const std::string& path) {
 
 bool ends_with(const std::string& s, const std::string& e) {
   if (s.size() < e.size()) return false;
-  return std::equal(e.rbegin(), e.rend(), s.rbegin(), [](char a, char b) { return std::tolower(a) == std::tolower(b); });
+  return std::equal(e.rbegin(), e.rend(), s.rbegin(),
+                    [](char a, char b) { return std::tolower(a) == std::tolower(b); });
 }
 
 // ---- .off: streamed tokens ------------------------------------------------
@@ -108,10 +109,13 @@ bool parse_number(std::string_view t, T& out) {
 template <typename T>
 T expect_number(TokenStream& ts, const char* what) {
   const std::string_view t = ts.next();
-  if (t.empty()) throw input_error(ts.path(), "truncated file: expected " + std::string(what) + " at line " + std::to_string(ts.line()));
+  if (t.empty())
+    throw input_error(ts.path(),
+                      "truncated file: expected " + std::string(what) + " at line " + std::to_string(ts.line()));
   T v;
   if (!parse_number(t, v))
-    throw input_error(ts.path(), "line " + std::to_string(ts.line()) + ": expected " + what + ", got '" + std::string(t.substr(0, 40)) + "'");
+    throw input_error(ts.path(), "line " + std::to_string(ts.line()) + ": expected " + what + ", got '" +
+                                     std::string(t.substr(0, 40)) + "'");
   return v;
 }
 
@@ -136,10 +140,18 @@ VtkType vtk_type(const std::string& s, const std::string& path) {
 }
 int vtk_size(VtkType t) {
   switch (t) {
-    case VtkType::kU8: case VtkType::kI8: return 1;
-    case VtkType::kU16: case VtkType::kI16: return 2;
-    case VtkType::kU32: case VtkType::kI32: case VtkType::kF32: return 4;
-    default: return 8;
+    case VtkType::kU8:
+    case VtkType::kI8:
+      return 1;
+    case VtkType::kU16:
+    case VtkType::kI16:
+      return 2;
+    case VtkType::kU32:
+    case VtkType::kI32:
+    case VtkType::kF32:
+      return 4;
+    default:
+      return 8;
   }
 }
 
@@ -168,7 +180,8 @@ class VtkParser {
   int64_t expect_int(const char* what) {
     const std::string t = expect_token(what);
     int64_t v;
-    if (!parse_number(std::string_view(t), v)) fail(std::string("expected ") + what + ", got '" + t.substr(0, 40) + "'");
+    if (!parse_number(std::string_view(t), v))
+      fail(std::string("expected ") + what + ", got '" + t.substr(0, 40) + "'");
     return v;
   }
   // Binary data starts after the newline ending its keyword line.
@@ -207,7 +220,9 @@ class VtkParser {
         while (pos_ < d_.size() && std::isspace(static_cast<unsigned char>(d_[pos_]))) ++pos_;
         const size_t b = pos_;
         while (pos_ < d_.size() && !std::isspace(static_cast<unsigned char>(d_[pos_]))) ++pos_;
-        if (b == pos_) fail(std::string("truncated data: ") + what + " has " + std::to_string(i) + " of " + std::to_string(count) + " values");
+        if (b == pos_)
+          fail(std::string("truncated data: ") + what + " has " + std::to_string(i) + " of " + std::to_string(count) +
+               " values");
         double v;
         std::string_view t(d_.data() + b, pos_ - b);
         if (!parse_number(t, v)) {
@@ -236,14 +251,22 @@ class VtkParser {
  private:
   static double decode(uint64_t u, VtkType t) {
     switch (t) {
-      case VtkType::kU8: return double(uint8_t(u));
-      case VtkType::kI8: return double(int8_t(uint8_t(u)));
-      case VtkType::kU16: return double(uint16_t(u));
-      case VtkType::kI16: return double(int16_t(uint16_t(u)));
-      case VtkType::kU32: return double(uint32_t(u));
-      case VtkType::kI32: return double(int32_t(uint32_t(u)));
-      case VtkType::kU64: return double(u);
-      case VtkType::kI64: return double(int64_t(u));
+      case VtkType::kU8:
+        return double(uint8_t(u));
+      case VtkType::kI8:
+        return double(int8_t(uint8_t(u)));
+      case VtkType::kU16:
+        return double(uint16_t(u));
+      case VtkType::kI16:
+        return double(int16_t(uint16_t(u)));
+      case VtkType::kU32:
+        return double(uint32_t(u));
+      case VtkType::kI32:
+        return double(int32_t(uint32_t(u)));
+      case VtkType::kU64:
+        return double(u);
+      case VtkType::kI64:
+        return double(int64_t(u));
       case VtkType::kF32: {
         const uint32_t w = uint32_t(u);
         float f;
@@ -269,18 +292,37 @@ int32_t cell_index(double v, size_t cell, const std::string& path) {
   return int32_t(v);
 }
 
+// A value read from a file as text for an error line: an integer when it is one, else %g (a huge
+// or fractional value must not be converted to int: that overflows and prints garbage).
+std::string value_text(double v) {
+  if (std::isfinite(v) && std::fabs(v) < 9.0e15 && v == std::floor(v)) return std::to_string(int64_t(v));
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
 const char* vtk_cell_name(int t) {
   switch (t) {
-    case 1: return "vertex";
-    case 3: return "line";
-    case 5: return "triangle";
-    case 9: return "quad";
-    case 10: return "tetra";
-    case 12: return "hexahedron";
-    case 13: return "wedge";
-    case 14: return "pyramid";
-    case 24: return "quadratic tetra";
-    default: return "other";
+    case 1:
+      return "vertex";
+    case 3:
+      return "line";
+    case 5:
+      return "triangle";
+    case 9:
+      return "quad";
+    case 10:
+      return "tetra";
+    case 12:
+      return "hexahedron";
+    case 13:
+      return "wedge";
+    case 14:
+      return "pyramid";
+    case 24:
+      return "quadratic tetra";
+    default:
+      return "other";
   }
 }
 
@@ -294,7 +336,9 @@ TetMesh read_off(const std::string& path, const ReadOptions& opt) {
   m.scalar_name = "scalar";
   const int64_t nv = expect_number<int64_t>(ts, "the vertex count (header 'nv nt')");
   const int64_t nt = expect_number<int64_t>(ts, "the cell count (header 'nv nt')");
-  if (nv < 4 || nt < 1) throw input_error(path, "header claims " + std::to_string(nv) + " vertices and " + std::to_string(nt) + " cells; a mesh needs at least 4 and 1");
+  if (nv < 4 || nt < 1)
+    throw input_error(path, "header claims " + std::to_string(nv) + " vertices and " + std::to_string(nt) +
+                                " cells; a mesh needs at least 4 and 1");
   // Each vertex line and each cell line takes at least 8 bytes: refuse a
   // header that promises more than the file holds before allocating for it.
   if (nv > (fsize / 8) || nt > (fsize / 8) || nv * 8 + nt * 8 > fsize)
@@ -314,8 +358,9 @@ TetMesh read_off(const std::string& path, const ReadOptions& opt) {
     for (int k = 0; k < 4; ++k) {
       const int64_t v = expect_number<int64_t>(ts, "a cell vertex index");
       if (v < 0 || v >= nv)
-        throw input_error(path, "line " + std::to_string(ts.line()) + ": cell " + std::to_string(c) + " has vertex index " +
-                                    std::to_string(v) + " out of range [0, " + std::to_string(nv - 1) + "]");
+        throw input_error(path, "line " + std::to_string(ts.line()) + ": cell " + std::to_string(c) +
+                                    " has vertex index " + std::to_string(v) + " out of range [0, " +
+                                    std::to_string(nv - 1) + "]");
       m.lc[size_t(c)].v[size_t(k)] = int32_t(v);
     }
     m.lc[size_t(c)].n = {-1, -1, -1, -1};
@@ -337,7 +382,8 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
   VtkParser p(path, ss.str());
   const std::string magic = p.line();
   const std::string tag = "# vtk DataFile Version ";
-  if (magic.compare(0, tag.size(), tag) != 0) p.fail("not a legacy VTK file (first line must start with '" + tag + "')");
+  if (magic.compare(0, tag.size(), tag) != 0)
+    p.fail("not a legacy VTK file (first line must start with '" + tag + "')");
   const int major = std::atoi(magic.c_str() + tag.size());
   p.line();  // title
   std::string fmt = p.line();
@@ -361,7 +407,8 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
   auto read_array = [&](const std::string& name, int64_t ncomp, int64_t ntuples, VtkType type, bool skip_line = true) {
     if (ncomp < 1 || ncomp > 64 || ntuples < 0) p.fail("bad array shape for '" + name + "'");
     if (section == kPoint && ntuples != npoints)
-      p.fail("point array '" + name + "' has " + std::to_string(ntuples) + " tuples for " + std::to_string(npoints) + " points");
+      p.fail("point array '" + name + "' has " + std::to_string(ntuples) + " tuples for " + std::to_string(npoints) +
+             " points");
     Kept* keep = nullptr;
     if (section == kPoint) {
       names.push_back(name);
@@ -376,8 +423,10 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
     if (keep) keep->v.assign(size_t(ntuples), 0.0);
     p.values(size_t(ncomp * ntuples), type, binary, skip_line, name.c_str(), [&](size_t i, double v) {
       if (!keep) return;
-      if (ncomp == 1) keep->v[i] = v;
-      else keep->v[i / size_t(ncomp)] += v * v;
+      if (ncomp == 1)
+        keep->v[i] = v;
+      else
+        keep->v[i / size_t(ncomp)] += v * v;
     });
     if (keep) {
       if (ncomp > 1)
@@ -395,7 +444,8 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
     } else if (kw == "POINTS") {
       npoints = p.expect_int("the point count");
       const VtkType t = vtk_type(p.expect_token("a point type"), path);
-      if (npoints < 4 || npoints > std::numeric_limits<int32_t>::max()) p.fail("bad point count " + std::to_string(npoints));
+      if (npoints < 4 || npoints > std::numeric_limits<int32_t>::max())
+        p.fail("bad point count " + std::to_string(npoints));
       if (size_t(npoints) > p.pos() + (size_t(1) << 40)) p.fail("bad point count");
       m.lv.assign(size_t(npoints), Vertex{0, 0, 0, 0});
       p.values(size_t(npoints) * 3, t, binary, "POINTS", [&](size_t i, double v) {
@@ -409,12 +459,15 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
         // OFFSETS then CONNECTIVITY arrays.
         ncells = a - 1;
         if (ncells < 1 || size_t(ncells) > kMaxCells) p.fail("bad cell count " + std::to_string(ncells));
-        if (b != 4 * ncells) p.fail("only linear tetrahedra are supported (connectivity size " + std::to_string(b) + " for " + std::to_string(ncells) + " cells)");
+        if (b != 4 * ncells)
+          p.fail("only linear tetrahedra are supported (connectivity size " + std::to_string(b) + " for " +
+                 std::to_string(ncells) + " cells)");
         if (p.expect_token("OFFSETS") != "OFFSETS") p.fail("expected OFFSETS");
         VtkType t = vtk_type(p.expect_token("an offsets type"), path);
         p.values(size_t(a), t, binary, "OFFSETS", [&](size_t i, double v) {
           if (v != double(4 * int64_t(i)))
-            p.fail("cell " + std::to_string(i == 0 ? 0 : i - 1) + " does not have 4 points; only linear tetrahedra are supported");
+            p.fail("cell " + std::to_string(i == 0 ? 0 : i - 1) +
+                   " does not have 4 points; only linear tetrahedra are supported");
         });
         if (p.expect_token("CONNECTIVITY") != "CONNECTIVITY") p.fail("expected CONNECTIVITY");
         t = vtk_type(p.expect_token("a connectivity type"), path);
@@ -424,12 +477,15 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
       } else {
         ncells = a;
         if (ncells < 1 || size_t(ncells) > kMaxCells) p.fail("bad cell count " + std::to_string(ncells));
-        if (b != 5 * ncells) p.fail("only linear tetrahedra are supported (cell list size " + std::to_string(b) + " is not 5 per cell)");
+        if (b != 5 * ncells)
+          p.fail("only linear tetrahedra are supported (cell list size " + std::to_string(b) + " is not 5 per cell)");
         m.lc.assign(size_t(ncells), Cell{{0, 0, 0, 0}, {-1, -1, -1, -1}});
         p.values(size_t(b), VtkType::kI32, binary, "CELLS", [&](size_t i, double v) {
           const size_t c = i / 5, k = i % 5;
           if (k == 0) {
-            if (v != 4) p.fail("cell " + std::to_string(c) + " has " + std::to_string(int64_t(v)) + " points; only linear tetrahedra are supported");
+            if (v != 4)
+              p.fail("cell " + std::to_string(c) + " has " + value_text(v) +
+                     " points; only linear tetrahedra are supported");
           } else {
             m.lc[c].v[k - 1] = cell_index(v, c, path);
           }
@@ -437,17 +493,21 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
       }
     } else if (kw == "CELL_TYPES") {
       const int64_t n = p.expect_int("the cell-type count");
-      if (n != ncells) p.fail("CELL_TYPES has " + std::to_string(n) + " entries for " + std::to_string(ncells) + " cells");
+      if (n != ncells)
+        p.fail("CELL_TYPES has " + std::to_string(n) + " entries for " + std::to_string(ncells) + " cells");
       p.values(size_t(n), VtkType::kI32, binary, "CELL_TYPES", [&](size_t i, double v) {
         if (v != 10)
-          p.fail("cell " + std::to_string(i) + " has VTK type " + std::to_string(int(v)) + " (" + vtk_cell_name(int(v)) +
+          p.fail("cell " + std::to_string(i) + " has VTK type " + value_text(v) + " (" +
+                 (v >= 0 && v <= 100 && v == std::floor(v) ? vtk_cell_name(int(v)) : "not a VTK cell type") +
                  "); only linear tetrahedra (type 10) are supported");
       });
       have_types = true;
     } else if (kw == "POINT_DATA" || kw == "CELL_DATA") {
       section_n = p.expect_int("a data count");
       section = kw == "POINT_DATA" ? kPoint : kCell;
-      if (section == kPoint && section_n != npoints) p.fail("POINT_DATA count " + std::to_string(section_n) + " differs from the " + std::to_string(npoints) + " points");
+      if (section == kPoint && section_n != npoints)
+        p.fail("POINT_DATA count " + std::to_string(section_n) + " differs from the " + std::to_string(npoints) +
+               " points");
       if (section == kCell && section_n != ncells) p.fail("CELL_DATA count differs from the cell count");
     } else if (kw == "FIELD") {
       p.expect_token("a field name");
@@ -479,13 +539,16 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
         std::stringstream ls(rest);
         std::string tok;
         if (ls >> tok) {
-          if (!parse_number(std::string_view(tok), nc)) p.fail("bad component count '" + tok.substr(0, 40) + "' for '" + name + "'");
+          if (!parse_number(std::string_view(tok), nc))
+            p.fail("bad component count '" + tok.substr(0, 40) + "' for '" + name + "'");
         }
       }
       const size_t save = p.pos();
       bool table = p.token() == "LOOKUP_TABLE";
-      if (table) p.token();
-      else p.seek(save);
+      if (table)
+        p.token();
+      else
+        p.seek(save);
       read_array(name, nc, section_n, t, table);
     } else if (kw == "VECTORS" || kw == "NORMALS" || kw == "TENSORS" || kw == "TENSORS6") {
       const std::string name = p.expect_token("an array name");
@@ -523,7 +586,8 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
     if (!opt.scalar.empty()) {
       std::string list;
       for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      throw input_error(path, "no point array named '" + opt.scalar + "'" + (list.empty() ? " (the file has no point data)" : " (have: " + list + ")"));
+      throw input_error(path, "no point array named '" + opt.scalar + "'" +
+                                  (list.empty() ? " (the file has no point data)" : " (have: " + list + ")"));
     }
     throw input_error(path, "no point data: a point scalar is needed");
   }
@@ -545,7 +609,8 @@ TetMesh read_mesh(const std::string& path, const ReadOptions& opt) {
 TetMesh tetrahedralize(const Volume& vol, int per_cube) {
   if (per_cube != 5 && per_cube != 6) throw param_error("tetrahedra per cube must be 5 or 6");
   const int nx = vol.dims[0], ny = vol.dims[1], nz = vol.dims[2];
-  if (nx < 2 || ny < 2 || nz < 2) throw param_error("a volume needs at least 2 voxels per axis to split into tetrahedra");
+  if (nx < 2 || ny < 2 || nz < 2)
+    throw param_error("a volume needs at least 2 voxels per axis to split into tetrahedra");
   const size_t cubes = size_t(nx - 1) * (ny - 1) * (nz - 1);
   if (cubes * size_t(per_cube) > kMaxCells) throw param_error("volume too large to split into tetrahedra");
   TetMesh m;
@@ -564,9 +629,8 @@ TetMesh tetrahedralize(const Volume& vol, int per_cube) {
   // Five: four corner cells around a central one; the central cell uses the
   // corners of one parity (1,2,4,7 or 0,3,5,6), alternating cube by cube so
   // that both cubes sharing a face cut it along the same diagonal.
-  static const int kFive[2][5][4] = {
-      {{0, 1, 2, 4}, {3, 1, 2, 7}, {5, 1, 4, 7}, {6, 2, 4, 7}, {1, 2, 4, 7}},
-      {{1, 0, 3, 5}, {2, 0, 3, 6}, {4, 0, 5, 6}, {7, 3, 5, 6}, {0, 3, 5, 6}}};
+  static const int kFive[2][5][4] = {{{0, 1, 2, 4}, {3, 1, 2, 7}, {5, 1, 4, 7}, {6, 2, 4, 7}, {1, 2, 4, 7}},
+                                     {{1, 0, 3, 5}, {2, 0, 3, 6}, {4, 0, 5, 6}, {7, 3, 5, 6}, {0, 3, 5, 6}}};
   // Six (Kuhn): one cell per axis order, each a path 0 -> 7 along the edges.
   static const int kSix[6][4] = {{0, 1, 3, 7}, {0, 1, 5, 7}, {0, 2, 3, 7}, {0, 2, 6, 7}, {0, 4, 5, 7}, {0, 4, 6, 7}};
   m.lc.reserve(cubes * size_t(per_cube));

@@ -75,11 +75,19 @@ nlohmann::json Trace::to_json() const {
   for (const auto& s : segments) {
     nlohmann::json steps = nlohmann::json::array();
     for (const auto& t : s.steps)
-      steps.push_back({{"cell", t.cell}, {"exit_face", t.exit_face}, {"next_cell", t.next_cell}, {"t_in", t.t_in},
-                       {"t_out", t.t_out}, {"s_in", t.s_in}, {"s_out", t.s_out}, {"alpha", t.alpha},
+      steps.push_back({{"cell", t.cell},
+                       {"exit_face", t.exit_face},
+                       {"next_cell", t.next_cell},
+                       {"t_in", t.t_in},
+                       {"t_out", t.t_out},
+                       {"s_in", t.s_in},
+                       {"s_out", t.s_out},
+                       {"alpha", t.alpha},
                        {"accumulated", t.accumulated}});
-    segs.push_back({{"entry_face", s.entry_face}, {"failed", s.failed},
-                    {"rgba", {s.rgba[0], s.rgba[1], s.rgba[2], s.rgba[3]}}, {"steps", steps}});
+    segs.push_back({{"entry_face", s.entry_face},
+                    {"failed", s.failed},
+                    {"rgba", {s.rgba[0], s.rgba[1], s.rgba[2], s.rgba[3]}},
+                    {"steps", steps}});
   }
   return {{"pixel", {x, y}}, {"rgba", {rgba[0], rgba[1], rgba[2], rgba[3]}}, {"segments", segs}};
 }
@@ -232,7 +240,8 @@ struct Tables {
     // 5-point Gauss-Legendre on each smooth piece of each bin (exact to
     // rounding for the piecewise-linear colour times a smooth tau).
     static const double gx[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
-    static const double gw[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665, 0.2369268850561891};
+    static const double gw[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                                 0.2369268850561891};
     std::vector<double> cum(4 * size_t(n + 1), 0.0);
     std::vector<double> edges;
     for (int i = 0; i < n; ++i) {
@@ -262,7 +271,8 @@ struct Tables {
     for (const auto& c : tf.color) {
       const auto& p = c.points();
       for (size_t i = 1; i < p.size(); ++i)
-        colour_lipschitz = std::max(colour_lipschitz, std::fabs((p[i].second - p[i - 1].second) / (p[i].first - p[i - 1].first)));
+        colour_lipschitz =
+            std::max(colour_lipschitz, std::fabs((p[i].second - p[i - 1].second) / (p[i].first - p[i - 1].first)));
     }
     int z = 0;
     auto zero = [&](int i) {
@@ -319,8 +329,8 @@ inline CellLight<Real> integrate_cell(const Tables<Real>& tb, Real s0, Real s1, 
 }
 
 struct Visible {
-  uint32_t ext;       // index into L_ext
-  int32_t va, vb, vc;  // outward vertex order
+  uint32_t ext;            // index into L_ext
+  int32_t va, vb, vc;      // outward vertex order
   int32_t u0, v0, u1, v1;  // pixel range (inclusive) of the covered pixel centres
 };
 
@@ -463,8 +473,7 @@ class Renderer {
     for (int t = 0; t < threads; ++t) ts.emplace_back(vp_.face_buffer);
     parallel_tiles(
         W_, H_, kTile, threads,
-        [&](int t, int x0, int y0, int x1, int y1) { render_tile(ts[size_t(t)], img, x0, y0, x1, y1); },
-        p_.progress);
+        [&](int t, int x0, int y0, int x1, int y1) { render_tile(ts[size_t(t)], img, x0, y0, x1, y1); }, p_.progress);
     if (stats) {
       VfrayStats s;
       size_t overflow_bytes = 0;
@@ -489,8 +498,10 @@ class Renderer {
       s.bytes_lc = m_.bytes_lc();
       s.bytes_lext = m_.bytes_lext();
       s.bytes_projected = pv_.capacity() * sizeof(PV<Real>);
-      s.bytes_visible = vis_.capacity() * sizeof(Visible) + (bins_.capacity() + bin_start_.capacity()) * sizeof(uint32_t);
-      s.bytes_face_buffer = vp_.face_buffer > 0 ? size_t(threads) * size_t(vp_.face_buffer) * sizeof(FaceCoef<Real>) : 0;
+      s.bytes_visible =
+          vis_.capacity() * sizeof(Visible) + (bins_.capacity() + bin_start_.capacity()) * sizeof(uint32_t);
+      s.bytes_face_buffer =
+          vp_.face_buffer > 0 ? size_t(threads) * size_t(vp_.face_buffer) * sizeof(FaceCoef<Real>) : 0;
       s.bytes_tables = tables_.bytes();
       s.bytes_segments = overflow_bytes;
       s.bytes_image = img.rgba.capacity() * sizeof(float);
@@ -561,14 +572,17 @@ class Renderer {
           rec.vis = bins_[b];
           walk<false>(ts, v, x, y, px, py, rec, nullptr);
           const int local = (y - y0) * kTile + (x - x0);
-          if (ts.count[size_t(local)] == 0) ts.first[size_t(local)] = rec;
-          else ts.overflow.emplace_back(local, rec);
+          if (ts.count[size_t(local)] == 0)
+            ts.first[size_t(local)] = rec;
+          else
+            ts.overflow.emplace_back(local, rec);
           if (ts.count[size_t(local)] < 255) ++ts.count[size_t(local)];
         }
     }
     // Several segments per pixel (non-convex meshes): gather, depth order, composite.
     if (!ts.overflow.empty())
-      std::stable_sort(ts.overflow.begin(), ts.overflow.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      std::stable_sort(ts.overflow.begin(), ts.overflow.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
     size_t ov = 0;
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x) {
@@ -583,14 +597,14 @@ class Renderer {
         ts.sort_buf.clear();
         ts.sort_buf.push_back(ts.first[size_t(local)]);
         while (ov < ts.overflow.size() && ts.overflow[ov].first < local) ++ov;
-        while (ov < ts.overflow.size() && ts.overflow[ov].first == local) ts.sort_buf.push_back(ts.overflow[ov++].second);
+        while (ov < ts.overflow.size() && ts.overflow[ov].first == local)
+          ts.sort_buf.push_back(ts.overflow[ov++].second);
         std::sort(ts.sort_buf.begin(), ts.sort_buf.end(), [](const SegRec<Real>& a, const SegRec<Real>& b) {
           return a.depth != b.depth ? a.depth < b.depth : a.vis < b.vis;
         });
         finish_pixel(ts.sort_buf.data(), int(ts.sort_buf.size()), out, ts.st);
       }
   }
-
 
   template <typename S>
   void finish_pixel(const SegRec<Real>* s, int n, float* out, S& st) const {

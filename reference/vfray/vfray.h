@@ -48,8 +48,8 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "reference/image.h"
-#include "reference/vfray/mesh.h"
 #include "reference/render_params.h"
+#include "reference/vfray/mesh.h"
 #include "reference/volume.h"
 
 namespace vrw::vfray {
@@ -80,7 +80,7 @@ struct VfrayStats {
   long long walk_failures = 0;  // walks that found no exit face (must stay 0)
   long long max_cells_per_segment = 0;
   double lighting_error_bound = 0;  // largest per-pixel bound on the colour error of the integral
-  double cpu_seconds = 0;  // process CPU time of the frame (all threads): robust on a loaded machine
+  double cpu_seconds = 0;           // process CPU time of the frame (all threads): robust on a loaded machine
   double project_seconds = 0, visible_seconds = 0, walk_seconds = 0;
   // Bytes of every data structure of the frame (the mesh lists included).
   size_t bytes_lv = 0, bytes_lc = 0, bytes_lext = 0, bytes_projected = 0, bytes_visible = 0, bytes_face_buffer = 0,
@@ -107,8 +107,8 @@ Image render_vfray(const TetMesh& m, const RenderParams& p, const VfrayParams& v
 // One ray, step by step, for debugging (`vrw vfray --pixel X Y`).
 struct TraceStep {
   int cell;
-  int exit_face;      // local face index (opposite vertex) the ray leaves by
-  int next_cell;      // -1: the ray leaves the mesh
+  int exit_face;       // local face index (opposite vertex) the ray leaves by
+  int next_cell;       // -1: the ray leaves the mesh
   double t_in, t_out;  // world distance along the ray
   double s_in, s_out;  // normalised scalar
   double alpha;        // opacity of this cell's segment

@@ -8,8 +8,8 @@
 //       on_clock(&FastBus::tick);
 //     }
 #pragma once
-#include <systemc>
 #include <string>
+#include <systemc>
 
 namespace vrw::rtl {
 

@@ -6,8 +6,8 @@
 //   link.bind(producer.out_valid, producer.out_ready, producer.out_data);
 //   link.trace(vcd, "top.link");
 #pragma once
-#include <systemc>
 #include <string>
+#include <systemc>
 
 #include "testbench/common/sc_support.h"
 

@@ -7,10 +7,10 @@
 // current value, so every writer keeps the vector size fixed after
 // construction (the blocks construct their signals sized and check writes).
 #pragma once
-#include <systemc>
 #include <cstdint>
 #include <ostream>
 #include <string>
+#include <systemc>
 #include <type_traits>
 #include <vector>
 
@@ -35,8 +35,10 @@ std::ostream& operator<<(std::ostream& os, const LaneVec<T>& x) {
   os << '[';
   for (size_t i = 0; i < x.v.size(); ++i) {
     os << (i ? "," : "");
-    if constexpr (std::is_arithmetic_v<T>) os << +x.v[i];  // uint8_t as a number
-    else os << x.v[i];
+    if constexpr (std::is_arithmetic_v<T>)
+      os << +x.v[i];  // uint8_t as a number
+    else
+      os << x.v[i];
   }
   return os << ']';
 }
@@ -66,8 +68,9 @@ inline int log2_exact(long long v) {
 // Checks a write keeps a traced vector's size (see the tracing note above).
 template <typename T>
 void check_lanes(const LaneVec<T>& x, size_t n, const char* who) {
-  if (x.size() != n) throw Error(kExitInternal, std::string(who) + ": lane vector of size " + std::to_string(x.size()) +
-                                                    ", expected " + std::to_string(n));
+  if (x.size() != n)
+    throw Error(kExitInternal, std::string(who) + ": lane vector of size " + std::to_string(x.size()) + ", expected " +
+                                   std::to_string(n));
 }
 
 }  // namespace vrw::rtl

@@ -40,7 +40,8 @@ class RegisterLayout {
 
   // A word that must hold `value` (a magic number, a size the frame was set up for).
   RegisterLayout& constant(const std::string& name, uint32_t value) {
-    add(name, 1, 1, 32, [value](const Frame&, uint32_t* w) { w[0] = value; },
+    add(
+        name, 1, 1, 32, [value](const Frame&, uint32_t* w) { w[0] = value; },
         [this, name, value](const uint32_t* w, Frame&) {
           if (w[0] != value) fail(name, int64_t(w[0]), "must be " + std::to_string(value));
         });
@@ -52,7 +53,8 @@ class RegisterLayout {
   RegisterLayout& field(const std::string& name, Acc acc, int64_t lo = INT64_MIN, int64_t hi = INT64_MAX) {
     using T = std::remove_reference_t<decltype(acc(std::declval<Frame&>()))>;
     constexpr size_t W = words_of<T>();
-    add(name, W, 1, int(W * 32), [acc](const Frame& f, uint32_t* w) { put<T>(acc(const_cast<Frame&>(f)), w); },
+    add(
+        name, W, 1, int(W * 32), [acc](const Frame& f, uint32_t* w) { put<T>(acc(const_cast<Frame&>(f)), w); },
         [this, name, acc, lo, hi](const uint32_t* w, Frame& f) {
           const int64_t v = get_raw<T>(w);
           if (v < lo || v > hi) fail(name, v, "is out of range " + std::to_string(lo) + ".." + std::to_string(hi));
@@ -68,7 +70,8 @@ class RegisterLayout {
     using C = std::remove_reference_t<decltype(acc(std::declval<Frame&>()))>;
     using T = std::remove_cv_t<std::remove_reference_t<decltype(acc(std::declval<Frame&>())[0])>>;
     constexpr size_t W = words_of<T>();
-    add(name, W * count, count, int(W * 32),
+    add(
+        name, W * count, count, int(W * 32),
         [this, name, acc, count](const Frame& f, uint32_t* w) {
           const C& c = acc(const_cast<Frame&>(f));
           if (size_t(std::size(c)) != count)

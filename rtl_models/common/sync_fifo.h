@@ -3,9 +3,9 @@
 // FIFOs, ray buffers). A word moves at a rising edge where the sender's valid
 // and the receiver's ready were both high. Ports and occupancy are traceable.
 #pragma once
-#include <systemc>
 #include <algorithm>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include "reference/error.h"

@@ -13,7 +13,8 @@ std::string ImageCheck::summary() const {
   } else if (first_x < 0) {
     std::snprintf(b, sizeof b, "%s: sizes differ", name.c_str());
   } else {
-    std::snprintf(b, sizeof b, "%s: %lld of %lld pixels differ, first at (%d,%d) channel %d: model %lld vs golden %lld, "
+    std::snprintf(b, sizeof b,
+                  "%s: %lld of %lld pixels differ, first at (%d,%d) channel %d: model %lld vs golden %lld, "
                   "max %lld, PSNR %.2f dB",
                   name.c_str(), differing, pixels, first_x, first_y, first_channel, (long long)first_model,
                   (long long)first_golden, (long long)max_diff, psnr_db);

@@ -27,8 +27,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ImageCheck, name, width, height, channels, pi
 // `model` and `golden` are width x height x channels integers, row-major; `peak` the largest
 // value a channel can take (for PSNR). Sizes that differ are a mismatch, not an exception.
 ImageCheck compare_integer_images(const std::string& name, const std::vector<int64_t>& model,
-                                  const std::vector<int64_t>& golden, int width, int height, int channels,
-                                  double peak);
+                                  const std::vector<int64_t>& golden, int width, int height, int channels, double peak);
 
 struct GoldenCheck {
   std::string golden;  // which caster and path: "hybrid bit-accurate"

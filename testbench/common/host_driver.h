@@ -7,11 +7,11 @@
 //     void run() { write(map.base("volume") + off, row.data(), bytes); sync(); ... }
 //   };
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
 #include <cstdint>
 #include <string>
+#include <systemc>
+#include <tlm>
 
 namespace vrw::sc {
 

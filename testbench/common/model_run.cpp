@@ -16,10 +16,9 @@ const Image* ModelRun::image(const std::string& role) const {
 }
 
 void to_json(nlohmann::json& j, const ModelRun& r) {
-  j = {{"model", r.model},   {"options", r.options}, {"volume", r.volume},
-       {"params", r.params}, {"frame", r.frame},     {"blocks", r.blocks},
-       {"details", r.details}, {"bottleneck", r.bottleneck}, {"simulation", r.simulation},
-       {"vcd", r.vcd}};
+  j = {{"model", r.model},           {"options", r.options}, {"volume", r.volume},   {"params", r.params},
+       {"frame", r.frame},           {"blocks", r.blocks},   {"details", r.details}, {"bottleneck", r.bottleneck},
+       {"simulation", r.simulation}, {"vcd", r.vcd}};
   if (r.golden) j["golden_check"] = *r.golden;
 }
 

@@ -25,9 +25,9 @@ struct FrameTiming {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FrameTiming, frame_cycles, clock_mhz, frame_seconds, frame_rate_hz)
 
 struct SimulationSpeed {
-  double wall_seconds = 0;          // this run (the median with --repeat)
+  double wall_seconds = 0;  // this run (the median with --repeat)
   std::vector<double> wall_seconds_all;
-  uint64_t simulated_cycles = 0;    // clock cycles simulated (frame, plus load and read-back)
+  uint64_t simulated_cycles = 0;      // clock cycles simulated (frame, plus load and read-back)
   double cycles_per_wall_second = 0;  // frame cycles per wall second
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SimulationSpeed, wall_seconds, wall_seconds_all, simulated_cycles,
@@ -43,9 +43,9 @@ struct ModelRun {
   nlohmann::json options;         // the model's configuration as run
   nlohmann::json volume, params;  // what was rendered
   FrameTiming frame;
-  nlohmann::json blocks = nlohmann::json::object();  // block name -> its stats struct
-  nlohmann::json details = nlohmann::json::object(); // model-specific sections (geometry, host link)
-  std::string bottleneck;         // the block that bounds the frame, and why
+  nlohmann::json blocks = nlohmann::json::object();   // block name -> its stats struct
+  nlohmann::json details = nlohmann::json::object();  // model-specific sections (geometry, host link)
+  std::string bottleneck;                             // the block that bounds the frame, and why
   SimulationSpeed simulation;
   std::optional<GoldenCheck> golden;
   std::vector<NamedImage> images;  // first: the final image

@@ -1,6 +1,11 @@
 #include "testbench/common/sc_support.h"
 
+#include <unistd.h>
+
+#include <cstdio>
+
 #include "reference/error.h"
+#include "reference/image.h"  // check_writable
 
 namespace vrw::sc {
 namespace {
@@ -13,7 +18,8 @@ void handler(const sc_core::sc_report& rep, const sc_core::sc_actions& actions) 
   if (sev == sc_core::SC_INFO) return;
   if (sev == sc_core::SC_WARNING) {
     // Warnings stay visible but do not stop a run.
-    sc_core::sc_report_handler::default_handler(rep, actions & ~(sc_core::SC_THROW | sc_core::SC_ABORT | sc_core::SC_STOP));
+    sc_core::sc_report_handler::default_handler(rep,
+                                                actions & ~(sc_core::SC_THROW | sc_core::SC_ABORT | sc_core::SC_STOP));
     if (warning_hook) warning_hook(std::string("SystemC warning ") + rep.get_msg_type() + ": " + rep.get_msg());
     return;
   }
@@ -53,16 +59,24 @@ void claim_elaboration(const std::string& who) {
   claimed_by = who;
 }
 
-VcdTrace::VcdTrace(const std::string& path) : path_(path) {
+VcdTrace::VcdTrace(const std::string& path) : path_(path), exceptions_(std::uncaught_exceptions()) {
   if (!path.empty()) {
-    tf_ = sc_core::sc_create_vcd_trace_file(path.c_str());
+    check_writable(path + ".vcd");
+    // Written under a temporary name beside the target and renamed when closed, as every other
+    // output is: a run that fails leaves no half-written waveform.
+    tmp_ = path + ".partial-" + std::to_string(getpid());
+    tf_ = sc_core::sc_create_vcd_trace_file(tmp_.c_str());
     if (!tf_) throw output_error(path + ".vcd", "cannot create VCD trace file");
     tf_->set_time_unit(1, sc_core::SC_PS);
   }
 }
 
 VcdTrace::~VcdTrace() {
-  if (tf_) sc_core::sc_close_vcd_trace_file(tf_);
+  if (!tf_) return;
+  sc_core::sc_close_vcd_trace_file(tf_);
+  const std::string tmp = tmp_ + ".vcd";
+  if (std::uncaught_exceptions() > exceptions_ || std::rename(tmp.c_str(), (path_ + ".vcd").c_str()) != 0)
+    std::remove(tmp.c_str());  // closed by a failure (or the rename failed): no partial VCD stays
 }
 
 }  // namespace vrw::sc

@@ -8,11 +8,12 @@
 //   built in one process (run SystemC tests through ctest, which starts one
 //   process per test, or with --gtest_filter naming one test).
 // - Warnings are printed; set_warning_hook() lets the test kit turn them into failures.
-// - VcdTrace opens a VCD trace file and closes it when it goes out of scope.
+// - VcdTrace opens a VCD trace file and closes it when it goes out of scope. It writes under a
+//   temporary name and renames it when closed, or removes it when closed by an exception.
 #pragma once
-#include <systemc>
 #include <exception>
 #include <string>
+#include <systemc>
 
 namespace vrw::sc {
 
@@ -42,7 +43,8 @@ class VcdTrace {
 
  private:
   sc_core::sc_trace_file* tf_ = nullptr;
-  std::string path_;
+  std::string path_, tmp_;
+  int exceptions_ = 0;
 };
 
 }  // namespace vrw::sc

@@ -7,10 +7,10 @@
 //
 // The global TLM quantum is set here, by the bench, never inside a module.
 #pragma once
-#include <systemc>
 #include <chrono>
 #include <memory>
 #include <string>
+#include <systemc>
 
 #include "testbench/common/sc_support.h"
 

@@ -11,9 +11,9 @@
 #pragma once
 #include <gtest/gtest.h>
 
-#include <systemc>
 #include <functional>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include "testbench/common/sc_support.h"

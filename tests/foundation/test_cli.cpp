@@ -2,13 +2,13 @@
 // stderr naming the problem, and no output file left behind on failure.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <array>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace {
 
@@ -100,7 +100,8 @@ TEST(Cli, BadInputsFailWithOneLine) {
   const std::string hdr = tmp("h.nhdr");
   write_file(hdr, "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 10 10 11\nencoding: raw\ndata file: " + raw + "\n");
   expect_failure("render " + hdr, 3, hdr, out);
-  write_file(hdr, "NRRD0004\ntype: double\ndimension: 3\nsizes: 5 5 5\nendian: little\nencoding: raw\ndata file: " + raw + "\n");
+  write_file(hdr, "NRRD0004\ntype: double\ndimension: 3\nsizes: 5 5 5\nendian: little\nencoding: raw\ndata file: " +
+                      raw + "\n");
   expect_failure("render " + hdr, 3, "unsupported NRRD type", out);
   // Transfer functions out of order or out of range (uint8 data: 0..255).
   const std::string nh = kData + "neghip_64x64x64_uint8.nhdr";
@@ -123,4 +124,60 @@ TEST(Cli, HelpAndInfo) {
   EXPECT_EQ(run("--help").code, 0);
   EXPECT_EQ(run("render --help").code, 0);
   EXPECT_EQ(run("info " + kData + "tooth.nrrd").code, 0);
+}
+
+// Issue 14's corpus: inputs that used to be accepted, or refused only after memory was spent.
+TEST(Cli, BadInputsAreRefusedBeforeMemoryIsSpent) {
+  const std::string out = tmp("bad14.png");
+  // A detached header names its data file relative to its own directory, wherever vrw runs.
+  const std::string dir = tmp("nrrddir");
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  write_file(dir + "/d.raw", std::string(1001, '\x10'));
+  write_file(dir + "/h.nhdr", "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 10 10 10\nencoding: raw\ndata file: d.raw\n");
+  expect_failure("render " + dir + "/h.nhdr", 3, "has 1001 bytes, the header implies 1000", out);
+  // gzip data followed by junk, and a small gzip file whose header claims a huge volume.
+  ASSERT_EQ(std::system(("head -c 1000 /dev/zero | gzip -c > " + dir + "/z.raw.gz").c_str()), 0);
+  ASSERT_EQ(std::system(("cp " + dir + "/z.raw.gz " + dir + "/j.raw.gz && printf junk >> " + dir + "/j.raw.gz").c_str()),
+            0);
+  write_file(dir + "/j.nhdr", "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 10 10 10\nencoding: gzip\ndata file: j.raw.gz\n");
+  expect_failure("render " + dir + "/j.nhdr", 3, "followed by 4 bytes of junk", out);
+  write_file(dir + "/big.nhdr",
+             "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 1024 1024 1024\nencoding: gzip\ndata file: z.raw.gz\n");
+  expect_failure("render " + dir + "/big.nhdr", 3, "holds 1000 bytes", out);
+  // A raw file far smaller than its dims is refused from its size, before 2 GiB are allocated
+  // (under a 1.5 GiB address-space limit an allocation would fail as "out of memory").
+  const std::string small = tmp("small.raw");
+  write_file(small, std::string(100, '\x01'));
+  {
+    const std::string errf = tmp("ulimit.err");
+    const int st = std::system(("ulimit -v 1500000; " + kVrw + " render " + small +
+                                " --raw-dims 1024,1024,1024 -q -o " + out + " 2>" + errf).c_str());
+    std::ifstream f(errf);
+    const std::string err((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(WEXITSTATUS(st), 3) << err;
+    EXPECT_NE(err.find("truncated raw data"), std::string::npos) << err;
+  }
+  // Parameters that used to run to a blank image or be ignored.
+  expect_failure("render gen:ml:16 --step 1e-9", 2, "step 1e-09 must be between 0.001 and 1000 voxels", out);
+  expect_failure("render gen:ml:16 --window 10:5", 2, "window", out);
+  expect_failure("render gen:ml:16 --window 1:5", 2, "--window applies to volumes read from files", out);
+  expect_failure("cube3 gen:ml:16 --bus-width -1", 2, "--bus-width", out);
+  expect_failure("cube3 --table3 --table3-bus-width 0", 2, "--table3-bus-width", out);
+  // A VTK file with an absurd cell type names it, without an integer overflow.
+  const std::string vtk = tmp("bad.vtk");
+  write_file(vtk, "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n0 0 0 1 0 0 0 1 0 0 0 1\n"
+                  "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n1e12\n");
+  expect_failure("vfray " + vtk, 3, "VTK type 1000000000000 (not a VTK cell type)", out);
+}
+
+TEST(Cli, AFailedModelRunLeavesNoWaveform) {
+  const std::string vcd = tmp("fail.vcd"), out = tmp("fail.png");
+  std::remove(vcd.c_str());
+  const CliRun r = run("kit-passthrough --shift 20 --vcd " + vcd + " -q -o " + out);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_FALSE(exists(vcd)) << "a failed run left its VCD";
+  EXPECT_NE(std::system(("ls " + tmp("fail") + ".partial-* >/dev/null 2>&1").c_str()), 0) << "partial VCD left";
+  const CliRun ok = run("kit-passthrough --vcd " + vcd + " -q -o " + out);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_TRUE(exists(vcd));
 }

@@ -87,7 +87,9 @@ TEST(ImageOrder, MipOfOneBrightVoxel) {
       for (int x = 0; x < 65; ++x) {
         maxv = std::max(maxv, img.px(x, y)[0]);
         // Pixel pitch is D/65 = 0.853 voxels: pixels two away are > 1 voxel off-axis.
-        if (std::abs(x - 32) >= 2 || std::abs(y - 32) >= 2) EXPECT_EQ(img.px(x, y)[0], 0.0f) << x << "," << y;
+        if (std::abs(x - 32) >= 2 || std::abs(y - 32) >= 2) {
+          EXPECT_EQ(img.px(x, y)[0], 0.0f) << x << "," << y;
+        }
       }
     EXPECT_EQ(maxv, centre);
   }
@@ -112,8 +114,12 @@ TEST(ImageOrder, SphereSilhouette) {
         covered += a > 0.5f;
         if (!perspective) {
           const double r = std::hypot((x + 0.5 - 64) * ps, (y + 0.5 - 64) * ps);
-          if (r < R - 1.5) EXPECT_GT(a, 0.99f) << x << "," << y;
-          if (r > R + 1.5) EXPECT_EQ(a, 0.0f) << x << "," << y;
+          if (r < R - 1.5) {
+            EXPECT_GT(a, 0.99f) << x << "," << y;
+          }
+          if (r > R + 1.5) {
+            EXPECT_EQ(a, 0.0f) << x << "," << y;
+          }
         }
       }
     const double area = covered * ps * ps;
@@ -139,7 +145,8 @@ TEST(ImageOrder, GradientsExactOnLinearFields) {
   const Vec3 want{300 / 65535.0, 200 / 65535.0, 100 / 65535.0};
   for (GradientMode m : {GradientMode::kFast, GradientMode::kCentral4, GradientMode::kStencil7}) {
     for (int n = 0; n < 50; ++n) {
-      const Vec3 p{2.0 + (n * 0.37) - 10 * std::floor(n * 0.037), 2.5 + std::fmod(n * 0.91, 9.0), 3.0 + std::fmod(n * 1.37, 8.5)};
+      const Vec3 p{2.0 + (n * 0.37) - 10 * std::floor(n * 0.037), 2.5 + std::fmod(n * 0.91, 9.0),
+                   3.0 + std::fmod(n * 1.37, 8.5)};
       const Vec3 g = gradient_float(v, m, p);
       EXPECT_NEAR(g.x, want.x, 2e-7) << to_string(m);
       EXPECT_NEAR(g.y, want.y, 2e-7) << to_string(m);
@@ -158,7 +165,9 @@ struct TwoSlabs : testing::TestWithParam<bool> {
     for (int k = 0; k < 32; ++k)
       for (int j = 0; j < 32; ++j)
         for (int i = 0; i < 32; ++i)
-          v.data[v.index(i, j, k)] = k <= 8 ? uint16_t(std::lround(0.4 * 65535)) : k >= 20 ? uint16_t(std::lround(0.8 * 65535)) : 0;
+          v.data[v.index(i, j, k)] = k <= 8    ? uint16_t(std::lround(0.4 * 65535))
+                                     : k >= 20 ? uint16_t(std::lround(0.8 * 65535))
+                                               : 0;
     p.tf.opacity = PiecewiseLinear({{0, 0}, {0.3, 0}, {0.35, 1}, {1, 1}}, "opacity");
     p.tf.color = {PiecewiseLinear({{0.45, 1}, {0.55, 0}}, "r"), PiecewiseLinear(0.0),
                   PiecewiseLinear({{0.45, 0}, {0.55, 1}}, "b")};

@@ -1,11 +1,11 @@
 // Images (OIIO write/read/compare, atomic writes) and transfer functions.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "reference/error.h"
 #include "reference/generators.h"

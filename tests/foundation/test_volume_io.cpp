@@ -4,13 +4,13 @@
 // volumes match their formulas; bad files fail with a clear Error.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+#include <zlib.h>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <functional>
 #include <fstream>
-#include <unistd.h>
-#include <zlib.h>
+#include <functional>
 
 #include "reference/error.h"
 #include "reference/generators.h"
@@ -23,7 +23,9 @@ namespace {
 const std::string kData = VRW_DATA_DIR;
 const std::string kRegular = kData + "/regular/";
 
-std::string tmp_path(const std::string& name) { return testing::TempDir() + "vrw_" + std::to_string(getpid()) + "_" + name; }
+std::string tmp_path(const std::string& name) {
+  return testing::TempDir() + "vrw_" + std::to_string(getpid()) + "_" + name;
+}
 
 void write_bytes(const std::string& path, const std::vector<uint8_t>& b) {
   std::ofstream f(path, std::ios::binary);
@@ -170,12 +172,17 @@ TEST(NrrdReader, BadHeadersFailClearly) {
     write_text(p, "NRRD0004\n" + body + "data file: " + data + "\n");
     return p;
   };
-  EXPECT_EQ(code_of([&] { load_nrrd(hdr("ok.nhdr", "type: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n")); }), kExitOk);
+  EXPECT_EQ(code_of([&] { load_nrrd(hdr("ok.nhdr", "type: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n")); }),
+            kExitOk);
   // Header says more data than the file has; and less.
-  EXPECT_EQ(code_of([&] { load_nrrd(hdr("big.nhdr", "type: uint8\ndimension: 3\nsizes: 4 4 8\nencoding: raw\n")); }), kExitInput);
-  EXPECT_EQ(code_of([&] { load_nrrd(hdr("less.nhdr", "type: uint8\ndimension: 3\nsizes: 4 4 2\nencoding: raw\n")); }), kExitInput);
-  EXPECT_EQ(code_of([&] { load_nrrd(hdr("dbl.nhdr", "type: double\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n")); }), kExitInput);
-  EXPECT_EQ(code_of([&] { load_nrrd(hdr("2d.nhdr", "type: uint8\ndimension: 2\nsizes: 8 8\nencoding: raw\n")); }), kExitInput);
+  EXPECT_EQ(code_of([&] { load_nrrd(hdr("big.nhdr", "type: uint8\ndimension: 3\nsizes: 4 4 8\nencoding: raw\n")); }),
+            kExitInput);
+  EXPECT_EQ(code_of([&] { load_nrrd(hdr("less.nhdr", "type: uint8\ndimension: 3\nsizes: 4 4 2\nencoding: raw\n")); }),
+            kExitInput);
+  EXPECT_EQ(code_of([&] { load_nrrd(hdr("dbl.nhdr", "type: double\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n")); }),
+            kExitInput);
+  EXPECT_EQ(code_of([&] { load_nrrd(hdr("2d.nhdr", "type: uint8\ndimension: 2\nsizes: 8 8\nencoding: raw\n")); }),
+            kExitInput);
   for (const char* sp : {"0 1 1", "1 -1 1", "1 1 nan"})
     EXPECT_EQ(code_of([&] {
                 load_nrrd(hdr("sp.nhdr", std::string("type: uint8\ndimension: 3\nsizes: 4 4 4\nspacings: ") + sp +

@@ -11,9 +11,9 @@
 #include "reference/generators.h"
 #include "reference/hybrid/hybrid.h"
 #include "reference/image.h"
-#include "tests/hybrid/hybrid_test_views.h"
 #include "reference/image_order.h"
 #include "reference/volume_io.h"
+#include "tests/hybrid/hybrid_test_views.h"
 
 namespace vrw {
 namespace {
@@ -25,12 +25,6 @@ HybridParams params(const char* tf, double az, double el, int size = 128) {
   p.render.view.azimuth = az;
   p.render.view.elevation = el;
   return p;
-}
-
-double psnr_vs_image_order(const Volume& v, const HybridParams& p) {
-  const Image h = render_hybrid(v, p).image;
-  const Image io = render_image_order(v, hybrid_equivalent_image_order(v, p), nullptr);
-  return compare_images(h, io).psnr;
 }
 
 const Volume& neghip() {
@@ -109,29 +103,26 @@ TEST(HybridCaster, ConvergesToImageOrderOnRealData) { expect_converges(neghip(),
 TEST(HybridCaster, ViewsAlongAndOffTheAxesIncluding45Degrees) {
   expect_views_match_image_order(
       neghip(),
-      {{0, 0},     {30, 0},    {44.9, 0}, {45, 0},
-       {45.1, 0},  {90, 0},    {135, 30}, {180, 0},
-       {225, -45}, {270, 10},  {0, 90},   {10, 44.9},
-       {10, 45.1}, {-60, -70}, {45, 35.26}},
+      {{0, 0},
+       {30, 0},
+       {44.9, 0},
+       {45, 0},
+       {45.1, 0},
+       {90, 0},
+       {135, 30},
+       {180, 0},
+       {225, -45},
+       {270, 10},
+       {0, 90},
+       {10, 44.9},
+       {10, 45.1},
+       {-60, -70},
+       {45, 35.26}},
       [](double az, double el) { return params("ramp", az, el); }, 33.0, false);
 }
 
 TEST(HybridCaster, EveryProjectionSchemeMatchesImageOrder) {
-  const Volume& v = neghip();
-  const std::pair<Projection, double> schemes[] = {{Projection::kComposite, 38},
-                                                  {Projection::kMip, 33},
-                                                  {Projection::kFirstOpaque, 25},
-                                                  {Projection::kLastOpaque, 25},
-                                                  {Projection::kWeightedSum, 45}};
-  for (const auto& [proj, bound] : schemes) {
-    HybridParams p = params("ramp", 25, 15);
-    p.render.projection = proj;
-    p.slice_samples = 4;
-    p.ray_oversample = 2;
-    EXPECT_GT(psnr_vs_image_order(v, p), bound) << to_string(proj);
-    p.render.bit_accurate = true;  // and the bit-accurate path renders it too
-    EXPECT_GT(psnr_vs_image_order(v, p), bound - 1) << to_string(proj) << " bit-accurate";
-  }
+  expect_every_scheme_matches_image_order(neghip(), params("ramp", 25, 15), {38, 33, 25, 25, 45});
 }
 
 TEST(HybridCaster, GouraudEqualsPhongAtOneSamplePerSliceAndDiffersAbove) {
@@ -171,10 +162,10 @@ TEST(HybridCaster, StatsDescribeTheCube3Frame) {
   p.render.bit_accurate = true;
   const HybridStats s = render_hybrid(v, p).stats;
   EXPECT_EQ(s.major_axis, 2);
-  EXPECT_EQ(s.base_width, 32);   // head-on: the base plane is the volume face
+  EXPECT_EQ(s.base_width, 32);  // head-on: the base plane is the volume face
   EXPECT_EQ(s.base_height, 32);
   EXPECT_EQ(s.samples_per_ray, 32);
-  EXPECT_EQ(s.rpc_leaves, 32);   // n leaves, n-1 VCUs, log2 n levels
+  EXPECT_EQ(s.rpc_leaves, 32);  // n leaves, n-1 VCUs, log2 n levels
   EXPECT_EQ(s.rpc_vcus, 31);
   EXPECT_EQ(s.rpc_levels, 5);
   EXPECT_EQ(s.rpc_pixels, 32 * 32);

@@ -12,9 +12,9 @@
 #include "reference/generators.h"
 #include "reference/hybrid/hybrid.h"
 #include "reference/image.h"
-#include "tests/hybrid/hybrid_test_views.h"
 #include "reference/image_order.h"
 #include "reference/volume_io.h"
+#include "tests/hybrid/hybrid_test_views.h"
 
 namespace vrw {
 namespace {
@@ -31,11 +31,9 @@ HybridParams persp(const char* tf, double az, double el, int size = 96) {
 
 // PSNR of the hybrid's final image against the image-order caster in
 // perspective (view.perspective = true, same eye, TF, light, central sample length).
-double psnr_vs_image_order(const Volume& v, const HybridParams& p) {
+double psnr_in_perspective(const Volume& v, const HybridParams& p) {
   EXPECT_TRUE(p.render.view.perspective);
-  const Image h = render_hybrid(v, p).image;
-  const Image io = render_image_order(v, hybrid_equivalent_image_order(v, p), nullptr);
-  return compare_images(h, io).psnr;
+  return psnr_vs_image_order(v, p);
 }
 
 const Volume& neghip() {
@@ -57,7 +55,7 @@ void expect_converges(const Volume& v, const char* tf, double final_min) {
     HybridParams p = persp(tf, 30, 20, 128);
     p.slice_samples = levels[i][0];
     p.ray_oversample = levels[i][1];
-    const double ps = psnr_vs_image_order(v, p);
+    const double ps = psnr_in_perspective(v, p);
     if (i < 3)
       EXPECT_GT(ps, prev + 0.2) << "S=" << levels[i][0] << " B=" << levels[i][1];
     else
@@ -76,10 +74,20 @@ TEST(HybridPerspective, ConvergesToImageOrderOnRealData) { expect_converges(negh
 TEST(HybridPerspective, ViewsAlongAndOffTheAxesIncluding45Degrees) {
   expect_views_match_image_order(
       neghip(),
-      {{0, 0},     {30, 0},   {44.9, 0}, {45.1, 0},
-       {90, 0},    {135, 30}, {180, 0},  {225, -45},
-       {270, 10},  {0, 90},   {10, 44.9}, {10, 45.1},
-       {-60, -70}, {45, 35.26}},
+      {{0, 0},
+       {30, 0},
+       {44.9, 0},
+       {45.1, 0},
+       {90, 0},
+       {135, 30},
+       {180, 0},
+       {225, -45},
+       {270, 10},
+       {0, 90},
+       {10, 44.9},
+       {10, 45.1},
+       {-60, -70},
+       {45, 35.26}},
       [](double az, double el) { return persp("ramp", az, el); }, 36.0, true);
 }
 
@@ -87,11 +95,11 @@ TEST(HybridPerspective, EveryVoxelFetchedAtMostOncePerProjection) {
   const Volume v = make_marschner_lobb(24);
   for (const auto& [az, el, B, S, threads, dist] :
        std::vector<std::tuple<double, double, int, int, int, double>>{{0, 0, 1, 1, 1, 2.0},
-                                                                       {30, 20, 1, 1, 2, 2.0},
-                                                                       {45, 45, 1, 2, 3, 0.9},
-                                                                       {120, -35, 2, 1, 2, 2.0},
-                                                                       {200, 70, 4, 3, 1, 1.2},
-                                                                       {10, 5, 1, 1, 2, 0.6}}) {
+                                                                      {30, 20, 1, 1, 2, 2.0},
+                                                                      {45, 45, 1, 2, 3, 0.9},
+                                                                      {120, -35, 2, 1, 2, 2.0},
+                                                                      {200, 70, 4, 3, 1, 1.2},
+                                                                      {10, 5, 1, 1, 2, 0.6}}) {
     HybridParams p = persp("ml", az, el, 32);
     p.render.view.distance = dist;
     p.ray_oversample = B;
@@ -127,7 +135,8 @@ TEST(HybridPerspective, EveryVoxelFetchedAtMostOncePerProjection) {
 // 48.6 .. 57.4 dB base plane on ML at 128x128, 65.8 .. 71.9 dB on neghip. Bounds 45 dB.
 TEST(HybridPerspective, BitAccurateCloseToFloat) {
   const Volume v = make_marschner_lobb(48);
-  for (const auto& [az, el, S, B] : std::vector<std::tuple<double, double, int, int>>{{30, 20, 2, 1}, {135, -40, 1, 2}}) {
+  for (const auto& [az, el, S, B] :
+       std::vector<std::tuple<double, double, int, int>>{{30, 20, 2, 1}, {135, -40, 1, 2}}) {
     HybridParams p = persp("ml", az, el);
     p.slice_samples = S;
     p.ray_oversample = B;
@@ -224,21 +233,7 @@ TEST(HybridPerspective, DistantEyeTendsToParallel) {
 // Every projection scheme in perspective (S=4, B=2, 128x128; measured composite
 // 44.0, MIP 45.9, first opaque 33.4, last opaque 34.5, weighted sum 76.1 dB).
 TEST(HybridPerspective, EveryProjectionSchemeMatchesImageOrder) {
-  const Volume& v = neghip();
-  const std::pair<Projection, double> schemes[] = {{Projection::kComposite, 40},
-                                                  {Projection::kMip, 40},
-                                                  {Projection::kFirstOpaque, 28},
-                                                  {Projection::kLastOpaque, 28},
-                                                  {Projection::kWeightedSum, 55}};
-  for (const auto& [proj, bound] : schemes) {
-    HybridParams p = persp("ramp", 25, 15);
-    p.render.projection = proj;
-    p.slice_samples = 4;
-    p.ray_oversample = 2;
-    EXPECT_GT(psnr_vs_image_order(v, p), bound) << to_string(proj);
-    p.render.bit_accurate = true;
-    EXPECT_GT(psnr_vs_image_order(v, p), bound - 1) << to_string(proj) << " bit-accurate";
-  }
+  expect_every_scheme_matches_image_order(neghip(), persp("ramp", 25, 15), {40, 40, 28, 28, 55});
 }
 
 TEST(HybridPerspective, RejectsViewsOneBasePlaneCannotHold) {

@@ -142,7 +142,8 @@ TEST(HybridRpc, FloatTreeWithinBoundOfSequential) {
         l.value = u(rng);
         l.opaque = u(rng) < 0.1f;
       }
-      const RpcFloatPixel t = rpc_tree_float(p, F.data(), n, 0.01), s = rpc_sequential_float(p, F.data(), n, 2.0f, 0.01);
+      const RpcFloatPixel t = rpc_tree_float(p, F.data(), n, 0.01),
+                          s = rpc_sequential_float(p, F.data(), n, 2.0f, 0.01);
       for (int q = 0; q < 4; ++q) worst = std::max(worst, double(std::fabs(t.rgba[q] - s.rgba[q])));
     }
   EXPECT_LT(worst, 1e-5);

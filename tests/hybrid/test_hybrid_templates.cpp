@@ -83,12 +83,8 @@ TEST(HybridTemplates, NoVoxelBelongsToTwoDiscreteRays) {
 
 TEST(HybridTemplates, EveryVoxelFetchedExactlyOncePerProjection) {
   Volume v = make_marschner_lobb(24);
-  for (const auto& [az, el, B, S, threads] :
-       std::vector<std::tuple<double, double, int, int, int>>{{0, 0, 1, 1, 1},
-                                                               {30, 20, 1, 1, 2},
-                                                               {45, 45, 1, 2, 3},
-                                                               {120, -35, 2, 1, 2},
-                                                               {200, 70, 4, 3, 1}}) {
+  for (const auto& [az, el, B, S, threads] : std::vector<std::tuple<double, double, int, int, int>>{
+           {0, 0, 1, 1, 1}, {30, 20, 1, 1, 2}, {45, 45, 1, 2, 3}, {120, -35, 2, 1, 2}, {200, 70, 4, 3, 1}}) {
     HybridParams p;
     p.render.view.width = p.render.view.height = 32;
     p.render.view.azimuth = az;

@@ -146,7 +146,8 @@ TEST(GeometryUnit, FixedTracksFloatWithinWeightResolution) {
     double worst = 0;
     bool t;
     for (int n = 0; n < 500; ++n) {
-      const Vec3 P{1 + std::fmod(n * 0.6180339, 21.0), 1 + std::fmod(n * 0.4142135, 21.0), 1 + std::fmod(n * 0.7320508, 21.0)};
+      const Vec3 P{1 + std::fmod(n * 0.6180339, 21.0), 1 + std::fmod(n * 0.4142135, 21.0),
+                   1 + std::fmod(n * 0.7320508, 21.0)};
       const int64_t Pi[3] = {fx(P.x), fx(P.y), fx(P.z)};
       worst = std::max(worst, std::fabs(gu.location(Pi, t) / 65535.0 - gf.sample(P)));
     }
@@ -214,7 +215,7 @@ TEST(GeometryUnit, RowEqualsEveryLocationThroughTheDatapath) {
       ObjectOrderParams p = params_for(24, 20);
       p.view.azimuth = 37;
       p.view.elevation = -22;
-      p.view.zoom = 1.6;  // rays that miss, graze and cross the cube
+      p.view.zoom = 1.6;             // rays that miss, graze and cross the cube
       p.step = F == 8 ? 0.04 : 0.3;  // 8 bits, ~900 slices: the addresses drift ~1.7 voxels
       p.cube = cube;
       p.fixed.pos_frac_bits = F;
@@ -226,7 +227,8 @@ TEST(GeometryUnit, RowEqualsEveryLocationThroughTheDatapath) {
         for (int u = -1; u <= g.width; ++u) {
           const RayAddress r = gu.address(u, v);
           for (int k = -1; k <= g.slices; ++k) {
-            const int64_t P[3] = {r.p0[0] + (k + 1) * r.dp[0], r.p0[1] + (k + 1) * r.dp[1], r.p0[2] + (k + 1) * r.dp[2]};
+            const int64_t P[3] = {r.p0[0] + (k + 1) * r.dp[0], r.p0[1] + (k + 1) * r.dp[1],
+                                  r.p0[2] + (k + 1) * r.dp[2]};
             bool t;
             ASSERT_EQ(row[g.at(u, k)], gu.location(P, t)) << "F " << F << " u " << u << " v " << v << " k " << k;
           }

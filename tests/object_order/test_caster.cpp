@@ -170,7 +170,7 @@ TEST(ObjectOrder, HeidelbergLightIsAbsorbedAndCastsShadows) {
     const Image heid = render_object_order(vol, p);
     const double lit = wall_brightness(heid, g, 23, 31), dark = wall_brightness(heid, g, 37, 44);
     std::printf("  %s heidelberg: lit wall %.4f, shadowed wall %.4f\n", fixed ? "fixed" : "float", lit, dark);
-    EXPECT_LT(dark, 0.9 * lit);  // measured ~0.855: light 1 (a quarter of the diffuse light) is blocked
+    EXPECT_LT(dark, 0.9 * lit);        // measured ~0.855: light 1 (a quarter of the diffuse light) is blocked
     p.shading = ShadingModel::kPhong;  // same lights, not absorbed: no shadow
     const Image phong = render_object_order(vol, p);
     const double plit = wall_brightness(phong, g, 23, 31), pdark = wall_brightness(phong, g, 37, 44);

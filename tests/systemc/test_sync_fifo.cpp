@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "testbench/common/sc_support.h"
 #include "rtl_models/common/sync_fifo.h"
+#include "testbench/common/sc_support.h"
 
 using namespace sc_core;
 
@@ -53,7 +53,8 @@ SC_MODULE(Consumer) {
 TEST(SyncFifo, OrderBackPressureAndVcd) {
   vrw::sc::claim_elaboration("SyncFifo test");
   sc_clock clk("clk", 10, SC_NS);
-  sc_signal<bool> rst{"rst"}, in_valid{"in_valid"}, in_ready{"in_ready"}, out_valid{"out_valid"}, out_ready{"out_ready"};
+  sc_signal<bool> rst{"rst"}, in_valid{"in_valid"}, in_ready{"in_ready"}, out_valid{"out_valid"},
+      out_ready{"out_ready"};
   sc_signal<unsigned> in_data{"in_data"}, out_data{"out_data"};
   vrw::rtl::SyncFifo<unsigned> fifo("fifo", {3});
   Producer prod("prod");

@@ -7,8 +7,8 @@
 #include <tlm_utils/tlm_quantumkeeper.h>
 
 #include "reference/error.h"
-#include "tlm/common/memory.h"
 #include "testbench/common/sc_support.h"
+#include "tlm/common/memory.h"
 
 using namespace sc_core;
 
@@ -21,7 +21,7 @@ SC_MODULE(Initiator) {
   tlm::tlm_response_status oob = tlm::TLM_OK_RESPONSE;
   bool dmi_ok = false;
   SC_CTOR(Initiator) { SC_THREAD(run); }
-  tlm::tlm_response_status access(tlm::tlm_command cmd, uint64_t addr, uint8_t* p, unsigned len, sc_time& d) {
+  tlm::tlm_response_status access(tlm::tlm_command cmd, uint64_t addr, uint8_t * p, unsigned len, sc_time& d) {
     tlm::tlm_generic_payload tx;
     tx.set_command(cmd);
     tx.set_address(addr);
@@ -92,6 +92,4 @@ TEST(TlmMemory, InvalidParametersAreRejected) {
   EXPECT_THROW(vrw::tlmc::Memory("bad", mp), vrw::Error);
 }
 
-TEST(ScSupport, SystemCErrorsBecomeExceptions) {
-  EXPECT_THROW(SC_REPORT_ERROR("vrw/test", "deliberate"), vrw::Error);
-}
+TEST(ScSupport, SystemCErrorsBecomeExceptions) { EXPECT_THROW(SC_REPORT_ERROR("vrw/test", "deliberate"), vrw::Error); }

@@ -160,7 +160,8 @@ TEST(VfrayMesh, AsciiAndBinaryVtkAgree) {
   const int cells[2][4] = {{0, 1, 2, 3}, {1, 2, 3, 4}};
   std::string a = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 5 double\n";
   for (auto& p : pts) a += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
-  a += "CELLS 2 10\n4 0 1 2 3\n4 1 2 3 4\nCELL_TYPES 2\n10\n10\nPOINT_DATA 5\nSCALARS temp float 1\nLOOKUP_TABLE default\n0 1 2 3 4\n";
+  a += "CELLS 2 10\n4 0 1 2 3\n4 1 2 3 4\nCELL_TYPES 2\n10\n10\nPOINT_DATA 5\nSCALARS temp float 1\nLOOKUP_TABLE "
+       "default\n0 1 2 3 4\n";
   std::string b = "# vtk DataFile Version 3.0\nt\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 5 float\n";
   auto be32 = [&](uint32_t u) {
     for (int s = 24; s >= 0; s -= 8) b += char((u >> s) & 0xff);
@@ -223,12 +224,15 @@ TEST(VfrayMesh, BadMeshesGiveOneClearError) {
     EXPECT_NE(msg.find(c.expect), std::string::npos) << c.name << ": " << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << c.name << ": one line";
   }
-  const std::string vhead = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n0 0 0 1 0 0 0 1 0 0 0 1\n";
+  const std::string vhead =
+      "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n0 0 0 1 0 0 0 1 0 0 0 1\n";
   const Case vtk[] = {
-      {"hex", vhead + "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n12\nPOINT_DATA 4\nSCALARS s float\n0 1 2 3\n", "type 12 (hexahedron)"},
+      {"hex", vhead + "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n12\nPOINT_DATA 4\nSCALARS s float\n0 1 2 3\n",
+       "type 12 (hexahedron)"},
       {"noscalar", vhead + "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n", "point scalar is needed"},
       {"short", vhead + "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\nPOINT_DATA 4\nSCALARS s float\n0 1 2\n", "truncated"},
-      {"points", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n0 0 0 1 0 0\n", "truncated"},
+      {"points", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n0 0 0 1 0 0\n",
+       "truncated"},
       {"grid", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\n", "not supported"},
       {"magic", "hello\n", "not a legacy VTK file"},
       {"wedge", vhead + "CELLS 1 7\n6 0 1 2 3 0 1\nCELL_TYPES 1\n13\n", "only linear tetrahedra"},

@@ -205,7 +205,8 @@ TEST(VfrayRender, RaysThroughVerticesAndEdgesTerminate) {
                     std::fabs(chord(d, 0) - L) > 0.05 || std::fabs(chord(0, d) - L) > 0.05;
           if (edge) continue;
           ++checked;
-          EXPECT_NEAR(px[3], 1 - std::exp(-tau0 * L), 2e-5) << "split " << per << " az " << v.az << " pixel " << x << "," << y;
+          EXPECT_NEAR(px[3], 1 - std::exp(-tau0 * L), 2e-5)
+              << "split " << per << " az " << v.az << " pixel " << x << "," << y;
         }
       EXPECT_GT(checked, v.w * v.w / 4);
       if (v.az == 0) {

@@ -3,19 +3,19 @@
 #pragma once
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <array>
 #include <cmath>
 #include <fstream>
 #include <functional>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "reference/camera.h"
 #include "reference/image.h"
+#include "reference/render_params.h"
 #include "reference/vfray/mesh.h"
 #include "reference/vfray/mesh_io.h"
-#include "reference/render_params.h"
 #include "reference/vfray/vfray.h"
 #include "reference/volume.h"
 
@@ -230,7 +230,8 @@ class BruteForce {
     auto det = [](const double* a, const double* b, const double* cc, const double* d) {
       const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {cc[0] - a[0], cc[1] - a[1], cc[2] - a[2]},
                    w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-      return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
+      return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+             u[2] * (v[0] * w[1] - v[1] * w[0]);
     };
     const double V = det(P[0], P[1], P[2], P[3]);
     if (V == 0) return false;  // a zero-volume cell holds no sample

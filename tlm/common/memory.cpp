@@ -65,8 +65,10 @@ unsigned Memory::debug_transport(tlm::tlm_generic_payload& tx) {
   const uint64_t addr = tx.get_address();
   if (addr >= p_.size_bytes) return 0;
   const unsigned len = unsigned(std::min<uint64_t>(tx.get_data_length(), p_.size_bytes - addr));
-  if (tx.is_read()) mem_.copy_out(addr, tx.get_data_ptr(), len);
-  else if (tx.is_write()) mem_.copy_in(addr, tx.get_data_ptr(), len);
+  if (tx.is_read())
+    mem_.copy_out(addr, tx.get_data_ptr(), len);
+  else if (tx.is_write())
+    mem_.copy_in(addr, tx.get_data_ptr(), len);
   return len;
 }
 

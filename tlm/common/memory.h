@@ -7,11 +7,11 @@
 // cycles of `clock`; the cost is added to the transaction's delay (loosely
 // timed, for use with a quantum keeper).
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_target_socket.h>
 #include <cstdint>
 #include <string>
+#include <systemc>
+#include <tlm>
 #include <vector>
 
 #include "tlm/common/storage.h"

@@ -12,12 +12,12 @@
 // the delay to the end. BankedResource is N resources behind one socket, the bank chosen from
 // the address (memory banks: VoluMem, DRAM banks).
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_target_socket.h>
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <systemc>
+#include <tlm>
 #include <vector>
 
 #include "reference/error.h"

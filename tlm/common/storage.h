@@ -37,9 +37,7 @@ class BankedStorage {
   void fill(T v) { std::fill(data_.begin(), data_.end(), v); }
 
   // Bytes of bank 0 (a one-bank memory as a byte array): checked copies for transport.
-  bool in_range(uint64_t byte_addr, uint64_t len) const {
-    return byte_addr <= bytes() && len <= bytes() - byte_addr;
-  }
+  bool in_range(uint64_t byte_addr, uint64_t len) const { return byte_addr <= bytes() && len <= bytes() - byte_addr; }
   void copy_out(uint64_t byte_addr, void* dst, size_t len) const {
     check_bytes(byte_addr, len);
     std::memcpy(dst, reinterpret_cast<const uint8_t*>(data_.data()) + byte_addr, len);

@@ -4,8 +4,8 @@
 // model's one line ("passthrough registers: scaler.shift = 20 is out of range 0..16") and its
 // exit code, not a bare TLM_GENERIC_ERROR_RESPONSE.
 #pragma once
-#include <tlm>
 #include <string>
+#include <tlm>
 
 #include "reference/error.h"
 

@@ -1,5 +1,5 @@
-#include "models/cube3/rtl_models/lane_stage.h"
 #include "models/cube3/rtl_models/abc_buffer.h"
+#include "models/cube3/rtl_models/lane_stage.h"
 
 #include <algorithm>
 
@@ -27,8 +27,8 @@ ABCBuffer::ABCBuffer(sc_core::sc_module_name name, const AbcParams& p) : Clocked
 
 void ABCBuffer::configure(const AbcFrame& f) {
   if (f.rays < 3 || f.rays > p_.max_rays)
-    throw param_error(std::string(name()) + ": " + std::to_string(f.rays) + " rays per plane do not fit the ABC buffers (max " +
-                      std::to_string(p_.max_rays) + ")");
+    throw param_error(std::string(name()) + ": " + std::to_string(f.rays) +
+                      " rays per plane do not fit the ABC buffers (max " + std::to_string(p_.max_rays) + ")");
   f_ = f;
 }
 

@@ -17,9 +17,9 @@
 //   Gr = s[p][ia][k+1] - s[p][ia][k-1]     Gm = Gr - ((DU*Gu + DW*Gw + 2^(F-1)) >> F)
 //   g = clamp(G >> (V + 2 - grad_bits), +-(2^(grad_bits-1) - 1)); g = (g*AX + 2^13) >> 14.
 #pragma once
-#include <systemc>
 #include <array>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include "models/cube3/rtl_models/beam_tag.h"

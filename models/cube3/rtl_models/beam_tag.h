@@ -1,8 +1,8 @@
 // The tag that travels with a beam through Cube-3's CFB, Fast Bus and ray buffers.
 #pragma once
-#include <systemc>
 #include <ostream>
 #include <string>
+#include <systemc>
 
 #include "rtl_models/common/lanes.h"
 
@@ -13,9 +13,9 @@ namespace vrw::rtl::cube3 {
 // template shift that aligns the beam's discrete rays with the buffer columns,
 // and whether it is the PRP's last beam.
 struct BeamTag {
-  int prp = 0;    // PRP (base-plane scanline) index, may be negative at the border of the base plane
-  int row = 0;    // slice along the major axis = row of the ray buffer = TRILIN lane
-  int shift = 0;  // ray-buffer column of traversal u = 0 (aligns the beam with the discrete rays)
+  int prp = 0;           // PRP (base-plane scanline) index, may be negative at the border of the base plane
+  int row = 0;           // slice along the major axis = row of the ray buffer = TRILIN lane
+  int shift = 0;         // ray-buffer column of traversal u = 0 (aligns the beam with the discrete rays)
   bool reverse = false;  // the traversal u axis runs against the volume axis: beam position p is u = n-1-p
   bool last = false;
   bool operator==(const BeamTag& o) const {

@@ -39,9 +39,7 @@ CFB::CFB(sc_core::sc_module_name name, const CfbParams& p)
   on_clock(&CFB::tick);
 }
 
-void CFB::map(int x, int y, int z, int& module, int& address) const {
-  mem_.map(x, y, z, module, address);
-}
+void CFB::map(int x, int y, int z, int& module, int& address) const { mem_.map(x, y, z, module, address); }
 
 void CFB::unmap(int module, int address, int& x, int& y, int& z) const {
   const int n = p_.n;
@@ -52,8 +50,9 @@ void CFB::unmap(int module, int address, int& x, int& y, int& z) const {
 
 namespace {
 void check_coord(int v, int n, const char* what) {
-  if (v < 0 || v >= n) throw param_error(std::string("CFB host port: ") + what + " = " + std::to_string(v) +
-                                         " outside 0.." + std::to_string(n - 1));
+  if (v < 0 || v >= n)
+    throw param_error(std::string("CFB host port: ") + what + " = " + std::to_string(v) + " outside 0.." +
+                      std::to_string(n - 1));
 }
 }  // namespace
 

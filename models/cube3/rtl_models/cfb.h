@@ -26,18 +26,18 @@
 // Conflicts are counted per axis: for every beam, (voxels - distinct modules)
 // conflicting accesses and (largest per-module count - 1) stall cycles.
 #pragma once
-#include <systemc>
-#include <nlohmann/json.hpp>
 #include <array>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include "models/cube3/rtl_models/beam_tag.h"
 #include "models/cube3/rtl_models/cfb_store.h"
 #include "models/cube3/rtl_models/latency.h"
-#include "rtl_models/common/output_queue.h"
 #include "rtl_models/common/clocked.h"
+#include "rtl_models/common/output_queue.h"
 #include "testbench/common/sc_support.h"
 
 namespace vrw::rtl::cube3 {
@@ -52,13 +52,13 @@ struct CfbStats {
   std::array<uint64_t, 3> beams{0, 0, 0};            // beam accesses per axis
   std::array<uint64_t, 3> conflicts{0, 0, 0};        // accesses that found their module already taken
   std::array<uint64_t, 3> conflict_cycles{0, 0, 0};  // extra cycles those conflicts cost
-  uint64_t busy_cycles = 0;      // cycles some module was serving a beam
-  uint64_t output_stalls = 0;    // cycles a finished beam waited for the bus
+  uint64_t busy_cycles = 0;                          // cycles some module was serving a beam
+  uint64_t output_stalls = 0;                        // cycles a finished beam waited for the bus
   uint64_t host_writes = 0, host_reads = 0;
   uint64_t total_conflicts() const { return conflicts[0] + conflicts[1] + conflicts[2]; }
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CfbStats, beams, conflicts, conflict_cycles, busy_cycles, output_stalls,
-                                   host_writes, host_reads)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CfbStats, beams, conflicts, conflict_cycles, busy_cycles, output_stalls, host_writes,
+                                   host_reads)
 
 class CFB : public ClockedBlock {
  public:

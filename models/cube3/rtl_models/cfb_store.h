@@ -13,8 +13,7 @@ namespace vrw::rtl::cube3 {
 
 class CfbStore {
  public:
-  CfbStore(const std::string& who, int n, CfbMapping m)
-      : n_(n), m_(m), mem_(who, size_t(n), size_t(n) * size_t(n)) {}
+  CfbStore(const std::string& who, int n, CfbMapping m) : n_(n), m_(m), mem_(who, size_t(n), size_t(n) * size_t(n)) {}
   int n() const { return n_; }
   CfbMapping mapping() const { return m_; }
   void map(int x, int y, int z, int& module, int& address) const { cfb_map(m_, n_, x, y, z, module, address); }

@@ -133,7 +133,8 @@ void Cube3::pixel_sink() {
   if (a < 0 || a >= frame_.base_width || b < 0 || b >= frame_.base_height)
     throw Error(kExitInternal, "Cube-3: RPC pixel outside the base plane");
   const auto& px = px_rgba_.read();
-  for (int q = 0; q < 4; ++q) base_[(size_t(b) * size_t(frame_.base_width) + size_t(a)) * 4 + size_t(q)] = px[size_t(q)];
+  for (int q = 0; q < 4; ++q)
+    base_[(size_t(b) * size_t(frame_.base_width) + size_t(a)) * 4 + size_t(q)] = px[size_t(q)];
   if (++pixels_ == uint64_t(frame_.base_width) * uint64_t(frame_.base_height)) {
     running_ = false;
     done_ = true;

@@ -3,8 +3,8 @@
 // the ABC buffers, the n Shaders and the RPC, on one clock (the bus clock),
 // with a base-plane memory the host reads back.
 //
-// Host side (used by the TLM host interface, tlm/cube3/host_interface.h):
-// the CFB's host port, the register file (words, see cube3_registers.h), a start
+// Host side (used by the TLM host interface, tlm/host_interface.h):
+// the CFB's host port, the register file (a RegisterLayout, registers.h), a start
 // request, a done event, and the base-plane memory. The machine never sees a
 // volume other than through its CFB, and its image comes out of its RPC.
 //
@@ -13,10 +13,10 @@
 // when the RPC has written every base-plane pixel; the cycles in between are
 // the frame's cycles (at the bus clock: the modelled frame time).
 #pragma once
-#include <systemc>
-#include <nlohmann/json.hpp>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include "models/cube3/rtl_models/abc_buffer.h"
@@ -25,22 +25,22 @@
 #include "models/cube3/rtl_models/ray_buffer.h"
 #include "models/cube3/rtl_models/registers.h"
 #include "models/cube3/rtl_models/rpc.h"
-#include "testbench/common/sc_support.h"
 #include "models/cube3/rtl_models/shader.h"
 #include "models/cube3/rtl_models/template_sequencer.h"
 #include "models/cube3/rtl_models/trilin.h"
+#include "testbench/common/sc_support.h"
 
 namespace vrw::rtl::cube3 {
 
 struct Cube3Params {
   int n = 16;
-  int bus_width = 1;        // Fast Bus voxels per cycle
-  double bus_mhz = 8;       // the machine's clock
+  int bus_width = 1;   // Fast Bus voxels per cycle
+  double bus_mhz = 8;  // the machine's clock
   CfbMapping mapping = CfbMapping::kSkewed;
   int ray_buffer_slots = 3;
   Cube3Widths widths;
-  int trace_module = 0;     // CFB module traced in the VCD
-  int trace_lane = 0;       // TRILIN / ABC / shader lane traced
+  int trace_module = 0;  // CFB module traced in the VCD
+  int trace_lane = 0;    // TRILIN / ABC / shader lane traced
   void validate(const std::string& who) const;
   int max_width() const { return 2 * n + 3; }  // ray-buffer columns: base plane at 45 degrees + borders
 };
@@ -55,10 +55,10 @@ struct Cube3Stats {
   double rpc_pixels_per_clock = 0;  // pixels per clock while a ray was in the RPC (1 when rays stream back to back)
   uint64_t ray_buffer_conflicts = 0, ray_buffer_waits = 0, bus_credit_stalls = 0;
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Cube3Stats, frame_cycles, frame_seconds, frame_rate_hz, bus_busy_cycles,
-                                   bus_voxels, beams, bus_bytes, bus_utilisation, cfb_conflicts,
-                                   cfb_conflict_cycles, rays, samples, pixels, terminated, rpc_pixels_per_clock,
-                                   ray_buffer_conflicts, ray_buffer_waits, bus_credit_stalls)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Cube3Stats, frame_cycles, frame_seconds, frame_rate_hz, bus_busy_cycles, bus_voxels,
+                                   beams, bus_bytes, bus_utilisation, cfb_conflicts, cfb_conflict_cycles, rays, samples,
+                                   pixels, terminated, rpc_pixels_per_clock, ray_buffer_conflicts, ray_buffer_waits,
+                                   bus_credit_stalls)
 
 class Cube3 : public sc_core::sc_module {
  public:
@@ -85,7 +85,9 @@ class Cube3 : public sc_core::sc_module {
   int base_width() const { return frame_.base_width; }
   int base_height() const { return frame_.base_height; }
   // Base-plane pixel (a, b): R, G, B, A integers (accum_bits; MIP: the value).
-  const int32_t* base_pixel(int a, int b) const { return &base_[(size_t(b) * size_t(frame_.base_width) + size_t(a)) * 4]; }
+  const int32_t* base_pixel(int a, int b) const {
+    return &base_[(size_t(b) * size_t(frame_.base_width) + size_t(a)) * 4];
+  }
   Cube3Stats stats() const;
   void trace(vrw::sc::VcdTrace& tf);
 

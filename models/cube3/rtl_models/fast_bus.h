@@ -14,23 +14,23 @@
 // cycles a beam waited for a free ray buffer; utilisation = busy / cycles of
 // the frame (the machine divides by its frame cycles).
 #pragma once
-#include <systemc>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <systemc>
 
 #include "models/cube3/rtl_models/beam_tag.h"
 #include "models/cube3/rtl_models/latency.h"
-#include "rtl_models/common/output_queue.h"
 #include "rtl_models/common/clocked.h"
+#include "rtl_models/common/output_queue.h"
 #include "testbench/common/sc_support.h"
 
 namespace vrw::rtl::cube3 {
 
 struct FastBusParams {
-  int n = 16;             // beam length (the CFB edge)
-  int width = 1;          // voxels per bus cycle, 1..n
-  double clock_mhz = 8;   // bus clock (the machine's clock)
-  int voxel_bits = 16;    // bits per voxel on the bus (bytes counted from it)
+  int n = 16;            // beam length (the CFB edge)
+  int width = 1;         // voxels per bus cycle, 1..n
+  double clock_mhz = 8;  // bus clock (the machine's clock)
+  int voxel_bits = 16;   // bits per voxel on the bus (bytes counted from it)
   void validate(const std::string& who) const;
   sc_core::sc_time period() const { return sc_core::sc_time(1e6 / clock_mhz, sc_core::SC_PS); }
 };

@@ -54,8 +54,8 @@ void RayBuffers::write_word() {
   const auto& data = bus_data.read();
   const int pos0 = bus_pos.read(), cnt = bus_count.read(), n = p_.n;
   if (tag.prp < frame_.first_prp || tag.prp > limit_ || tag.row < 0 || tag.row >= n)
-    throw Error(kExitInternal, std::string(name()) + ": bus word for PRP " + std::to_string(tag.prp) +
-                                   " outside the granted ring");
+    throw Error(kExitInternal,
+                std::string(name()) + ": bus word for PRP " + std::to_string(tag.prp) + " outside the granted ring");
   Slot& s = slot_of(tag.prp);
   if (s.prp != tag.prp) {  // first word of a newly granted PRP: the slot was freed and cleared
     s.prp = tag.prp;
@@ -67,7 +67,8 @@ void RayBuffers::write_word() {
     const int u = tag.reverse ? frame_.volume_cols - 1 - p : p;
     if (u < 0 || u >= frame_.volume_cols) continue;  // CFB padding beyond the data
     const int c = tag.shift + u;
-    if (c < 0 || c >= frame_.width) throw Error(kExitInternal, std::string(name()) + ": beam column outside the buffer");
+    if (c < 0 || c >= frame_.width)
+      throw Error(kExitInternal, std::string(name()) + ": beam column outside the buffer");
     const int k = module_of(c, tag.row);
     if (touched_[size_t(k)]++) ++stats_.write_conflicts;
     s.mod[size_t(k)][size_t(address_of(c, tag.row))] = data[size_t(l)];

@@ -20,10 +20,10 @@
 // ray order: rd_top = discrete ray of PRP p, rd_bottom = of PRP p+1. After its
 // last column, slot p is freed and the write credit (wr_limit) advances.
 #pragma once
-#include <systemc>
-#include <nlohmann/json.hpp>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include "models/cube3/rtl_models/beam_tag.h"
@@ -53,7 +53,7 @@ struct RayBufferFrame {
 struct RayBufferStats {
   uint64_t words_written = 0, voxels_written = 0, rays_read = 0;
   uint64_t write_conflicts = 0, read_conflicts = 0;  // module accessed twice in one cycle
-  uint64_t read_waits = 0;  // cycles the reader waited for a PRP to complete
+  uint64_t read_waits = 0;                           // cycles the reader waited for a PRP to complete
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RayBufferStats, words_written, voxels_written, rays_read, write_conflicts,
                                    read_conflicts, read_waits)
@@ -103,7 +103,7 @@ class RayBuffers : public ClockedBlock {
   int rd_prp_ = 0, rd_c_ = 0, limit_ = 0;
   LaneVec<uint16_t> top_, bottom_;
   std::vector<int> expected_;  // beams per PRP of the frame
-  std::vector<int> touched_;  // per-cycle module use (conflict counting)
+  std::vector<int> touched_;   // per-cycle module use (conflict counting)
 };
 
 }  // namespace vrw::rtl::cube3

@@ -22,8 +22,10 @@ RegisterLayout<Cube3Frame> register_layout(int n, const Cube3Widths& wd) {
   RegisterLayout<Cube3Frame> l("Cube-3 registers");
   l.constant("magic", kMagic);
   l.constant("n", uint32_t(n));
-  l.field("rpc.scheme", [](auto& f) -> auto& { return f.rpc.scheme; }, 0, 4);
-  l.array("seq.vol_axis", 3, [](auto& f) -> auto& { return f.seq.vol_axis; }, 0, 2);
+  l.field(
+      "rpc.scheme", [](auto& f) -> auto& { return f.rpc.scheme; }, 0, 4);
+  l.array(
+      "seq.vol_axis", 3, [](auto& f) -> auto& { return f.seq.vol_axis; }, 0, 2);
   l.custom(
       "seq.flip", 1,
       [](const Cube3Frame& f, uint32_t* w) {
@@ -32,40 +34,74 @@ RegisterLayout<Cube3Frame> register_layout(int n, const Cube3Widths& wd) {
       [](const uint32_t* w, Cube3Frame& f) {
         for (int a = 0; a < 3; ++a) f.seq.flip[size_t(a)] = (w[0] >> a) & 1;
       });
-  l.field("seq.first_prp", [](auto& f) -> auto& { return f.seq.first_prp; });
-  l.field("seq.last_prp", [](auto& f) -> auto& { return f.seq.last_prp; });
-  l.field("seq.col0", [](auto& f) -> auto& { return f.seq.col0; });
-  l.field("rb.width", [](auto& f) -> auto& { return f.rb.width; });
-  l.field("rb.volume_rows", [](auto& f) -> auto& { return f.rb.volume_rows; });
-  l.field("abc.rays", [](auto& f) -> auto& { return f.abc.rays; });
-  l.field("abc.first_plane", [](auto& f) -> auto& { return f.abc.first_plane; });
-  l.field("base_width", [](auto& f) -> auto& { return f.base_width; });
-  l.field("base_height", [](auto& f) -> auto& { return f.base_height; });
-  l.field("b_min", [](auto& f) -> auto& { return f.b_min; });
-  l.field("abc.DU", [](auto& f) -> auto& { return f.abc.DU; });
-  l.field("abc.DW", [](auto& f) -> auto& { return f.abc.DW; });
-  l.array("abc.ax", 3, [](auto& f) -> auto& { return f.abc.ax; });
-  l.field("rpc.ert", [](auto& f) -> auto& { return f.rpc.ert; });
-  l.field("rpc.xray_scale", [](auto& f) -> auto& { return f.rpc.xray_scale; });
-  l.field("shader.grad_index_scale", [](auto& f) -> auto& { return f.shader.grad_index_scale; });
-  l.field("shader.ka", [](auto& f) -> auto& { return f.shader.ka; });
-  l.field("shader.kd", [](auto& f) -> auto& { return f.shader.kd; });
-  l.field("shader.intensity", [](auto& f) -> auto& { return f.shader.intensity; });
-  l.field("shader.len", [](auto& f) -> auto& { return f.shader.len; });
-  l.array("shader.L", 3, [](auto& f) -> auto& { return f.shader.L; });
-  l.array("shader.V", 3, [](auto& f) -> auto& { return f.shader.V; });
-  l.array("shader.H", 3, [](auto& f) -> auto& { return f.shader.H; });
-  l.field("shader.col0", [](auto& f) -> auto& { return f.shader.col0; });
-  l.field("shader.DU", [](auto& f) -> auto& { return f.shader.DU; });
-  l.field("shader.DW", [](auto& f) -> auto& { return f.shader.DW; });
-  l.field("shader.nu", [](auto& f) -> auto& { return f.shader.nu; }, 0, n);
-  l.field("shader.nw", [](auto& f) -> auto& { return f.shader.nw; }, 0, n);
-  l.field("shader.nm", [](auto& f) -> auto& { return f.shader.nm; }, 0, n);
-  l.field("shader.shading", [](auto& f) -> auto& { return f.shader.shading; });
-  l.array("seq.tu", N, [](auto& f) -> auto& { return f.seq.tu; });
-  l.array("seq.tw", N, [](auto& f) -> auto& { return f.seq.tw; });
-  l.array("trilin.fu", N, [](auto& f) -> auto& { return f.trilin.fu; });
-  l.array("trilin.fw", N, [](auto& f) -> auto& { return f.trilin.fw; });
+  l.field(
+      "seq.first_prp", [](auto& f) -> auto& { return f.seq.first_prp; });
+  l.field(
+      "seq.last_prp", [](auto& f) -> auto& { return f.seq.last_prp; });
+  l.field(
+      "seq.col0", [](auto& f) -> auto& { return f.seq.col0; });
+  l.field(
+      "rb.width", [](auto& f) -> auto& { return f.rb.width; });
+  l.field(
+      "rb.volume_rows", [](auto& f) -> auto& { return f.rb.volume_rows; });
+  l.field(
+      "abc.rays", [](auto& f) -> auto& { return f.abc.rays; });
+  l.field(
+      "abc.first_plane", [](auto& f) -> auto& { return f.abc.first_plane; });
+  l.field(
+      "base_width", [](auto& f) -> auto& { return f.base_width; });
+  l.field(
+      "base_height", [](auto& f) -> auto& { return f.base_height; });
+  l.field(
+      "b_min", [](auto& f) -> auto& { return f.b_min; });
+  l.field(
+      "abc.DU", [](auto& f) -> auto& { return f.abc.DU; });
+  l.field(
+      "abc.DW", [](auto& f) -> auto& { return f.abc.DW; });
+  l.array(
+      "abc.ax", 3, [](auto& f) -> auto& { return f.abc.ax; });
+  l.field(
+      "rpc.ert", [](auto& f) -> auto& { return f.rpc.ert; });
+  l.field(
+      "rpc.xray_scale", [](auto& f) -> auto& { return f.rpc.xray_scale; });
+  l.field(
+      "shader.grad_index_scale", [](auto& f) -> auto& { return f.shader.grad_index_scale; });
+  l.field(
+      "shader.ka", [](auto& f) -> auto& { return f.shader.ka; });
+  l.field(
+      "shader.kd", [](auto& f) -> auto& { return f.shader.kd; });
+  l.field(
+      "shader.intensity", [](auto& f) -> auto& { return f.shader.intensity; });
+  l.field(
+      "shader.len", [](auto& f) -> auto& { return f.shader.len; });
+  l.array(
+      "shader.L", 3, [](auto& f) -> auto& { return f.shader.L; });
+  l.array(
+      "shader.V", 3, [](auto& f) -> auto& { return f.shader.V; });
+  l.array(
+      "shader.H", 3, [](auto& f) -> auto& { return f.shader.H; });
+  l.field(
+      "shader.col0", [](auto& f) -> auto& { return f.shader.col0; });
+  l.field(
+      "shader.DU", [](auto& f) -> auto& { return f.shader.DU; });
+  l.field(
+      "shader.DW", [](auto& f) -> auto& { return f.shader.DW; });
+  l.field(
+      "shader.nu", [](auto& f) -> auto& { return f.shader.nu; }, 0, n);
+  l.field(
+      "shader.nw", [](auto& f) -> auto& { return f.shader.nw; }, 0, n);
+  l.field(
+      "shader.nm", [](auto& f) -> auto& { return f.shader.nm; }, 0, n);
+  l.field(
+      "shader.shading", [](auto& f) -> auto& { return f.shader.shading; });
+  l.array(
+      "seq.tu", N, [](auto& f) -> auto& { return f.seq.tu; });
+  l.array(
+      "seq.tw", N, [](auto& f) -> auto& { return f.seq.tw; });
+  l.array(
+      "trilin.fu", N, [](auto& f) -> auto& { return f.trilin.fu; });
+  l.array(
+      "trilin.fw", N, [](auto& f) -> auto& { return f.trilin.fw; });
   // tau (31 bits) and the opaque flag share a word per LUT entry.
   l.custom(
       "shader.tau_opaque", nv * ng,
@@ -80,9 +116,12 @@ RegisterLayout<Cube3Frame> register_layout(int n, const Cube3Widths& wd) {
         s.tau.resize(nv * ng), s.opaque.resize(nv * ng);
         for (size_t i = 0; i < nv * ng; ++i) s.tau[i] = w[i] & 0x7fffffffu, s.opaque[i] = uint8_t(w[i] >> 31);
       });
-  l.array("shader.rgb", nv * 3, [](auto& f) -> auto& { return f.shader.rgb; });
-  l.array("shader.ks", nv, [](auto& f) -> auto& { return f.shader.ks; });
-  l.array("shader.spec_pow", kSpecPowEntries, [](auto& f) -> auto& { return f.shader.spec_pow; });
+  l.array(
+      "shader.rgb", nv * 3, [](auto& f) -> auto& { return f.shader.rgb; });
+  l.array(
+      "shader.ks", nv, [](auto& f) -> auto& { return f.shader.ks; });
+  l.array(
+      "shader.spec_pow", kSpecPowEntries, [](auto& f) -> auto& { return f.shader.spec_pow; });
   return l;
 }
 

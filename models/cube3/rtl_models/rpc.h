@@ -27,16 +27,16 @@
 // weighted sum min(2^AB, (sum*XS) >> 32) and A = 2^AB; first/last opaque the
 // colour and A = 2^AB if found, else 0.
 #pragma once
-#include <systemc>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include "models/cube3/rtl_models/beam_tag.h"
 #include "models/cube3/rtl_models/latency.h"
+#include "models/cube3/rtl_models/shader.h"
 #include "rtl_models/common/clocked.h"
 #include "testbench/common/sc_support.h"
-#include "models/cube3/rtl_models/shader.h"
 
 namespace vrw::rtl::cube3 {
 
@@ -96,8 +96,8 @@ class RPC : public ClockedBlock {
   int L_ = 0, depth_ = 0;
   int64_t psat_ = 0;
   std::vector<int64_t> mant_;
-  std::vector<Ray> ring_;         // one context per ray in flight
-  std::vector<int> stage_ctx_;    // pipeline registers: context index at each stage, -1 = bubble
+  std::vector<Ray> ring_;       // one context per ray in flight
+  std::vector<int> stage_ctx_;  // pipeline registers: context index at each stage, -1 = bubble
   LaneVec<int32_t> px_;
   // Root VCU registers (traceable).
   int64_t root_depth_ = 0, root_c_[4] = {0, 0, 0, 0};

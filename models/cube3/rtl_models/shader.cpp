@@ -1,5 +1,5 @@
-#include "models/cube3/rtl_models/lane_stage.h"
 #include "models/cube3/rtl_models/shader.h"
+#include "models/cube3/rtl_models/lane_stage.h"
 
 #include <algorithm>
 #include <cmath>

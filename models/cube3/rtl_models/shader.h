@@ -16,9 +16,9 @@
 // Inside the data box: the continuous ray's position in slice t,
 // (a*2^F + t*DU, b*2^F + t*DW), lies in [0, (n_u-1)*2^F] x [0, (n_w-1)*2^F].
 #pragma once
-#include <systemc>
 #include <array>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include "models/cube3/rtl_models/beam_tag.h"
@@ -50,10 +50,10 @@ struct ShaderParams {
 
 // LUTs and registers of the shaders, loaded by the host per frame.
 struct ShaderFrame {
-  std::vector<uint32_t> tau;     // [vi << lut_grad_bits | gi]: optical depth per reference length
-  std::vector<uint8_t> opaque;   // same index
-  std::vector<uint16_t> rgb;     // [vi*3 + c]
-  std::vector<uint16_t> ks;      // [vi]
+  std::vector<uint32_t> tau;       // [vi << lut_grad_bits | gi]: optical depth per reference length
+  std::vector<uint8_t> opaque;     // same index
+  std::vector<uint16_t> rgb;       // [vi*3 + c]
+  std::vector<uint16_t> ks;        // [vi]
   std::vector<uint32_t> spec_pow;  // 1024 entries
   int64_t grad_index_scale = 0, ka = 0, kd = 0, intensity = 0, len = 0;
   std::array<int64_t, 3> L{0, 0, 0}, V{0, 0, 0}, H{0, 0, 0};
@@ -61,7 +61,7 @@ struct ShaderFrame {
   int col0 = 0;  // continuous ray a of ray index 0 (a = col0 + ia)
   int64_t DU = 0, DW = 0;
   int nu = 0, nw = 0, nm = 0;  // data extent; lanes t >= nm are CFB padding (masked)
-  bool shading = true;        // false: f = 2^NB, spec = 0 (classified colour only)
+  bool shading = true;         // false: f = 2^NB, spec = 0 (classified colour only)
 };
 
 class Shader : public ClockedBlock {

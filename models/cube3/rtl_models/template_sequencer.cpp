@@ -68,8 +68,10 @@ void TemplateSequencer::tick() {
     t_ = -1;
     done.write(false);
     pending_ = next_beam();
-    if (pending_) drive();
-    else running_ = false, done.write(true);
+    if (pending_)
+      drive();
+    else
+      running_ = false, done.write(true);
   } else if (pending_ && req_valid.read() && req_ready.read()) {
     ++issued_;
     pending_ = next_beam();

@@ -11,9 +11,9 @@
 // volume coordinates of (w, t). Each beam's tag carries the ray-buffer column
 // of u = 0 (shift = -Tu[t] - col0) and whether u runs against the volume axis.
 #pragma once
-#include <systemc>
 #include <array>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include "models/cube3/rtl_models/beam_tag.h"
@@ -27,7 +27,7 @@ struct SequencerFrame {
   std::array<bool, 3> flip{false, false, false};
   std::vector<int> tu, tw;  // templates, n entries
   int first_prp = 0, last_prp = 0;
-  int col0 = 0;  // continuous/discrete ray index of ray-buffer column 0
+  int col0 = 0;                      // continuous/discrete ray index of ray-buffer column 0
   std::array<int, 3> dims{0, 0, 0};  // the data's extent along u, w, m (<= n; the rest of the CFB is zero padding)
 };
 

@@ -1,5 +1,5 @@
-#include "models/cube3/rtl_models/lane_stage.h"
 #include "models/cube3/rtl_models/trilin.h"
+#include "models/cube3/rtl_models/lane_stage.h"
 
 namespace vrw::rtl::cube3 {
 

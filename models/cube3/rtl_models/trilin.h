@@ -16,8 +16,8 @@
 // exactly the golden hybrid's bit-accurate TRILIN (reference/hybrid/trilin.h)
 // at one sample per slice (S = 1). Samples stay V-bit unsigned.
 #pragma once
-#include <systemc>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include "models/cube3/rtl_models/beam_tag.h"

@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <memory>
 
+#include "models/cube3/testbench/host.h"
 #include "models/cube3/tlm/cfb_target.h"
 #include "reference/error.h"
-#include "models/cube3/testbench/host.h"
-#include "testbench/common/simulation.h"
 #include "testbench/common/sc_support.h"
+#include "testbench/common/simulation.h"
 
 namespace vrw::bench::cube3 {
 
@@ -24,15 +24,20 @@ void Cube3Options::resolve(const Volume& vol) {
   if (bus_width == -1) bus_width = default_bus_width(n);
   if (bus_mhz == -1) bus_mhz = default_bus_mhz(n);
   Cube3Params cp;
-  cp.n = n, cp.bus_width = bus_width, cp.bus_mhz = bus_mhz, cp.mapping = mapping, cp.ray_buffer_slots = ray_buffer_slots;
+  cp.n = n, cp.bus_width = bus_width, cp.bus_mhz = bus_mhz, cp.mapping = mapping,
+  cp.ray_buffer_slots = ray_buffer_slots;
   cp.trace_module = trace_module, cp.trace_lane = trace_lane;
   cp.validate("cube3");
   host.validate("cube3 host link");
 }
 
 json Cube3Options::to_json() const {
-  return {{"n", n}, {"bus_width_voxels", bus_width}, {"bus_mhz", bus_mhz}, {"cfb_mapping", to_string(mapping)},
-          {"ray_buffer_slots", ray_buffer_slots}, {"host_link_mhz", host.clock_mhz},
+  return {{"n", n},
+          {"bus_width_voxels", bus_width},
+          {"bus_mhz", bus_mhz},
+          {"cfb_mapping", to_string(mapping)},
+          {"ray_buffer_slots", ray_buffer_slots},
+          {"host_link_mhz", host.clock_mhz},
           {"host_link_bytes_per_cycle", host.bytes_per_cycle}};
 }
 
@@ -61,15 +66,16 @@ Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Opti
   cp.trace_module = opt.trace_module, cp.trace_lane = opt.trace_lane;
   auto machine = std::make_unique<Cube3>("cube3", cp);
   auto hif = std::make_unique<tlmc::cube3::HostInterface>("host_if", *machine, opt.host);
-  auto host = std::make_unique<Cube3Host>("host", hif->address_map(), vol, opt.n,
-                                          encode_registers(r.setup.frame, opt.n, r.setup.widths),
-                                          machine->done_event());
+  auto host =
+      std::make_unique<Cube3Host>("host", hif->address_map(), vol, opt.n,
+                                  encode_registers(r.setup.frame, opt.n, r.setup.widths), machine->done_event());
   host->socket.bind(hif->socket);
   // The loosely-timed model of the same frame, elaborated beside the pin-level one (one elaboration).
   std::unique_ptr<tlmc::cube3::CfbTarget> tcfb;
   std::unique_ptr<tlmc::cube3::Cube3Timing> tmodel;
   if (opt.with_timing_model) {
-    tcfb = std::make_unique<tlmc::cube3::CfbTarget>("tlm_cfb", tlmc::cube3::CfbTargetParams{opt.n, opt.mapping, opt.bus_mhz});
+    tcfb = std::make_unique<tlmc::cube3::CfbTarget>("tlm_cfb",
+                                                    tlmc::cube3::CfbTargetParams{opt.n, opt.mapping, opt.bus_mhz});
     tlmc::cube3::TimingParams tp;
     tp.n = opt.n, tp.bus_width = opt.bus_width, tp.bus_mhz = opt.bus_mhz, tp.mapping = opt.mapping;
     tp.ray_buffer_slots = opt.ray_buffer_slots;
@@ -121,10 +127,11 @@ Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Opti
   m.add_block("rpc", machine->rpc().stats());
   m.blocks["rpc"]["pixels_per_active_clock"] = r.stats.rpc_pixels_per_clock;
   m.add_block("host_link", r.host);
-  m.bottleneck = bottleneck(F, r.stats.bus_busy_cycles, machine->cfb().stats().busy_cycles,
-                            machine->rpc().stats().cycles_active);
-  m.details["geometry"] = {{"major_axis", g.major()}, {"traversal_axes", g.vol_axis}, {"flip", g.flip},
-                           {"DU", g.DU}, {"DW", g.DW}, {"base_width", g.width()}, {"base_height", g.height()}};
+  m.bottleneck =
+      bottleneck(F, r.stats.bus_busy_cycles, machine->cfb().stats().busy_cycles, machine->rpc().stats().cycles_active);
+  m.details["geometry"] = {
+      {"major_axis", g.major()}, {"traversal_axes", g.vol_axis}, {"flip", g.flip}, {"DU", g.DU}, {"DW", g.DW},
+      {"base_width", g.width()}, {"base_height", g.height()}};
   m.details["host_load_seconds_modelled"] = r.load_seconds_modelled;
   if (r.have_timing)
     m.details["tlm_timing_model"] = {{"frame_cycles", r.timing.frame_cycles},
@@ -187,9 +194,12 @@ Cube3TlmResult run_cube3_tlm(const Volume& vol, const HybridParams& p, Cube3Opti
   m.frame.set(r.stats.frame_cycles, opt.bus_mhz);
   m.blocks["cfb"] = {{"beams", cfb.beams}, {"conflicts", cfb.conflicts}, {"conflict_cycles", cfb.conflict_cycles}};
   const auto bus = model.fast_bus().total();
-  m.blocks["fast_bus"] = {{"grants", bus.grants},           {"busy_cycles", bus.busy_cycles},
-                          {"wait_cycles", bus.wait_cycles}, {"bytes", bus.bytes},
-                          {"utilisation", r.stats.bus_utilisation}, {"credit_stall_cycles", r.stats.credit_stall_cycles}};
+  m.blocks["fast_bus"] = {{"grants", bus.grants},
+                          {"busy_cycles", bus.busy_cycles},
+                          {"wait_cycles", bus.wait_cycles},
+                          {"bytes", bus.bytes},
+                          {"utilisation", r.stats.bus_utilisation},
+                          {"credit_stall_cycles", r.stats.credit_stall_cycles}};
   m.blocks["reader"] = {{"wait_cycles", r.stats.reader_wait_cycles}};
   m.details["transactions"] = r.stats.transactions;
   m.details["quantum_syncs"] = r.stats.syncs;

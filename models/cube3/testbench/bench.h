@@ -14,23 +14,23 @@
 #include <vector>
 
 #include "models/cube3/rtl_models/cube3.h"
-#include "models/cube3/tlm/host_interface.h"
 #include "models/cube3/testbench/host_setup.h"
-#include "reference/hybrid/hybrid.h"
+#include "models/cube3/tlm/host_interface.h"
 #include "models/cube3/tlm/timing_model.h"
+#include "reference/hybrid/hybrid.h"
 #include "testbench/common/golden_check.h"
 #include "testbench/common/model_run.h"
 
 namespace vrw::bench::cube3 {
 
 struct Cube3Options {
-  int n = -1;             // CFB edge; -1 = the smallest power of two that holds the volume
-  int bus_width = -1;     // voxels per bus cycle; -1 = n/16 (what Table 3 implies), at least 1
-  double bus_mhz = -1;    // -1 = the paper's clock for this n (Table 3: 8, 33 or 125 MHz)
+  int n = -1;           // CFB edge; -1 = the smallest power of two that holds the volume
+  int bus_width = -1;   // voxels per bus cycle; -1 = n/16 (what Table 3 implies), at least 1
+  double bus_mhz = -1;  // -1 = the paper's clock for this n (Table 3: 8, 33 or 125 MHz)
   // (0 or other invalid values are rejected with a clear error when the blocks are built.)
   rtl::cube3::CfbMapping mapping = rtl::cube3::CfbMapping::kSkewed;
   int ray_buffer_slots = 3;
-  std::string vcd;        // VCD path without .vcd; empty = none
+  std::string vcd;  // VCD path without .vcd; empty = none
   int trace_module = 0, trace_lane = 0;
   tlmc::cube3::HostLinkParams host;
   bool with_timing_model = false;  // RTL bench: also run the TLM timing model on the same frame, side by side

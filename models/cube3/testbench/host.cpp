@@ -38,7 +38,8 @@ void Cube3Host::run() {
   frame_start = sc_core::sc_time_stamp();
   wait(done_);  // the machine's done interrupt
   frame_end = sc_core::sc_time_stamp();
-  if (!(read32(addr::kStatus) & 2u)) throw Error(kExitInternal, "Cube-3 host: done interrupt without the done status bit");
+  if (!(read32(addr::kStatus) & 2u))
+    throw Error(kExitInternal, "Cube-3 host: done interrupt without the done status bit");
   frame_cycles = read64(addr::kCyclesLo);
   base_width = int(read32(addr::kBaseWidth));
   base_height = int(read32(addr::kBaseHeight));

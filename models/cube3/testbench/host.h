@@ -4,8 +4,8 @@
 // interrupt, reads the base-plane image back, and stops the simulation. The 2D warp to the
 // final image runs afterwards on the host side (host_setup.h: host_warp).
 #pragma once
-#include <systemc>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include "models/cube3/rtl_models/cube3.h"

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "reference/hybrid/abc.h"
 #include "reference/error.h"
+#include "reference/hybrid/abc.h"
 #include "reference/hybrid/shader.h"  // the golden hybrid's host-side LUTs (HybridShaderFixed)
 
 namespace vrw::bench::cube3 {
@@ -89,11 +89,21 @@ Cube3Setup make_cube3_setup(const Volume& vol, const HybridParams& p, int n) {
   sf.col0 = f.seq.col0, sf.DU = g.DU, sf.DW = g.DW, sf.nu = g.n[0], sf.nw = g.n[1], sf.nm = g.n[2];
   sf.shading = p.render.shading;
   switch (p.render.projection) {
-    case Projection::kComposite: f.rpc.scheme = RpcScheme::kComposite; break;
-    case Projection::kMip: f.rpc.scheme = RpcScheme::kMip; break;
-    case Projection::kFirstOpaque: f.rpc.scheme = RpcScheme::kFirstOpaque; break;
-    case Projection::kLastOpaque: f.rpc.scheme = RpcScheme::kLastOpaque; break;
-    case Projection::kWeightedSum: f.rpc.scheme = RpcScheme::kWeightedSum; break;
+    case Projection::kComposite:
+      f.rpc.scheme = RpcScheme::kComposite;
+      break;
+    case Projection::kMip:
+      f.rpc.scheme = RpcScheme::kMip;
+      break;
+    case Projection::kFirstOpaque:
+      f.rpc.scheme = RpcScheme::kFirstOpaque;
+      break;
+    case Projection::kLastOpaque:
+      f.rpc.scheme = RpcScheme::kLastOpaque;
+      break;
+    case Projection::kWeightedSum:
+      f.rpc.scheme = RpcScheme::kWeightedSum;
+      break;
   }
   const int V = fc.voxel_bits, AB = fc.accum_bits;
   f.rpc.ert = std::llround(p.render.ert_threshold * double(int64_t(1) << AB));

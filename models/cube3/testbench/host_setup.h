@@ -1,7 +1,7 @@
 // What the host computes before a Cube-3 frame, as host software would: the
 // base plane, the discrete-ray templates and their fractions, the ABC
 // constants, the shader LUTs and light vectors, and the RPC scheme, turned
-// into the machine's frame registers (rtl_models/cube3/cube3_registers.h).
+// into the machine's frame registers (rtl_models/registers.h).
 //
 // The host-side quantities (base-plane choice, templates DU/DW, LUT contents,
 // light vectors) are taken from the golden hybrid's host stage

@@ -3,23 +3,13 @@
 #include <gtest/gtest.h>
 
 #include "models/cube3/testbench/bench.h"
+#include "models/cube3/tests/scenes.h"
 #include "reference/generators.h"
 
 using namespace vrw;
 using namespace vrw::bench::cube3;
 
 namespace {
-
-HybridParams view(double az, double el) {
-  HybridParams p;
-  p.render.view.azimuth = az;
-  p.render.view.elevation = el;
-  p.render.view.width = p.render.view.height = 32;
-  p.render.tf = TransferFunction::preset("ml");
-  p.render.bit_accurate = true;
-  p.render.threads = 1;
-  return p;
-}
 
 void rtl_vs_tlm(int n, double az, double el) {
   Cube3Options o;
@@ -43,4 +33,3 @@ void rtl_vs_tlm(int n, double az, double el) {
 TEST(Cube3Tlm, CyclesMatchRtlAt16) { rtl_vs_tlm(16, 30, 20); }
 TEST(Cube3Tlm, CyclesMatchRtlAt32) { rtl_vs_tlm(32, 150, -35); }
 TEST(Cube3Tlm, CyclesMatchRtlAt64) { rtl_vs_tlm(64, 62, 15); }
-

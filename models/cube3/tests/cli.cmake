@@ -5,3 +5,8 @@ vrw_add_cli_test(Cube3Cli.RendersAndIsBitExact
 vrw_add_cli_test(Cube3Cli.OversizedVolumeIsRejected
   COMMAND vrw cube3 gen:ml:32 --n 16 -q -o ${CMAKE_BINARY_DIR}/cube3_cli_bad.png
   PASS_REGEX "vrw: Cube-3 model: volume 32x32x32 is larger than the CFB \\(n = 16\\)")
+# --table3 honours --bus-width (it used to ignore it), and a width of 0 is one clear line.
+vrw_add_cli_test(Cube3Cli.Table3HonoursBusWidth COMMAND vrw cube3 --table3 --bus-width 16
+  PASS_REGEX "bus width: 16 voxels per cycle for every row")
+vrw_add_cli_test(Cube3Cli.ZeroBusWidthIsRejected COMMAND vrw cube3 gen:ml:16 --bus-width 0 -q -o ${CMAKE_BINARY_DIR}/cube3_cli_bad.png
+  PASS_REGEX "^vrw: --bus-width: Value 0 not in range 1 to 512 \\(see vrw --help\\)\n$")

@@ -3,25 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "models/cube3/testbench/bench.h"
+#include "models/cube3/tests/scenes.h"
 #include "reference/generators.h"
 
 using namespace vrw;
 using namespace vrw::bench::cube3;
-
-namespace {
-
-HybridParams view(double az, double el) {
-  HybridParams p;
-  p.render.view.azimuth = az;
-  p.render.view.elevation = el;
-  p.render.view.width = p.render.view.height = 32;
-  p.render.tf = TransferFunction::preset("ml");
-  p.render.bit_accurate = true;
-  p.render.threads = 1;
-  return p;
-}
-
-}  // namespace
 
 TEST(Cube3Tlm, Table3FromSimulatedCycles) {
   const auto rows = run_table3(paper_table3(), view(30, 20));

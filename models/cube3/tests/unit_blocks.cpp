@@ -11,13 +11,13 @@
 #include <random>
 
 #include "models/cube3/rtl_models/cfb.h"
-#include "tests/common/sc_test_kit.h"
 #include "models/cube3/rtl_models/fast_bus.h"
 #include "models/cube3/rtl_models/ray_buffer.h"
 #include "models/cube3/rtl_models/rpc.h"
 #include "models/cube3/rtl_models/trilin.h"
 #include "reference/hybrid/rpc.h"     // golden hybrid: rpc_sequential_fixed, rpc_tree_fixed
 #include "reference/hybrid/trilin.h"  // golden hybrid: trilin_lerp
+#include "tests/common/sc_test_kit.h"
 
 using namespace sc_core;
 using namespace vrw::rtl;
@@ -25,7 +25,6 @@ using namespace vrw::rtl::cube3;
 using vrw::test::Clocked;
 
 namespace {
-
 
 uint16_t voxel_value(int x, int y, int z) { return uint16_t((x * 131 + y * 7919 + z * 104729 + 17) & 0xffff); }
 
@@ -299,7 +298,8 @@ TEST(Cube3Trilin, MatchesGoldenInterpolation) {
   sc_clock clk("clk", 10, SC_NS);
   sc_signal<bool> rst("rst"), iv("iv"), ov("ov");
   sc_signal<int> ip("ip"), ic("ic"), op("op"), orr("or");
-  sc_signal<LaneVec<uint16_t>> it("it", LaneVec<uint16_t>(static_cast<size_t>(n))), ib("ib", LaneVec<uint16_t>(static_cast<size_t>(n))), os("os");
+  sc_signal<LaneVec<uint16_t>> it("it", LaneVec<uint16_t>(static_cast<size_t>(n))),
+      ib("ib", LaneVec<uint16_t>(static_cast<size_t>(n))), os("os");
   tri.clk(clk), tri.rst(rst), tri.in_valid(iv), tri.in_plane(ip), tri.in_col(ic), tri.in_top(it), tri.in_bottom(ib);
   tri.out_valid(ov), tri.out_plane(op), tri.out_ray(orr), tri.out_sample(os);
   int c = 0;
@@ -384,7 +384,7 @@ void rpc_vs_sequential(RpcScheme scheme, vrw::Projection proj) {
   // A pipeline register per level: latency() clocks from sampling the leaves to driving the
   // pixel, plus the stimulus' own output register and the monitor's sampling edge.
   EXPECT_EQ(first_out - first_in, uint64_t(rpc.latency()) + 2);
-  EXPECT_EQ(last_out - first_out + 1, uint64_t(rays));         // one pixel per clock
+  EXPECT_EQ(last_out - first_out + 1, uint64_t(rays));  // one pixel per clock
   vrw::RpcScratch scratch;
   for (int r = 0; r < rays; ++r) {
     std::vector<vrw::RpcLeaf> gl(static_cast<size_t>(n));
@@ -396,7 +396,8 @@ void rpc_vs_sequential(RpcScheme scheme, vrw::Projection proj) {
     }
     const vrw::RpcPixel seq = vrw::rpc_sequential_fixed(gold, gl.data(), n);
     ASSERT_EQ(got[size_t(r)].size(), 4u);
-    for (int q = 0; q < 4; ++q) ASSERT_EQ(int64_t(got[size_t(r)][size_t(q)]), seq.rgba[q]) << "ray " << r << " channel " << q;
+    for (int q = 0; q < 4; ++q)
+      ASSERT_EQ(int64_t(got[size_t(r)][size_t(q)]), seq.rgba[q]) << "ray " << r << " channel " << q;
   }
 }
 }  // namespace

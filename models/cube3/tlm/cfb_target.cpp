@@ -38,8 +38,10 @@ void CfbTarget::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& dela
       int k, w;
       mem_.map(int(i % n), int((i / n) % n), int(i / (uint64_t(n) * n)), k, w);
       uint16_t v;
-      if (tx.is_write()) std::memcpy(&v, d + o, 2), mem_.write(k, w, v);
-      else v = mem_.read(k, w), std::memcpy(d + o, &v, 2);
+      if (tx.is_write())
+        std::memcpy(&v, d + o, 2), mem_.write(k, w, v);
+      else
+        v = mem_.read(k, w), std::memcpy(d + o, &v, 2);
     }
     tx.set_response_status(tlm::TLM_OK_RESPONSE);
     return;

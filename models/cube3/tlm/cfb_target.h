@@ -6,11 +6,11 @@
 // A beam read costs the largest number of its voxels in one module, in CFB
 // cycles (1 when skewed); conflicts are counted as in the pin-level CFB.
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_target_socket.h>
 #include <array>
 #include <string>
+#include <systemc>
+#include <tlm>
 #include <vector>
 
 #include "models/cube3/rtl_models/cfb.h"

@@ -50,8 +50,9 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
   const int n = m_.params().n;
   uint64_t off = 0;
   const int region = map_.decode(a, len, wr, off);
-  if (region < 0) return wr && map_.decode(a, len, false, off) >= 0 ? tlm::TLM_COMMAND_ERROR_RESPONSE
-                                                                   : tlm::TLM_ADDRESS_ERROR_RESPONSE;
+  if (region < 0)
+    return wr && map_.decode(a, len, false, off) >= 0 ? tlm::TLM_COMMAND_ERROR_RESPONSE
+                                                      : tlm::TLM_ADDRESS_ERROR_RESPONSE;
   const std::string& name = map_.region(size_t(region)).name;
   try {
     if (name == "control") {
@@ -64,14 +65,30 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
           const auto st = m_.stats();
           uint32_t v = 0;
           switch (r) {
-            case addr::kCtrl: v = 0; break;
-            case addr::kStatus: v = (m_.busy() ? 1u : 0u) | (m_.frame_done() ? 2u : 0u); break;
-            case addr::kCyclesLo: v = uint32_t(st.frame_cycles); break;
-            case addr::kCyclesHi: v = uint32_t(st.frame_cycles >> 32); break;
-            case addr::kBaseWidth: v = uint32_t(m_.base_width()); break;
-            case addr::kBaseHeight: v = uint32_t(m_.base_height()); break;
-            case addr::kN: v = uint32_t(n); break;
-            case addr::kRegWords: v = uint32_t(m_.register_count()); break;
+            case addr::kCtrl:
+              v = 0;
+              break;
+            case addr::kStatus:
+              v = (m_.busy() ? 1u : 0u) | (m_.frame_done() ? 2u : 0u);
+              break;
+            case addr::kCyclesLo:
+              v = uint32_t(st.frame_cycles);
+              break;
+            case addr::kCyclesHi:
+              v = uint32_t(st.frame_cycles >> 32);
+              break;
+            case addr::kBaseWidth:
+              v = uint32_t(m_.base_width());
+              break;
+            case addr::kBaseHeight:
+              v = uint32_t(m_.base_height());
+              break;
+            case addr::kN:
+              v = uint32_t(n);
+              break;
+            case addr::kRegWords:
+              v = uint32_t(m_.register_count());
+              break;
           }
           put32(d + o, v);
         }
@@ -81,8 +98,10 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
     if (name == "registers") {
       for (unsigned o = 0; o < len; o += 4) {
         const size_t i = size_t(off / 4 + o / 4);
-        if (wr) m_.write_register(i, get32(d + o));
-        else put32(d + o, m_.read_register(i));
+        if (wr)
+          m_.write_register(i, get32(d + o));
+        else
+          put32(d + o, m_.read_register(i));
       }
       return tlm::TLM_OK_RESPONSE;
     }
@@ -92,12 +111,16 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
         const uint64_t i = off / 2 + o / 2;
         if (name == "volume") {
           const int x = int(i % uint64_t(n)), y = int((i / uint64_t(n)) % uint64_t(n)), z = int(i / (uint64_t(n) * n));
-          if (wr) m_.cfb().host_write(x, y, z, get16(d + o));
-          else put16(d + o, m_.cfb().host_read(x, y, z));
+          if (wr)
+            m_.cfb().host_write(x, y, z, get16(d + o));
+          else
+            put16(d + o, m_.cfb().host_read(x, y, z));
         } else {
           const int k = int(i / (uint64_t(n) * n)), w = int(i % (uint64_t(n) * n));
-          if (wr) m_.cfb().host_write_module(k, w, get16(d + o));
-          else put16(d + o, m_.cfb().host_read_module(k, w));
+          if (wr)
+            m_.cfb().host_write_module(k, w, get16(d + o));
+          else
+            put16(d + o, m_.cfb().host_read_module(k, w));
         }
       }
       return tlm::TLM_OK_RESPONSE;

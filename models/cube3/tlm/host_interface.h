@@ -9,7 +9,7 @@
 //   0x0000_0000  control/status words: +0 CTRL (write 1: start), +4 STATUS
 //                (bit 0 busy, bit 1 done), +8/+12 frame cycles lo/hi,
 //                +16 base width, +20 base height, +24 n, +28 register words
-//   0x0100_0000  frame registers and LUTs, 32-bit words (cube3_registers.h)
+//   0x0100_0000  frame registers and LUTs, 32-bit words (registers.h, a RegisterLayout)
 //   0x1000_0000  CFB, volume space: voxel (x,y,z) at 2*(x + n*(y + n*z)), 16 bits;
 //                the CFB applies its skewing (the host never sees modules)
 //   0x2000_0000  CFB, module space: module k word a at 2*(k*n^2 + a)
@@ -18,11 +18,11 @@
 // Timing: every access costs latency + ceil(bytes / bytes_per_cycle) cycles
 // of the host link clock, added to the transaction's delay (loosely timed).
 #pragma once
-#include <systemc>
-#include <nlohmann/json.hpp>
-#include <tlm>
 #include <tlm_utils/simple_target_socket.h>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <systemc>
+#include <tlm>
 
 #include "models/cube3/rtl_models/cube3.h"
 #include "tlm/common/address_map.h"

@@ -1,5 +1,5 @@
 // The whole Cube-3 machine as a loosely-timed TLM model: the same dataflow as
-// the pin-level model (rtl_models/cube3/cube3.h), one transaction per beam
+// the pin-level model (rtl_models/cube3.h), one transaction per beam
 // instead of one process activation per clock, so a 512^3 frame takes
 // seconds.
 //
@@ -21,12 +21,12 @@
 // tlm_quantumkeeper (the bench sets the global quantum); sc_time_stamp() at the
 // end is the modelled frame time.
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
 #include <tlm_utils/tlm_quantumkeeper.h>
 #include <array>
 #include <string>
+#include <systemc>
+#include <tlm>
 #include <vector>
 
 #include "models/cube3/rtl_models/cfb.h"

@@ -13,9 +13,12 @@ void MachineParams::validate(const std::string& who) const {
 RegisterLayout<MachineFrame> register_layout(const MachineParams& p) {
   RegisterLayout<MachineFrame> l("passthrough registers");
   l.constant("magic", 0x5CA1E001u);
-  l.field("scaler.gain", [](auto& f) -> auto& { return f.scaler.gain; }, 0, 65535);
-  l.field("scaler.shift", [](auto& f) -> auto& { return f.scaler.shift; }, 0, 16);
-  l.field("words", [](auto& f) -> auto& { return f.words; }, 1, p.max_words);
+  l.field(
+      "scaler.gain", [](auto& f) -> auto& { return f.scaler.gain; }, 0, 65535);
+  l.field(
+      "scaler.shift", [](auto& f) -> auto& { return f.scaler.shift; }, 0, 16);
+  l.field(
+      "words", [](auto& f) -> auto& { return f.words; }, 1, p.max_words);
   return l;
 }
 
@@ -27,9 +30,12 @@ sc_core::sc_time validated_period(const MachineParams& p, const std::string& who
 }  // namespace
 
 Machine::Machine(sc_core::sc_module_name name, const MachineParams& p)
-    : sc_module(name), clk("clk", validated_period(p, std::string(name))), p_(p),
+    : sc_module(name),
+      clk("clk", validated_period(p, std::string(name))),
+      p_(p),
       in_(std::string(name) + ".input", 1, size_t(p.max_words) * size_t(p.lanes)),
-      out_(std::string(name) + ".output", 1, size_t(p.max_words) * size_t(p.lanes)), word_(size_t(p.lanes)) {
+      out_(std::string(name) + ".output", 1, size_t(p.max_words) * size_t(p.lanes)),
+      word_(size_t(p.lanes)) {
   regs_.assign(register_layout(p_).words(), 0);
   scaler_ = std::make_unique<Scaler>("Scaler", ScalerParams{p_.lanes});
   scaler_->clk(clk), scaler_->rst(rst_);

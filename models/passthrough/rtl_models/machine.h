@@ -3,9 +3,9 @@
 // memory the host reads back. Frame registers (gain, shift, words) are a RegisterLayout the
 // host writes; the machine decodes them at start. Frame cycles: start edge to last write.
 #pragma once
-#include <systemc>
 #include <memory>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include "models/passthrough/rtl_models/scaler.h"

@@ -16,7 +16,9 @@ const ScalerParams& validated(const ScalerParams& p, const char* who) {
 }  // namespace
 
 Scaler::Scaler(sc_core::sc_module_name name, const ScalerParams& p)
-    : ClockedBlock(name), p_(validated(p, this->name())), q_(LaneVec<uint16_t>(size_t(p.lanes))),
+    : ClockedBlock(name),
+      p_(validated(p, this->name())),
+      q_(LaneVec<uint16_t>(size_t(p.lanes))),
       out_reg_(size_t(p.lanes)) {
   out_data.initialize(out_reg_);
   on_clock(&Scaler::tick);

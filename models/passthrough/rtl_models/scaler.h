@@ -1,9 +1,9 @@
 // The skeleton's one block: per lane out = min(2^16 - 1, (in * gain) >> shift), one word of
 // `lanes` voxels per clock, valid/ready on both sides behind a two-entry output register.
 #pragma once
-#include <systemc>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <systemc>
 
 #include "models/passthrough/rtl_models/latency.h"
 #include "rtl_models/common/clocked.h"

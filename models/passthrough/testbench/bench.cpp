@@ -60,7 +60,8 @@ Image to_image(const std::vector<uint16_t>& v, int w, int h) {
 
 std::vector<uint16_t> golden_scale(const std::vector<uint16_t>& in, uint32_t gain, uint32_t shift) {
   std::vector<uint16_t> out(in.size());
-  for (size_t i = 0; i < in.size(); ++i) out[i] = uint16_t(std::min<uint64_t>(65535, (uint64_t(in[i]) * gain) >> shift));
+  for (size_t i = 0; i < in.size(); ++i)
+    out[i] = uint16_t(std::min<uint64_t>(65535, (uint64_t(in[i]) * gain) >> shift));
   return out;
 }
 
@@ -79,8 +80,7 @@ PassthroughResult run_passthrough(const std::vector<uint16_t>& input, int width,
   rtl::passthrough::MachineFrame f;
   f.scaler = {o.gain, o.shift};
   f.words = uint32_t(mp.max_words);
-  Host host("host", hif.address_map(), input, rtl::passthrough::register_layout(mp).encode(f),
-            machine.done_event());
+  Host host("host", hif.address_map(), input, rtl::passthrough::register_layout(mp).encode(f), machine.done_event());
   host.socket.bind(hif.socket);
   std::unique_ptr<vrw::tlmc::passthrough::PassthroughTiming> twin;
   if (o.with_timing)
@@ -108,8 +108,8 @@ PassthroughResult run_passthrough(const std::vector<uint16_t>& input, int width,
   return r;
 }
 
-GoldenCheck check_against_golden(const std::vector<uint16_t>& input, int width, int height,
-                                 const PassthroughOptions& o, const PassthroughResult& r) {
+GoldenCheck check_against_golden(const std::vector<uint16_t>& input, int width, int height, const PassthroughOptions& o,
+                                 const PassthroughResult& r) {
   const auto g = golden_scale(input, o.gain, o.shift);
   GoldenCheck c;
   c.golden = "plain C++ scaling";

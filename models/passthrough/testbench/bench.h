@@ -16,7 +16,7 @@ struct PassthroughOptions {
   int lanes = 4;
   uint32_t gain = 3, shift = 1;
   double clock_mhz = 100;
-  std::string vcd;      // without .vcd
+  std::string vcd;           // without .vcd
   bool with_timing = false;  // also run the loosely-timed twin beside the machine
 };
 
@@ -30,7 +30,7 @@ struct PassthroughResult {
 PassthroughResult run_passthrough(const std::vector<uint16_t>& input, int width, int height,
                                   const PassthroughOptions& o);
 std::vector<uint16_t> golden_scale(const std::vector<uint16_t>& input, uint32_t gain, uint32_t shift);
-GoldenCheck check_against_golden(const std::vector<uint16_t>& input, int width, int height,
-                                 const PassthroughOptions& o, const PassthroughResult& r);
+GoldenCheck check_against_golden(const std::vector<uint16_t>& input, int width, int height, const PassthroughOptions& o,
+                                 const PassthroughResult& r);
 
 }  // namespace vrw::bench::passthrough

@@ -99,7 +99,7 @@ TEST(KitTlm, AddressMapDecodesAlignsAndRefusesOverlap) {
 TEST(KitTlm, ResourceSerialisesAndCountsWaits) {
   vrw::tlmc::Resource r;
   EXPECT_EQ(r.acquire(0, 4), 0u);
-  EXPECT_EQ(r.acquire(2, 4), 4u);   // busy until 4: waits 2
+  EXPECT_EQ(r.acquire(2, 4), 4u);    // busy until 4: waits 2
   EXPECT_EQ(r.acquire(10, 1), 10u);  // idle gap: no wait
   EXPECT_EQ(r.stats().wait_cycles, 2u);
   EXPECT_EQ(r.stats().busy_cycles, 9u);

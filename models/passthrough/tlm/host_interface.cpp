@@ -43,9 +43,15 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
           continue;
         }
         switch (off + o) {
-          case 0x4: v = (m_.busy() ? 1u : 0u) | (m_.done() ? 2u : 0u); break;
-          case 0x8: v = uint32_t(m_.frame_cycles()); break;
-          case 0xC: v = uint32_t(m_.frame_cycles() >> 32); break;
+          case 0x4:
+            v = (m_.busy() ? 1u : 0u) | (m_.done() ? 2u : 0u);
+            break;
+          case 0x8:
+            v = uint32_t(m_.frame_cycles());
+            break;
+          case 0xC:
+            v = uint32_t(m_.frame_cycles() >> 32);
+            break;
         }
         std::memcpy(d + o, &v, 4);
       }
@@ -79,8 +85,8 @@ void HostInterface::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& 
   // The link serves one transaction at a time from the host's local time on.
   const sc_core::sc_time T = link_.period(), now = sc_core::sc_time_stamp();
   const uint64_t ready = uint64_t(std::ceil((now + delay) / T - 1e-9));
-  const uint64_t end = link_res_.acquire(ready, link_.service(tx.get_data_length())) +
-                       link_.service(tx.get_data_length());
+  const uint64_t end =
+      link_res_.acquire(ready, link_.service(tx.get_data_length())) + link_.service(tx.get_data_length());
   delay = T * double(end) - now;
 }
 

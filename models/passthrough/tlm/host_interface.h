@@ -6,10 +6,10 @@
 //   input     16-bit voxels, word w lane l at 2*(w*lanes + l)
 //   output    the same layout, read only
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_target_socket.h>
 #include <nlohmann/json.hpp>
+#include <systemc>
+#include <tlm>
 
 #include "models/passthrough/rtl_models/machine.h"
 #include "tlm/common/address_map.h"

@@ -4,10 +4,10 @@
 // the last word. Equal to the pin-level machine's cycles by construction of the shared
 // constants, and checked by a test.
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
 #include <tlm_utils/tlm_quantumkeeper.h>
+#include <systemc>
+#include <tlm>
 
 #include "tlm/common/resource.h"
 
