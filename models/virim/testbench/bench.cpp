@@ -199,7 +199,8 @@ nlohmann::json explain(const ModelRun& r) {
   e["geometry_unit_vs_one_dsp"] = mem_busy > 0 ? (locs / mem_busy) * cpe : 0.0;
   e["frame_locations_per_second"] = cycles > 0 ? locs / cycles * mhz * 1e6 : 0.0;
   e["voxels_per_second"] = cycles > 0 ? r.details["voxels"].get<double>() / cycles * mhz * 1e6 : 0.0;
-  e["resampled_per_voxel"] = locs / std::max(1.0, r.details["voxels"].get<double>());
+  // Over the whole frame (every module's share), not just the slowest module's.
+  e["resampled_per_voxel"] = r.details["resampled_locations"].get<double>() / std::max(1.0, r.details["voxels"].get<double>());
   e["dsp_elements"] = dsp_elems;
   e["page_miss_rate"] = b["memory"]["bank_reads"].get<double>() > 0
                             ? b["memory"]["page_misses"].get<double>() / b["memory"]["bank_reads"].get<double>() : 0.0;
