@@ -11,6 +11,7 @@
 #include "app/options.h"
 #include "app/registry.h"
 #include "models/vogue/testbench/bench.h"
+#include "models/vogue/testbench/multi_bench.h"
 #include "models/vogue/testbench/table2.h"
 #include "reference/error.h"
 #include "testbench/common/sc_support.h"
@@ -29,6 +30,23 @@ struct VogueCmd {
   std::string mapping = "parity", model = "rtl";
   bool help_map = false, table2 = false;
   double table2_clock = 0;
+  int units = 1;
+  std::string interconnect;
+  double link_mbps = 0, link_latency_ns = 50;
+  bool link_mbps_given = false, model_given = false;
+
+  // --units 8 / 64: the multi-unit TLM model (tlm/multi_unit.h). Defaults: the bus for 8 units,
+  // the ring network for 64; a bus link of 4 bytes and a ring link of 1 byte per unit clock.
+  tlmc::vogue::MultiUnitParams multi_params() const {
+    tlmc::vogue::MultiUnitParams mp;
+    mp.units = units;
+    mp.interconnect = interconnect.empty() ? (units == 64 ? tlmc::vogue::Interconnect::kRing : tlmc::vogue::Interconnect::kBus)
+                                           : tlmc::vogue::interconnect_from_string(interconnect);
+    mp.link_mbps = link_mbps_given ? link_mbps : opt.clock_mhz * (mp.interconnect == tlmc::vogue::Interconnect::kBus ? 4 : 1);
+    mp.link_latency_ns = link_latency_ns;
+    mp.validate("vogue");
+    return mp;
+  }
 
   int run_table2() const {
     double clock = table2_clock;
@@ -48,6 +66,10 @@ struct VogueCmd {
     vrw::sc::install_report_handler();  // SystemC errors become one-line vrw errors
     if (table2) return run_table2();
     if (model != "rtl" && model != "tlm") throw param_error("vogue: --model " + model + " must be rtl or tlm");
+    const tlmc::vogue::MultiUnitParams mp = multi_params();  // checked before the volume is read
+    if (units > 1 && model_given && model == "rtl")
+      throw param_error("vogue: --units " + std::to_string(units) + " is the TLM multi-unit model (--model tlm)");
+    if (units > 1 && !out.vcd.empty()) throw param_error("vogue: --vcd needs one unit at pin level (--units 1)");
     const Volume vol = vo.load();
     RenderParams p = ro.build(vol);
     p.bit_accurate = true;  // the model is the bit-accurate datapath
@@ -63,6 +85,12 @@ struct VogueCmd {
       return kExitOk;
     }
     out.check_writable_outputs({"image"});
+    if (units > 1) {
+      VogueMultiResult r = run_vogue_multi(vol, p, opt, mp);
+      if (out.check) r.run.golden = check_against_golden(vol, p, r.pixels);
+      repeat_frames(r.run, out.repeat, [&] { return run_vogue_multi(vol, p, opt, mp).run.simulation.wall_seconds; });
+      return finish(r.run, out);
+    }
     if (model == "tlm") {
       if (!out.vcd.empty()) throw param_error("vogue: --vcd needs --model rtl (the TLM model has no pins)");
       VogueTlmResult r = run_vogue_tlm(vol, p, opt);
@@ -113,6 +141,18 @@ void register_vogue(CLI::App& root, std::vector<Command>& cmds) {
       ->capture_default_str();
   app->add_option("--trace-bank", cmd->opt.trace_bank, "VoluMem bank traced in the VCD")->capture_default_str();
   app->add_option("--model", cmd->model, "rtl (pin level) or tlm (loosely timed, the same cycles and image)")
+      ->capture_default_str()
+      ->each([cmd](const std::string&) { cmd->model_given = true; });
+  app->add_option("--units", cmd->units,
+                  "VOGUE units: 1, 8 (2x2x2 subvolumes) or 64 (4x4x4); several units are the TLM multi-unit model")
+      ->capture_default_str();
+  app->add_option("--interconnect", cmd->interconnect,
+                  "bus (multi-master bus, up to 8 units; default for 8) or ring (4x4x4 ring-connected cubic "
+                  "network; default for 64)");
+  app->add_option("--link-mbps", cmd->link_mbps,
+                  "Bus / ring link bandwidth in MB/s (default: bus 4 bytes, ring link 1 byte per unit clock)")
+      ->each([cmd](const std::string&) { cmd->link_mbps_given = true; });
+  app->add_option("--link-latency", cmd->link_latency_ns, "Latency per bus message / ring hop in ns")
       ->capture_default_str();
   app->add_flag("--timing-model", cmd->opt.with_timing_model,
                 "RTL: also run the TLM unit model on the frame and report its cycles beside the RTL's");

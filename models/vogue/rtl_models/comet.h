@@ -53,6 +53,18 @@ class CometCore {
   CometStats stats;
   const CometParams& params() const { return p_; }
   const int64_t* accumulated_colour() const { return C_; }
+  // A ray's compositing state, for several units (tlm/multi_unit.h): the unit a ray leaves
+  // sends it with the ray, the next unit resumes the ray from it, so the sums continue exactly.
+  struct RayState {
+    int32_t ray = -1;
+    int64_t C[3] = {0, 0, 0}, A = 0, smax = 0;
+    uint64_t xsum = 0;
+  };
+  RayState ray_state() const { return {cur_ray_, {C_[0], C_[1], C_[2]}, A_, smax_, xsum_}; }
+  void resume_ray(const RayState& s) {
+    cur_ray_ = s.ray, finished_ = false, A_ = s.A, smax_ = s.smax, xsum_ = s.xsum;
+    for (int q = 0; q < 3; ++q) C_[q] = s.C[q];
+  }
   int64_t accumulated_opacity() const { return A_; }
 
  private:
