@@ -31,6 +31,7 @@ struct VogueCmd {
   bool help_map = false, table2 = false;
   double table2_clock = 0;
   int units = 1;
+  std::vector<int> table2_units{1, 8, 64};
   std::string interconnect;
   double link_mbps = 0, link_latency_ns = 50;
   bool link_mbps_given = false, model_given = false;
@@ -50,7 +51,7 @@ struct VogueCmd {
 
   int run_table2() const {
     double clock = table2_clock;
-    const auto rows = bench::vogue::run_table2(paper_table2(), clock);
+    const auto rows = bench::vogue::run_table2(paper_table2(), clock, table2_units);
     std::printf("%s", format_table2(rows, clock).c_str());
     std::printf("image n x n along z, pixel = voxel, one sample per voxel; clock %s; 7-access mode bound by REX's "
                 "stencil unit (one cell corner per clock: 8 clocks per point)\n",
@@ -157,8 +158,12 @@ void register_vogue(CLI::App& root, std::vector<Command>& cmds) {
   app->add_flag("--timing-model", cmd->opt.with_timing_model,
                 "RTL: also run the TLM unit model on the frame and report its cycles beside the RTL's");
   app->add_flag("--help-map", cmd->help_map, "Print the host interface's address map and exit");
-  app->add_flag("--table2", cmd->table2, "Print the paper's Table 2 (1 unit, 256^3, three gradient modes) from "
+  app->add_flag("--table2", cmd->table2, "Print the paper's Table 2 (1, 8 and 64 units, three gradient modes) from "
                                          "simulated time and exit (1 when a row is off by 10 % or more)");
+  app->add_option("--table2-units", cmd->table2_units,
+                  "Table 2 rows to simulate by unit count (1, 8, 64; the 64-unit 512^3 row takes minutes)")
+      ->delimiter(',')
+      ->capture_default_str();
   app->add_option("--table2-clock", cmd->table2_clock, "Table 2 at this unit clock in MHz (default: derived)");
   cmd->out.add(*app, "vogue.png", "golden image-order caster's bit-accurate path", "waveforms/vogue.gtkw");
   cmds.push_back({app, [cmd] { return cmd->run(); }});

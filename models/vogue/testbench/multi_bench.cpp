@@ -21,12 +21,7 @@ VogueMultiResult run_vogue_multi(const Volume& vol, const RenderParams& p, const
   up.max_count = std::max(up.max_count, setup.max_count);
   vrw::sc::Simulation sim("VOGUE multi-unit bench");
   tlmc::vogue::MultiUnitModel m("vogue_units", up, mp);
-  std::vector<uint16_t> vox(vol.voxel_count());
-  for (int z = 0; z < vol.dims[2]; ++z)
-    for (int y = 0; y < vol.dims[1]; ++y)
-      for (int x = 0; x < vol.dims[0]; ++x)
-        vox[size_t(x) + size_t(vol.dims[0]) * (size_t(y) + size_t(vol.dims[1]) * size_t(z))] = vol.at(x, y, z);
-  m.load(vox);
+  m.load(vol);
   m.configure(setup.frame, setup.rays);
   sim.run();
   if (!m.done()) throw Error(kExitInternal, "vogue multi-unit bench: the frame did not finish");

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "models/vogue/testbench/bench.h"
+#include "models/vogue/testbench/multi_bench.h"
 
 namespace vrw::bench::vogue {
 
@@ -32,16 +33,23 @@ struct Table2Row {
   uint64_t frame_cycles[3] = {0, 0, 0};
   uint64_t points = 0, rays = 0;        // of the simulated frame (the same in every mode)
   double simulated_hz[3] = {0, 0, 0};
-  bool simulated = false;               // rows of several units are not simulated yet
+  bool simulated = false;
+  // Several units (tlm/multi_unit.h, default links: bus 4 bytes, ring link 1 byte per unit clock,
+  // 50 ns): the units' split and network traffic per mode.
+  NetworkTraffic traffic[3];
+  uint64_t handoffs[3] = {0, 0, 0}, busiest_unit_points[3] = {0, 0, 0};
   double error(int mode) const { return simulated_hz[mode] / paper_hz[mode] - 1.0; }
 };
 
 std::vector<Table2Row> paper_table2();
 // The Table 2 scene for an n^3 volume: image n x n along z, pixel = voxel, step 1.
 RenderParams table2_params(int n, GradientMode mode);
-// Simulates the 1-unit rows (each mode in a child process: one elaboration per process).
-// clock_mhz <= 0: derive it from the fast-mode cycles of the first row (2.5 Hz), rounded to 1 MHz.
-std::vector<Table2Row> run_table2(std::vector<Table2Row> rows, double& clock_mhz);
+// Simulates the rows whose unit count is in `units` (each mode in a child process: one
+// elaboration per process); the others stay unsimulated. clock_mhz <= 0: derive it from the
+// fast-mode cycles of the 1-unit row (2.5 Hz), rounded to 1 MHz (the 1-unit row must then be
+// simulated); the several-unit rows use that clock, they do not re-derive it.
+std::vector<Table2Row> run_table2(std::vector<Table2Row> rows, double& clock_mhz,
+                                  const std::vector<int>& units = {1, 8, 64});
 std::string format_table2(const std::vector<Table2Row>& rows, double clock_mhz);
 
 }  // namespace vrw::bench::vogue

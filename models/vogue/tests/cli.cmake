@@ -9,3 +9,20 @@ vrw_add_cli_test(VogueCli.VolumeLargerThanVoluMemIsRejected
 vrw_add_cli_test(VogueCli.UnknownMappingIsRejected
   COMMAND vrw vogue gen:ml:16 --mapping skewed -q -o ${CMAKE_BINARY_DIR}/vogue_cli_bad2.png
   PASS_REGEX "vogue.VoluMem: mapping 'skewed' must be parity or naive")
+# Several units: 8 on the bus and 64 on the ring network render the golden's image bit for bit;
+# units not 1, 8 or 64, the bus with 64 units and zero link bandwidth are one line, exit 2.
+vrw_add_cli_test(VogueCli.EightUnitsOnTheBusAreBitExact
+  COMMAND vrw vogue gen:ml:32 --size 24x24 --azimuth 30 --elevation 20 --gradient central4 --units 8 --check -q
+          -o ${CMAKE_BINARY_DIR}/vogue_cli_u8.png)
+vrw_add_cli_test(VogueCli.SixtyFourUnitsOnTheRingAreBitExact
+  COMMAND vrw vogue gen:ml:32 --size 24x24 --azimuth 30 --elevation 20 --gradient fast --units 64
+          --interconnect ring --link-mbps 20 --link-latency 100 --check -q -o ${CMAKE_BINARY_DIR}/vogue_cli_u64.png)
+vrw_add_cli_test(VogueCli.UnitsNotOneEightOrSixtyFourAreRejected
+  COMMAND vrw vogue gen:ml:16 --units 16 -q -o ${CMAKE_BINARY_DIR}/vogue_cli_bad3.png
+  PASS_REGEX "vogue: units 16 must be 1, 8 \\(2x2x2\\) or 64 \\(4x4x4\\)")
+vrw_add_cli_test(VogueCli.BusWithSixtyFourUnitsIsRejected
+  COMMAND vrw vogue gen:ml:16 --units 64 --interconnect bus -q -o ${CMAKE_BINARY_DIR}/vogue_cli_bad4.png
+  PASS_REGEX "vogue: the multi-master bus serves up to 8 units, not 64")
+vrw_add_cli_test(VogueCli.ZeroLinkBandwidthIsRejected
+  COMMAND vrw vogue gen:ml:16 --units 8 --link-mbps 0 -q -o ${CMAKE_BINARY_DIR}/vogue_cli_bad5.png
+  PASS_REGEX "vogue: link bandwidth 0.000000 MB/s must be > 0")

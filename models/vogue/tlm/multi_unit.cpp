@@ -99,9 +99,9 @@ std::string MultiUnitModel::link_name(size_t l) const {
   return std::string(1, ax[a]) + "-ring" + std::to_string(r) + ":" + std::to_string(i) + "-" + std::to_string((i + 1) % 4);
 }
 
-void MultiUnitModel::load(const std::vector<uint16_t>& vox) {
+void MultiUnitModel::load(const Volume& vol) {
   const int nx = dims_[0], ny = dims_[1], nz = dims_[2];
-  if (vox.size() != size_t(nx) * size_t(ny) * size_t(nz)) throw param_error(std::string(name()) + ": volume size");
+  if (vol.dims != dims_) throw param_error(std::string(name()) + ": volume dims differ from the units' dataset");
   for (size_t u = 0; u < mems_.size(); ++u) {
     const auto& lo = lo_[u];
     const int lx = hi_[u][0] - lo[0] + 3, ly = hi_[u][1] - lo[1] + 3, lz = hi_[u][2] - lo[2] + 3;
@@ -112,7 +112,7 @@ void MultiUnitModel::load(const std::vector<uint16_t>& vox) {
         for (int x = 0; x < lx; ++x) {
           const int gx = lo[0] - 1 + x;
           const bool in = gx >= 0 && gy >= 0 && gz >= 0 && gx < nx && gy < ny && gz < nz;
-          row[size_t(x)] = in ? vox[size_t(gx) + size_t(nx) * (size_t(gy) + size_t(ny) * size_t(gz))] : 0;
+          row[size_t(x)] = in ? vol.at(gx, gy, gz) : uint16_t(0);
         }
         tlm::tlm_generic_payload tx;
         tx.set_command(tlm::TLM_WRITE_COMMAND);

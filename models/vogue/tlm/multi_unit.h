@@ -37,6 +37,7 @@
 #include "models/vogue/rtl_models/vogue.h"
 #include "models/vogue/tlm/unit_model.h"
 #include "models/vogue/tlm/volumem_target.h"
+#include "reference/volume.h"
 #include "tlm/common/resource.h"
 
 namespace vrw::tlmc::vogue {
@@ -87,7 +88,7 @@ class MultiUnitModel : public sc_core::sc_module {
   MultiUnitModel(sc_core::sc_module_name name, const rtl::vogue::VogueParams& up, const MultiUnitParams& mp);
   // Host side: the dataset into the units' VoluMem targets (untimed, x-row transactions; each
   // unit receives its subvolume with the replicated boundary).
-  void load(const std::vector<uint16_t>& voxels);
+  void load(const Volume& vol);
   void configure(const rtl::vogue::VogueFrame& f, std::vector<rtl::vogue::RayEntry> rays);
   bool done() const { return done_; }
   const MultiUnitStats& stats() const { return stats_; }
