@@ -31,7 +31,7 @@ struct VogueCmd {
   bool help_map = false, table2 = false;
   double table2_clock = 0;
   int units = 1;
-  std::vector<int> table2_units{1, 8, 64};
+  std::vector<int> table2_units{1, 8};  // the 64-unit 512^3 row takes minutes: opt in
   std::string interconnect;
   double link_mbps = 0, link_latency_ns = 50;
   bool link_mbps_given = false, model_given = false;
@@ -161,7 +161,7 @@ void register_vogue(CLI::App& root, std::vector<Command>& cmds) {
   app->add_flag("--table2", cmd->table2, "Print the paper's Table 2 (1, 8 and 64 units, three gradient modes) from "
                                          "simulated time and exit (1 when a row is off by 10 % or more)");
   app->add_option("--table2-units", cmd->table2_units,
-                  "Table 2 rows to simulate by unit count (1, 8, 64; the 64-unit 512^3 row takes minutes)")
+                  "Table 2 rows to simulate by unit count (1, 8, 64; default 1,8: the 64-unit 512^3 row takes about 10 minutes)")
       ->delimiter(',')
       ->capture_default_str();
   app->add_option("--table2-clock", cmd->table2_clock, "Table 2 at this unit clock in MHz (default: derived)");
