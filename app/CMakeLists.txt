@@ -11,7 +11,12 @@ foreach(f ${VRW_CASTER_COMMANDS})
   string(REGEX REPLACE "_cmd$" "" caster ${name})
   if(TARGET vrw_${caster})
     target_sources(vrw PRIVATE ${f})
+    if(caster STREQUAL "object_order")
+      target_sources(vrw PRIVATE object_order_params.cpp)  # shared with the VIRIM model
+    endif()
     target_link_libraries(vrw PRIVATE vrw_${caster})
   endif()
 endforeach()
+# Where the shared datasets are, for commands that default to one (vrw cell --table2).
+target_compile_definitions(vrw PRIVATE VRW_DATA_DIR="${VRW_DATA_DIR}")
 set_target_properties(vrw PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/object_order_params.h"
 #include "app/options.h"
 #include "app/registry.h"
 #include "reference/error.h"
@@ -64,22 +65,9 @@ struct State {
 
 oo::ObjectOrderParams build(const State& s, const Volume& vol) {
   const RenderParams rp = s.ro.build(vol);
-  oo::ObjectOrderParams p;
-  p.view = rp.view;
-  p.tf = rp.tf;
-  p.step = rp.step;
-  p.ambient = rp.ambient;
-  p.diffuse = rp.diffuse;
-  p.specular_power = rp.specular_power;
-  p.ert_threshold = rp.ert_threshold;
-  p.threads = rp.threads;
+  oo::ObjectOrderParams p =
+      object_order_params(rp, s.filter, s.shading, s.cube, s.zgrad, s.light_angle, s.light_right);
   p.bit_accurate = rp.bit_accurate || !s.bits.empty() || s.weight_bits > 0;
-  p.filter = oo::filter_from_string(s.filter);
-  p.shading = rp.shading ? oo::shading_model_from_string(s.shading) : oo::ShadingModel::kNone;
-  p.cube = oo::data_cube_from_string(s.cube);
-  p.z_gradient = oo::z_gradient_from_string(s.zgrad);
-  p.light_angle = s.light_angle;
-  p.light_from_left = !s.light_right;
   if (!s.intensity.empty()) {
     if (s.intensity.size() != 2) throw param_error("--light-intensity takes two values i0,i1");
     p.light_intensity[0] = s.intensity[0];

@@ -2,8 +2,8 @@
 // stats JSON, a VCD; --check compares with the golden VF-Ray float path bit for bit;
 // --table2 / --table3 give the paper's tables from simulated time.
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -82,8 +82,10 @@ struct CellCmd {
       const char* env = std::getenv("VRW_DATA_DIR");
       const std::string dir = env ? env : "../shared/data";
       std::vector<std::string> meshes;
-      if (mesh.empty()) meshes = {dir + "/tetra/bluntfin_q0density.off", dir + "/tetra/post_q4energy.off"};
-      else meshes = {mesh};
+      if (mesh.empty())
+        meshes = {dir + "/tetra/bluntfin_q0density.off", dir + "/tetra/post_q4energy.off"};
+      else
+        meshes = {mesh};
       bool ok = true;
       if (table2) {
         const vfray::TetMesh m0 = load_mesh(meshes[0]);
@@ -120,8 +122,10 @@ struct CellCmd {
 
 void register_cell(CLI::App& root, std::vector<Command>& cmds) {
   auto c = std::make_shared<CellCmd>();
-  auto* app = root.add_subcommand("cell", "VF-Ray on the Cell BE model (PS3: PPE + 6 SPEs, EIB, MIC), checked against the golden VF-Ray caster");
-  app->add_option("mesh", c->mesh, "A .off or legacy .vtk tetrahedral mesh (--table2/--table3: default Blunt Fin and Oxygen Post)");
+  auto* app = root.add_subcommand(
+      "cell", "VF-Ray on the Cell BE model (PS3: PPE + 6 SPEs, EIB, MIC), checked against the golden VF-Ray caster");
+  app->add_option("mesh", c->mesh,
+                  "A .off or legacy .vtk tetrahedral mesh (--table2/--table3: default Blunt Fin and Oxygen Post)");
   app->add_option("--scalar", c->scalar, "VTK point array to render (default: the first point scalar)");
   app->add_option("--window", c->window, "Native scalar window lo:hi mapped to the TF domain [0,1] (default: min:max)");
   app->add_option("--unit-length", c->unit_length, "World length the TF opacity is per (default: mean cell edge)");
@@ -133,13 +137,16 @@ void register_cell(CLI::App& root, std::vector<Command>& cmds) {
   app->add_option("--elevation", c->elevation, "View elevation in degrees");
   app->add_option("--zoom", c->zoom, "Zoom (1: the bounding-box diagonal fills the image)");
   app->add_option("--ert", c->ert, "Early ray termination opacity")->capture_default_str();
-  app->add_option("--spes", c->spes, "SPEs running the walk (PS3: 6; a full Cell: 8 with --physical-spes 8)")->capture_default_str();
+  app->add_option("--spes", c->spes, "SPEs running the walk (PS3: 6; a full Cell: 8 with --physical-spes 8)")
+      ->capture_default_str();
   app->add_option("--physical-spes", c->physical, "SPEs on the die (8)")->capture_default_str();
   app->add_option("--core-mhz", c->core_mhz, "Core clock in MHz")->capture_default_str();
   app->add_option("--mailbox-cycles", c->mbox_cycles, "PPE cycles per libspe2 mailbox system call (default 1500)");
-  app->add_option("--ppe-ops-per-instruction", c->ppe_ops, "PPE instructions per kernel operation (the baseline C++ code; calibrated 11)");
+  app->add_option("--ppe-ops-per-instruction", c->ppe_ops,
+                  "PPE instructions per kernel operation (the baseline C++ code; calibrated 11)");
   app->add_flag("--ppe-only", c->ppe_only, "The PPE-only baseline (Table II divides by it)");
-  app->add_flag("--table2", c->table2, "Table II: speed-ups for 1..6 SPEs over the PPE-only baseline, Blunt Fin and Oxygen Post");
+  app->add_flag("--table2", c->table2,
+                "Table II: speed-ups for 1..6 SPEs over the PPE-only baseline, Blunt Fin and Oxygen Post");
   app->add_flag("--table3", c->table3, "Table III: seconds against image size for 6 SPEs, 256^2..1K^2, linear fit");
   app->add_option("--table-size", c->table_size, "Image size of the Table II points")->capture_default_str();
   c->out.add(*app, "cell.png", "golden VF-Ray float path", "waveforms/cell.gtkw");

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/model_cli.h"
+#include "app/object_order_params.h"
 #include "app/options.h"
 #include "app/registry.h"
 #include "models/virim/testbench/bench.h"
@@ -39,22 +40,8 @@ struct VirimCmd {
 
 oo::ObjectOrderParams build(const VirimCmd& s, const Volume& vol) {
   const RenderParams rp = s.ro.build(vol);
-  oo::ObjectOrderParams p;
-  p.view = rp.view;
-  p.tf = rp.tf;
-  p.step = rp.step;
-  p.ambient = rp.ambient;
-  p.diffuse = rp.diffuse;
-  p.specular_power = rp.specular_power;
-  p.ert_threshold = rp.ert_threshold;
-  p.threads = rp.threads;
-  p.bit_accurate = true;
-  p.filter = oo::filter_from_string(s.filter);
-  p.shading = rp.shading ? oo::shading_model_from_string(s.shading) : oo::ShadingModel::kNone;
-  p.cube = oo::data_cube_from_string(s.cube);
-  p.z_gradient = oo::z_gradient_from_string(s.zgrad);
-  p.light_angle = s.light_angle;
-  p.light_from_left = !s.light_right;
+  oo::ObjectOrderParams p = object_order_params(rp, s.filter, s.shading, s.cube, s.zgrad, s.light_angle, s.light_right);
+  p.bit_accurate = true;  // the model is the bit-accurate datapath
   p.validate();
   return p;
 }
@@ -96,20 +83,21 @@ int run_table1(const VirimCmd& s) {
     bad += std::fabs(diff) > 10;
     const auto& w = j["details"]["window"];
     char win[64];
-    std::snprintf(win, sizeof win, "%d x %d x %d", w["width"].get<int>(), w["planes"].get<int>(), w["slices"].get<int>());
+    std::snprintf(win, sizeof win, "%d x %d x %d", w["width"].get<int>(), w["planes"].get<int>(),
+                  w["slices"].get<int>());
     std::printf("%-8d %-12s %-26s %12lld %14llu %9.2f %7.1f %+6.1f%% %s\n", row.modules, row.dataset, win,
                 j["details"]["dsp_elements"].get<long long>(), j["frame"]["frame_cycles"].get<unsigned long long>(), hz,
                 row.paper_hz, diff, j["bottleneck"].get<std::string>().c_str());
     const auto& e = j["details"]["explain"];
-    std::printf("         resampled/voxel %.2f, GU %.1f M loc/s (%.2f cycles/loc, page misses %.1f%%), DSPs %.1f M/s peak,"
-                " light pass %.1f%% of DSP time, FIFO full %llu cycles, image transfer %.1f%% of frame, %.1f M voxels/s,"
-                " wall %.0f s\n",
-                e["resampled_per_voxel"].get<double>(), e["geometry_unit_locations_per_second"].get<double>() / 1e6,
-                e["geometry_unit_cycles_per_location"].get<double>(), 100 * e["page_miss_rate"].get<double>(),
-                e["dsp_peak_elements_per_second"].get<double>() / 1e6,
-                100 * e["light_pass_fraction_of_dsp_busy"].get<double>(), e["fifo_full_cycles"].get<unsigned long long>(),
-                100 * e["image_transfer_fraction"].get<double>(), e["voxels_per_second"].get<double>() / 1e6,
-                j["simulation"]["wall_seconds"].get<double>());
+    std::printf(
+        "         resampled/voxel %.2f, GU %.1f M loc/s (%.2f cycles/loc, page misses %.1f%%), DSPs %.1f M/s peak,"
+        " light pass %.1f%% of DSP time, FIFO full %llu cycles, image transfer %.1f%% of frame, %.1f M voxels/s,"
+        " wall %.0f s\n",
+        e["resampled_per_voxel"].get<double>(), e["geometry_unit_locations_per_second"].get<double>() / 1e6,
+        e["geometry_unit_cycles_per_location"].get<double>(), 100 * e["page_miss_rate"].get<double>(),
+        e["dsp_peak_elements_per_second"].get<double>() / 1e6, 100 * e["light_pass_fraction_of_dsp_busy"].get<double>(),
+        e["fifo_full_cycles"].get<unsigned long long>(), 100 * e["image_transfer_fraction"].get<double>(),
+        e["voxels_per_second"].get<double>() / 1e6, j["simulation"]["wall_seconds"].get<double>());
   }
   return bad ? 1 : 0;
 }
@@ -132,8 +120,9 @@ int run(VirimCmd& s) {
 
 void register_virim(CLI::App& root, std::vector<Command>& cmds) {
   auto s = std::make_shared<VirimCmd>();
-  CLI::App* app = root.add_subcommand("virim", "Render through the VIRIM SystemC model (Mannheim; geometry unit, "
-                                               "240 MB/s bus, DSP FIFOs, 16 DSPs) and check it against object order");
+  CLI::App* app = root.add_subcommand("virim",
+                                      "Render through the VIRIM SystemC model (Mannheim; geometry unit, "
+                                      "240 MB/s bus, DSP FIFOs, 16 DSPs) and check it against object order");
   s->vo.add(*app);
   s->ro.add(*app);
   for (const char* name : {"--gradient", "--projection", "--light", "--depth-cue", "--xray-gain", "--opaque-threshold",
@@ -146,11 +135,13 @@ void register_virim(CLI::App& root, std::vector<Command>& cmds) {
   app->add_option("--z-gradient", s->zgrad, "central or none")->capture_default_str();
   app->add_option("--light-angle", s->light_angle, "Second light's angle to the view, degrees")->capture_default_str();
   app->add_flag("--light-right", s->light_right, "Second light from the right");
-  app->add_option("--modules", s->opt.modules, "VIRIM modules (the frame split into bands of planes)")->capture_default_str();
+  app->add_option("--modules", s->opt.modules, "VIRIM modules (the frame split into bands of planes)")
+      ->capture_default_str();
   app->add_option("--dsps", s->dsps, "DSPs per module")->capture_default_str();
   app->add_option("--fifo-depth", s->fifo, "Words per DSP FIFO")->capture_default_str();
   app->add_option("--dsp-cycles", s->cpe, "DSP clocks per volume element")->capture_default_str();
-  app->add_option("--light-pass-cycles", s->light_pass, "DSP clocks per column of the light-1 pass")->capture_default_str();
+  app->add_option("--light-pass-cycles", s->light_pass, "DSP clocks per column of the light-1 pass")
+      ->capture_default_str();
   app->add_option("--page-words", s->page_words, "DRAM page size in words")->capture_default_str();
   app->add_option("--page-hit-cycles", s->hit, "Clocks of a page-mode access")->capture_default_str();
   app->add_option("--page-miss-cycles", s->miss, "Clocks of a page miss")->capture_default_str();
@@ -165,7 +156,8 @@ void register_virim(CLI::App& root, std::vector<Command>& cmds) {
   app->add_option("--trace-dsp", s->opt.hw.trace_dsp, "DSP FIFO traced in the VCD")->capture_default_str();
   app->add_option("--inject-bus-drop", s->drop, "Fault injection: the bus loses every N-th word");
   app->add_flag("--table1", s->table1, "Print Table 1 from simulated time (engine and bonsai datasets)");
-  app->add_option("--data-dir", s->data_dir, "--table1: the datasets' directory (default $VRW_DATA_DIR or ../shared/data)");
+  app->add_option("--data-dir", s->data_dir,
+                  "--table1: the datasets' directory (default $VRW_DATA_DIR or ../shared/data)");
   cmds.push_back({app, [s]() { return run(*s); }});
 }
 

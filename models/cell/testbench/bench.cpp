@@ -48,7 +48,8 @@ CellResult run_cell(const vfray::TetMesh& mesh, const RenderParams& p, const Cel
     for (int i = 0; i < m.spes(); ++i) {
       SpeStats s = m.spe(i).stats();
       // After its last ray an SPE is idle until the frame ends.
-      if (r.frame_cycles > s.total_cycles) s.idle_cycles += r.frame_cycles - s.total_cycles, s.total_cycles = r.frame_cycles;
+      if (r.frame_cycles > s.total_cycles)
+        s.idle_cycles += r.frame_cycles - s.total_cycles, s.total_cycles = r.frame_cycles;
       r.counters.cells += s.cells;
       r.spes.push_back(s);
       for (const auto& h : m.spe(i).hazards()) r.hazards.push_back(h);
@@ -63,15 +64,19 @@ CellResult run_cell(const vfray::TetMesh& mesh, const RenderParams& p, const Cel
     r.bottleneck = "PPE (the baseline runs everything on the PPE)";
   } else {
     double busy = 0, dma = 0, idle = 0, tot = 0;
-    for (const auto& s : r.spes) busy += double(s.busy_cycles), dma += double(s.dma_wait_cycles), idle += double(s.idle_cycles), tot += double(s.total_cycles);
+    for (const auto& s : r.spes)
+      busy += double(s.busy_cycles), dma += double(s.dma_wait_cycles), idle += double(s.idle_cycles),
+          tot += double(s.total_cycles);
     char b[512];
-    const double serial = double(r.ppe.phase_rotate + r.ppe.phase_visible + r.ppe.phase_composite) / double(r.frame_cycles);
+    const double serial =
+        double(r.ppe.phase_rotate + r.ppe.phase_visible + r.ppe.phase_composite) / double(r.frame_cycles);
     std::snprintf(b, sizeof b,
                   "SPEs %.0f%% computing, %.0f%% waiting on DMA, %.0f%% idle (waiting for a ray from the PPE or for "
                   "the frame to end); PPE serial phases (rotate, visible faces, composite) %.1f%% of the frame, "
                   "PPE mailbox system calls %.1f%%; MIC %.1f%% busy; EIB %.2f GB/s",
                   100 * busy / tot, 100 * dma / tot, 100 * idle / tot, 100 * serial,
-                  100 * double(r.ppe.syscall_cycles) / double(r.frame_cycles), 100 * r.mic.utilisation, r.eib.gbytes_per_s);
+                  100 * double(r.ppe.syscall_cycles) / double(r.frame_cycles), 100 * r.mic.utilisation,
+                  r.eib.gbytes_per_s);
     r.bottleneck = b;
   }
   return r;
@@ -147,8 +152,8 @@ ModelRun to_model_run(const CellResult& r, const CellOptions& o, const vfray::Te
 // ---- paper tables ----------------------------------------------------------------------
 
 const std::vector<double>& paper_table2(const std::string& d) {
-  static const std::vector<double> bf = {1.56, 2.99, 4.21, 5.37, 6.47, 7.36}, post = {1.85, 3.54, 5.14, 6.70, 7.96, 9.07},
-                                   none;
+  static const std::vector<double> bf = {1.56, 2.99, 4.21, 5.37, 6.47, 7.36},
+                                   post = {1.85, 3.54, 5.14, 6.70, 7.96, 9.07}, none;
   return d == "bluntfin" ? bf : d == "post" ? post : none;
 }
 const std::vector<double>& paper_table3(const std::string& d) {
@@ -181,13 +186,22 @@ json run_point(const std::string& mesh_path, const RenderParams& p, const CellOp
     const vfray::TetMesh mesh = load_mesh(mesh_path);
     const CellResult r = run_cell(mesh, p, o);
     double busy = 0, dma = 0, idle = 0, tot = 0;
-    for (const auto& s : r.spes) busy += double(s.busy_cycles), dma += double(s.dma_wait_cycles), idle += double(s.idle_cycles), tot += double(s.total_cycles);
-    json b = {{"spe_busy", tot > 0 ? busy / tot : 0}, {"spe_dma_wait", tot > 0 ? dma / tot : 0},
-              {"spe_idle", tot > 0 ? idle / tot : 0}, {"mic_utilisation", r.mic.utilisation},
+    for (const auto& s : r.spes)
+      busy += double(s.busy_cycles), dma += double(s.dma_wait_cycles), idle += double(s.idle_cycles),
+          tot += double(s.total_cycles);
+    json b = {{"spe_busy", tot > 0 ? busy / tot : 0},
+              {"spe_dma_wait", tot > 0 ? dma / tot : 0},
+              {"spe_idle", tot > 0 ? idle / tot : 0},
+              {"mic_utilisation", r.mic.utilisation},
               {"ppe_syscall_share", double(r.ppe.syscall_cycles) / double(r.frame_cycles)},
-              {"ppe_serial_share", double(r.ppe.phase_rotate + r.ppe.phase_visible + r.ppe.phase_composite) / double(r.frame_cycles)}};
-    return {{"seconds", r.frame_seconds}, {"cycles", r.frame_cycles}, {"rays", r.counters.rays},
-            {"cells", r.counters.cells}, {"bounds", b}, {"wall", r.wall_seconds}};
+              {"ppe_serial_share",
+               double(r.ppe.phase_rotate + r.ppe.phase_visible + r.ppe.phase_composite) / double(r.frame_cycles)}};
+    return {{"seconds", r.frame_seconds},
+            {"cycles", r.frame_cycles},
+            {"rays", r.counters.rays},
+            {"cells", r.counters.cells},
+            {"bounds", b},
+            {"wall", r.wall_seconds}};
   });
 }
 
@@ -217,7 +231,8 @@ std::vector<Table2Row> run_table2(const std::vector<std::string>& meshes, const 
   return rows;
 }
 
-Table3Row run_table3(const std::string& path, const RenderParams& p0, const CellOptions& o, const std::vector<int>& sizes) {
+Table3Row run_table3(const std::string& path, const RenderParams& p0, const CellOptions& o,
+                     const std::vector<int>& sizes) {
   Table3Row row;
   row.dataset = dataset_key(path);
   row.sizes = sizes;
@@ -264,12 +279,13 @@ std::string format_table2(const std::vector<Table2Row>& rows) {
     s += "\n";
     if (!r.bounds.empty()) {
       const json& last = r.bounds.back();
-      std::snprintf(b, sizeof b,
-                    "          at %zu SPEs: SPEs busy %.0f%%, DMA wait %.0f%%, idle %.0f%%; PPE syscalls %.0f%%, serial "
-                    "phases %.1f%%; MIC %.1f%% busy\n",
-                    r.bounds.size(), 100 * last["spe_busy"].get<double>(), 100 * last["spe_dma_wait"].get<double>(),
-                    100 * last["spe_idle"].get<double>(), 100 * last["ppe_syscall_share"].get<double>(),
-                    100 * last["ppe_serial_share"].get<double>(), 100 * last["mic_utilisation"].get<double>());
+      std::snprintf(
+          b, sizeof b,
+          "          at %zu SPEs: SPEs busy %.0f%%, DMA wait %.0f%%, idle %.0f%%; PPE syscalls %.0f%%, serial "
+          "phases %.1f%%; MIC %.1f%% busy\n",
+          r.bounds.size(), 100 * last["spe_busy"].get<double>(), 100 * last["spe_dma_wait"].get<double>(),
+          100 * last["spe_idle"].get<double>(), 100 * last["ppe_syscall_share"].get<double>(),
+          100 * last["ppe_serial_share"].get<double>(), 100 * last["mic_utilisation"].get<double>());
       s += b;
     }
   }
@@ -285,8 +301,8 @@ std::string format_table3(const std::vector<Table3Row>& rows) {
       std::snprintf(b, sizeof b, "  %d^2 %.3f s", r.sizes[i], r.seconds[i]);
       s += b;
     }
-    std::snprintf(b, sizeof b, "\n  fit: %.4g s + %.4g s/pixel, R^2 = %.5f; 2K^2 %.2f s, 4K^2 %.2f s", r.intercept, r.slope,
-                  r.r2, r.extrapolated_2k, r.extrapolated_4k);
+    std::snprintf(b, sizeof b, "\n  fit: %.4g s + %.4g s/pixel, R^2 = %.5f; 2K^2 %.2f s, 4K^2 %.2f s", r.intercept,
+                  r.slope, r.r2, r.extrapolated_2k, r.extrapolated_4k);
     s += b;
     if (!r.paper.empty()) {
       std::snprintf(b, sizeof b, "  (paper: 256^2 %.1f, 512^2 %.1f, 1K^2 %.1f, 2K^2 %.1f, 4K^2 %.1f s)", r.paper[0],

@@ -18,10 +18,10 @@ namespace vrw::bench::cell {
 
 struct CellOptions {
   cellbe::CellParams machine;
-  bool ppe_only = false;     // the PPE-only baseline (Table II divides by it)
-  Faults faults;             // fault injection (tests)
-  bool hazards_fatal = true; // a local-store hazard is an error (false: counted, stale bytes read)
-  std::string vcd;           // VCD path without .vcd
+  bool ppe_only = false;      // the PPE-only baseline (Table II divides by it)
+  Faults faults;              // fault injection (tests)
+  bool hazards_fatal = true;  // a local-store hazard is an error (false: counted, stale bytes read)
+  std::string vcd;            // VCD path without .vcd
   void validate() const { machine.validate(); }
 };
 
@@ -57,7 +57,7 @@ struct Table2Row {
 struct Table3Row {
   std::string dataset;
   std::vector<int> sizes;
-  std::vector<double> seconds, paper;  // simulated, paper (256, 512, 1K, 2K, 4K)
+  std::vector<double> seconds, paper;       // simulated, paper (256, 512, 1K, 2K, 4K)
   double slope = 0, intercept = 0, r2 = 0;  // seconds = intercept + slope * pixels
   double extrapolated_2k = 0, extrapolated_4k = 0;
 };
@@ -65,7 +65,8 @@ struct Table3Row {
 nlohmann::json run_point(const std::string& mesh_path, const RenderParams& p, const CellOptions& o);
 std::vector<Table2Row> run_table2(const std::vector<std::string>& meshes, const RenderParams& p, const CellOptions& o,
                                   int max_spes = 6);
-Table3Row run_table3(const std::string& mesh, const RenderParams& p, const CellOptions& o, const std::vector<int>& sizes);
+Table3Row run_table3(const std::string& mesh, const RenderParams& p, const CellOptions& o,
+                     const std::vector<int>& sizes);
 std::string format_table2(const std::vector<Table2Row>& rows);
 std::string format_table3(const std::vector<Table3Row>& rows);
 const std::vector<double>& paper_table2(const std::string& dataset);  // "bluntfin", "post"

@@ -68,7 +68,8 @@ std::vector<BinM> lighting_table(const TransferFunction& tf, float* zero_below) 
     for (const auto& p : c.points()) cuts.push_back(p.first);
   std::sort(cuts.begin(), cuts.end());
   static const double gx[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
-  static const double gw[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665, 0.2369268850561891};
+  static const double gw[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                               0.2369268850561891};
   std::vector<double> cum(4 * size_t(n + 1), 0.0);
   std::vector<double> edges;
   for (int i = 0; i < n; ++i) {
@@ -141,9 +142,12 @@ inline I1 side3(Ops& o, const PVr& K, const PVr* P, i64 px, i64 py) {
   for (int i = 0; i < 4; ++i) {
     const i64 ob = orient.v[i];
     int r;
-    if (ob != 0) r = ob > 0 ? 1 : -1;
-    else if (by.v[i] != ay.v[i]) r = ay.v[i] > by.v[i] ? 1 : -1;
-    else r = (bx.v[i] > ax.v[i]) - (bx.v[i] < ax.v[i]);
+    if (ob != 0)
+      r = ob > 0 ? 1 : -1;
+    else if (by.v[i] != ay.v[i])
+      r = ay.v[i] > by.v[i] ? 1 : -1;
+    else
+      r = (bx.v[i] > ax.v[i]) - (bx.v[i] < ax.v[i]);
     s.v[i] = r;
   }
   // sign of orient: cgt, cgt, sf; tie path: ceq, cgt, cgt, sf, selb, selb (all even, lane-wise)
@@ -152,8 +156,8 @@ inline I1 side3(Ops& o, const PVr& K, const PVr* P, i64 px, i64 py) {
   for (int k = 0; k < 6; ++k) s = o.select(s, ey.t);
   // code: lanes < 0 and > 0 gathered into bits (cgt x2, gb x2: odd, shl, or)
   I1 code;
-  code.v[0] = (s.v[0] < 0) | (s.v[1] < 0) << 1 | (s.v[2] < 0) << 2 | (s.v[0] > 0) << 3 | (s.v[1] > 0) << 4 |
-              (s.v[2] > 0) << 5;
+  code.v[0] =
+      (s.v[0] < 0) | (s.v[1] < 0) << 1 | (s.v[2] < 0) << 2 | (s.v[0] > 0) << 3 | (s.v[1] > 0) << 4 | (s.v[2] > 0) << 5;
   uint64_t t = o.c.issue(Pipe::kEven, o.p.fx, s.t);
   t = o.c.issue(Pipe::kEven, o.p.fx, s.t);
   t = o.c.issue(Pipe::kOdd, o.p.shuf, t);
@@ -184,7 +188,7 @@ inline Coef face_coef(Ops& o, int32_t ia, const PVr& a, int32_t ib, const PVr& b
   dxy.v[3] = i64(v[2]->v.Y) - v[0]->v.Y;
   dxy.t = ready;
   dxy = o.shuffle(dxy);
-  dxy = o.select(dxy);  // the four differences in one subtract
+  dxy = o.select(dxy);       // the four differences in one subtract
   const F4 d = o.itof(dxy);  // dx1, dy1, dx2, dy2
   const float dx1 = d.v[0], dy1 = d.v[1], dx2 = d.v[2], dy2 = d.v[3];
   // det = dx1 * dy2 - dy1 * dx2
@@ -344,7 +348,7 @@ WalkResult walk(Ops& o, Mem& mem, const Layout& L, const VisRec& vr, int x, int 
   for (int i = 0; i < 4; ++i)
     for (int q = 0; q < 3; ++q)
       if (cell.v[i] == g[q]) l[q] = i;
-  uint64_t tl = cell.t;  // the local indices are ready at tl
+  uint64_t tl = cell.t;                                                     // the local indices are ready at tl
   for (int k = 0; k < 6; ++k) tl = o.c.issue(Pipe::kEven, o.p.fx, cell.t);  // 3 ceq, 3 and+sum
   PVr P[3] = {mem.entry_point(0, g[0]), mem.entry_point(1, g[1]), mem.entry_point(2, g[2])};
   (void)tl;
@@ -383,7 +387,8 @@ WalkResult walk(Ops& o, Mem& mem, const Layout& L, const VisRec& vr, int x, int 
     F1 len = o.fs(z_out, z_in);
     len = o.fmax(len, F1{{0.0f}, 0});
     const int32_t next = cell.n[lopp];
-    const uint64_t tn = o.c.issue(Pipe::kOdd, o.p.shuf, std::max(ti, cell.t));  // rotate n[lopp] into the preferred slot
+    const uint64_t tn =
+        o.c.issue(Pipe::kOdd, o.p.shuf, std::max(ti, cell.t));  // rotate n[lopp] into the preferred slot
     ++res.cells;
     // Algorithm 3 line 7: request the next cell now; the lighting integral runs while it moves.
     o.c.branch(next < 0, false, 4, tn);
@@ -498,7 +503,8 @@ struct SpeMem {
     return p;
   }
   const BinM* bin(int i, uint64_t ready, uint64_t* t) {
-    return reinterpret_cast<const BinM*>(s.load(tables + uint32_t(i) * 32, 32, ready + 2, t));  // shl + a for the address
+    return reinterpret_cast<const BinM*>(
+        s.load(tables + uint32_t(i) * 32, 32, ready + 2, t));  // shl + a for the address
   }
   int exit_of(int code, uint64_t ready, uint64_t* t) {
     const uint8_t* p = s.load(exit + uint32_t(code), 1, ready, t);
@@ -778,7 +784,7 @@ void put_segment(Spe& s, SpeMem& m, int& slot_buf, uint32_t slot, const SegRecM&
   const uint32_t lsa = m.out[slot_buf];
   s.tag_wait(1u << (kTagOut + slot_buf));
   std::memcpy(s.store(lsa, 16, s.spu().cycle()), &rec, 16);
-  std::memcpy(s.store(lsa + 16, 16, s.spu().cycle()) , reinterpret_cast<const uint8_t*>(&rec) + 16, 16);
+  std::memcpy(s.store(lsa + 16, 16, s.spu().cycle()), reinterpret_cast<const uint8_t*>(&rec) + 16, 16);
   s.mfc_put(lsa, m.L.segs + uint64_t(slot) * 32, 32, kTagOut + slot_buf);
   slot_buf ^= 1;
 }
@@ -799,7 +805,8 @@ std::vector<std::pair<const char*, uint32_t>> spe_ls_budget(const CellParams& p)
 
 Layout load_frame(CellMachine& m, const vfray::TetMesh& mesh, const RenderParams& p) {
   if (p.view.perspective) throw param_error("cell: the model renders orthographic views (no --perspective)");
-  if (p.projection != Projection::kComposite) throw param_error("cell: the model renders the composite projection only");
+  if (p.projection != Projection::kComposite)
+    throw param_error("cell: the model renders the composite projection only");
   if (p.shading) throw param_error("cell: VF-Ray renders emission and absorption only: turn shading off");
   if (p.bit_accurate) throw param_error("cell: the Cell runs VF-Ray's float path (no bit-accurate datapath)");
   if (p.tf.gradient_opacity.points().size() != 1 || p.tf.gradient_opacity.points()[0].second != 1.0)
@@ -867,7 +874,8 @@ void spe_program(Spe& s, const Layout& L, const Faults& f) {
   m.out[1] = ls.allocate("segment buffer 1", 32);
   // The lighting table (128 KB) and the exit table into the local store, 16 KB per DMA.
   const uint32_t tb = uint32_t((kTableBins + 1) * 32), chunk = uint32_t(s.params().mfc.max_dma_bytes);
-  for (uint32_t off = 0; off < tb; off += chunk) s.mfc_get(m.tables + off, L.tables + off, std::min(chunk, tb - off), kTagInit);
+  for (uint32_t off = 0; off < tb; off += chunk)
+    s.mfc_get(m.tables + off, L.tables + off, std::min(chunk, tb - off), kTagInit);
   s.mfc_get(m.exit, L.exit_table, 64, kTagInit);
   s.tag_wait(1u << kTagInit);
   Ops o(s.spu());
@@ -956,7 +964,8 @@ void ppe_only_program(Ppe& ppe, const Layout& L, FrameCounters* fc) {
     const WalkResult w = walk(o, mem, L, vr, x, y);
     fc->cells += w.cells;
     fc->walk_failures += w.failed;
-    SegRecM rec{w.depth, b, uint32_t(y) * uint32_t(L.width) + uint32_t(x), {w.rgba[0], w.rgba[1], w.rgba[2], w.rgba[3]}};
+    SegRecM rec{
+        w.depth, b, uint32_t(y) * uint32_t(L.width) + uint32_t(x), {w.rgba[0], w.rgba[1], w.rgba[2], w.rgba[3]}};
     std::memcpy(ppe.store(L.segs + slot * 32, 32, c.cycle()), &rec, 32);
     ++slot;
   });

@@ -72,7 +72,8 @@ TEST(CellEib, PeakBandwidthOfAnAllSpeStreamingLoad) {
     for (int k = 0; k < 8; ++k) ready[size_t(k)] = eib.packet(pairs[k][0], pairs[k][1], 128, ready[size_t(k)]).start;
   const EibStats s = eib.stats();
   EXPECT_NEAR(s.gbytes_per_s, 204.8, 204.8 * 0.03);
-  const double ring_peak = double(p.rings * p.max_transfers_per_ring * p.bytes_per_bus_cycle) / p.core_cycles_per_bus_cycle;
+  const double ring_peak =
+      double(p.rings * p.max_transfers_per_ring * p.bytes_per_bus_cycle) / p.core_cycles_per_bus_cycle;
   EXPECT_EQ(ring_peak, 96.0);
   // Less when the transfers overlap: all eight SPEs read from the MIC, whose ramp carries one
   // stream: 25.6 GB/s.

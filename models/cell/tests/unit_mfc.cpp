@@ -50,7 +50,9 @@ TEST(CellMfc, SizeRules) {
     const uint32_t lsa = s.ls().allocate("buffer", 64);
     s.mfc_get(lsa, ea, 20, 0);
   });
-  EXPECT_NE(e.find("cell.SPE0 mfc_get: size 20 bytes is not 1, 2, 4, 8 or a multiple of 16 up to 16384"), std::string::npos) << e;
+  EXPECT_NE(e.find("cell.SPE0 mfc_get: size 20 bytes is not 1, 2, 4, 8 or a multiple of 16 up to 16384"),
+            std::string::npos)
+      << e;
 }
 
 TEST(CellMfc, SizeRulesSixteenKbMaximum) {
@@ -113,7 +115,7 @@ TEST(CellMfc, TagGroupsAreIndependent) {
     const uint32_t a = s.ls().allocate("a", 16), b = s.ls().allocate("b", 16384);
     s.mfc_get(a, ea + 16384, 16, 1);
     s.mfc_get(b, ea, 16384, 2);  // a long transfer on tag 2
-    s.tag_wait(1u << 1);  // waits for tag 1 only
+    s.tag_wait(1u << 1);         // waits for tag 1 only
     t_small = s.spu().cycle();
     s.tag_wait(1u << 2);
     t_big = s.spu().cycle();
@@ -131,7 +133,8 @@ TEST(CellMfc, LocalStoreOverflowNamesWhatDidNotFit) {
     s.ls().allocate("lighting table", 4097 * 32);
     s.ls().allocate("a second lighting table", 4097 * 32);
   });
-  EXPECT_NE(e.find("cell.SPE0 local store: a second lighting table (131104 bytes) does not fit"), std::string::npos) << e;
+  EXPECT_NE(e.find("cell.SPE0 local store: a second lighting table (131104 bytes) does not fit"), std::string::npos)
+      << e;
   EXPECT_NE(e.find("lighting table 131104"), std::string::npos) << e;
 }
 

@@ -54,9 +54,9 @@ TEST(CellSpu, UnhintedTakenBranchCostsTheMispredict) {
   Core c(spu_core());
   c.branch(false, false, 1, 0);  // not taken, predicted not taken: free
   const uint64_t t0 = c.cycle();
-  c.branch(true, false, 2, 0);   // taken, not hinted: 18 cycles
+  c.branch(true, false, 2, 0);  // taken, not hinted: 18 cycles
   EXPECT_EQ(c.cycle() - t0, 1u + 18u);
-  c.branch(true, true, 3, 0);    // taken and hinted: free
+  c.branch(true, true, 3, 0);  // taken and hinted: free
   EXPECT_EQ(c.stats().branches, 3u);
   EXPECT_EQ(c.stats().branch_misses, 1u);
   EXPECT_EQ(c.stats().branch_miss_cycles, 18u);

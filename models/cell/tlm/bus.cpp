@@ -14,8 +14,7 @@ uint64_t time_to_cycles(const sc_core::sc_time& t, double core_mhz) {
   return uint64_t(t.to_seconds() * core_mhz * 1e6 + 0.5);
 }
 
-CellBus::CellBus(sc_core::sc_module_name name, const CellParams& p)
-    : sc_module(name), p_(p), eib_(p.eib, p.core_mhz) {
+CellBus::CellBus(sc_core::sc_module_name name, const CellParams& p) : sc_module(name), p_(p), eib_(p.eib, p.core_mhz) {
   p_.validate();
   socket.register_b_transport(this, &CellBus::b_transport);
   // calloc: the OS hands out zero pages lazily, so 256 MB costs what the mesh uses.
@@ -30,8 +29,8 @@ uint64_t CellBus::allocate(const std::string& name, uint64_t bytes, const std::s
   const uint64_t size = std::max<uint64_t>(128, (bytes + 127) & ~uint64_t(127));
   if (base + size > p_.mic.memory_bytes)
     throw param_error("cell: " + name + " (" + std::to_string(bytes) + " bytes) does not fit in the " +
-                      std::to_string(p_.mic.memory_bytes >> 20) + " MB main memory (" +
-                      std::to_string(base) + " bytes already used)");
+                      std::to_string(p_.mic.memory_bytes >> 20) + " MB main memory (" + std::to_string(base) +
+                      " bytes already used)");
   map_.add({name, base, size, 1, true, true, what});
   next_free_ = base + size;
   return base;

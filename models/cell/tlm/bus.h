@@ -9,13 +9,13 @@
 //                    latency -> packets MIC -> requester over the rings.
 // Write to memory:   packets requester -> MIC over the rings -> MIC write.
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/multi_passthrough_target_socket.h>
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <systemc>
+#include <tlm>
 
 #include "models/cell/tlm/eib.h"
 #include "models/cell/tlm/params.h"
@@ -25,8 +25,8 @@
 namespace vrw::cellbe {
 
 struct BusStamp : tlm::tlm_extension<BusStamp> {
-  int stop = kStopPpe;      // the initiator's ring stop
-  uint64_t ready = 0;       // core cycle the request is ready
+  int stop = kStopPpe;          // the initiator's ring stop
+  uint64_t ready = 0;           // core cycle the request is ready
   uint64_t start = 0, end = 0;  // core cycles: first data moved, transfer complete
   tlm::tlm_extension_base* clone() const override { return new BusStamp(*this); }
   void copy_from(const tlm::tlm_extension_base& e) override { *this = static_cast<const BusStamp&>(e); }

@@ -2,9 +2,9 @@
 // XDR main memory) they reach by TLM-2.0 transactions. The software (PPE and SPE programs)
 // is given by the bench; the machine only moves bytes and counts cycles.
 #pragma once
-#include <systemc>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <systemc>
 #include <vector>
 
 #include "models/cell/tlm/bus.h"

@@ -7,7 +7,12 @@
 namespace vrw::cellbe {
 
 Eib::Eib(const EibParams& p, double core_mhz)
-    : p_(p), core_mhz_(core_mhz), busy_(size_t(p.rings)), rs_(size_t(p.rings)), out_ramp_(kRingStops), in_ramp_(kRingStops) {
+    : p_(p),
+      core_mhz_(core_mhz),
+      busy_(size_t(p.rings)),
+      rs_(size_t(p.rings)),
+      out_ramp_(kRingStops),
+      in_ramp_(kRingStops) {
   p_.validate("cell.EIB");
 }
 
@@ -33,7 +38,8 @@ EibGrant Eib::packet(int src, int dst, uint32_t bytes, uint64_t ready) {
   if (bytes == 0 || bytes > uint32_t(p_.packet_bytes))
     throw Error(kExitInternal, "cell.EIB: packet of " + std::to_string(bytes) + " bytes");
   const uint64_t beats = (bytes + uint32_t(p_.bytes_per_bus_cycle) - 1) / uint32_t(p_.bytes_per_bus_cycle);
-  const uint64_t ramp_beats = (bytes + uint32_t(p_.ramp_bytes_per_bus_cycle) - 1) / uint32_t(p_.ramp_bytes_per_bus_cycle);
+  const uint64_t ramp_beats =
+      (bytes + uint32_t(p_.ramp_bytes_per_bus_cycle) - 1) / uint32_t(p_.ramp_bytes_per_bus_cycle);
   const int cw = (dst - src + kRingStops) % kRingStops, ccw = kRingStops - cw;
   // Ramps: the source writes and the destination reads one packet at a time.
   const uint64_t r0 = ready + uint64_t(p_.arbitration_bus_cycles);
@@ -126,7 +132,8 @@ EibStats Eib::stats() const {
   s.elapsed_bus_cycles = last_ > first_ ? last_ - first_ : 0;
   s.ramp_wait_bus_cycles = ramp_wait_;
   for (auto& r : s.rings)
-    r.utilisation = s.elapsed_bus_cycles ? double(r.segment_bus_cycles) / (double(s.elapsed_bus_cycles) * kRingStops) : 0;
+    r.utilisation =
+        s.elapsed_bus_cycles ? double(r.segment_bus_cycles) / (double(s.elapsed_bus_cycles) * kRingStops) : 0;
   const double bus_hz = core_mhz_ * 1e6 / p_.core_cycles_per_bus_cycle;
   s.gbytes_per_s = s.elapsed_bus_cycles ? double(bytes_) / (double(s.elapsed_bus_cycles) / bus_hz) / 1e9 : 0;
   return s;

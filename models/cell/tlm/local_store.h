@@ -86,9 +86,10 @@ class LocalStore {
       h->tag = p.tag;
       h->cycle = now;
       h->what = who_ + ": hazard: " + (write ? "store to" : "load from") + " local-store 0x" + hex(lsa) +
-                " while DMA tag " + std::to_string(p.tag) + (p.get ? " (get) is still writing " : " (put) is still reading ") +
-                "0x" + hex(p.lsa) + "+" + std::to_string(p.size) + " (completes at cycle " + std::to_string(p.complete) +
-                ", access at " + std::to_string(now) + "; missing tag wait)";
+                " while DMA tag " + std::to_string(p.tag) +
+                (p.get ? " (get) is still writing " : " (put) is still reading ") + "0x" + hex(p.lsa) + "+" +
+                std::to_string(p.size) + " (completes at cycle " + std::to_string(p.complete) + ", access at " +
+                std::to_string(now) + "; missing tag wait)";
       return true;
     }
     return false;

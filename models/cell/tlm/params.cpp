@@ -7,7 +7,7 @@ namespace vrw::cellbe {
 using rtl::check_range;
 
 const char* stop_name(int stop) {
-  static const char* n[kRingStops] = {"PPE", "SPE1", "SPE3", "SPE5", "SPE7", "IOIF1",
+  static const char* n[kRingStops] = {"PPE",   "SPE1", "SPE3", "SPE5", "SPE7", "IOIF1",
                                       "IOIF0", "SPE6", "SPE4", "SPE2", "SPE0", "MIC"};
   return stop >= 0 && stop < kRingStops ? n[stop] : "?";
 }
@@ -15,7 +15,8 @@ const char* stop_name(int stop) {
 void EibParams::validate(const std::string& who) const {
   check_range(who, "rings", rings, 2, 8);
   check_range(who, "rings per direction", rings_per_direction, 1, rings);
-  if (rings != 2 * rings_per_direction) throw param_error(who + ": rings " + std::to_string(rings) + " must be twice the rings per direction");
+  if (rings != 2 * rings_per_direction)
+    throw param_error(who + ": rings " + std::to_string(rings) + " must be twice the rings per direction");
   check_range(who, "ring width (bytes per bus cycle)", bytes_per_bus_cycle, 4, 128);
   check_range(who, "core cycles per bus cycle", core_cycles_per_bus_cycle, 1, 8);
   check_range(who, "transfers per ring", max_transfers_per_ring, 1, 6);
@@ -46,8 +47,12 @@ void MfcParams::validate(const std::string& who) const {
 }
 
 void CoreParams::validate(const std::string& who) const {
-  for (auto [name, v] : {std::pair<const char*, int>{"fp latency", fp}, {"fx latency", fx}, {"word latency", fx_word},
-                         {"conversion latency", conv}, {"shuffle latency", shuf}, {"load latency", load},
+  for (auto [name, v] : {std::pair<const char*, int>{"fp latency", fp},
+                         {"fx latency", fx},
+                         {"word latency", fx_word},
+                         {"conversion latency", conv},
+                         {"shuffle latency", shuf},
+                         {"load latency", load},
                          {"double latency", dp}})
     check_range(who, name, v, 1, 100);
   check_range(who, "double issue stall", dp_stall, 0, 100);

@@ -4,12 +4,12 @@
 // mailboxes (each status read, read and write a spufs system call of a parameter's cost).
 // Its program (Algorithm 2, or the PPE-only baseline) runs in the PPE's thread.
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <systemc>
+#include <tlm>
 #include <vector>
 
 #include "models/cell/tlm/bus.h"

@@ -59,15 +59,18 @@ void Spe::command(bool get, uint32_t lsa, uint64_t ea, uint32_t size, int tag) {
                                    LocalStore::hex(ea) + " of a " + std::to_string(size) + "-byte transfer are not " +
                                    std::to_string(align) + "-byte aligned");
   if (tag < 0 || tag >= m.tag_groups)
-    throw Error(kExitInternal, who + ": tag " + std::to_string(tag) + " is not a tag group 0.." + std::to_string(m.tag_groups - 1));
+    throw Error(kExitInternal,
+                who + ": tag " + std::to_string(tag) + " is not a tag group 0.." + std::to_string(m.tag_groups - 1));
   if (uint64_t(lsa) + size > ls_.size())
-    throw Error(kExitInternal, who + ": local store 0x" + LocalStore::hex(lsa) + "+" + std::to_string(size) + " is beyond the local store");
+    throw Error(kExitInternal, who + ": local store 0x" + LocalStore::hex(lsa) + "+" + std::to_string(size) +
+                                   " is beyond the local store");
   // Channel writes (LSA, EAH, EAL, size, tag, command): six odd-pipe instructions.
   uint64_t r = spu_.cycle();
   for (int i = 0; i < 6; ++i) r = spu_.issue(Pipe::kOdd, 2, spu_.cycle());
   // Queue full: the command channel blocks until an entry retires.
   auto retire = [&](uint64_t now) {
-    queue_.erase(std::remove_if(queue_.begin(), queue_.end(), [&](const Cmd& c) { return c.complete <= now; }), queue_.end());
+    queue_.erase(std::remove_if(queue_.begin(), queue_.end(), [&](const Cmd& c) { return c.complete <= now; }),
+                 queue_.end());
   };
   retire(spu_.cycle());
   if (int(queue_.size()) >= m.queue_entries) {

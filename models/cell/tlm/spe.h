@@ -5,13 +5,13 @@
 // the SPE's thread; it reaches main memory only through mfc_get / mfc_put, which go as TLM-2.0
 // transactions to the bus target (EIB + MIC, bus.h).
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <systemc>
+#include <tlm>
 #include <vector>
 
 #include "models/cell/tlm/bus.h"
@@ -35,8 +35,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CoreStats, instructions, even, odd, dual_issu
                                    branch_misses, branch_miss_cycles)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SpeStats, busy_cycles, dma_wait_cycles, idle_cycles, total_cycles, dma_gets,
                                    dma_puts, dma_bytes, dma_not_128_aligned, queue_full_stalls, tag_waits,
-                                   max_queue_depth, ls_high_water, rays, cells, hazards, mailbox_reads,
-                                   mailbox_writes, core)
+                                   max_queue_depth, ls_high_water, rays, cells, hazards, mailbox_reads, mailbox_writes,
+                                   core)
 
 // SPE state for the waveform.
 enum SpeState : int { kIdle = 0, kComputing = 1, kTagWait = 2, kMailboxWait = 3, kDone = 4 };
@@ -69,8 +69,8 @@ class Spe : public sc_core::sc_module {
   // the bytes and sets *ready to the cycle the value is in a register.
   const uint8_t* load(uint32_t lsa, uint32_t bytes, uint64_t addr_ready, uint64_t* ready);
   uint8_t* store(uint32_t lsa, uint32_t bytes, uint64_t data_ready);
-  uint32_t read_mailbox();           // spu_read_in_mbox: blocks while empty
-  void write_mailbox(uint32_t v);    // spu_write_out_mbox: blocks while full
+  uint32_t read_mailbox();         // spu_read_in_mbox: blocks while empty
+  void write_mailbox(uint32_t v);  // spu_write_out_mbox: blocks while full
   SpeStats stats() const;
   void count_ray(uint64_t cells) { ++st_.rays, st_.cells += cells; }
   void trace(sc::VcdTrace& vcd);

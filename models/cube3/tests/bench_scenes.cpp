@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "models/cube3/testbench/bench.h"
+#include "testbench/common/vcd_check.h"
 #include "reference/generators.h"
 #include "reference/volume_io.h"
 
@@ -180,41 +181,11 @@ TEST(Cube3Bench, VcdHoldsEverySignalOfTheGtkwaveSaveFile) {
   const Volume vol = make_marschner_lobb(16);
   const Cube3RtlResult r = run_cube3_rtl(vol, scene(30, 20, Projection::kComposite), o);
   ASSERT_EQ(r.vcd_path, vcd + ".vcd");
-  std::ifstream f(r.vcd_path);
-  ASSERT_TRUE(f) << "VCD not written";
-  // Hierarchical names of the VCD's variables (scope path + name + range).
-  std::set<std::string> vars;
-  std::vector<std::string> scope;
-  size_t changes = 0;
-  for (std::string line; std::getline(f, line);) {
-    std::istringstream ls(line);
-    std::string tok;
-    ls >> tok;
-    if (tok == "$scope") {
-      std::string kind, name;
-      ls >> kind >> name;
-      scope.push_back(name);
-    } else if (tok == "$upscope") {
-      scope.pop_back();
-    } else if (tok == "$var") {
-      std::string kind, width, id, name, range;
-      ls >> kind >> width >> id >> name >> range;
-      std::string full;
-      for (const auto& s : scope) full += s + ".";
-      vars.insert(full + name + (range.size() && range[0] == '[' ? range : ""));
-    } else if (!tok.empty() && tok[0] == '#') {
-      ++changes;
-    }
-  }
-  EXPECT_GT(changes, r.stats.frame_cycles);  // every clock edge recorded
-  std::ifstream g(std::string(VRW_SOURCE_DIR) + "/models/cube3/waveforms/cube3.gtkw");
-  ASSERT_TRUE(g) << "models/cube3/waveforms/cube3.gtkw missing";
-  int checked = 0;
-  for (std::string line; std::getline(g, line);)
-    if (line.rfind("SystemC.", 0) == 0) {
-      EXPECT_TRUE(vars.count(line)) << "save file names " << line << ", which the VCD does not hold";
-      ++checked;
-    }
-  EXPECT_GT(checked, 30);
+  const VcdContents vcd_in = read_vcd(r.vcd_path);
+  EXPECT_GT(vcd_in.time_steps, r.stats.frame_cycles);  // every clock edge recorded
+  const auto saved = gtkw_signals(std::string(VRW_SOURCE_DIR) + "/models/cube3/waveforms/cube3.gtkw");
+  for (const auto& line : saved)
+    EXPECT_TRUE(vcd_in.variables.count(line)) << "save file names " << line << ", which the VCD does not hold";
+  EXPECT_GT(saved.size(), 30u);
   std::remove(r.vcd_path.c_str());
 }

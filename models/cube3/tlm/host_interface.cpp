@@ -7,22 +7,14 @@
 
 namespace vrw::tlmc::cube3 {
 
-void HostLinkParams::validate(const std::string& who) const {
-  if (!(clock_mhz > 0) || !std::isfinite(clock_mhz)) throw param_error(who + ": host link clock must be positive");
-  if (bytes_per_cycle == 0) throw param_error(who + ": host link width must be at least one byte");
-}
-
 HostInterface::HostInterface(sc_core::sc_module_name name, rtl::cube3::Cube3& machine, const HostLinkParams& p)
-    : sc_module(name), m_(machine), p_(p), map_(std::string(this->name())) {
-  p_.validate(this->name());
+    : HostTarget(name, p), m_(machine) {
   const uint64_t n = uint64_t(machine.params().n), voxel_bytes = 2 * n * n * n;
   map_.add({"control", addr::kCtrl, 0x20, 4, true, true, "CTRL, STATUS, frame cycles, base size, n, register words"});
   map_.add({"registers", addr::kRegs, 4 * machine.register_count(), 4, true, true, "frame registers and LUTs"});
   map_.add({"volume", addr::kVolume, voxel_bytes, 2, true, true, "CFB voxel space (x,y,z), skewed by the CFB"});
   map_.add({"modules", addr::kModules, voxel_bytes, 2, true, true, "CFB module space (module, address)"});
   map_.add({"base", addr::kBase, addr::kRegionSize, 4, true, false, "base-plane image, R,G,B,A int32 per pixel"});
-  socket.register_b_transport(this, &HostInterface::b_transport);
-  socket.register_transport_dbg(this, &HostInterface::transport_dbg);
 }
 
 namespace {
@@ -138,23 +130,6 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
   return tlm::TLM_ADDRESS_ERROR_RESPONSE;
 }
 
-void HostInterface::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
-  const tlm::tlm_response_status st = access(tx);
-  tx.set_response_status(st);
-  ++stats_.transactions;
-  if (st != tlm::TLM_OK_RESPONSE) {
-    ++stats_.errors;
-    return;
-  }
-  const unsigned len = tx.get_data_length();
-  (tx.is_write() ? stats_.bytes_written : stats_.bytes_read) += len;
-  const sc_core::sc_time period(1e6 / p_.clock_mhz, sc_core::SC_PS);
-  delay += period * double(p_.latency + (len + p_.bytes_per_cycle - 1) / p_.bytes_per_cycle);
-}
 
-unsigned HostInterface::transport_dbg(tlm::tlm_generic_payload& tx) {
-  if (tx.is_write()) return 0;  // debug reads only: no start pulses or volume writes by a debugger
-  return access(tx) == tlm::TLM_OK_RESPONSE ? tx.get_data_length() : 0;
-}
 
 }  // namespace vrw::tlmc::cube3

@@ -26,15 +26,11 @@
 
 #include "models/cube3/rtl_models/cube3.h"
 #include "tlm/common/address_map.h"
+#include "tlm/common/host_target.h"
 
 namespace vrw::tlmc::cube3 {
 
-struct HostLinkParams {
-  double clock_mhz = 33;         // host link clock (a VME/PCI-class bus)
-  unsigned bytes_per_cycle = 4;  // link width
-  unsigned latency = 2;          // cycles per transaction
-  void validate(const std::string& who) const;
-};
+using HostLinkParams = vrw::tlmc::HostLinkParams;
 
 namespace addr {
 constexpr uint64_t kCtrl = 0x00000000, kStatus = 0x4, kCyclesLo = 0x8, kCyclesHi = 0xC, kBaseWidth = 0x10,
@@ -43,27 +39,16 @@ constexpr uint64_t kRegs = 0x01000000, kVolume = 0x10000000, kModules = 0x200000
 constexpr uint64_t kRegionSize = 0x10000000;
 }  // namespace addr
 
-struct HostLinkStats {
-  uint64_t transactions = 0, bytes_written = 0, bytes_read = 0, errors = 0;
-};
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(HostLinkStats, transactions, bytes_written, bytes_read, errors)
+using HostLinkStats = vrw::tlmc::HostLinkStats;
 
-class HostInterface : public sc_core::sc_module {
+class HostInterface : public vrw::tlmc::HostTarget {
  public:
-  tlm_utils::simple_target_socket<HostInterface> socket{"socket"};
   HostInterface(sc_core::sc_module_name name, rtl::cube3::Cube3& machine, const HostLinkParams& p);
-  const HostLinkStats& stats() const { return stats_; }
-  const vrw::tlmc::AddressMap& address_map() const { return map_; }
 
  private:
-  void b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay);
-  unsigned transport_dbg(tlm::tlm_generic_payload& tx);
   // Returns a TLM response status; moves the data.
-  tlm::tlm_response_status access(tlm::tlm_generic_payload& tx);
+  tlm::tlm_response_status access(tlm::tlm_generic_payload& tx) override;
   rtl::cube3::Cube3& m_;
-  HostLinkParams p_;
-  HostLinkStats stats_;
-  vrw::tlmc::AddressMap map_;  // decodes every transaction; the host takes its bases from it
 };
 
 }  // namespace vrw::tlmc::cube3

@@ -14,10 +14,10 @@
 // each of its planes per slice) and lets the Sobel run on line buffers; the per-ray position
 // registers are the price. One location per clock into a two-entry output register.
 #pragma once
-#include <systemc>
 #include <cstdint>
-#include <vector>
 #include <nlohmann/json.hpp>
+#include <systemc>
+#include <vector>
 
 #include "models/virim/rtl_models/types.h"
 #include "rtl_models/common/clocked.h"
@@ -32,9 +32,9 @@ struct RayRegisters {
 
 // Frame configuration of the generator (decoded from the frame registers at start).
 struct AddressConfig {
-  int width = 1, rows = 3, slices = 1;   // W, module planes + 2 border rows, K
+  int width = 1, rows = 3, slices = 1;  // W, module planes + 2 border rows, K
   int pos_frac_bits = 16, weight_frac_bits = 6;
-  bool centres = false;                  // data cube kCentres: flag locations outside the centres' box
+  bool centres = false;  // data cube kCentres: flag locations outside the centres' box
   int dims[3] = {1, 1, 1};
   void validate(const std::string& who) const;
 };

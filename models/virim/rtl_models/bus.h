@@ -6,9 +6,9 @@
 // belongs to DSP p mod n ("one or more scanlines per DSP"). A word for a full FIFO waits on the
 // bus and stalls the geometry unit behind it (back-pressure).
 #pragma once
-#include <systemc>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <systemc>
 #include <vector>
 
 #include "models/virim/rtl_models/types.h"

@@ -80,9 +80,12 @@ void DspArray::tick() {
       Dsp& d = dsp_[size_t(i)];
       const bool took = in_valid[size_t(i)].read() && in_ready[size_t(i)].read();
       if (took) receive(d, in_data[size_t(i)].read());
-      if (cycle_ < d.busy_until) ++d.st.busy_cycles;
-      else if (!d.finished) ++d.st.starved_cycles;
-      else ++d.st.idle_cycles;
+      if (cycle_ < d.busy_until)
+        ++d.st.busy_cycles;
+      else if (!d.finished)
+        ++d.st.starved_cycles;
+      else
+        ++d.st.idle_cycles;
       all = all && d.finished && cycle_ + 1 >= d.busy_until;
     }
   } else {

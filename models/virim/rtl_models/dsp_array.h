@@ -12,9 +12,9 @@
 // (open choice: the paper's 15 cycles are per element; moving the oblique light's buffer is a
 // second loop over the plane, one interpolation per column).
 #pragma once
-#include <systemc>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <systemc>
 #include <vector>
 
 #include "models/virim/rtl_models/dsp_program.h"
@@ -26,7 +26,7 @@ namespace vrw::rtl::virim {
 
 // DSP timing constants shared by the pin-level DSPs and any timing model.
 namespace dsp {
-constexpr unsigned kCyclesPerElement = 15;  // Section 3.3
+constexpr unsigned kCyclesPerElement = 15;         // Section 3.3
 constexpr unsigned kLightPassCyclesPerColumn = 1;  // one multiply-accumulate per column
 }  // namespace dsp
 

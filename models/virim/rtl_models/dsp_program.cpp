@@ -49,8 +49,7 @@ void PlaneState::reset(int W, int64_t one) {
   shaded = early_terminated = 0;
 }
 
-HeidelbergProgram::HeidelbergProgram(const DspProgram& prog, int width, int slices)
-    : p_(prog), W_(width), K_(slices) {}
+HeidelbergProgram::HeidelbergProgram(const DspProgram& prog, int width, int slices) : p_(prog), W_(width), K_(slices) {}
 
 bool HeidelbergProgram::slice(PlaneState& s, int k) const {
   const int W = W_;

@@ -5,9 +5,9 @@
 // the image has reached the host. Pixels go as four 32-bit words (RGBA, accum_bits fraction),
 // what the host reads back.
 #pragma once
-#include <systemc>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <systemc>
 #include <vector>
 
 #include "models/virim/rtl_models/dsp_array.h"

@@ -54,8 +54,12 @@ void NeighbourMemory::set_dims(int nx, int ny, int nz) {
   bricks_y_ = ceil_div(size_t(hy), size_t(1) << by_);
 }
 
-void NeighbourMemory::write_voxel(int x, int y, int z, uint16_t v) { banks_.write(size_t(bank_of(x, y, z)), word_of(x, y, z), v); }
-uint16_t NeighbourMemory::read_voxel(int x, int y, int z) const { return banks_.read(size_t(bank_of(x, y, z)), word_of(x, y, z)); }
+void NeighbourMemory::write_voxel(int x, int y, int z, uint16_t v) {
+  banks_.write(size_t(bank_of(x, y, z)), word_of(x, y, z), v);
+}
+uint16_t NeighbourMemory::read_voxel(int x, int y, int z) const {
+  return banks_.read(size_t(bank_of(x, y, z)), word_of(x, y, z));
+}
 
 void NeighbourMemory::new_frame() {
   open_row_.assign(8, -1);

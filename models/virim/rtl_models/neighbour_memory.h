@@ -23,17 +23,17 @@
 // Open choices, all parameters: page size, hit/miss cycles, DRAM words per bank (4 Mbit parts:
 // 256^3 x 16 bits in 8 banks = 2 Mi words each; 16 Mbit parts: 512x512x256 = 8 Mi words).
 #pragma once
-#include <systemc>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include "models/virim/rtl_models/types.h"
 #include "rtl_models/common/clocked.h"
 #include "rtl_models/common/output_queue.h"
-#include "tlm/common/storage.h"
 #include "testbench/common/sc_support.h"
+#include "tlm/common/storage.h"
 
 namespace vrw::rtl::virim {
 

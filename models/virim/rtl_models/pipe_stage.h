@@ -4,8 +4,8 @@
 // it streams one item per clock behind a registered ready (docs/model-pattern.md). The density
 // LUT, weight memory and interpolator are stages; the Sobel is one that may emit nothing.
 #pragma once
-#include <systemc>
 #include <string>
+#include <systemc>
 
 #include "rtl_models/common/clocked.h"
 #include "rtl_models/common/output_queue.h"
@@ -49,8 +49,10 @@ class PipeStage : public ClockedBlock {
       reset_state();
     } else {
       ++st_.cycles;
-      if (out_valid.read() && out_ready.read()) q_.pop();
-      else if (!q_.empty()) ++st_.output_stall_cycles;
+      if (out_valid.read() && out_ready.read())
+        q_.pop();
+      else if (!q_.empty())
+        ++st_.output_stall_cycles;
       if (in_valid.read() && in_ready.read()) {
         ++st_.items_in;
         Out o{};

@@ -5,11 +5,11 @@
 //   Weighted  weight memory -> interpolator: eight densities and their eight weights
 //   BusWord   Sobel -> bus -> DSP FIFOs: density and the two gradients, 16 bits each (6 bytes)
 #pragma once
-#include <systemc>
 #include <array>
 #include <cstdint>
 #include <ostream>
 #include <string>
+#include <systemc>
 
 namespace vrw::rtl::virim {
 
@@ -46,7 +46,9 @@ inline std::ostream& operator<<(std::ostream& os, const Cell& c) {
   for (int n = 0; n < 8; ++n) os << (n ? "," : "") << c.v[size_t(n)];
   return os << " w" << c.waddr << ']';
 }
-inline std::ostream& operator<<(std::ostream& os, const Weighted& c) { return os << "[d0 " << c.d[0] << " w0 " << c.w[0] << ']'; }
+inline std::ostream& operator<<(std::ostream& os, const Weighted& c) {
+  return os << "[d0 " << c.d[0] << " w0 " << c.w[0] << ']';
+}
 inline std::ostream& operator<<(std::ostream& os, const BusWord& b) {
   return os << '(' << b.rho << ',' << b.gx << ',' << b.gy << ')';
 }

@@ -158,7 +158,8 @@ nlohmann::json Virim::block_stats() const {
   j["address_generator"] = ag_->stats();
   j["memory"] = mem_->stats();
   auto stage = [](const StageStats& s) {
-    return nlohmann::json{{"items_in", s.items_in}, {"items_out", s.items_out}, {"output_stall_cycles", s.output_stall_cycles}};
+    return nlohmann::json{
+        {"items_in", s.items_in}, {"items_out", s.items_out}, {"output_stall_cycles", s.output_stall_cycles}};
   };
   j["density_lut"] = stage(lut_->stage_stats());
   j["weight_memory"] = stage(wm_->stage_stats());

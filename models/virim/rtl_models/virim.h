@@ -7,9 +7,9 @@
 //   address generator -> memory -> density LUT -> weight memory -> interpolator -> Sobel
 //     -> bus -> FIFO[d] -> DSP d -> (DSP-local memory) -> master CPU -> host
 #pragma once
-#include <systemc>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <systemc>
 #include <vector>
 
 #include "models/virim/rtl_models/address_generator.h"

@@ -82,9 +82,10 @@ ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o) {
   // a module whose DSPs wait for words that never come (a lost bus word) trips it.
   const auto& w0 = setup.window;
   const double locs = double(w0.width + 2) * double(w0.planes + 2) * double(w0.slices + 2);
-  const double bound = 2 * (locs * o.hw.memory.page_miss_cycles +
-                            locs * (o.hw.dsp.cycles_per_element + o.hw.dsp.light_pass_cycles) +
-                            locs * 16 * o.hw.clock_mhz / o.hw.master.link_mbytes_per_s) + 1e5;
+  const double bound =
+      2 * (locs * o.hw.memory.page_miss_cycles + locs * (o.hw.dsp.cycles_per_element + o.hw.dsp.light_pass_cycles) +
+           locs * 16 * o.hw.clock_mhz / o.hw.master.link_mbytes_per_s) +
+      1e5;
   sim.run(sc_core::sc_time(bound / o.hw.clock_mhz, sc_core::SC_US));
   if (finished != o.modules)
     throw Error(kExitInternal, "virim: the frame did not finish within " + std::to_string(uint64_t(bound)) +
@@ -127,7 +128,7 @@ ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o) {
   r.details["slowest_module"] = slowest;
   const auto& win = setup.window;
   r.details["grid"] = {{"width", W}, {"height", H}, {"slices", setup.grid_slices}};
-  r.details["window"] = {{"u0", win.u0}, {"width", win.width}, {"v0", win.v0}, {"planes", win.planes},
+  r.details["window"] = {{"u0", win.u0}, {"width", win.width},   {"v0", win.v0},      {"planes", win.planes},
                          {"k0", win.k0}, {"slices", win.slices}, {"boxed", win.boxed}};
   r.details["resampled_locations"] = (long long)(win.width + 2) * (win.planes + 2 * o.modules) * (win.slices + 2);
   r.details["dsp_elements"] = (long long)win.width * win.planes * (win.slices + 2);
@@ -136,15 +137,16 @@ ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o) {
   uint64_t simulated = 0;
   for (const auto& m : machines) simulated += uint64_t(sc_core::sc_time_stamp() / m->period());
   r.simulation.simulated_cycles = simulated;
-  r.simulation.cycles_per_wall_second = r.simulation.wall_seconds > 0 ? double(simulated) / r.simulation.wall_seconds : 0;
+  r.simulation.cycles_per_wall_second =
+      r.simulation.wall_seconds > 0 ? double(simulated) / r.simulation.wall_seconds : 0;
   r.vcd = sim.vcd_path();
   r.details["explain"] = explain(r);
   r.bottleneck = r.details["explain"]["bottleneck"].get<std::string>();
   if (o.check) {
     GoldenCheck g;
     g.golden = "object-order bit-accurate";
-    g.images.push_back(compare_integer_images("image", px, golden_pixels(vol, p), W, H, 4,
-                                              double(int64_t(1) << p.fixed.accum_bits)));
+    g.images.push_back(
+        compare_integer_images("image", px, golden_pixels(vol, p), W, H, 4, double(int64_t(1) << p.fixed.accum_bits)));
     r.golden = g;
   }
   return r;
@@ -192,7 +194,8 @@ nlohmann::json explain(const ModelRun& r) {
   for (const auto& f : b["fifos"]) full += f["full_cycles"].get<uint64_t>();
   nlohmann::json e;
   // Rates in elements (resample locations) per second at the clock.
-  e["geometry_unit_locations_per_second"] = mem_busy > 0 ? locs / mem_busy * mhz * 1e6 : 0.0;  // while it is not held up
+  e["geometry_unit_locations_per_second"] =
+      mem_busy > 0 ? locs / mem_busy * mhz * 1e6 : 0.0;  // while it is not held up
   e["geometry_unit_cycles_per_location"] = locs > 0 ? mem_busy / locs : 0.0;
   e["dsp_peak_elements_per_second"] = ndsp * mhz * 1e6 / cpe;
   e["one_dsp_elements_per_second"] = mhz * 1e6 / cpe;
@@ -200,11 +203,14 @@ nlohmann::json explain(const ModelRun& r) {
   e["frame_locations_per_second"] = cycles > 0 ? locs / cycles * mhz * 1e6 : 0.0;
   e["voxels_per_second"] = cycles > 0 ? r.details["voxels"].get<double>() / cycles * mhz * 1e6 : 0.0;
   // Over the whole frame (every module's share), not just the slowest module's.
-  e["resampled_per_voxel"] = r.details["resampled_locations"].get<double>() / std::max(1.0, r.details["voxels"].get<double>());
+  e["resampled_per_voxel"] =
+      r.details["resampled_locations"].get<double>() / std::max(1.0, r.details["voxels"].get<double>());
   e["dsp_elements"] = dsp_elems;
   e["page_miss_rate"] = b["memory"]["bank_reads"].get<double>() > 0
-                            ? b["memory"]["page_misses"].get<double>() / b["memory"]["bank_reads"].get<double>() : 0.0;
-  e["light_pass_fraction_of_dsp_busy"] = b["dsps"]["busy_cycles"].get<double>() > 0 ? light / b["dsps"]["busy_cycles"].get<double>() : 0.0;
+                            ? b["memory"]["page_misses"].get<double>() / b["memory"]["bank_reads"].get<double>()
+                            : 0.0;
+  e["light_pass_fraction_of_dsp_busy"] =
+      b["dsps"]["busy_cycles"].get<double>() > 0 ? light / b["dsps"]["busy_cycles"].get<double>() : 0.0;
   e["fifo_full_cycles"] = full;
   e["image_transfer_fraction"] = cycles > 0 ? transfer / cycles : 0.0;
   e["busiest_dsp_fraction"] = cycles > 0 ? busiest / cycles : 0.0;

@@ -17,8 +17,8 @@ namespace vrw::bench::virim {
 struct VirimOptions {
   rtl::virim::VirimParams hw;
   int modules = 1;
-  tlmc::virim::HostLinkParams host;
-  std::string vcd;  // without .vcd; module 0 is traced
+  tlmc::virim::HostLinkParams host{10, 4, 2};  // open choice: a VME-class host bus, 4 bytes at 10 MHz
+  std::string vcd;                             // without .vcd; module 0 is traced
   bool check = false;
   void validate() const;
   nlohmann::json to_json() const;

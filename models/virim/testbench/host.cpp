@@ -37,7 +37,9 @@ void VirimHost::run() {
   // Bulk loads go through the debug path in zero simulated time (the module's clock would
   // otherwise tick through seconds of host-link time before every frame); their host-link time
   // is modelled from the bytes moved (load_bytes / link bandwidth), not simulated.
-  auto burst = [&](uint64_t base, const void* data, size_t bytes) { bulk(tlm::TLM_WRITE_COMMAND, base, const_cast<void*>(data), bytes); };
+  auto burst = [&](uint64_t base, const void* data, size_t bytes) {
+    bulk(tlm::TLM_WRITE_COMMAND, base, const_cast<void*>(data), bytes);
+  };
   burst(a::kVolume, vol_.data.data(), vol_.data.size() * 2);
   burst(a::kDlut, h_.dlut.data(), h_.dlut.size() * 2);
   burst(a::kWeights, h_.weights.data(), h_.weights.size() * 2);

@@ -2,8 +2,8 @@
 // the volume, density LUT, weight memories, ray table and frame registers over the host link,
 // start the frame, wait for the module's done interrupt, read the frame buffer back.
 #pragma once
-#include <systemc>
 #include <functional>
+#include <systemc>
 #include <vector>
 
 #include "models/virim/testbench/host_setup.h"

@@ -16,8 +16,8 @@ namespace vrw::bench::virim {
 struct ModuleSetup {
   int v0 = 0, v1 = 0;  // the module's planes [v0, v1) (image rows)
   rtl::virim::VirimFrame frame;
-  std::vector<uint32_t> words;                  // encoded frame registers
-  std::vector<rtl::virim::RayRegisters> rays;   // (W+2) x (planes+2)
+  std::vector<uint32_t> words;                 // encoded frame registers
+  std::vector<rtl::virim::RayRegisters> rays;  // (W+2) x (planes+2)
 };
 
 // The window of the resampled grid the geometry unit walks. When the data cube's outside is
@@ -37,7 +37,7 @@ struct Window {
 struct HostSetup {
   int image_width = 0, image_height = 0, grid_slices = 0;  // the golden's grid (W, H, K)
   Window window;
-  int width = 0, slices = 0, lut_value_bits = 12;          // window columns and slices (the frame's)
+  int width = 0, slices = 0, lut_value_bits = 12;  // window columns and slices (the frame's)
   std::vector<uint16_t> dlut;
   std::vector<uint16_t> weights;  // 8 memories back to back
   std::vector<ModuleSetup> modules;

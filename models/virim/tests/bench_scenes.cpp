@@ -11,6 +11,7 @@
 #include "models/virim/testbench/bench.h"
 #include "reference/generators.h"
 #include "reference/volume_io.h"
+#include "testbench/common/vcd_check.h"
 
 using namespace vrw;
 using namespace vrw::bench::virim;
@@ -118,26 +119,11 @@ TEST(VirimBench, VcdHoldsEverySignalOfTheGtkwaveSaveFile) {
   o.vcd = std::string(VRW_BINARY_DIR) + "/virim_test_waves";
   const auto r = run_virim(make_marschner_lobb(16), view(12, 12, 30, 20, 1.5), o);
   ASSERT_FALSE(r.vcd.empty());
-  std::set<std::string> names;
-  std::vector<std::string> scope;
-  std::ifstream vcd(r.vcd);
-  for (std::string line; std::getline(vcd, line) && line.rfind("$enddefinitions", 0) != 0;) {
-    std::istringstream ss(line);
-    std::vector<std::string> t{std::istream_iterator<std::string>(ss), {}};
-    if (t.size() >= 3 && t[0] == "$scope") scope.push_back(t[2]);
-    else if (!t.empty() && t[0] == "$upscope") scope.pop_back();
-    else if (t.size() >= 5 && t[0] == "$var") {
-      std::string n;
-      for (const auto& s : scope) n += s + ".";
-      names.insert(n + t[4]);
-    }
-  }
-  std::ifstream gtkw(std::string(VRW_SOURCE_DIR) + "/models/virim/waveforms/virim.gtkw");
+  const bench::VcdContents vcd = bench::read_vcd(r.vcd);
   int signals = 0;
-  for (std::string line; std::getline(gtkw, line);) {
-    if (line.rfind("SystemC.", 0) != 0) continue;
+  for (const auto& line : bench::gtkw_signals(std::string(VRW_SOURCE_DIR) + "/models/virim/waveforms/virim.gtkw")) {
     const std::string base = line.substr(0, line.find('['));
-    EXPECT_TRUE(names.count(base)) << base << " is in the save file but not in the VCD";
+    EXPECT_TRUE(vcd.bare.count(base)) << base << " is in the save file but not in the VCD";
     ++signals;
   }
   EXPECT_GT(signals, 20);

@@ -158,7 +158,7 @@ TEST_F(VirimBlocks, FastPageModeTimingOnAHandMadeStream) {
   // (1,0,0)        words 0 / 1         even-x banks word 1 (page 0: miss), odd-x word 0 (miss): 5
   // (-1,-1,-1)     only V7 = voxel (0,0,0) inside: bank 0, word 0 (cached word 1), page 0 open: hit, 1
   // (20,20,20)     all outside: 1
-  const std::vector<Location> s = {L(0, 0, 0), L(0, 0, 0), L(2, 0, 0), L(4, 0, 0),
+  const std::vector<Location> s = {L(0, 0, 0), L(0, 0, 0), L(2, 0, 0),    L(4, 0, 0),
                                    L(0, 2, 0), L(1, 0, 0), L(-1, -1, -1), L(20, 20, 20)};
   const std::vector<unsigned> cost = {5, 1, 1, 1, 5, 5, 1, 1};
   Handshake<Location> in("in");

@@ -7,14 +7,8 @@
 
 namespace vrw::tlmc::virim {
 
-void HostLinkParams::validate(const std::string& who) const {
-  if (!(clock_mhz > 0) || !std::isfinite(clock_mhz)) throw param_error(who + ": host link clock must be positive");
-  if (bytes_per_cycle == 0) throw param_error(who + ": host link width must be at least one byte");
-}
-
 HostInterface::HostInterface(sc_core::sc_module_name name, rtl::virim::Virim& machine, const HostLinkParams& p)
-    : sc_module(name), m_(machine), p_(p), map_(std::string(this->name())) {
-  p_.validate(this->name());
+    : HostTarget(name, p, /*debug_writes=*/true), m_(machine) {  // bulk loads through the debug path
   map_.add({"control", addr::kCtrl, 0x24, 4, true, true, "CTRL, STATUS, frame cycles, shape, register words"});
   map_.add({"dims", addr::kDims, 12, 4, true, true, "volume nx, ny, nz"});
   map_.add({"registers", addr::kRegs, addr::kRegionSize - addr::kRegs, 4, true, true, "frame registers, DSP tables"});
@@ -23,15 +17,6 @@ HostInterface::HostInterface(sc_core::sc_module_name name, rtl::virim::Virim& ma
   map_.add({"weights", addr::kWeights, addr::kRegionSize, 2, true, true, "8 weight memories"});
   map_.add({"rays", addr::kRays, addr::kRegionSize, 8, true, true, "ray start and step, int64 x 6"});
   map_.add({"image", addr::kImage, addr::kRegionSize, 4, true, false, "frame buffer RGBA int32"});
-  socket.register_b_transport(this, &HostInterface::b_transport);
-  socket.register_transport_dbg(this, &HostInterface::transport_dbg);
-}
-
-unsigned HostInterface::transport_dbg(tlm::tlm_generic_payload& tx) {
-  tx.set_byte_enable_ptr(nullptr);
-  const bool ok = access(tx) == tlm::TLM_OK_RESPONSE;
-  if (ok) (tx.is_write() ? stats_.bytes_written : stats_.bytes_read) += tx.get_data_length();
-  return ok ? tx.get_data_length() : 0;
 }
 
 namespace {
@@ -78,11 +63,20 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
         } else {
           uint32_t v = 0;
           switch (r) {
-            case addr::kStatus: v = (m_.busy() ? 1u : 0u) | (m_.frame_done() ? 2u : 0u); break;
-            case addr::kCyclesLo: v = uint32_t(m_.frame_cycles()); break;
-            case addr::kCyclesHi: v = uint32_t(m_.frame_cycles() >> 32); break;
-            case addr::kRegWords: v = uint32_t(m_.register_word_count()); break;
-            default: if (r >= addr::kLutBits && r <= addr::kRayPlanes) v = shape_[(r - addr::kLutBits) / 4];
+            case addr::kStatus:
+              v = (m_.busy() ? 1u : 0u) | (m_.frame_done() ? 2u : 0u);
+              break;
+            case addr::kCyclesLo:
+              v = uint32_t(m_.frame_cycles());
+              break;
+            case addr::kCyclesHi:
+              v = uint32_t(m_.frame_cycles() >> 32);
+              break;
+            case addr::kRegWords:
+              v = uint32_t(m_.register_word_count());
+              break;
+            default:
+              if (r >= addr::kLutBits && r <= addr::kRayPlanes) v = shape_[(r - addr::kLutBits) / 4];
           }
           put(d + o, v);
         }
@@ -92,8 +86,10 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
     if (name == "dims") {
       for (unsigned o = 0; o < len; o += 4) {
         const size_t i = size_t((off + o) / 4);
-        if (wr) dims_[i] = int(get<uint32_t>(d + o));
-        else put(d + o, uint32_t(dims_[i]));
+        if (wr)
+          dims_[i] = int(get<uint32_t>(d + o));
+        else
+          put(d + o, uint32_t(dims_[i]));
       }
       if (wr) m_.memory().set_dims(dims_[0], dims_[1], dims_[2]);
       return tlm::TLM_OK_RESPONSE;
@@ -103,8 +99,10 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
       if (off / 4 + len / 4 > w.size()) return tlm::TLM_ADDRESS_ERROR_RESPONSE;
       for (unsigned o = 0; o < len; o += 4) {
         const size_t i = size_t(off / 4 + o / 4);
-        if (wr) w[i] = get<uint32_t>(d + o);
-        else put(d + o, w[i]);
+        if (wr)
+          w[i] = get<uint32_t>(d + o);
+        else
+          put(d + o, w[i]);
       }
       return tlm::TLM_OK_RESPONSE;
     }
@@ -114,8 +112,10 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
       for (unsigned o = 0; o < len; o += 2) {
         const uint64_t i = off / 2 + o / 2;
         const int x = int(i % nx), y = int((i / nx) % ny), z = int(i / (nx * ny));
-        if (wr) m_.memory().write_voxel(x, y, z, get<uint16_t>(d + o));
-        else put(d + o, m_.memory().read_voxel(x, y, z));
+        if (wr)
+          m_.memory().write_voxel(x, y, z, get<uint16_t>(d + o));
+        else
+          put(d + o, m_.memory().read_voxel(x, y, z));
       }
       return tlm::TLM_OK_RESPONSE;
     }
@@ -124,8 +124,10 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
       if (off / 2 + len / 2 > t.size()) return tlm::TLM_ADDRESS_ERROR_RESPONSE;
       for (unsigned o = 0; o < len; o += 2) {
         uint16_t& e = t[size_t(off / 2 + o / 2)];
-        if (wr) e = get<uint16_t>(d + o);
-        else put(d + o, e);
+        if (wr)
+          e = get<uint16_t>(d + o);
+        else
+          put(d + o, e);
       }
       return tlm::TLM_OK_RESPONSE;
     }
@@ -135,8 +137,10 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
       if (off / 2 + len / 2 > per * 8) return tlm::TLM_ADDRESS_ERROR_RESPONSE;
       for (unsigned o = 0; o < len; o += 2) {
         const uint64_t i = off / 2 + o / 2;
-        if (wr) m.write(size_t(i / per), size_t(i % per), get<uint16_t>(d + o));
-        else put(d + o, m.read(size_t(i / per), size_t(i % per)));
+        if (wr)
+          m.write(size_t(i / per), size_t(i % per), get<uint16_t>(d + o));
+        else
+          put(d + o, m.read(size_t(i / per), size_t(i % per)));
       }
       return tlm::TLM_OK_RESPONSE;
     }
@@ -148,8 +152,10 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
         auto& r = rays[size_t(i / 6)];
         const int f = int(i % 6);
         int64_t& e = f < 3 ? r.p0[f] : r.dp[f - 3];
-        if (wr) e = get<int64_t>(d + o);
-        else put(d + o, e);
+        if (wr)
+          e = get<int64_t>(d + o);
+        else
+          put(d + o, e);
       }
       return tlm::TLM_OK_RESPONSE;
     }
@@ -164,20 +170,6 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
     return refuse(tx, e);  // the host rethrows the model's one line
   }
   return tlm::TLM_ADDRESS_ERROR_RESPONSE;
-}
-
-void HostInterface::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
-  const tlm::tlm_response_status st = access(tx);
-  tx.set_response_status(st);
-  ++stats_.transactions;
-  if (st != tlm::TLM_OK_RESPONSE) {
-    ++stats_.errors;
-    return;
-  }
-  const unsigned len = tx.get_data_length();
-  (tx.is_write() ? stats_.bytes_written : stats_.bytes_read) += len;
-  const sc_core::sc_time period(1e6 / p_.clock_mhz, sc_core::SC_PS);
-  delay += period * double(p_.latency + (len + p_.bytes_per_cycle - 1) / p_.bytes_per_cycle);
 }
 
 }  // namespace vrw::tlmc::virim

@@ -14,23 +14,19 @@
 // The debug path (transport_dbg) moves bulk loads in zero time; the bench models their time.
 // Timing: every access costs latency + ceil(bytes / bytes_per_cycle) host-link cycles.
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_target_socket.h>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <systemc>
+#include <tlm>
 
 #include "models/virim/rtl_models/virim.h"
 #include "tlm/common/address_map.h"
+#include "tlm/common/host_target.h"
 
 namespace vrw::tlmc::virim {
 
-struct HostLinkParams {
-  double clock_mhz = 10;         // open choice: a VME-class host bus, 4 bytes at 10 MHz
-  unsigned bytes_per_cycle = 4;
-  unsigned latency = 2;
-  void validate(const std::string& who) const;
-};
+using HostLinkParams = vrw::tlmc::HostLinkParams;
 
 namespace addr {
 constexpr uint64_t kCtrl = 0x0, kStatus = 0x4, kCyclesLo = 0x8, kCyclesHi = 0xC, kLutBits = 0x10, kSlices = 0x14,
@@ -42,27 +38,16 @@ constexpr uint64_t kRegionSize = 0x10000000;
 constexpr unsigned kRayBytes = 48;
 }  // namespace addr
 
-struct HostLinkStats {
-  uint64_t transactions = 0, bytes_written = 0, bytes_read = 0, errors = 0;
-};
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(HostLinkStats, transactions, bytes_written, bytes_read, errors)
+using HostLinkStats = vrw::tlmc::HostLinkStats;
 
-class HostInterface : public sc_core::sc_module {
+class HostInterface : public vrw::tlmc::HostTarget {
  public:
-  tlm_utils::simple_target_socket<HostInterface> socket{"socket"};
   HostInterface(sc_core::sc_module_name name, rtl::virim::Virim& machine, const HostLinkParams& p);
-  const HostLinkStats& stats() const { return stats_; }
-  const AddressMap& map() const { return map_; }
   const std::string& last_error() const { return last_error_; }
 
  private:
-  void b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay);
-  unsigned transport_dbg(tlm::tlm_generic_payload& tx);
-  tlm::tlm_response_status access(tlm::tlm_generic_payload& tx);
+  tlm::tlm_response_status access(tlm::tlm_generic_payload& tx) override;
   rtl::virim::Virim& m_;
-  HostLinkParams p_;
-  AddressMap map_;
-  HostLinkStats stats_;
   uint32_t shape_[4] = {12, 1, 1, 1};
   int dims_[3] = {1, 1, 1};
   std::string last_error_;
