@@ -41,9 +41,11 @@ struct VogueCmd {
   tlmc::vogue::MultiUnitParams multi_params() const {
     tlmc::vogue::MultiUnitParams mp;
     mp.units = units;
-    mp.interconnect = interconnect.empty() ? (units == 64 ? tlmc::vogue::Interconnect::kRing : tlmc::vogue::Interconnect::kBus)
-                                           : tlmc::vogue::interconnect_from_string(interconnect);
-    mp.link_mbps = link_mbps_given ? link_mbps : opt.clock_mhz * (mp.interconnect == tlmc::vogue::Interconnect::kBus ? 4 : 1);
+    mp.interconnect = interconnect.empty()
+                          ? (units == 64 ? tlmc::vogue::Interconnect::kRing : tlmc::vogue::Interconnect::kBus)
+                          : tlmc::vogue::interconnect_from_string(interconnect);
+    mp.link_mbps =
+        link_mbps_given ? link_mbps : opt.clock_mhz * (mp.interconnect == tlmc::vogue::Interconnect::kBus ? 4 : 1);
     mp.link_latency_ns = link_latency_ns;
     mp.validate("vogue");
     return mp;
@@ -53,9 +55,10 @@ struct VogueCmd {
     double clock = table2_clock;
     const auto rows = bench::vogue::run_table2(paper_table2(), clock, table2_units);
     std::printf("%s", format_table2(rows, clock).c_str());
-    std::printf("image n x n along z, pixel = voxel, one sample per voxel; clock %s; 7-access mode bound by REX's "
-                "stencil unit (one cell corner per clock: 8 clocks per point)\n",
-                table2_clock > 0 ? "as given" : "derived from the 1-unit fast-mode row (2.5 Hz)");
+    std::printf(
+        "image n x n along z, pixel = voxel, one sample per voxel; clock %s; 7-access mode bound by REX's "
+        "stencil unit (one cell corner per clock: 8 clocks per point)\n",
+        table2_clock > 0 ? "as given" : "derived from the 1-unit fast-mode row (2.5 Hz)");
     bool ok = true;
     for (const auto& r : rows)
       if (r.simulated)
@@ -127,7 +130,8 @@ void register_vogue(CLI::App& root, std::vector<Command>& cmds) {
       "bottleneck. The model is the bit-accurate image-order datapath; --bits takes its widths.");
   cmd->vo.add(*app);
   cmd->ro.add(*app);
-  app->add_option("--mapping", cmd->mapping, "VoluMem bank mapping: parity (the paper's) or naive (linear address mod 8)")
+  app->add_option("--mapping", cmd->mapping,
+                  "VoluMem bank mapping: parity (the paper's) or naive (linear address mod 8)")
       ->capture_default_str();
   app->add_option("--bank-cycle", cmd->opt.bank_cycle, "VoluMem bank cycle time in unit clocks")->capture_default_str();
   app->add_option("--capacity", cmd->opt.capacity_bytes, "VoluMem capacity in bytes (the paper's 256 MB)")
@@ -158,10 +162,12 @@ void register_vogue(CLI::App& root, std::vector<Command>& cmds) {
   app->add_flag("--timing-model", cmd->opt.with_timing_model,
                 "RTL: also run the TLM unit model on the frame and report its cycles beside the RTL's");
   app->add_flag("--help-map", cmd->help_map, "Print the host interface's address map and exit");
-  app->add_flag("--table2", cmd->table2, "Print the paper's Table 2 (1, 8 and 64 units, three gradient modes) from "
-                                         "simulated time and exit (1 when a row is off by 10 % or more)");
-  app->add_option("--table2-units", cmd->table2_units,
-                  "Table 2 rows to simulate by unit count (1, 8, 64; default 1,8: the 64-unit 512^3 row takes about 10 minutes)")
+  app->add_flag("--table2", cmd->table2,
+                "Print the paper's Table 2 (1, 8 and 64 units, three gradient modes) from "
+                "simulated time and exit (1 when a row is off by 10 % or more)");
+  app->add_option(
+         "--table2-units", cmd->table2_units,
+         "Table 2 rows to simulate by unit count (1, 8, 64; default 1,8: the 64-unit 512^3 row takes about 10 minutes)")
       ->delimiter(',')
       ->capture_default_str();
   app->add_option("--table2-clock", cmd->table2_clock, "Table 2 at this unit clock in MHz (default: derived)");

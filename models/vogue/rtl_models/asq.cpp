@@ -35,8 +35,10 @@ void ASQ::load_ray() {
 }
 
 void ASQ::next_ray() {
-  if (++ray_ >= int(rays_.size())) state_ = kDone;
-  else state_ = kLoad;
+  if (++ray_ >= int(rays_.size()))
+    state_ = kDone;
+  else
+    state_ = kLoad;
 }
 
 void ASQ::build(AccessReq& r) const {

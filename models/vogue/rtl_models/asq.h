@@ -13,9 +13,9 @@
 // reports the ray on `term_valid/term_ray`; the ASQ stops that ray at its next point boundary
 // (points already in flight are discarded by COMET, counted there).
 #pragma once
-#include <systemc>
 #include <cstdint>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -35,11 +35,11 @@ struct AsqParams {
 
 struct AsqStats {
   uint64_t rays = 0, points = 0, accesses = 0;
-  uint64_t setup_cycles = 0;       // clocks loading ray parameters
-  uint64_t credit_stall_cycles = 0;  // a point waited for a REX window (REX bound)
-  uint64_t memory_stall_cycles = 0;  // a request waited for VoluMem (bank busy)
+  uint64_t setup_cycles = 0;                         // clocks loading ray parameters
+  uint64_t credit_stall_cycles = 0;                  // a point waited for a REX window (REX bound)
+  uint64_t memory_stall_cycles = 0;                  // a request waited for VoluMem (bank busy)
   uint64_t terminated_rays = 0, points_skipped = 0;  // by early ray termination
-  uint64_t busy_cycles = 0;        // clocks from start to the last request
+  uint64_t busy_cycles = 0;                          // clocks from start to the last request
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AsqStats, rays, points, accesses, setup_cycles, credit_stall_cycles,
                                    memory_stall_cycles, terminated_rays, points_skipped, busy_cycles)
@@ -50,10 +50,10 @@ class ASQ : public ClockedBlock {
   sc_core::sc_out<bool> req_valid{"req_valid"};
   sc_core::sc_in<bool> req_ready{"req_ready"};
   sc_core::sc_out<AccessReq> req{"req"};
-  sc_core::sc_in<bool> win_free{"win_free"};   // REX freed a window slot
+  sc_core::sc_in<bool> win_free{"win_free"};  // REX freed a window slot
   sc_core::sc_in<bool> term_valid{"term_valid"};
   sc_core::sc_in<int> term_ray{"term_ray"};
-  sc_core::sc_out<bool> done{"done"};          // every ray issued
+  sc_core::sc_out<bool> done{"done"};  // every ray issued
   sc_core::sc_out<uint64_t> points_issued{"points_issued"};
 
   ASQ(sc_core::sc_module_name name, const AsqParams& p);

@@ -9,11 +9,11 @@
 //   F = KA + KD*diff >> NB; c = rgb*F >> NB + ks*spec >> NB, clamped; c = c*cue >> NB.
 // |G| = 0: fully lit, no highlight. One sample per clock, kColossusLatency clocks per unit.
 #pragma once
-#include <systemc>
 #include <array>
 #include <cstdint>
 #include <deque>
 #include <string>
+#include <systemc>
 #include <utility>
 #include <vector>
 
@@ -26,8 +26,8 @@
 namespace vrw::rtl::vogue {
 
 struct ColossusParams {
-  int index = 0;      // position in the cascade: applies light `index`
-  bool last = true;   // combines and depth-cues
+  int index = 0;     // position in the cascade: applies light `index`
+  bool last = true;  // combines and depth-cues
   int normal_bits = 12, accum_bits = 16, color_bits = 8, ks_bits = 8;
   void validate(const std::string& who) const;
 };

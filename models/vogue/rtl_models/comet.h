@@ -9,9 +9,9 @@
 // in the pipeline are discarded here (counted: the cost of the feedback latency).
 // `retired` counts every sample that left the pipeline (the machine's end-of-frame test).
 #pragma once
-#include <systemc>
 #include <cstdint>
 #include <string>
+#include <systemc>
 
 #include <nlohmann/json.hpp>
 
@@ -35,9 +35,9 @@ struct CometFrame {
 
 struct CometStats {
   uint64_t samples = 0, composited = 0, pixels = 0;
-  uint64_t early_terminated = 0;   // composite rays stopped by ERT
-  uint64_t opaque_stops = 0;       // first-opaque rays stopped at their first opaque sample
-  uint64_t discarded = 0;          // samples of stopped rays still in flight
+  uint64_t early_terminated = 0;  // composite rays stopped by ERT
+  uint64_t opaque_stops = 0;      // first-opaque rays stopped at their first opaque sample
+  uint64_t discarded = 0;         // samples of stopped rays still in flight
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CometStats, samples, composited, pixels, early_terminated, opaque_stops, discarded)
 

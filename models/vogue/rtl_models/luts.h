@@ -5,10 +5,10 @@
 //   alpha[vi][gi], opaque[vi][gi] (first/last opaque), rgb[vi], ks[vi]
 // One sample per clock, kLutLatency clocks.
 #pragma once
-#include <systemc>
 #include <cstdint>
 #include <deque>
 #include <string>
+#include <systemc>
 #include <utility>
 #include <vector>
 

@@ -24,10 +24,10 @@ struct VogueFrame {
   int32_t width = 0, height = 0;  // frame buffer
   int32_t num_rays = 0;           // entries in the ray table
   // LUTs (the golden's FixedFrame contents).
-  std::vector<uint16_t> alpha;    // [vi << lut_grad_bits | gi]
+  std::vector<uint16_t> alpha;  // [vi << lut_grad_bits | gi]
   std::vector<uint8_t> opaque;
-  std::vector<uint16_t> rgb;      // [vi*3 + c]
-  std::vector<uint16_t> ks;       // [vi]
+  std::vector<uint16_t> rgb;       // [vi*3 + c]
+  std::vector<uint16_t> ks;        // [vi]
   std::vector<uint32_t> spec_pow;  // 1024 entries
   // Registers.
   int64_t grad_index_scale = 0;
@@ -44,8 +44,8 @@ struct VogueFrame {
 };
 
 struct RayEntry {
-  int32_t pixel = 0;  // y * width + x
-  int32_t count = 0;  // samples (> 0)
+  int32_t pixel = 0;                  // y * width + x
+  int32_t count = 0;                  // samples (> 0)
   std::array<int64_t, 3> p0{}, dp{};  // pos_frac_bits
   int64_t cue0 = 0, dcue = 0;         // 24-bit fraction
 };

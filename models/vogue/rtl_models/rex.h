@@ -15,11 +15,11 @@
 // `stencil_corners_per_clock` corners per clock, so a stencil7 window holds it 8/c clocks
 // (timing.h). The result leaves kRexLatency clocks after the unit is done with the window.
 #pragma once
-#include <systemc>
 #include <array>
 #include <cstdint>
 #include <deque>
 #include <string>
+#include <systemc>
 #include <utility>
 
 #include <nlohmann/json.hpp>

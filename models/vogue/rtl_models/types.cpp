@@ -7,7 +7,9 @@ std::ostream& operator<<(std::ostream& os, const SampleTag& t) {
 }
 std::ostream& operator<<(std::ostream& os, const AccessReq& r) { return os << r.tag << " access " << r.access; }
 std::ostream& operator<<(std::ostream& os, const Octet& o) { return os << o.tag << " access " << o.access; }
-std::ostream& operator<<(std::ostream& os, const RexSample& s) { return os << s.tag << " S " << s.S << " |G| " << s.mag; }
+std::ostream& operator<<(std::ostream& os, const RexSample& s) {
+  return os << s.tag << " S " << s.S << " |G| " << s.mag;
+}
 std::ostream& operator<<(std::ostream& os, const ShadedSample& s) {
   return os << s.r << " alpha " << s.alpha << " c " << s.c[0] << "," << s.c[1] << "," << s.c[2];
 }

@@ -7,10 +7,10 @@
 // and the access pattern of the three gradient modes: which eight voxels of the 4x4x4
 // neighbourhood (offsets -1..2 around the cell's base voxel) access a fetches.
 #pragma once
-#include <systemc>
 #include <cstdint>
 #include <ostream>
 #include <string>
+#include <systemc>
 
 namespace vrw::rtl::vogue {
 
@@ -32,13 +32,13 @@ inline void access_offset(int access, int lane, int d[3]) {
 
 // The sample a pipeline item belongs to; set by the ASQ, carried to COMET.
 struct SampleTag {
-  int32_t ray = -1;     // index in the ray table
-  int32_t pixel = -1;   // frame-buffer pixel of the ray
-  int32_t k = 0;        // sample index along the ray
-  bool last = false;    // the ray's last sample
+  int32_t ray = -1;          // index in the ray table
+  int32_t pixel = -1;        // frame-buffer pixel of the ray
+  int32_t k = 0;             // sample index along the ray
+  bool last = false;         // the ray's last sample
   int64_t P[3] = {0, 0, 0};  // position, index space, pos_frac_bits
   int32_t w[3] = {0, 0, 0};  // interpolation weights, weight_bits
-  int64_t cue = 0;      // depth-cue ramp cue0 + k*dcue, 24-bit fraction
+  int64_t cue = 0;           // depth-cue ramp cue0 + k*dcue, 24-bit fraction
   bool operator==(const SampleTag& o) const {
     return ray == o.ray && pixel == o.pixel && k == o.k && last == o.last && P[0] == o.P[0] && P[1] == o.P[1] &&
            P[2] == o.P[2] && w[0] == o.w[0] && w[1] == o.w[1] && w[2] == o.w[2] && cue == o.cue;
@@ -69,9 +69,9 @@ struct Octet {
 
 struct RexSample {
   SampleTag tag;
-  int64_t S = 0;              // voxel_bits
-  int64_t g[3] = {0, 0, 0};   // after width shift, clamp and axis scale
-  int64_t mag = 0;            // floor(sqrt(|g|^2))
+  int64_t S = 0;             // voxel_bits
+  int64_t g[3] = {0, 0, 0};  // after width shift, clamp and axis scale
+  int64_t mag = 0;           // floor(sqrt(|g|^2))
   bool operator==(const RexSample& o) const {
     return tag == o.tag && S == o.S && g[0] == o.g[0] && g[1] == o.g[1] && g[2] == o.g[2] && mag == o.mag;
   }
@@ -79,8 +79,8 @@ struct RexSample {
 
 struct ShadedSample {
   RexSample r;
-  int32_t vi = 0;        // LUT value index
-  int32_t alpha = 0;     // alpha_bits
+  int32_t vi = 0;     // LUT value index
+  int32_t alpha = 0;  // alpha_bits
   bool opaque = false;
   int32_t rgb[3] = {0, 0, 0};
   int32_t ks = 0;

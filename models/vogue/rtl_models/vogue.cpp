@@ -185,7 +185,8 @@ void Vogue::control() {
 void Vogue::pixel_sink() {
   if (!px_valid_.read()) return;
   const PixelWrite& p = px_.read();
-  if (p.pixel < 0 || size_t(p.pixel) * 4 >= fb_.size()) throw Error(kExitInternal, "vogue: COMET pixel outside the frame buffer");
+  if (p.pixel < 0 || size_t(p.pixel) * 4 >= fb_.size())
+    throw Error(kExitInternal, "vogue: COMET pixel outside the frame buffer");
   for (int q = 0; q < 4; ++q) fb_[size_t(p.pixel) * 4 + size_t(q)] = p.rgba[q];
 }
 

@@ -11,9 +11,9 @@
 // one-clock start pulse, and the frame ends when the ASQ has issued every ray and every issued
 // point has left COMET. Frame cycles: clock edges from the start pulse to that edge.
 #pragma once
-#include <systemc>
 #include <memory>
 #include <string>
+#include <systemc>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -31,15 +31,15 @@
 namespace vrw::rtl::vogue {
 
 struct VogueParams {
-  FixedPointConfig widths;   // the datapath widths (the golden's names)
+  FixedPointConfig widths;  // the datapath widths (the golden's names)
   VoluMemParams memory;
   int width = 16, height = 16;  // frame buffer
   int colossus_units = 4;       // cascaded shading units (lights supported)
   int rex_windows = 8;
   int stencil_corners_per_clock = 1;
   double clock_mhz = 40;
-  int max_count = 1 << 20;      // samples per ray the ASQ's counter holds
-  int trace_bank = 0;           // VoluMem bank traced in the VCD
+  int max_count = 1 << 20;  // samples per ray the ASQ's counter holds
+  int trace_bank = 0;       // VoluMem bank traced in the VCD
   void validate(const std::string& who) const;
 };
 

@@ -34,7 +34,8 @@ void VoluMemParams::validate(const std::string& who) const {
 void volumem_map(const VoluMemParams& p, int x, int y, int z, int& bank, size_t& word) {
   if (p.mapping == BankMapping::kParity) {
     bank = (x & 1) | ((y & 1) << 1) | ((z & 1) << 2);
-    word = size_t(x >> 1) + size_t((p.dims[0] + 1) / 2) * (size_t(y >> 1) + size_t((p.dims[1] + 1) / 2) * size_t(z >> 1));
+    word =
+        size_t(x >> 1) + size_t((p.dims[0] + 1) / 2) * (size_t(y >> 1) + size_t((p.dims[1] + 1) / 2) * size_t(z >> 1));
   } else {
     const size_t i = size_t(x) + size_t(p.dims[0]) * (size_t(y) + size_t(p.dims[1]) * size_t(z));
     bank = int(i & 7);

@@ -15,10 +15,10 @@
 // Voxels outside the volume read as 0 without a bank access (the golden's at_or_zero).
 // Host port: voxel reads and writes through the mapping (the TLM host interface uses it).
 #pragma once
-#include <systemc>
 #include <array>
 #include <cstdint>
 #include <string>
+#include <systemc>
 
 #include <nlohmann/json.hpp>
 
@@ -34,9 +34,9 @@ const char* to_string(BankMapping m);
 BankMapping bank_mapping_from_string(const std::string& s);  // "parity" | "naive"
 
 struct VoluMemParams {
-  std::array<int, 3> dims{16, 16, 16};  // the volume held
+  std::array<int, 3> dims{16, 16, 16};            // the volume held
   uint64_t capacity_bytes = uint64_t(256) << 20;  // the paper's 256 MB
-  int bank_cycle = 1;                   // clocks a bank is busy per voxel read
+  int bank_cycle = 1;                             // clocks a bank is busy per voxel read
   BankMapping mapping = BankMapping::kParity;
   void validate(const std::string& who) const;  // capacity, bank cycle, dims
   size_t words_per_bank() const;

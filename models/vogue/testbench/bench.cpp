@@ -38,10 +38,15 @@ VogueParams VogueOptions::unit_params(const Volume& vol, const RenderParams& p) 
 }
 
 json VogueOptions::to_json() const {
-  return {{"mapping", to_string(mapping)}, {"bank_cycle", bank_cycle}, {"capacity_bytes", capacity_bytes},
-          {"colossus_units", colossus_units}, {"rex_windows", rex_windows},
-          {"stencil_corners_per_clock", stencil_corners_per_clock}, {"clock_mhz", clock_mhz},
-          {"host_link_mhz", host.clock_mhz}, {"host_link_bytes_per_cycle", host.bytes_per_cycle}};
+  return {{"mapping", to_string(mapping)},
+          {"bank_cycle", bank_cycle},
+          {"capacity_bytes", capacity_bytes},
+          {"colossus_units", colossus_units},
+          {"rex_windows", rex_windows},
+          {"stencil_corners_per_clock", stencil_corners_per_clock},
+          {"clock_mhz", clock_mhz},
+          {"host_link_mhz", host.clock_mhz},
+          {"host_link_bytes_per_cycle", host.bytes_per_cycle}};
 }
 
 namespace {
@@ -55,8 +60,10 @@ std::string bottleneck(const VogueStats& s, GradientMode mode) {
     std::snprintf(b, sizeof b, "REX stencil unit (%s: %.1f%% busy; VoluMem %.1f%%, ray setup %.1f%%)", to_string(mode),
                   100 * rex, 100 * mem, 100 * setup);
   else
-    std::snprintf(b, sizeof b, "VoluMem (%d access%s per point: %.1f%% busy, %llu conflict cycles; REX %.1f%%, ray "
-                  "setup %.1f%%)", gradient_accesses(mode), gradient_accesses(mode) > 1 ? "es" : "", 100 * mem,
+    std::snprintf(b, sizeof b,
+                  "VoluMem (%d access%s per point: %.1f%% busy, %llu conflict cycles; REX %.1f%%, ray "
+                  "setup %.1f%%)",
+                  gradient_accesses(mode), gradient_accesses(mode) > 1 ? "es" : "", 100 * mem,
                   (unsigned long long)s.volumem.conflict_cycles, 100 * rex, 100 * setup);
   return b;
 }
@@ -69,7 +76,8 @@ void load_untimed(tlmc::vogue::VoluMemTarget& mem, const Volume& vol) {
       for (int x = 0; x < vol.dims[0]; ++x) row[size_t(x)] = vol.at(x, y, z);
       tlm::tlm_generic_payload tx;
       tx.set_command(tlm::TLM_WRITE_COMMAND);
-      tx.set_address(tlmc::vogue::kVoxels + 2ull * uint64_t(vol.dims[0]) * (uint64_t(y) + uint64_t(vol.dims[1]) * uint64_t(z)));
+      tx.set_address(tlmc::vogue::kVoxels +
+                     2ull * uint64_t(vol.dims[0]) * (uint64_t(y) + uint64_t(vol.dims[1]) * uint64_t(z)));
       tx.set_data_ptr(reinterpret_cast<unsigned char*>(row.data()));
       tx.set_data_length(unsigned(row.size() * 2));
       tx.set_streaming_width(unsigned(row.size() * 2));
@@ -197,7 +205,8 @@ VogueTlmResult run_vogue_tlm(const Volume& vol, const RenderParams& p, const Vog
   m.simulation.simulated_cycles = r.stats.frame_cycles;
   m.simulation.cycles_per_wall_second =
       m.simulation.wall_seconds > 0 ? double(r.stats.frame_cycles) / m.simulation.wall_seconds : 0;
-  m.details["points_per_wall_second"] = m.simulation.wall_seconds > 0 ? double(r.stats.points) / m.simulation.wall_seconds : 0;
+  m.details["points_per_wall_second"] =
+      m.simulation.wall_seconds > 0 ? double(r.stats.points) / m.simulation.wall_seconds : 0;
   m.images.push_back({"image", pixels_to_image(r.pixels, p.view.width, p.view.height, p)});
   return r;
 }

@@ -3,8 +3,8 @@
 // transaction, writes the frame registers and LUTs, sends the ray table, starts the frame,
 // waits for the done interrupt, reads the frame buffer back and stops the simulation.
 #pragma once
-#include <systemc>
 #include <cstdint>
+#include <systemc>
 #include <vector>
 
 #include "models/vogue/testbench/host_setup.h"

@@ -59,8 +59,7 @@ VogueSetup make_vogue_setup(const Volume& vol, const RenderParams& p) {
 Image pixels_to_image(const std::vector<int64_t>& px, int width, int height, const RenderParams& p) {
   Image img(width, height);
   const double one_a = double(int64_t(1) << p.fixed.accum_bits);
-  const double scale =
-      p.projection == Projection::kMip ? 1.0 / double((1 << p.fixed.voxel_bits) - 1) : 1.0 / one_a;
+  const double scale = p.projection == Projection::kMip ? 1.0 / double((1 << p.fixed.voxel_bits) - 1) : 1.0 / one_a;
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const size_t i = (size_t(y) * size_t(width) + size_t(x)) * 4;

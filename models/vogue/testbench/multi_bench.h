@@ -14,8 +14,8 @@ struct NetworkTraffic {
   double frame_hz = 0;
   uint64_t bytes = 0, messages = 0;
   size_t links_used = 0, links = 0;
-  double total_mb_per_s = 0;        // all links, at the simulated frame rate
-  double mean_link_mb_per_s = 0;    // over the links that carried something
+  double total_mb_per_s = 0;      // all links, at the simulated frame rate
+  double mean_link_mb_per_s = 0;  // over the links that carried something
   double max_link_mb_per_s = 0;
   double mean_all_links_mb_per_s = 0;  // over every link of the network (the paper's "per link")
 };

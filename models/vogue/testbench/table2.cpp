@@ -49,8 +49,8 @@ nlohmann::json simulate(int n, GradientMode mode, double clock_mhz, int units) {
       const VogueMultiResult r = run_vogue_multi(vol, table2_params(n, mode), o, mp);
       uint64_t most = 0;
       for (uint64_t q : r.stats.unit_points) most = std::max(most, q);
-      return nlohmann::json{{"cycles", r.stats.frame_cycles}, {"points", r.stats.points}, {"rays", r.stats.rays},
-                            {"traffic", r.traffic}, {"handoffs", r.stats.handoffs}, {"busiest", most}};
+      return nlohmann::json{{"cycles", r.stats.frame_cycles}, {"points", r.stats.points},     {"rays", r.stats.rays},
+                            {"traffic", r.traffic},           {"handoffs", r.stats.handoffs}, {"busiest", most}};
     }
     const VogueTlmResult r = run_vogue_tlm(vol, table2_params(n, mode), o);
     return nlohmann::json{{"cycles", r.stats.frame_cycles}, {"points", r.stats.points}, {"rays", r.stats.rays}};
@@ -93,7 +93,8 @@ std::vector<Table2Row> run_table2(std::vector<Table2Row> rows, double& clock_mhz
 std::string format_table2(const std::vector<Table2Row>& rows, double clock_mhz) {
   char line[256];
   std::snprintf(line, sizeof line,
-                "VOGUE Table 2 from simulated time (TLM unit model = pin-level cycles), unit clock %.0f MHz\n", clock_mhz);
+                "VOGUE Table 2 from simulated time (TLM unit model = pin-level cycles), unit clock %.0f MHz\n",
+                clock_mhz);
   std::string s = line;
   if (!rows.empty() && rows[0].simulated)
     s += "frame: " + std::to_string(rows[0].rays) + " rays, " + std::to_string(rows[0].points) + " points\n";
@@ -115,12 +116,13 @@ std::string format_table2(const std::vector<Table2Row>& rows, double clock_mhz) 
     if (r.simulated && r.units > 1)
       for (int m = 0; m < 3; ++m) {
         const NetworkTraffic& t = r.traffic[m];
-        std::snprintf(line, sizeof line,
-                      "%5d units %-8s %s: %llu hand-offs, %.1f MB/s in total (paper: %s), per link: mean %.1f MB/s over "
-                      "%zu used of %zu links, max %.1f, mean over all links %.1f (paper: about 27)\n",
-                      r.units, names[m], r.units == 64 ? "ring" : "bus", (unsigned long long)r.handoffs[m],
-                      t.total_mb_per_s, r.units == 64 ? "about 5200" : "640", t.mean_link_mb_per_s, t.links_used,
-                      t.links, t.max_link_mb_per_s, t.mean_all_links_mb_per_s);
+        std::snprintf(
+            line, sizeof line,
+            "%5d units %-8s %s: %llu hand-offs, %.1f MB/s in total (paper: %s), per link: mean %.1f MB/s over "
+            "%zu used of %zu links, max %.1f, mean over all links %.1f (paper: about 27)\n",
+            r.units, names[m], r.units == 64 ? "ring" : "bus", (unsigned long long)r.handoffs[m], t.total_mb_per_s,
+            r.units == 64 ? "about 5200" : "640", t.mean_link_mb_per_s, t.links_used, t.links, t.max_link_mb_per_s,
+            t.mean_all_links_mb_per_s);
         s += line;
       }
   return s;

@@ -29,9 +29,9 @@ namespace vrw::bench::vogue {
 
 struct Table2Row {
   int units = 1, n = 256;
-  double paper_hz[3] = {0, 0, 0};       // fast, 4-access, 7-access
+  double paper_hz[3] = {0, 0, 0};  // fast, 4-access, 7-access
   uint64_t frame_cycles[3] = {0, 0, 0};
-  uint64_t points = 0, rays = 0;        // of the simulated frame (the same in every mode)
+  uint64_t points = 0, rays = 0;  // of the simulated frame (the same in every mode)
   double simulated_hz[3] = {0, 0, 0};
   bool simulated = false;
   // Several units (tlm/multi_unit.h, default links: bus 4 bytes, ring link 1 byte per unit clock,

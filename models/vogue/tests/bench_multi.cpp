@@ -48,7 +48,8 @@ void expect_equal_to_one_unit(const Volume& vol, const RenderParams& p, int n) {
   const VogueMultiResult r = run_vogue_multi(vol, p, VogueOptions{}, units(n));
   const auto px1 = one["pixels"].get<std::vector<int64_t>>();
   EXPECT_TRUE(r.pixels == px1) << n << " units: the image differs from the one-unit image";
-  const vrw::bench::ImageCheck c = vrw::bench::compare_integer_images("image", r.pixels, px1, p.view.width, p.view.height, 4, 65536);
+  const vrw::bench::ImageCheck c =
+      vrw::bench::compare_integer_images("image", r.pixels, px1, p.view.width, p.view.height, 4, 65536);
   EXPECT_TRUE(c.exact()) << "first difference at (" << c.first_x << ", " << c.first_y << ")";
   // The rays really went through several units, and the units ran side by side.
   EXPECT_GT(r.stats.handoffs, 0u);

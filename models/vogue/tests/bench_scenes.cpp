@@ -14,6 +14,7 @@
 #include "models/vogue/testbench/bench.h"
 #include "reference/generators.h"
 #include "reference/volume_io.h"
+#include "testbench/common/vcd_check.h"
 
 using namespace vrw;
 using namespace vrw::bench::vogue;
@@ -200,40 +201,11 @@ TEST(VogueBench, VcdHoldsEverySignalOfTheGtkwaveSaveFile) {
   o.vcd = stem;
   const auto r = run_vogue_rtl(make_marschner_lobb(16), scene(GradientMode::kFast, 8), o);
   ASSERT_EQ(r.run.vcd, stem + ".vcd");
-  std::ifstream f(r.run.vcd);
-  ASSERT_TRUE(f) << "VCD not written";
-  std::set<std::string> vars;
-  std::vector<std::string> scope;
-  size_t stamps = 0;
-  for (std::string line; std::getline(f, line);) {
-    std::istringstream ls(line);
-    std::string tok;
-    ls >> tok;
-    if (tok == "$scope") {
-      std::string kind, name;
-      ls >> kind >> name;
-      scope.push_back(name);
-    } else if (tok == "$upscope") {
-      scope.pop_back();
-    } else if (tok == "$var") {
-      std::string kind, width, id, name, range;
-      ls >> kind >> width >> id >> name >> range;
-      std::string full;
-      for (const auto& sc : scope) full += sc + ".";
-      vars.insert(full + name + (!range.empty() && range[0] == '[' ? range : ""));
-    } else if (!tok.empty() && tok[0] == '#') {
-      ++stamps;
-    }
-  }
-  EXPECT_GT(stamps, r.stats.frame_cycles);  // every clock edge of the frame recorded
-  std::ifstream g(std::string(VRW_SOURCE_DIR) + "/models/vogue/waveforms/vogue.gtkw");
-  ASSERT_TRUE(g) << "models/vogue/waveforms/vogue.gtkw missing";
-  int checked = 0;
-  for (std::string line; std::getline(g, line);)
-    if (line.rfind("SystemC.", 0) == 0) {
-      EXPECT_TRUE(vars.count(line)) << "the save file names " << line << ", which the VCD does not hold";
-      ++checked;
-    }
-  EXPECT_GT(checked, 40);
+  const vrw::bench::VcdContents vcd = vrw::bench::read_vcd(r.run.vcd);
+  EXPECT_GT(vcd.time_steps, r.stats.frame_cycles);  // every clock edge of the frame recorded
+  const auto saved = vrw::bench::gtkw_signals(std::string(VRW_SOURCE_DIR) + "/models/vogue/waveforms/vogue.gtkw");
+  for (const auto& line : saved)
+    EXPECT_TRUE(vcd.variables.count(line)) << "the save file names " << line << ", which the VCD does not hold";
+  EXPECT_GT(saved.size(), 40u);
   std::remove(r.run.vcd.c_str());
 }

@@ -30,8 +30,7 @@ TEST(VogueTable2, EightUnitRowFromSimulatedTime) {
     // pipeline and hand-off latency of the two units along z: within 2 % (8-fold speed-up).
     const double busiest = double(r.busiest_unit_points[m]) * clocks_per_point[m];
     EXPECT_GE(double(r.frame_cycles[m]), busiest);
-    EXPECT_LT(double(r.frame_cycles[m]), busiest * 1.03)
-        << "mode " << m;
+    EXPECT_LT(double(r.frame_cycles[m]), busiest * 1.03) << "mode " << m;
     EXPECT_NEAR(double(r.busiest_unit_points[m]), double(r.points) / 8, double(r.points) * 0.01);
     // Every ray crosses the z = 128 face once; each hand-off is one bus message.
     EXPECT_EQ(r.handoffs[m], r.rays);
@@ -59,11 +58,12 @@ TEST(VogueTable2, SixtyFourUnitsOnTheRingAt256AreBoundByTheBusiestUnit) {
   const VogueMultiResult r = run_vogue_multi(vol, table2_params(n, GradientMode::kFast), VogueOptions{}, mp);
   uint64_t most = 0;
   for (uint64_t q : r.stats.unit_points) most = std::max(most, q);
-  std::printf("64 units 256^3 fast: %llu cycles (%.2f Hz at 41 MHz), busiest unit %llu points, %llu hand-offs, "
-              "%.1f MB/s in total, %.2f MB/s mean per used link (%zu of %zu)\n",
-              (unsigned long long)r.stats.frame_cycles, r.traffic.frame_hz, (unsigned long long)most,
-              (unsigned long long)r.stats.handoffs, r.traffic.total_mb_per_s, r.traffic.mean_link_mb_per_s,
-              r.traffic.links_used, r.traffic.links);
+  std::printf(
+      "64 units 256^3 fast: %llu cycles (%.2f Hz at 41 MHz), busiest unit %llu points, %llu hand-offs, "
+      "%.1f MB/s in total, %.2f MB/s mean per used link (%zu of %zu)\n",
+      (unsigned long long)r.stats.frame_cycles, r.traffic.frame_hz, (unsigned long long)most,
+      (unsigned long long)r.stats.handoffs, r.traffic.total_mb_per_s, r.traffic.mean_link_mb_per_s,
+      r.traffic.links_used, r.traffic.links);
   EXPECT_GE(r.stats.frame_cycles, most);
   EXPECT_LT(double(r.stats.frame_cycles), double(most) * 1.03 + double(r.stats.rays) / 16 * 1.0 + 2000);
   EXPECT_NEAR(double(most), double(r.stats.points) / 64, double(r.stats.points) * 0.002);

@@ -66,8 +66,8 @@ TEST(VogueTable2, OneUnitRowFromSimulatedTimeWithinTenPercent) {
   EXPECT_EQ(clock, kDefaultClockMhz) << "the CLI's default clock is the one Table 2 implies";
   const auto& r = rows[0];
   for (int m = 0; m < 3; ++m)
-    EXPECT_LT(std::fabs(r.error(m)), 0.10) << "mode " << m << ": simulated " << r.simulated_hz[m] << " Hz, paper "
-                                           << r.paper_hz[m] << " Hz";
+    EXPECT_LT(std::fabs(r.error(m)), 0.10)
+        << "mode " << m << ": simulated " << r.simulated_hz[m] << " Hz, paper " << r.paper_hz[m] << " Hz";
   // About 255 x 255 rays of 253 points (the global sample lattice): one point per clock plus a
   // setup clock per ray in the fast mode, and a pipeline tail.
   EXPECT_GT(r.rays, 250u * 250u);

@@ -11,8 +11,8 @@
 #include "models/vogue/rtl_models/asq.h"
 #include "models/vogue/rtl_models/rex.h"
 #include "models/vogue/rtl_models/timing.h"
-#include "models/vogue/rtl_models/volumem.h"
 #include "models/vogue/rtl_models/vogue.h"
+#include "models/vogue/rtl_models/volumem.h"
 #include "models/vogue/testbench/host_setup.h"
 #include "reference/generators.h"
 #include "reference/image_order_fixed.h"
@@ -311,7 +311,9 @@ void rex_linear(GradientMode mode) {
 
 TEST_F(VogueBlocks, RexFastGradientExactOnLinearField) { rex_linear(GradientMode::kFast); }
 TEST_F(VogueBlocks, RexCentral4GradientExactOnLinearField) { rex_linear(GradientMode::kCentral4); }
-TEST_F(VogueBlocks, RexStencil7GradientExactOnLinearFieldAndEightClocksPerPoint) { rex_linear(GradientMode::kStencil7); }
+TEST_F(VogueBlocks, RexStencil7GradientExactOnLinearFieldAndEightClocksPerPoint) {
+  rex_linear(GradientMode::kStencil7);
+}
 
 TEST(VogueParams, InvalidParametersAreOneLineNamingBlockAndValue) {
   auto one_line = [](const std::function<void()>& f, const std::string& needle) {
@@ -325,11 +327,35 @@ TEST(VogueParams, InvalidParametersAreOneLineNamingBlockAndValue) {
       EXPECT_NE(m.find(needle), std::string::npos) << m;
     }
   };
-  one_line([] { VoluMemParams p; p.bank_cycle = 0; p.validate("vogue.VoluMem"); }, "vogue.VoluMem: bank cycle 0");
-  one_line([] { VoluMemParams p; p.dims = {512, 512, 512}; p.capacity_bytes = uint64_t(128) << 20; p.validate("vogue.VoluMem"); },
-           "more than the capacity 134217728 bytes");
-  one_line([] { RexParams p; p.windows = 0; p.validate("vogue.REX"); }, "vogue.REX: window FIFO depth 0");
-  one_line([] { VogueParams p; p.colossus_units = 5; p.validate("vogue"); }, "vogue: COLOSSUS units 5");
+  one_line(
+      [] {
+        VoluMemParams p;
+        p.bank_cycle = 0;
+        p.validate("vogue.VoluMem");
+      },
+      "vogue.VoluMem: bank cycle 0");
+  one_line(
+      [] {
+        VoluMemParams p;
+        p.dims = {512, 512, 512};
+        p.capacity_bytes = uint64_t(128) << 20;
+        p.validate("vogue.VoluMem");
+      },
+      "more than the capacity 134217728 bytes");
+  one_line(
+      [] {
+        RexParams p;
+        p.windows = 0;
+        p.validate("vogue.REX");
+      },
+      "vogue.REX: window FIFO depth 0");
+  one_line(
+      [] {
+        VogueParams p;
+        p.colossus_units = 5;
+        p.validate("vogue");
+      },
+      "vogue: COLOSSUS units 5");
   one_line([] { bank_mapping_from_string("skewed"); }, "mapping 'skewed'");
   // The paper's 256 MB hold 512^3 16-bit voxels exactly.
   VoluMemParams p;

@@ -8,11 +8,6 @@
 
 namespace vrw::tlmc::vogue {
 
-void HostLinkParams::validate(const std::string& who) const {
-  rtl::check_range(who, "host link clock MHz", clock_mhz, 1e-3, 1e5);
-  rtl::check_range(who, "host link bytes per cycle", bytes_per_cycle, 1u, 4096u);
-}
-
 AddressMap address_map(const rtl::vogue::VogueParams& p, size_t register_words, size_t ray_words) {
   AddressMap m("vogue host interface");
   const auto& d = p.memory.dims;
@@ -31,10 +26,8 @@ AddressMap address_map(const rtl::vogue::Vogue& m) {
 }
 
 HostInterface::HostInterface(sc_core::sc_module_name name, rtl::vogue::Vogue& machine, const HostLinkParams& p)
-    : sc_module(name), m_(machine), p_(p), map_(address_map(machine)) {
-  p_.validate(this->name());
-  socket.register_b_transport(this, &HostInterface::b_transport);
-  socket.register_transport_dbg(this, &HostInterface::transport_dbg);
+    : HostTarget(name, p), m_(machine) {
+  map_ = vrw::tlmc::vogue::address_map(machine);
 }
 
 namespace {
@@ -68,18 +61,41 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
         uint32_t v = 0;
         const auto& dims = m_.params().memory.dims;
         switch (a) {
-          case ctrl::kStatus: v = (m_.busy() ? 1u : 0u) | (m_.frame_done() ? 2u : 0u); break;
-          case ctrl::kCyclesLo: v = uint32_t(m_.frame_cycles()); break;
-          case ctrl::kCyclesHi: v = uint32_t(m_.frame_cycles() >> 32); break;
-          case ctrl::kRegWords: v = uint32_t(m_.register_count()); break;
-          case ctrl::kRayEntryWords: v = uint32_t(m_.ray_entry_words()); break;
-          case ctrl::kRayWords: v = uint32_t(m_.ray_table_words()); break;
-          case ctrl::kDimX: v = uint32_t(dims[0]); break;
-          case ctrl::kDimY: v = uint32_t(dims[1]); break;
-          case ctrl::kDimZ: v = uint32_t(dims[2]); break;
-          case ctrl::kFbWidth: v = uint32_t(m_.fb_width()); break;
-          case ctrl::kFbHeight: v = uint32_t(m_.fb_height()); break;
-          default: v = 0;
+          case ctrl::kStatus:
+            v = (m_.busy() ? 1u : 0u) | (m_.frame_done() ? 2u : 0u);
+            break;
+          case ctrl::kCyclesLo:
+            v = uint32_t(m_.frame_cycles());
+            break;
+          case ctrl::kCyclesHi:
+            v = uint32_t(m_.frame_cycles() >> 32);
+            break;
+          case ctrl::kRegWords:
+            v = uint32_t(m_.register_count());
+            break;
+          case ctrl::kRayEntryWords:
+            v = uint32_t(m_.ray_entry_words());
+            break;
+          case ctrl::kRayWords:
+            v = uint32_t(m_.ray_table_words());
+            break;
+          case ctrl::kDimX:
+            v = uint32_t(dims[0]);
+            break;
+          case ctrl::kDimY:
+            v = uint32_t(dims[1]);
+            break;
+          case ctrl::kDimZ:
+            v = uint32_t(dims[2]);
+            break;
+          case ctrl::kFbWidth:
+            v = uint32_t(m_.fb_width());
+            break;
+          case ctrl::kFbHeight:
+            v = uint32_t(m_.fb_height());
+            break;
+          default:
+            v = 0;
         }
         put32(d + o, v);
       }
@@ -87,8 +103,10 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
       const bool regs = region == "regs";
       for (unsigned o = 0; o < len; o += 4) {
         const size_t i = size_t((off + o) / 4);
-        if (wr) regs ? m_.write_register(i, get32(d + o)) : m_.write_ray_word(i, get32(d + o));
-        else put32(d + o, regs ? m_.read_register(i) : m_.read_ray_word(i));
+        if (wr)
+          regs ? m_.write_register(i, get32(d + o)) : m_.write_ray_word(i, get32(d + o));
+        else
+          put32(d + o, regs ? m_.read_register(i) : m_.read_ray_word(i));
       }
     } else if (region == "volume") {
       if (wr && m_.busy()) return tlm::TLM_COMMAND_ERROR_RESPONSE;  // the volume is static during a frame
@@ -98,8 +116,10 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
         const uint64_t i = (off + o) / 2;
         const int x = int(i % nx), y = int((i / nx) % uint64_t(dims[1])), z = int(i / nxy);
         uint16_t v;
-        if (wr) std::memcpy(&v, d + o, 2), m_.volumem().host_write(x, y, z, v);
-        else v = m_.volumem().host_read(x, y, z), std::memcpy(d + o, &v, 2);
+        if (wr)
+          std::memcpy(&v, d + o, 2), m_.volumem().host_write(x, y, z, v);
+        else
+          v = m_.volumem().host_read(x, y, z), std::memcpy(d + o, &v, 2);
       }
     } else if (region == "fb") {
       const auto& fb = m_.frame_buffer();
@@ -112,25 +132,6 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
     return refuse(tx, e);  // the host rethrows the unit's one-line reason
   }
   return tlm::TLM_OK_RESPONSE;
-}
-
-void HostInterface::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
-  const tlm::tlm_response_status st = access(tx);
-  tx.set_response_status(st);
-  ++stats_.transactions;
-  if (st != tlm::TLM_OK_RESPONSE) {
-    ++stats_.errors;
-    return;
-  }
-  const unsigned len = tx.get_data_length();
-  (tx.is_write() ? stats_.bytes_written : stats_.bytes_read) += len;
-  const sc_core::sc_time period(1e6 / p_.clock_mhz, sc_core::SC_PS);
-  delay += period * double(p_.latency + (len + p_.bytes_per_cycle - 1) / p_.bytes_per_cycle);
-}
-
-unsigned HostInterface::transport_dbg(tlm::tlm_generic_payload& tx) {
-  if (tx.is_write()) return 0;  // debug reads only
-  return access(tx) == tlm::TLM_OK_RESPONSE ? tx.get_data_length() : 0;
 }
 
 }  // namespace vrw::tlmc::vogue

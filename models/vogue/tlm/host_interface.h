@@ -13,55 +13,41 @@
 // Timing: every access costs latency + ceil(bytes / bytes_per_cycle) host-link cycles, added
 // to the transaction's delay (loosely timed).
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_target_socket.h>
 #include <string>
+#include <systemc>
+#include <tlm>
 
 #include <nlohmann/json.hpp>
 
 #include "models/vogue/rtl_models/vogue.h"
 #include "tlm/common/address_map.h"
+#include "tlm/common/host_target.h"
 
 namespace vrw::tlmc::vogue {
 
-struct HostLinkParams {
-  double clock_mhz = 33;         // host link clock (a VME/PCI-class bus)
-  unsigned bytes_per_cycle = 4;  // link width
-  unsigned latency = 2;          // cycles per transaction
-  void validate(const std::string& who) const;
-};
+using HostLinkParams = vrw::tlmc::HostLinkParams;
 
 namespace ctrl {
 constexpr uint64_t kCtrl = 0x00, kStatus = 0x04, kCyclesLo = 0x08, kCyclesHi = 0x0C, kRegWords = 0x10,
-                   kRayEntryWords = 0x14, kRayWords = 0x18, kDimX = 0x1C, kDimY = 0x20, kDimZ = 0x24,
-                   kFbWidth = 0x28, kFbHeight = 0x2C, kSize = 0x40;
+                   kRayEntryWords = 0x14, kRayWords = 0x18, kDimX = 0x1C, kDimY = 0x20, kDimZ = 0x24, kFbWidth = 0x28,
+                   kFbHeight = 0x2C, kSize = 0x40;
 }
 
 // The map for a unit with these parameters (the host takes its bases from the same map).
 AddressMap address_map(const rtl::vogue::Vogue& m);
 AddressMap address_map(const rtl::vogue::VogueParams& p, size_t register_words, size_t ray_words);
 
-struct HostLinkStats {
-  uint64_t transactions = 0, bytes_written = 0, bytes_read = 0, errors = 0;
-};
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(HostLinkStats, transactions, bytes_written, bytes_read, errors)
+using HostLinkStats = vrw::tlmc::HostLinkStats;
 
-class HostInterface : public sc_core::sc_module {
+class HostInterface : public vrw::tlmc::HostTarget {
  public:
-  tlm_utils::simple_target_socket<HostInterface> socket{"socket"};
   HostInterface(sc_core::sc_module_name name, rtl::vogue::Vogue& machine, const HostLinkParams& p);
-  const HostLinkStats& stats() const { return stats_; }
-  const AddressMap& map() const { return map_; }
+  const AddressMap& map() const { return address_map(); }
 
  private:
-  void b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay);
-  unsigned transport_dbg(tlm::tlm_generic_payload& tx);
-  tlm::tlm_response_status access(tlm::tlm_generic_payload& tx);
+  tlm::tlm_response_status access(tlm::tlm_generic_payload& tx) override;
   rtl::vogue::Vogue& m_;
-  HostLinkParams p_;
-  AddressMap map_;
-  HostLinkStats stats_;
 };
 
 }  // namespace vrw::tlmc::vogue

@@ -42,8 +42,8 @@ void MultiUnitParams::validate(const std::string& who) const {
 struct MultiUnitModel::Unit {
   uint64_t prev = 1, mem_end = 0, rex_next = 0, last_c = 0, point = 0;
   std::vector<uint64_t> pops;
-  size_t next_ray = 0;            // next ray of its own (host's table) not yet started
-  std::vector<size_t> own;        // its own rays (first point in its subvolume), raster order
+  size_t next_ray = 0;      // next ray of its own (host's table) not yet started
+  std::vector<size_t> own;  // its own rays (first point in its subvolume), raster order
   struct Job {
     uint64_t ready;
     size_t ray;
@@ -96,7 +96,8 @@ std::string MultiUnitModel::link_name(size_t l) const {
   if (mp_.interconnect == Interconnect::kBus) return "bus";
   const char* ax = "xyz";
   const size_t a = l / 64, r = (l % 64) / 4, i = l % 4;
-  return std::string(1, ax[a]) + "-ring" + std::to_string(r) + ":" + std::to_string(i) + "-" + std::to_string((i + 1) % 4);
+  return std::string(1, ax[a]) + "-ring" + std::to_string(r) + ":" + std::to_string(i) + "-" +
+         std::to_string((i + 1) % 4);
 }
 
 void MultiUnitModel::load(const Volume& vol) {
@@ -129,7 +130,8 @@ void MultiUnitModel::load(const Volume& vol) {
 
 void MultiUnitModel::configure(const VogueFrame& f, std::vector<RayEntry> rays) {
   if (f.num_lights > up_.colossus_units)
-    throw param_error(std::string(name()) + ": " + std::to_string(f.num_lights) + " lights need as many COLOSSUS units");
+    throw param_error(std::string(name()) + ": " + std::to_string(f.num_lights) +
+                      " lights need as many COLOSSUS units");
   f_ = f;
   rays_ = std::move(rays);
   configured_ = true;
@@ -152,7 +154,7 @@ int MultiUnitModel::owner(const int base[3]) const {
 // transaction; on the ring one transaction per link of its route, each link taken when the
 // previous hop has delivered. Returns the unit edge it has arrived at.
 int64_t MultiUnitModel::send(int from, int to, uint64_t ready) {
-  const double r = mp_.link_mbps / up_.clock_mhz;  // link clocks per unit clock
+  const double r = mp_.link_mbps / up_.clock_mhz;              // link clocks per unit clock
   uint64_t t = uint64_t(std::ceil(double(ready) * r - 1e-9));  // link clocks
   tlm::tlm_generic_payload tx;
   auto* st = new CycleStamp;
@@ -184,8 +186,10 @@ int64_t MultiUnitModel::send(int from, int to, uint64_t ready) {
         const int fwd = (d[a] - c[a] + 4) % 4;  // hops the positive way round the ring
         const int o1 = c[(a + 1) % 3], o2 = c[(a + 2) % 3];
         const size_t ring = size_t(a) * 64 + size_t(o1 + 4 * o2) * 4;
-        if (fwd <= 2) hop(ring + size_t(c[a])), c[a] = (c[a] + 1) % 4;
-        else hop(ring + size_t((c[a] + 3) % 4)), c[a] = (c[a] + 3) % 4;
+        if (fwd <= 2)
+          hop(ring + size_t(c[a])), c[a] = (c[a] + 1) % 4;
+        else
+          hop(ring + size_t((c[a] + 3) % 4)), c[a] = (c[a] + 3) % 4;
       }
   }
   ++stats_.handoffs;
@@ -255,10 +259,14 @@ void MultiUnitModel::run() {
       Unit& un = units[size_t(u)];
       uint64_t t;
       bool ib;
-      if (!un.inbox.empty() && un.inbox.top().ready <= un.prev) t = un.prev, ib = true;
-      else if (un.next_ray < un.own.size()) t = un.prev, ib = false;
-      else if (!un.inbox.empty()) t = un.inbox.top().ready, ib = true;
-      else continue;
+      if (!un.inbox.empty() && un.inbox.top().ready <= un.prev)
+        t = un.prev, ib = true;
+      else if (un.next_ray < un.own.size())
+        t = un.prev, ib = false;
+      else if (!un.inbox.empty())
+        t = un.inbox.top().ready, ib = true;
+      else
+        continue;
       if (t < best_t) best_t = t, best = u, best_inbox = ib;
     }
     if (best < 0) break;
@@ -404,7 +412,8 @@ VoluMemStats MultiUnitModel::volumem_stats() const {
     const VoluMemStats q = m->stats();
     s.accesses += q.accesses, s.busy_cycles += q.busy_cycles, s.conflict_cycles += q.conflict_cycles;
     s.zero_lanes += q.zero_lanes, s.host_writes += q.host_writes, s.host_reads += q.host_reads;
-    for (int b = 0; b < 8; ++b) s.bank_reads[size_t(b)] += q.bank_reads[size_t(b)], s.bank_conflicts[size_t(b)] += q.bank_conflicts[size_t(b)];
+    for (int b = 0; b < 8; ++b)
+      s.bank_reads[size_t(b)] += q.bank_reads[size_t(b)], s.bank_conflicts[size_t(b)] += q.bank_conflicts[size_t(b)];
   }
   return s;
 }

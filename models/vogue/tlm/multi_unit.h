@@ -24,12 +24,12 @@
 // Each unit's per-point timing is the single unit model's (tlm/unit_model.h; same latencies,
 // same VoluMem target): with one unit the multi-unit model gives the unit model's cycles.
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
 #include <array>
 #include <memory>
 #include <string>
+#include <systemc>
+#include <tlm>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -52,10 +52,10 @@ Interconnect interconnect_from_string(const std::string& s);  // param_error on 
 constexpr unsigned kHandOffBytes = 4 + 2 + 2 + 12 + 12 + 8 + 6 + 2;
 
 struct MultiUnitParams {
-  int units = 8;                       // 1, 8 or 64
+  int units = 8;  // 1, 8 or 64
   Interconnect interconnect = Interconnect::kBus;
-  double link_mbps = 164;              // bus: 4 bytes per unit clock; ring: set per link
-  double link_latency_ns = 50;         // per message (bus) or per hop (ring)
+  double link_mbps = 164;       // bus: 4 bytes per unit clock; ring: set per link
+  double link_latency_ns = 50;  // per message (bus) or per hop (ring)
   void validate(const std::string& who) const;
   int grid() const { return units == 1 ? 1 : units == 8 ? 2 : 4; }
 };
@@ -110,7 +110,8 @@ class MultiUnitModel : public sc_core::sc_module {
   std::array<int, 3> dims_{};
   std::vector<std::array<int, 3>> lo_, hi_;  // per unit, per axis: owned base voxels
   std::vector<std::unique_ptr<VoluMemTarget>> mems_;
-  std::vector<std::unique_ptr<tlm_utils::simple_initiator_socket<MultiUnitModel>>> mem_sockets_;  // unit u -> its VoluMem
+  std::vector<std::unique_ptr<tlm_utils::simple_initiator_socket<MultiUnitModel>>>
+      mem_sockets_;  // unit u -> its VoluMem
   std::unique_ptr<ResourceTarget> net_;
   rtl::vogue::VogueFrame f_;
   std::vector<rtl::vogue::RayEntry> rays_;

@@ -23,7 +23,8 @@ UnitModel::UnitModel(sc_core::sc_module_name name, const VogueParams& p) : sc_mo
 
 void UnitModel::configure(const VogueFrame& f, std::vector<RayEntry> rays) {
   if (f.num_lights > p_.colossus_units)
-    throw param_error(std::string(name()) + ": " + std::to_string(f.num_lights) + " lights need as many COLOSSUS units");
+    throw param_error(std::string(name()) + ": " + std::to_string(f.num_lights) +
+                      " lights need as many COLOSSUS units");
   f_ = f;
   rays_ = std::move(rays);
   configured_ = true;
@@ -74,9 +75,9 @@ void UnitModel::run() {
   const int64_t fmask = (int64_t(1) << F) - 1;
   // Edges counted from the start pulse (edge 0), as in the pin-level unit: the ASQ loads the
   // first ray at edge 1.
-  uint64_t prev = 1;           // the ASQ's last accepted access (or ray skip): a ray loads there
-  uint64_t mem_end = 0;        // VoluMem's port is free from this edge
-  uint64_t rex_next = 0;       // REX's unit takes its next window at this edge or later
+  uint64_t prev = 1;      // the ASQ's last accepted access (or ray skip): a ray loads there
+  uint64_t mem_end = 0;   // VoluMem's port is free from this edge
+  uint64_t rex_next = 0;  // REX's unit takes its next window at this edge or later
   uint64_t last_c = 0, point = 0;
   std::vector<uint64_t> pops(size_t(D), 0);  // REX pop edge of the last D points (credits)
   for (size_t r = 0; r < rays_.size(); ++r) {

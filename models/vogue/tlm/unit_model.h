@@ -14,11 +14,11 @@
 // pin-level unit's, bit for bit, and the cycle count equal to it (tests: within 1 percent).
 // Time is kept in unit clocks and annotated through a tlm_quantumkeeper.
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
 #include <memory>
 #include <string>
+#include <systemc>
+#include <tlm>
 #include <vector>
 
 #include <nlohmann/json.hpp>

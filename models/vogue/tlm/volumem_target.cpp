@@ -36,8 +36,10 @@ void VoluMemTarget::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& 
       size_t w;
       volumem_map(p_, int(i % nx), int((i / nx) % uint64_t(dims[1])), int(i / nxy), b, w);
       uint16_t v;
-      if (tx.is_write()) std::memcpy(&v, d + o, 2), mem_.write(size_t(b), w, v), ++st_.host_writes;
-      else v = mem_.read(size_t(b), w), std::memcpy(d + o, &v, 2), ++st_.host_reads;
+      if (tx.is_write())
+        std::memcpy(&v, d + o, 2), mem_.write(size_t(b), w, v), ++st_.host_writes;
+      else
+        v = mem_.read(size_t(b), w), std::memcpy(d + o, &v, 2), ++st_.host_reads;
     }
     tx.set_response_status(tlm::TLM_OK_RESPONSE);
     return;

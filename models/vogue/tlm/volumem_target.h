@@ -8,12 +8,12 @@
 //   kVoxels + 2*(x + nx*(y + ny*z))  host loads and reads (untimed), any length
 //   kAccess                          one access: data is a VoxelAccess (coordinates in, voxels out)
 #pragma once
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_target_socket.h>
 #include <array>
 #include <cstdint>
 #include <string>
+#include <systemc>
+#include <tlm>
 
 #include "models/vogue/rtl_models/volumem.h"
 #include "tlm/common/resource.h"
