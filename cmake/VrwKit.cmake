@@ -8,7 +8,7 @@
 #   testbench/*.cpp    -> vrw_<arch>      host setup, host (TLM initiator), benches, golden check
 #   cmd.cpp            -> compiled into vrw; registers its subcommands itself (app/registry.h)
 #   tests/<label>_*.cpp -> one SystemC test binary per file, label from the file name:
-#                         unit_, bench_, table_ (paper-table), cli_; "_slow" in the name adds slow
+#                         unit_, bench_, table_ (paper-table), cli_; "_slow" in the name: label slow
 #   tests/cli.cmake    -> included: tests of the real vrw binary (vrw_add_cli_test, label cli)
 #   waveforms/*.gtkw   -> copied to <build>/waveforms/
 # Includes are paths from the repository root, one rule everywhere:
@@ -34,8 +34,10 @@ function(_vrw_label_of file out_label out_timeout)
     message(FATAL_ERROR "${file}: a test file's name starts with unit_, bench_, table_ or cli_ (its ctest label)")
   endif()
   set(timeout ${VRW_TIMEOUT_${label}})
+  # One label per test (gtest_discover_tests splits a list value): a slow file is labelled slow
+  # instead, so `ctest -L paper-table` stays quick and `-L slow` / `-LE slow` pick the rest.
   if(stem MATCHES "_slow")
-    list(APPEND label slow)
+    set(label slow)
     set(timeout ${VRW_TIMEOUT_slow})
   endif()
   set(${out_label} "${label}" PARENT_SCOPE)

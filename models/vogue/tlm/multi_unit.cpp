@@ -206,26 +206,8 @@ void MultiUnitModel::run() {
   const int NC = up_.colossus_units, U = mp_.units;
   const uint64_t pipe = uint64_t(kRexLatency + kLutLatency + NC * kColossusLatency + kCometLatency);
   const sc_core::sc_time T(1e6 / up_.clock_mhz, sc_core::SC_PS);
-  RexParams rp;
-  rp.voxel_bits = w.voxel_bits, rp.weight_bits = w.weight_bits, rp.grad_bits = w.grad_bits;
-  RexFrame rf;
-  rf.gradient = f_.gradient, rf.axis_scale = f_.axis_scale;
-  LutParams lp;
-  lp.voxel_bits = w.voxel_bits, lp.lut_value_bits = w.lut_value_bits, lp.lut_grad_bits = w.lut_grad_bits;
-  LutFrame lf;
-  lf.grad_index_scale = f_.grad_index_scale, lf.alpha = f_.alpha, lf.opaque = f_.opaque, lf.rgb = f_.rgb, lf.ks = f_.ks;
-  ColossusFrame cf;
-  cf.shading = f_.shading, cf.ka = f_.ka, cf.kd = f_.kd, cf.num_lights = f_.num_lights, cf.light_pos = f_.light_pos;
-  cf.light_intensity = f_.light_intensity, cf.perspective = f_.perspective, cf.view_vec = f_.view_vec;
-  cf.eye_pos = f_.eye_pos, cf.world_scale = f_.world_scale, cf.depth_cue = f_.depth_cue, cf.spec_pow = f_.spec_pow;
-  std::vector<ColossusParams> cps(static_cast<size_t>(NC));
-  for (int i = 0; i < NC; ++i) {
-    cps[size_t(i)].index = i, cps[size_t(i)].last = i == NC - 1;
-    cps[size_t(i)].normal_bits = w.normal_bits, cps[size_t(i)].accum_bits = w.accum_bits;
-    cps[size_t(i)].color_bits = w.color_bits, cps[size_t(i)].ks_bits = w.ks_bits;
-  }
-  CometFrame mf;
-  mf.projection = f_.projection, mf.ert = f_.ert, mf.xray_scale = f_.xray_scale;
+  UnitDatapath dp = unit_datapath(up_, f_);
+  auto& [rp, rf, lp, lf, cf, cps, mf] = dp;
   for (auto& c : comets_) c->configure(mf);
   fb_.assign(size_t(f_.width) * size_t(f_.height) * 4, 0);
   const int F = w.pos_frac_bits, W = w.weight_bits, vshift = 16 - w.voxel_bits;

@@ -30,6 +30,28 @@ void UnitModel::configure(const VogueFrame& f, std::vector<RayEntry> rays) {
   configured_ = true;
 }
 
+UnitDatapath unit_datapath(const VogueParams& p, const VogueFrame& f) {
+  const FixedPointConfig& w = p.widths;
+  const int U = p.colossus_units;
+  UnitDatapath dp;
+  auto& [rp, rf, lp, lf, cf, cps, mf] = dp;
+  rp.voxel_bits = w.voxel_bits, rp.weight_bits = w.weight_bits, rp.grad_bits = w.grad_bits;
+  rf.gradient = f.gradient, rf.axis_scale = f.axis_scale;
+  lp.voxel_bits = w.voxel_bits, lp.lut_value_bits = w.lut_value_bits, lp.lut_grad_bits = w.lut_grad_bits;
+  lf.grad_index_scale = f.grad_index_scale, lf.alpha = f.alpha, lf.opaque = f.opaque, lf.rgb = f.rgb, lf.ks = f.ks;
+  cf.shading = f.shading, cf.ka = f.ka, cf.kd = f.kd, cf.num_lights = f.num_lights, cf.light_pos = f.light_pos;
+  cf.light_intensity = f.light_intensity, cf.perspective = f.perspective, cf.view_vec = f.view_vec;
+  cf.eye_pos = f.eye_pos, cf.world_scale = f.world_scale, cf.depth_cue = f.depth_cue, cf.spec_pow = f.spec_pow;
+  cps.resize(static_cast<size_t>(U));
+  for (int i = 0; i < U; ++i) {
+    cps[size_t(i)].index = i, cps[size_t(i)].last = i == U - 1;
+    cps[size_t(i)].normal_bits = w.normal_bits, cps[size_t(i)].accum_bits = w.accum_bits;
+    cps[size_t(i)].color_bits = w.color_bits, cps[size_t(i)].ks_bits = w.ks_bits;
+  }
+  mf.projection = f.projection, mf.ert = f.ert, mf.xray_scale = f.xray_scale;
+  return dp;
+}
+
 void UnitModel::run() {
   if (!configured_) return;
   const auto wall0 = std::chrono::steady_clock::now();

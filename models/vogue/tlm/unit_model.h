@@ -36,6 +36,19 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(UnitModelStats, frame_cycles, rays, points, a
                                    points_skipped, credit_wait_cycles, memory_wait_cycles, rex_busy_cycles,
                                    transactions, syncs, wall_seconds)
 
+// The blocks' arithmetic configured from a frame, as the pin-level unit configures its blocks at
+// start; the unit model and the multi-unit model both run their points through it.
+struct UnitDatapath {
+  rtl::vogue::RexParams rp;
+  rtl::vogue::RexFrame rf;
+  rtl::vogue::LutParams lp;
+  rtl::vogue::LutFrame lf;
+  rtl::vogue::ColossusFrame cf;
+  std::vector<rtl::vogue::ColossusParams> cps;
+  rtl::vogue::CometFrame mf;
+};
+UnitDatapath unit_datapath(const rtl::vogue::VogueParams& p, const rtl::vogue::VogueFrame& f);
+
 class UnitModel : public sc_core::sc_module {
  public:
   tlm_utils::simple_initiator_socket<UnitModel> volumem{"volumem"};
