@@ -33,6 +33,32 @@ struct RegisterField {
   int bits = 32;      // bits per element
 };
 
+// The register words a machine holds for the host: written between frames, range-checked, and
+// decoded by the machine's RegisterLayout at start. `who` names them in errors
+// ("Cube-3 registers: word 9 outside the register file (8 words)").
+class RegisterWords {
+ public:
+  RegisterWords(std::string who, size_t words) : who_(std::move(who)), w_(words, 0) {}
+  size_t size() const { return w_.size(); }
+  const std::vector<uint32_t>& words() const { return w_; }
+  // `busy`: a frame is running (the registers are static during a frame).
+  void write(size_t i, uint32_t v, bool busy) {
+    if (i >= w_.size())
+      throw param_error(who_ + ": word " + std::to_string(i) + " outside the register file (" +
+                        std::to_string(w_.size()) + " words)");
+    if (busy) throw param_error(who_ + ": written while a frame is running");
+    w_[i] = v;
+  }
+  uint32_t read(size_t i) const {
+    if (i >= w_.size()) throw param_error(who_ + ": read outside the register file");
+    return w_[i];
+  }
+
+ private:
+  std::string who_;
+  std::vector<uint32_t> w_;
+};
+
 template <typename Frame>
 class RegisterLayout {
  public:

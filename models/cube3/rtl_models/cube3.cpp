@@ -25,7 +25,7 @@ Cube3::Cube3(sc_core::sc_module_name name, const Cube3Params& p)
     : sc_module(name), clk("clk", validated_period(p, std::string(name))), p_(p) {
   const int n = p_.n;
   const Cube3Widths& w = p_.widths;
-  regs_.assign(register_words(n, w), 0);
+  regs_ = RegisterWords("Cube-3 registers", register_words(n, w));
   seq_ = std::make_unique<TemplateSequencer>("TemplateSequencer", n);
   cfb_ = std::make_unique<CFB>("CFB", CfbParams{n, p_.mapping});
   FastBusParams bp;
@@ -86,23 +86,14 @@ Cube3::Cube3(sc_core::sc_module_name name, const Cube3Params& p)
 
 Cube3::~Cube3() = default;
 
-void Cube3::write_register(size_t index, uint32_t v) {
-  if (index >= regs_.size())
-    throw param_error("Cube-3 registers: word " + std::to_string(index) + " outside the register file (" +
-                      std::to_string(regs_.size()) + " words)");
-  if (busy()) throw param_error("Cube-3 registers: written while a frame is running");
-  regs_[index] = v;
-}
+void Cube3::write_register(size_t index, uint32_t v) { regs_.write(index, v, busy()); }
 
-uint32_t Cube3::read_register(size_t index) const {
-  if (index >= regs_.size()) throw param_error("Cube-3 registers: read outside the register file");
-  return regs_[index];
-}
+uint32_t Cube3::read_register(size_t index) const { return regs_.read(index); }
 
 void Cube3::request_start() {
   if (busy()) throw param_error("Cube-3: start while a frame is running");
   // Decode now, so a bad register file is reported to the host at once.
-  frame_ = decode_registers(regs_, p_.n, p_.widths);
+  frame_ = decode_registers(regs_.words(), p_.n, p_.widths);
   rb_->configure(frame_.rb);
   seq_->configure(frame_.seq);
   trilin_->configure(frame_.trilin);

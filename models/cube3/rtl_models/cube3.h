@@ -97,7 +97,7 @@ class Cube3 : public sc_core::sc_module {
   void control();
   void pixel_sink();
   Cube3Params p_;
-  std::vector<uint32_t> regs_;
+  RegisterWords regs_{"Cube-3 registers", 0};
   Cube3Frame frame_;
   std::vector<int32_t> base_;
   bool start_req_ = false, running_ = false, done_ = false;

@@ -36,7 +36,7 @@ Machine::Machine(sc_core::sc_module_name name, const MachineParams& p)
       in_(std::string(name) + ".input", 1, size_t(p.max_words) * size_t(p.lanes)),
       out_(std::string(name) + ".output", 1, size_t(p.max_words) * size_t(p.lanes)),
       word_(size_t(p.lanes)) {
-  regs_.assign(register_layout(p_).words(), 0);
+  regs_ = RegisterWords("passthrough registers", register_layout(p_).words());
   scaler_ = std::make_unique<Scaler>("Scaler", ScalerParams{p_.lanes});
   scaler_->clk(clk), scaler_->rst(rst_);
   to_scaler_.data.write(word_);
@@ -49,15 +49,11 @@ Machine::Machine(sc_core::sc_module_name name, const MachineParams& p)
   dont_initialize();
 }
 
-void Machine::write_register(size_t i, uint32_t v) {
-  if (i >= regs_.size()) throw param_error("passthrough registers: word " + std::to_string(i) + " outside the file");
-  if (busy()) throw param_error("passthrough registers: written while a frame is running");
-  regs_[i] = v;
-}
+void Machine::write_register(size_t i, uint32_t v) { regs_.write(i, v, busy()); }
 
 void Machine::request_start() {
   if (busy()) throw param_error("passthrough: start while a frame is running");
-  register_layout(p_).decode(regs_, f_);  // a bad register file is reported to the host at once
+  register_layout(p_).decode(regs_.words(), f_);  // a bad register file is reported to the host at once
   scaler_->configure(f_.scaler);
   done_ = false;
   start_req_ = true;

@@ -54,7 +54,7 @@ class Machine : public sc_core::sc_module {
   void reader();
   void writer();
   MachineParams p_;
-  std::vector<uint32_t> regs_;
+  RegisterWords regs_{"passthrough registers", 0};
   MachineFrame f_;
   vrw::tlmc::BankedStorage<uint16_t> in_, out_;
   bool start_req_ = false, running_ = false, done_ = false;

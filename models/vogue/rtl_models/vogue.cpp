@@ -31,7 +31,7 @@ Vogue::Vogue(sc_core::sc_module_name name, const VogueParams& p)
       layout_(frame_layout(p.widths, p.width * p.height)),
       ray_layout_(ray_layout(p.width * p.height, p.max_count)) {
   const FixedPointConfig& w = p_.widths;
-  regs_.assign(layout_.words(), 0);
+  regs_ = RegisterWords("vogue registers", layout_.words());
   rays_.assign(size_t(p_.width) * size_t(p_.height) * ray_layout_.words(), 0);
   AsqParams ap;
   ap.pos_frac_bits = w.pos_frac_bits, ap.weight_bits = w.weight_bits, ap.windows = p_.rex_windows;
@@ -93,18 +93,9 @@ Vogue::Vogue(sc_core::sc_module_name name, const VogueParams& p)
 
 Vogue::~Vogue() = default;
 
-void Vogue::write_register(size_t i, uint32_t v) {
-  if (i >= regs_.size())
-    throw param_error("vogue registers: word " + std::to_string(i) + " outside the register file (" +
-                      std::to_string(regs_.size()) + " words)");
-  if (busy()) throw param_error("vogue registers: written while a frame is running");
-  regs_[i] = v;
-}
+void Vogue::write_register(size_t i, uint32_t v) { regs_.write(i, v, busy()); }
 
-uint32_t Vogue::read_register(size_t i) const {
-  if (i >= regs_.size()) throw param_error("vogue registers: read outside the register file");
-  return regs_[i];
-}
+uint32_t Vogue::read_register(size_t i) const { return regs_.read(i); }
 
 void Vogue::write_ray_word(size_t i, uint32_t v) {
   if (i >= rays_.size())
@@ -122,7 +113,7 @@ uint32_t Vogue::read_ray_word(size_t i) const {
 void Vogue::request_start() {
   if (busy()) throw param_error("vogue: start while a frame is running");
   VogueFrame f;
-  layout_.decode(regs_, f);
+  layout_.decode(regs_.words(), f);
   if (size_t(f.width) * size_t(f.height) > size_t(p_.width) * size_t(p_.height))
     throw param_error("vogue registers: frame " + std::to_string(f.width) + "x" + std::to_string(f.height) +
                       " larger than the frame buffer");

@@ -90,7 +90,8 @@ class Vogue : public sc_core::sc_module {
   VogueParams p_;
   RegisterLayout<VogueFrame> layout_;
   RegisterLayout<RayEntry> ray_layout_;
-  std::vector<uint32_t> regs_, rays_;
+  RegisterWords regs_{"vogue registers", 0};
+  std::vector<uint32_t> rays_;
   VogueFrame frame_;
   std::vector<int32_t> fb_;
   bool start_req_ = false, running_ = false, done_ = false;
