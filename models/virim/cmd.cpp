@@ -34,7 +34,7 @@ struct VirimCmd {
   unsigned fifo = 512, cpe = 15, light_pass = 1, page_words = 512, hit = 1, miss = 4;
   size_t dram_words = size_t(1) << 21;
   double link_mbps = 40;
-  std::string data_dir, layout = "brick";
+  std::string data_dir, layout = "brick", model = "rtl";
   uint64_t drop = 0;
 };
 
@@ -61,6 +61,8 @@ VirimOptions options(const VirimCmd& s) {
   o.hw.memory.layout = s.layout == "brick" ? rtl::virim::DramLayout::kBrick : rtl::virim::DramLayout::kLinear;
   o.hw.master.link_mbytes_per_s = s.link_mbps;
   o.hw.inject_bus_drop = s.drop;
+  if (s.model != "rtl" && s.model != "tlm") throw param_error("virim: --model must be rtl or tlm, not " + s.model);
+  o.model = s.model == "rtl" ? VirimModel::kRtl : VirimModel::kTlm;
   o.vcd = s.out.vcd_stem();
   o.check = s.out.check;
   return o;
@@ -135,6 +137,10 @@ void register_virim(CLI::App& root, std::vector<Command>& cmds) {
   app->add_option("--z-gradient", s->zgrad, "central or none")->capture_default_str();
   app->add_option("--light-angle", s->light_angle, "Second light's angle to the view, degrees")->capture_default_str();
   app->add_flag("--light-right", s->light_right, "Second light from the right");
+  app->add_option("--model", s->model,
+                  "rtl: the pin-level modules; tlm: the loosely-timed modules (same cores and latencies, "
+                  "tens of times faster, no VCD)")
+      ->capture_default_str();
   app->add_option("--modules", s->opt.modules, "VIRIM modules (the frame split into bands of planes)")
       ->capture_default_str();
   app->add_option("--dsps", s->dsps, "DSPs per module")->capture_default_str();

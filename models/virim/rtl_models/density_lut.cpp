@@ -10,9 +10,7 @@ DensityLut::DensityLut(sc_core::sc_module_name name, int voxel_bits) : PipeStage
 }
 
 bool DensityLut::process(const Cell& in, Cell& out) {
-  out = in;
-  const int shift = 16 - voxel_bits_;
-  for (int n = 0; n < 8; ++n) out.v[size_t(n)] = lut_[size_t(in.v[size_t(n)] >> shift)];
+  map(in, out, lut_, voxel_bits_);
   return true;
 }
 

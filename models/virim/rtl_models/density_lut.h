@@ -16,6 +16,12 @@ class DensityLut : public PipeStage<Cell, Cell> {
   DensityLut(sc_core::sc_module_name name, int voxel_bits = 16);
   std::vector<uint16_t>& table() { return lut_; }  // host side
   int voxel_bits() const { return voxel_bits_; }
+  // The block's function (shared with the loosely-timed module): D_n = lut[V_n >> (16 - bits)].
+  static void map(const Cell& in, Cell& out, const std::vector<uint16_t>& lut, int voxel_bits) {
+    out = in;
+    const int shift = 16 - voxel_bits;
+    for (int n = 0; n < 8; ++n) out.v[size_t(n)] = lut[size_t(in.v[size_t(n)] >> shift)];
+  }
   void trace(vrw::sc::VcdTrace& tf) const { trace_ports(tf, name()); }
 
  private:

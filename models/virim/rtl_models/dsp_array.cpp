@@ -44,10 +44,7 @@ void DspArray::configure(int width, int slices, int planes) {
 
 void DspArray::receive(Dsp& d, const BusWord& w) {
   PlaneState& s = d.state[size_t(d.pi)];
-  const int slot3 = (d.k + 1) % 3, slot2 = (d.k + 1) % 2;
-  s.rho[size_t(slot3)][size_t(d.u)] = w.rho;
-  s.gx[size_t(slot2)][size_t(d.u)] = w.gx;
-  s.gy[size_t(slot2)][size_t(d.u)] = w.gy;
+  s.store(d.k, d.u, w.rho, w.gx, w.gy);
   ++d.st.elements;
   d.busy_until = cycle_ + p_.cycles_per_element;
   if (++d.u < W_) return;

@@ -41,6 +41,13 @@ struct PlaneState {
   bool shadowed = false;
   long long shaded = 0, early_terminated = 0;
   void reset(int W, int64_t one);
+  // The element of slice k (from -1), column u, as it arrived through the FIFO: densities ring
+  // slot (k+1)%3, gradients (k+1)%2 (the layout slice() reads).
+  void store(int k, int u, uint16_t r, int16_t x, int16_t y) {
+    rho[size_t((k + 1) % 3)][size_t(u)] = r;
+    gx[size_t((k + 1) % 2)][size_t(u)] = x;
+    gy[size_t((k + 1) % 2)][size_t(u)] = y;
+  }
 };
 
 class HeidelbergProgram {

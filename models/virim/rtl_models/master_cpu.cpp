@@ -17,6 +17,10 @@ MasterCpu::MasterCpu(sc_core::sc_module_name name, const MasterCpuParams& p, con
   on_clock(&MasterCpu::tick);
 }
 
+uint64_t MasterCpu::transfer_cycles(uint64_t bytes, const MasterCpuParams& p) {
+  return uint64_t(std::ceil(double(bytes) * p.clock_mhz / p.link_mbytes_per_s));
+}
+
 void MasterCpu::configure(int width, int planes) {
   W_ = width, P_ = planes;
   image_.assign(size_t(W_) * size_t(P_) * 4, 0);
@@ -34,7 +38,7 @@ void MasterCpu::tick() {
         std::copy(src, src + size_t(W_) * 4, &image_[size_t(pl) * size_t(W_) * 4]);
       }
       st_.bytes = uint64_t(W_) * uint64_t(P_) * kPixelBytes;
-      remaining_ = uint64_t(std::ceil(double(st_.bytes) * p_.clock_mhz / p_.link_mbytes_per_s));
+      remaining_ = transfer_cycles(st_.bytes, p_);
       st_.transfer_cycles = remaining_;
       armed_ = false;
       sending_ = true;

@@ -38,6 +38,8 @@ class MasterCpu : public ClockedBlock {
   // The frame buffer: planes x W x RGBA.
   const std::vector<int64_t>& image() const { return image_; }
   const MasterCpuStats& stats() const { return st_; }
+  // Clocks to send `bytes` to the host: ceil(bytes x clock / link bandwidth).
+  static uint64_t transfer_cycles(uint64_t bytes, const MasterCpuParams& p);
 
  private:
   void tick();

@@ -104,17 +104,22 @@ void Virim::set_ray_shape(int width, int planes) {
   ag_->ray_memory().resize(ray_entries());
 }
 
-void Virim::request_start() {
-  // Decode the frame registers now, so a bad frame fails in the host's transaction.
-  const auto layout = make_register_layout(lut_bits_, slices_);
+VirimFrame decode_frame(const std::string& who, const VirimParams& p, const std::vector<uint32_t>& words,
+                        int lut_value_bits, int slices, size_t rays) {
+  const auto layout = make_register_layout(lut_value_bits, slices);
   VirimFrame f;
-  layout.decode(regs_, f);
-  if (f.voxel_bits != p_.voxel_bits || f.weight_frac_bits != p_.weight_frac_bits || f.weight_bits != p_.weight_bits ||
-      f.dsp.density_bits != p_.density_bits || f.dsp.grad_bits != p_.grad_bits)
-    throw param_error(std::string(name()) + ": frame widths do not match the hardware's");
-  if (size_t(f.width + 2) * size_t(f.planes + 2) != ag_->ray_memory().size())
-    throw param_error(std::string(name()) + ": the ray memory holds " + std::to_string(ag_->ray_memory().size()) +
-                      " rays, the frame needs " + std::to_string(size_t(f.width + 2) * size_t(f.planes + 2)));
+  layout.decode(words, f);
+  if (f.voxel_bits != p.voxel_bits || f.weight_frac_bits != p.weight_frac_bits || f.weight_bits != p.weight_bits ||
+      f.dsp.density_bits != p.density_bits || f.dsp.grad_bits != p.grad_bits)
+    throw param_error(who + ": frame widths do not match the hardware's");
+  if (size_t(f.width + 2) * size_t(f.planes + 2) != rays)
+    throw param_error(who + ": the ray memory holds " + std::to_string(rays) + " rays, the frame needs " +
+                      std::to_string(size_t(f.width + 2) * size_t(f.planes + 2)));
+  return f;
+}
+
+void Virim::request_start() {
+  const VirimFrame f = decode_frame(name(), p_, regs_, lut_bits_, slices_, ag_->ray_memory().size());
   mem_->set_dims(f.dims[0], f.dims[1], f.dims[2]);
   frame_ = f;
   ag_->configure(f.address());
@@ -131,12 +136,19 @@ void Virim::request_start() {
 void Virim::control() {
   ++cycle_;
   start_.write(false);
+  bool started = false;
   if (start_requested_) {
+    started = true;
     start_requested_ = false;
     running_ = true;
     start_cycle_ = cycle_;
     start_.write(true);
-  } else if (running_ && done_.read()) {
+    sampler_.reset(p_.dsp.dsps);
+  } else if (running_ && cycle_ - start_cycle_ == sampler_.next_edge() + 1) {
+    // The FIFOs' occupancy registers as written at edge next_edge() of the frame.
+    sampler_.sample([this](size_t d) { return fifos_[d]->occupancy.read(); });
+  }
+  if (running_ && !started && done_.read()) {
     running_ = false;
     frame_done_ = true;
     frame_cycles_ = cycle_ - start_cycle_;
@@ -167,6 +179,7 @@ nlohmann::json Virim::block_stats() const {
   j["sobel"] = stage(sobel_->stage_stats());
   j["bus"] = bus_->stats();
   j["fifos"] = fifo_stats();
+  j["fifo_occupancy"] = sampler_.series();
   j["dsps"] = dsps_->stats();
   j["master_cpu"] = master_->stats();
   return j;

@@ -16,6 +16,8 @@
 #include "models/virim/rtl_models/bus.h"
 #include "models/virim/rtl_models/density_lut.h"
 #include "models/virim/rtl_models/dsp_array.h"
+#include "models/virim/rtl_models/fifo_series.h"
+#include "models/virim/rtl_models/host_side.h"
 #include "models/virim/rtl_models/interpolator.h"
 #include "models/virim/rtl_models/master_cpu.h"
 #include "models/virim/rtl_models/neighbour_memory.h"
@@ -45,13 +47,18 @@ struct VirimParams {
   nlohmann::json to_json() const;
 };
 
+// The frame registers decoded at start (so a bad frame fails in the host's transaction),
+// checked against the hardware's widths and the loaded ray memory (`rays` entries).
+VirimFrame decode_frame(const std::string& who, const VirimParams& p, const std::vector<uint32_t>& words,
+                        int lut_value_bits, int slices, size_t rays);
+
 struct FifoStats {
   uint64_t pushes = 0, pops = 0, full_cycles = 0, empty_cycles = 0;
   unsigned max_occupancy = 0;
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FifoStats, pushes, pops, full_cycles, empty_cycles, max_occupancy)
 
-class Virim : public sc_core::sc_module {
+class Virim : public sc_core::sc_module, public ModuleHostSide {
  public:
   SC_HAS_PROCESS(Virim);
   Virim(sc_core::sc_module_name name, const VirimParams& p);
@@ -59,21 +66,22 @@ class Virim : public sc_core::sc_module {
   const VirimParams& params() const { return p_; }
 
   // Host side (the host interface calls these).
-  void set_shape(int lut_value_bits, int slices) { lut_bits_ = lut_value_bits, slices_ = slices; }
-  std::vector<uint32_t>& register_words() { return regs_; }
-  size_t register_word_count() const { return make_register_layout(lut_bits_, slices_).words(); }
+  void set_shape(int lut_value_bits, int slices) override { lut_bits_ = lut_value_bits, slices_ = slices; }
+  std::vector<uint32_t>& register_words() override { return regs_; }
+  size_t register_word_count() const override { return make_register_layout(lut_bits_, slices_).words(); }
   NeighbourMemory& memory() { return *mem_; }
-  std::vector<uint16_t>& density_table() { return lut_->table(); }
-  tlmc::BankedStorage<uint16_t>& weight_memories() { return wm_->memories(); }
-  std::vector<RayRegisters>& ray_memory() { return ag_->ray_memory(); }
+  DramBanks& dram() override { return mem_->core(); }
+  std::vector<uint16_t>& density_table() override { return lut_->table(); }
+  tlmc::BankedStorage<uint16_t>& weight_memories() override { return wm_->memories(); }
+  std::vector<RayRegisters>& ray_memory() override { return ag_->ray_memory(); }
   size_t ray_entries() const { return size_t(frame_.width + 2) * size_t(frame_.planes + 2); }
-  void set_ray_shape(int width, int planes);  // sizes the ray memory before the host loads it
-  const std::vector<int64_t>& frame_buffer() const { return master_->image(); }
-  void request_start();
-  bool busy() const { return running_ || start_requested_; }
-  bool frame_done() const { return frame_done_; }
-  uint64_t frame_cycles() const { return frame_cycles_; }
-  const sc_core::sc_event& done_event() const { return done_ev_; }
+  void set_ray_shape(int width, int planes) override;
+  const std::vector<int64_t>& frame_buffer() const override { return master_->image(); }
+  void request_start() override;
+  bool busy() const override { return running_ || start_requested_; }
+  bool frame_done() const override { return frame_done_; }
+  uint64_t frame_cycles() const override { return frame_cycles_; }
+  const sc_core::sc_event& done_event() const override { return done_ev_; }
   const VirimFrame& frame() const { return frame_; }
   sc_core::sc_time period() const { return clk_.period(); }
 
@@ -84,6 +92,7 @@ class Virim : public sc_core::sc_module {
   DspArrayStats dsp_stats() const { return dsps_->stats(); }
   std::vector<FifoStats> fifo_stats() const;
   MasterCpuStats master_stats() const { return master_->stats(); }
+  const FifoSeries& fifo_series() const { return sampler_.series(); }
   void trace(vrw::sc::VcdTrace& tf) const;
 
  private:
@@ -115,6 +124,7 @@ class Virim : public sc_core::sc_module {
   bool start_requested_ = false, running_ = false, frame_done_ = false;
   uint64_t cycle_ = 0, start_cycle_ = 0, frame_cycles_ = 0;
   sc_core::sc_event done_ev_;
+  FifoSampler sampler_;
 };
 
 }  // namespace vrw::rtl::virim

@@ -10,11 +10,9 @@ WeightMemory::WeightMemory(sc_core::sc_module_name name, int b) : PipeStage(name
 }
 
 bool WeightMemory::process(const Cell& in, Weighted& out) {
-  out.d = in.v;
-  out.zero = in.zero;
   ++count_;
   const uint32_t a = fault_every_ && count_ % fault_every_ == 0 ? in.waddr ^ 1u : in.waddr;
-  for (int n = 0; n < 8; ++n) out.w[size_t(n)] = mem_.read(size_t(n), a);
+  fetch(mem_, in, a, out);
   return true;
 }
 

@@ -20,6 +20,13 @@ class WeightMemory : public PipeStage<Cell, Weighted> {
   // Fault injection: every n-th location reads the weights of address a ^ 1 (0 = never).
   void inject_wrong_address(uint64_t every) { fault_every_ = every; }
   void trace(vrw::sc::VcdTrace& tf) const { trace_ports(tf, name()); }
+  // The block's function (shared with the loosely-timed module): the eight densities of a
+  // location and the eight weights at address a.
+  static void fetch(const tlmc::BankedStorage<uint16_t>& mem, const Cell& in, uint32_t a, Weighted& out) {
+    out.d = in.v;
+    out.zero = in.zero;
+    for (int n = 0; n < 8; ++n) out.w[size_t(n)] = mem.read(size_t(n), a);
+  }
 
  private:
   bool process(const Cell& in, Weighted& out) override;

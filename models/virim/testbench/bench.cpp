@@ -18,11 +18,16 @@ void VirimOptions::validate() const {
   hw.validate("virim");
   rtl::check_range("virim", "modules", modules, 1, 64);
   host.validate("virim host link");
+  if (model == VirimModel::kTlm && !vcd.empty())
+    throw param_error("virim: a VCD needs the pin-level model (--model rtl); the TLM model has no signals");
+  if (model == VirimModel::kTlm && (hw.inject_bus_drop || hw.inject_weight_fault))
+    throw param_error("virim: fault injection needs the pin-level model (--model rtl)");
 }
 
 nlohmann::json VirimOptions::to_json() const {
   nlohmann::json j = hw.to_json();
   j["modules"] = modules;
+  j["model"] = model == VirimModel::kRtl ? "rtl" : "tlm";
   j["module_split"] = "bands";
   j["host_link_mhz"] = host.clock_mhz;
   return j;
@@ -62,14 +67,23 @@ ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o) {
   check_volume_fits(o.hw.memory, vol);
   const HostSetup setup = make_host_setup(vol, p, o.modules);
 
-  sc::Simulation sim("VIRIM RTL bench", {o.vcd});
-  std::vector<std::unique_ptr<rtl::virim::Virim>> machines;
+  const bool tlm = o.model == VirimModel::kTlm;
+  sc::Simulation sim(tlm ? "VIRIM TLM bench" : "VIRIM RTL bench", {o.vcd});
+  std::vector<std::unique_ptr<rtl::virim::Virim>> rtls;
+  std::vector<std::unique_ptr<tlmc::virim::VirimLt>> lts;
+  std::vector<rtl::virim::ModuleHostSide*> machines;
   std::vector<std::unique_ptr<tlmc::virim::HostInterface>> ifs;
   std::vector<std::unique_ptr<VirimHost>> hosts;
   int finished = 0;
   for (int m = 0; m < o.modules; ++m) {
     const std::string s = std::to_string(m);
-    machines.push_back(std::make_unique<rtl::virim::Virim>(("virim" + s).c_str(), o.hw));
+    if (tlm) {
+      lts.push_back(std::make_unique<tlmc::virim::VirimLt>(("virim" + s).c_str(), o.hw));
+      machines.push_back(lts.back().get());
+    } else {
+      rtls.push_back(std::make_unique<rtl::virim::Virim>(("virim" + s).c_str(), o.hw));
+      machines.push_back(rtls.back().get());
+    }
     ifs.push_back(std::make_unique<tlmc::virim::HostInterface>(("host_if" + s).c_str(), *machines.back(), o.host));
     hosts.push_back(std::make_unique<VirimHost>(("host" + s).c_str(), vol, setup, m, machines.back()->done_event(),
                                                 [&finished, &o] {
@@ -77,7 +91,7 @@ ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o) {
                                                 }));
     hosts.back()->socket.bind(ifs.back()->socket);
   }
-  machines[0]->trace(sim.vcd());
+  if (!tlm) rtls[0]->trace(sim.vcd());
   // Watchdog: every unit's work one after the other, twice, bounds a frame that can finish;
   // a module whose DSPs wait for words that never come (a lost bus word) trips it.
   const auto& w0 = setup.window;
@@ -92,7 +106,8 @@ ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o) {
                                    " cycles (a module's DSPs are waiting for words that never came)");
 
   ModelRun r;
-  r.model = o.modules == 1 ? "virim-rtl" : "virim-rtl-" + std::to_string(o.modules) + "-modules";
+  r.model = std::string(tlm ? "virim-tlm" : "virim-rtl") +
+            (o.modules == 1 ? "" : "-" + std::to_string(o.modules) + "-modules");
   r.options = o.to_json();
   r.volume = {{"dims", vol.dims}, {"name", vol.name}};
   r.params = p.to_json();
@@ -116,8 +131,7 @@ ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o) {
   for (size_t i = 0; i < px.size(); ++i) img.rgba[i] = float(double(px[i]) * s);
   r.images.push_back({"image", img});
   // Per-block stats of the slowest module (module 0's when equal).
-  const auto& mm = *machines[size_t(slowest)];
-  r.blocks = mm.block_stats();
+  r.blocks = tlm ? lts[size_t(slowest)]->block_stats() : rtls[size_t(slowest)]->block_stats();
   uint64_t bulk = 0;
   nlohmann::json host;
   for (int m = 0; m < o.modules; ++m) bulk += hosts[size_t(m)]->bulk_bytes;
@@ -135,7 +149,8 @@ ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o) {
   r.details["voxels"] = (long long)vol.voxel_count();
   r.simulation.wall_seconds = sim.wall_seconds();
   uint64_t simulated = 0;
-  for (const auto& m : machines) simulated += uint64_t(sc_core::sc_time_stamp() / m->period());
+  const sc_core::sc_time period(1e6 / o.hw.clock_mhz, sc_core::SC_PS);
+  simulated = uint64_t(o.modules) * uint64_t(sc_core::sc_time_stamp() / period);
   r.simulation.simulated_cycles = simulated;
   r.simulation.cycles_per_wall_second =
       r.simulation.wall_seconds > 0 ? double(simulated) / r.simulation.wall_seconds : 0;

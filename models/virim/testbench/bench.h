@@ -8,14 +8,21 @@
 
 #include "models/virim/rtl_models/virim.h"
 #include "models/virim/tlm/host_interface.h"
+#include "models/virim/tlm/module_model.h"
 #include "reference/object_order/object_order_params.h"
 #include "reference/volume.h"
 #include "testbench/common/model_run.h"
 
 namespace vrw::bench::virim {
 
+// Which model of a module runs the frame: the pin-level machine (rtl_models/virim.h) or the
+// loosely-timed module on the same cores and latencies (tlm/module_model.h; tens of times
+// faster, no VCD).
+enum class VirimModel { kRtl, kTlm };
+
 struct VirimOptions {
   rtl::virim::VirimParams hw;
+  VirimModel model = VirimModel::kRtl;
   int modules = 1;
   tlmc::virim::HostLinkParams host{10, 4, 2};  // open choice: a VME-class host bus, 4 bytes at 10 MHz
   std::string vcd;                             // without .vcd; module 0 is traced

@@ -7,7 +7,7 @@
 
 namespace vrw::tlmc::virim {
 
-HostInterface::HostInterface(sc_core::sc_module_name name, rtl::virim::Virim& machine, const HostLinkParams& p)
+HostInterface::HostInterface(sc_core::sc_module_name name, rtl::virim::ModuleHostSide& machine, const HostLinkParams& p)
     : HostTarget(name, p, /*debug_writes=*/true), m_(machine) {  // bulk loads through the debug path
   map_.add({"control", addr::kCtrl, 0x24, 4, true, true, "CTRL, STATUS, frame cycles, shape, register words"});
   map_.add({"dims", addr::kDims, 12, 4, true, true, "volume nx, ny, nz"});
@@ -91,7 +91,7 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
         else
           put(d + o, uint32_t(dims_[i]));
       }
-      if (wr) m_.memory().set_dims(dims_[0], dims_[1], dims_[2]);
+      if (wr) m_.dram().set_dims(dims_[0], dims_[1], dims_[2]);
       return tlm::TLM_OK_RESPONSE;
     }
     if (name == "registers") {
@@ -113,9 +113,9 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
         const uint64_t i = off / 2 + o / 2;
         const int x = int(i % nx), y = int((i / nx) % ny), z = int(i / (nx * ny));
         if (wr)
-          m_.memory().write_voxel(x, y, z, get<uint16_t>(d + o));
+          m_.dram().write_voxel(x, y, z, get<uint16_t>(d + o));
         else
-          put(d + o, m_.memory().read_voxel(x, y, z));
+          put(d + o, m_.dram().read_voxel(x, y, z));
       }
       return tlm::TLM_OK_RESPONSE;
     }

@@ -1,4 +1,5 @@
-// VIRIM's host interface: a TLM-2.0 target on one module through which the host loads every
+// VIRIM's host interface: a TLM-2.0 target on one module (pin-level or loosely timed: any
+// ModuleHostSide) through which the host loads every
 // memory and LUT (Section 3.2: "All memories and LUTs can be accessed by the host system so that
 // they can be reloaded in real-time"), writes the frame registers, starts a frame and reads the
 // frame buffer the master CPU filled. Decoded through an AddressMap (describe() prints it):
@@ -20,7 +21,7 @@
 #include <systemc>
 #include <tlm>
 
-#include "models/virim/rtl_models/virim.h"
+#include "models/virim/rtl_models/host_side.h"
 #include "tlm/common/address_map.h"
 #include "tlm/common/host_target.h"
 
@@ -42,12 +43,12 @@ using HostLinkStats = vrw::tlmc::HostLinkStats;
 
 class HostInterface : public vrw::tlmc::HostTarget {
  public:
-  HostInterface(sc_core::sc_module_name name, rtl::virim::Virim& machine, const HostLinkParams& p);
+  HostInterface(sc_core::sc_module_name name, rtl::virim::ModuleHostSide& machine, const HostLinkParams& p);
   const std::string& last_error() const { return last_error_; }
 
  private:
   tlm::tlm_response_status access(tlm::tlm_generic_payload& tx) override;
-  rtl::virim::Virim& m_;
+  rtl::virim::ModuleHostSide& m_;
   uint32_t shape_[4] = {12, 1, 1, 1};
   int dims_[3] = {1, 1, 1};
   std::string last_error_;
