@@ -22,13 +22,13 @@ namespace {
 using namespace vrw::bench::cell;
 
 struct CellCmd {
-  std::string mesh, scalar, window, tf, opacity, color, size;
+  std::string mesh, scalar, window, tf, opacity, color, size, float_mode = "ieee";
   double azimuth = 0, elevation = 0, zoom = 1, ert = 0.99, unit_length = 0;
   int spes = 6, physical = 8, table_size = 256;
   double core_mhz = 3200;
   int mbox_cycles = -1;
   double ppe_ops = 0;
-  bool ppe_only = false, table2 = false, table3 = false;
+  bool ppe_only = false, table2 = false, table3 = false, no_dma_lists = false;
   ModelOutputOptions out;
 
   vfray::TetMesh load() const {
@@ -69,6 +69,8 @@ struct CellCmd {
     if (mbox_cycles >= 0) o.machine.sw.ppe_mbox_status_cycles = o.machine.sw.ppe_mbox_write_cycles = mbox_cycles;
     if (ppe_ops > 0) o.machine.ppe.ops_per_instruction = ppe_ops;
     o.ppe_only = ppe_only;
+    o.machine.sw.dma_lists = !no_dma_lists;
+    o.machine.spu.float_mode = cellbe::parse_float_mode(float_mode);
     o.vcd = out.vcd_stem();
     o.validate();
     return o;
@@ -115,7 +117,7 @@ struct CellCmd {
     out.check_writable_outputs({"image"});
     const CellResult r = run_cell(m, p, o);
     bench::ModelRun run = to_model_run(r, o, m, p);
-    if (out.check) run.golden = check_against_golden(m, p, r.image);
+    if (out.check) run.golden = check_against_golden(m, p, r.image, golden_float_mode(o));
     return finish(run, out);
   }
 };
@@ -144,6 +146,13 @@ void register_cell(CLI::App& root, std::vector<Command>& cmds) {
   app->add_option("--mailbox-cycles", c->mbox_cycles, "PPE cycles per libspe2 mailbox system call (default 1500)");
   app->add_option("--ppe-ops-per-instruction", c->ppe_ops,
                   "PPE instructions per kernel operation (the baseline C++ code; calibrated 11)");
+  app->add_option("--float-mode", c->float_mode,
+                  "SPU single precision: ieee (round to nearest, checked against the golden's default float path) or "
+                  "spe (truncating, fused multiply-add: checked against the golden's SPE-order float mode)")
+      ->capture_default_str();
+  app->add_flag(
+      "--no-dma-lists", c->no_dma_lists,
+      "The SPEs fetch the entry cell, its vertices and the lighting table with one mfc_get each, not DMA lists");
   app->add_flag("--ppe-only", c->ppe_only, "The PPE-only baseline (Table II divides by it)");
   app->add_flag("--table2", c->table2,
                 "Table II: speed-ups for 1..6 SPEs over the PPE-only baseline, Blunt Fin and Oxygen Post");

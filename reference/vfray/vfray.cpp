@@ -17,10 +17,13 @@
 namespace vrw::vfray {
 
 const char* to_string(Precision p) { return p == Precision::kFloat ? "float" : "double"; }
+const char* to_string(FloatMode m) { return m == FloatMode::kIeee ? "ieee" : "spe"; }
 
 void VfrayParams::validate() const {
   if (face_buffer < 0 || face_buffer > (1 << 20) || (face_buffer & (face_buffer - 1)) != 0)
     throw param_error("face buffer size must be 0 or a power of two up to 1048576 entries");
+  if (float_mode == FloatMode::kSpe && precision != Precision::kFloat)
+    throw param_error("vfray: the spe float mode is a single-precision mode (precision float)");
 }
 
 Volume frame_volume(const TetMesh& m) {
@@ -129,6 +132,52 @@ constexpr std::array<int8_t, 64> make_exit_table() {
 }
 constexpr std::array<int8_t, 64> kExitTable = make_exit_table();
 
+// SPU single precision (FloatMode::kSpe): results rounded toward zero, denormals flushed.
+// Each operation is evaluated exactly as hi + lo in double (a float product is exact in
+// double; a sum's rounding error is recovered exactly by TwoSum) and then truncated: hi's
+// truncation, one float further toward zero when hi is itself a float and lo points inward.
+// A float quotient is never closer to a float than 2^-47 relative unless equal, so the double
+// quotient truncates correctly as well.
+namespace spu {
+inline float chop(double hi, double lo = 0) {
+  double mag = std::fabs(hi);
+  float f = static_cast<float>(mag);
+  if (static_cast<double>(f) > mag) f = std::nextafter(f, 0.0f);
+  if (static_cast<double>(f) == mag && lo != 0 && (lo > 0) != (hi > 0)) f = std::nextafter(f, 0.0f);
+  if (f < std::numeric_limits<float>::min()) f = 0;  // the SPU flushes denormal results
+  return hi < 0 ? -f : f;
+}
+inline float exact_sum(double x, double y) {
+  const double hi = x + y, yv = hi - x, lo = (x - (hi - yv)) + (y - yv);
+  return chop(hi, lo);
+}
+inline float add(float a, float b) { return exact_sum(a, b); }
+inline float sub(float a, float b) { return exact_sum(a, -static_cast<double>(b)); }
+inline float mul(float a, float b) { return chop(static_cast<double>(a) * b); }
+inline float fma(float a, float b, float c) { return exact_sum(static_cast<double>(a) * b, c); }
+inline float fnms(float a, float b, float c) { return exact_sum(c, -(static_cast<double>(a) * b)); }
+inline float div(float a, float b) { return chop(static_cast<double>(a) / b); }
+inline float exp(float a) { return chop(std::exp(static_cast<double>(a))); }
+}  // namespace spu
+
+template <bool Spe, typename Real>
+inline Real op_sub(Real a, Real b) {
+  if constexpr (Spe) return spu::sub(a, b);
+  return a - b;
+}
+template <bool Spe, typename Real>
+inline Real op_mul(Real a, Real b) {
+  if constexpr (Spe) return spu::mul(a, b);
+  return a * b;
+}
+
+// An integer difference in single precision (csflt on the SPU truncates; exact here anyway).
+template <typename Real, bool Spe>
+inline Real from_int(i64 v) {
+  if constexpr (Spe) return spu::chop(static_cast<double>(v));
+  return Real(v);
+}
+
 // A vertex rotated into the camera frame: snapped screen position, and the
 // depth (orthographic: along the view axis from the mesh centre;
 // perspective: 1/distance along the view axis) and the scalar.
@@ -153,7 +202,7 @@ struct FaceCoef {
   Real z0, zx, zy, s0, sx, sy;
 };
 
-template <typename Real, bool Persp>
+template <typename Real, bool Persp, bool Spe = false>
 FaceCoef<Real> face_coef(int32_t ia, const PV<Real>& a, int32_t ib, const PV<Real>& b, int32_t ic, const PV<Real>& c) {
   // Sorted by vertex number, so the coefficients are a function of the face
   // alone (whichever cell and ray computed them).
@@ -162,13 +211,26 @@ FaceCoef<Real> face_coef(int32_t ia, const PV<Real>& a, int32_t ib, const PV<Rea
   if (id[0] > id[1]) std::swap(id[0], id[1]), std::swap(v[0], v[1]);
   if (id[1] > id[2]) std::swap(id[1], id[2]), std::swap(v[1], v[2]);
   if (id[0] > id[1]) std::swap(id[0], id[1]), std::swap(v[0], v[1]);
-  const Real dx1 = Real(i64(v[1]->X) - v[0]->X), dy1 = Real(i64(v[1]->Y) - v[0]->Y);
-  const Real dx2 = Real(i64(v[2]->X) - v[0]->X), dy2 = Real(i64(v[2]->Y) - v[0]->Y);
-  const Real det = dx1 * dy2 - dy1 * dx2;
-  const Real inv = det != 0 ? Real(1) / det : Real(0);
+  const Real dx1 = from_int<Real, Spe>(i64(v[1]->X) - v[0]->X), dy1 = from_int<Real, Spe>(i64(v[1]->Y) - v[0]->Y);
+  const Real dx2 = from_int<Real, Spe>(i64(v[2]->X) - v[0]->X), dy2 = from_int<Real, Spe>(i64(v[2]->Y) - v[0]->Y);
   FaceCoef<Real> f;
   f.X0 = v[0]->X;
   f.Y0 = v[0]->Y;
+  if constexpr (Spe) {  // SPU order: fm, then fnms (the second product unrounded); truncated
+    const float det = spu::fnms(dy1, dx2, spu::mul(dx1, dy2));
+    const float inv = det != 0 ? spu::div(1.0f, det) : 0.0f;
+    auto plane = [&](float f0, float f1, float f2, float& c0, float& cx, float& cy) {
+      const float d1 = spu::sub(f1, f0), d2 = spu::sub(f2, f0);
+      c0 = f0;
+      cx = spu::mul(spu::fnms(d2, dy1, spu::mul(d1, dy2)), inv);
+      cy = spu::mul(spu::fnms(d1, dx2, spu::mul(d2, dx1)), inv);
+    };
+    plane(v[0]->z, v[1]->z, v[2]->z, f.z0, f.zx, f.zy);
+    plane(v[0]->s, v[1]->s, v[2]->s, f.s0, f.sx, f.sy);
+    return f;
+  }
+  const Real det = dx1 * dy2 - dy1 * dx2;
+  const Real inv = det != 0 ? Real(1) / det : Real(0);
   auto plane = [&](Real f0, Real f1, Real f2, Real& c0, Real& cx, Real& cy) {
     const Real d1 = f1 - f0, d2 = f2 - f0;
     c0 = f0;
@@ -292,7 +354,7 @@ struct CellLight {
   Real alpha, kappa, e[3];
 };
 
-template <typename Real>
+template <typename Real, bool Spe = false>
 inline CellLight<Real> integrate_cell(const Tables<Real>& tb, Real s0, Real s1, Real len_units) {
   constexpr Real kN = Real(kTableBins);
   // Scalars are in [0,1] (L_v is normalised and faces interpolate within their vertices' range).
@@ -308,10 +370,30 @@ inline CellLight<Real> integrate_cell(const Tables<Real>& tb, Real s0, Real s1, 
     const Real slo = up ? s0 : s1, shi = up ? s1 : s0;
     const int ilo = up ? i0 : i1, ihi = up ? i1 : i0;
     const Bin<Real>&bl = tb.bin[size_t(ilo)], &bn = tb.bin[size_t(ilo) + 1], &bh = tb.bin[size_t(ihi)];
-    const Real wlo = Real(ilo + 1) / kN - slo, whi = shi - Real(ihi) / kN, inv = Real(1) / (shi - slo);
-    for (int c = 0; c < 4; ++c) d[c] = (bl.slope[c] * wlo + (bh.node[c] - bn.node[c]) + bh.slope[c] * whi) * inv;
+    if constexpr (Spe) {  // fma, fma, fm; truncated
+      const float wlo = spu::sub(float(ilo + 1) / kN, slo), whi = spu::sub(shi, float(ihi) / kN);
+      const float inv = spu::div(1.0f, spu::sub(shi, slo));
+      for (int c = 0; c < 4; ++c)
+        d[c] = spu::mul(spu::fma(bh.slope[c], whi, spu::fma(bl.slope[c], wlo, spu::sub(bh.node[c], bn.node[c]))), inv);
+    } else {
+      const Real wlo = Real(ilo + 1) / kN - slo, whi = shi - Real(ihi) / kN, inv = Real(1) / (shi - slo);
+      for (int c = 0; c < 4; ++c) d[c] = (bl.slope[c] * wlo + (bh.node[c] - bn.node[c]) + bh.slope[c] * whi) * inv;
+    }
   }
   CellLight<Real> r;
+  if constexpr (Spe) {
+    r.kappa = spu::mul(len_units, d[0]);
+    float phi;
+    if (r.kappa < float(1.0 / 64)) {  // Horner with fnms
+      phi = spu::fnms(r.kappa, spu::fnms(r.kappa, spu::fnms(r.kappa, float(1.0 / 24), float(1.0 / 6)), 0.5f), 1.0f);
+      r.alpha = spu::mul(r.kappa, phi);
+    } else {
+      r.alpha = spu::sub(1.0f, spu::exp(-r.kappa));
+      phi = spu::div(r.alpha, r.kappa);
+    }
+    for (int c = 0; c < 3; ++c) r.e[c] = spu::mul(spu::mul(len_units, d[c + 1]), phi);
+    return r;
+  }
   r.kappa = len_units * d[0];
   // phi = (1 - e^-kappa) / kappa: the emission of a segment of optical depth
   // kappa whose colour is the opacity-weighted mean colour. A series below
@@ -342,7 +424,7 @@ struct SegRec {
   Real bound;    // lighting-integral error bound of the segment
 };
 
-template <typename Real, bool Persp>
+template <typename Real, bool Persp, bool Spe = false>
 class Renderer {
  public:
   Renderer(const TetMesh& m, const RenderParams& p, const VfrayParams& vp)
@@ -358,6 +440,8 @@ class Renderer {
         p.projection != Projection::kWeightedSum)
       throw param_error(std::string("vfray supports the composite, mip and weighted-sum projections, not ") +
                         vrw::to_string(p.projection));
+    if (Spe && (Persp || p.projection != Projection::kComposite))
+      throw param_error("vfray: the spe float mode renders the composite projection of an orthographic view");
     inv_unit_ = 1.0 / m.unit_length;
     W_ = p.view.width;
     H_ = p.view.height;
@@ -702,7 +786,7 @@ class Renderer {
       const FaceCoef<Real> f = coef(ts, uint32_t(t) * 4 + uint32_t(lopp), gk, K, gx, X, gy, Y);
       Real z_out, s_out;
       eval(f, K, X, Y, px, py, z_out, s_out);
-      Real len = Persp ? (Real(1) / z_out - Real(1) / z_in) * tfac : z_out - z_in;
+      Real len = Persp ? (Real(1) / z_out - Real(1) / z_in) * tfac : op_sub<Spe>(z_out, z_in);
       len = std::max(len, Real(0));  // negative only by rounding: the topology says the ray goes forward
       const int32_t next = cell->n[size_t(lopp)];
       ++cells;
@@ -710,10 +794,16 @@ class Renderer {
       if (composite && s_in < zero_below && s_out < zero_below) {
         ++skipped;  // transparent: alpha = 0, no emission (Tables::zero_below)
       } else if (composite) {
-        const CellLight<Real> L = integrate_cell(tables_, s_in, s_out, len * inv_unit);
-        const Real w = Real(1) - Aa;
-        for (int c = 0; c < 3; ++c) Cc[c] += w * L.e[c];
-        Aa += w * L.alpha;
+        const CellLight<Real> L = integrate_cell<Real, Spe>(tables_, s_in, s_out, op_mul<Spe>(len, inv_unit));
+        const Real w = Real(1) - Aa;  // the error bound's weight (and the IEEE path's)
+        if constexpr (Spe) {          // fma: the products are not rounded
+          const float ws = spu::sub(1.0f, Aa);
+          for (int c = 0; c < 3; ++c) Cc[c] = spu::fma(ws, L.e[c], Cc[c]);
+          Aa = spu::fma(ws, L.alpha, Aa);
+        } else {
+          for (int c = 0; c < 3; ++c) Cc[c] += w * L.e[c];
+          Aa += w * L.alpha;
+        }
         bound += w * L.kappa * L.alpha * std::min(Real(1), std::fabs(s_out - s_in) * lip);
         alpha = L.alpha;
       } else if (p_.projection == Projection::kMip) {
@@ -785,14 +875,14 @@ class Renderer {
 
   FaceCoef<Real> coef(ThreadState& ts, uint32_t key, int32_t ia, const PV<Real>& a, int32_t ib, const PV<Real>& b,
                       int32_t ic, const PV<Real>& c) {
-    if (vp_.face_buffer == 0) return face_coef<Real, Persp>(ia, a, ib, b, ic, c);
+    if (vp_.face_buffer == 0) return face_coef<Real, Persp, Spe>(ia, a, ib, b, ic, c);
     FaceCoef<Real>& e = ts.fb.e[(key * 2654435761u) >> ts.fb.shift];
     if (e.stamp == ts.fb.stamp && e.key == key) {
       ++ts.fb.hits;
       return e;
     }
     ++ts.fb.misses;
-    e = face_coef<Real, Persp>(ia, a, ib, b, ic, c);
+    e = face_coef<Real, Persp, Spe>(ia, a, ib, b, ic, c);
     e.key = key;
     e.stamp = ts.fb.stamp;
     return e;
@@ -802,7 +892,14 @@ class Renderer {
   // range (the ray is inside the face up to the 1/8192-pixel snap).
   void eval(const FaceCoef<Real>& f, const PV<Real>& a, const PV<Real>& b, const PV<Real>& c, i64 px, i64 py, Real& z,
             Real& s) const {
-    const Real dx = Real(px - f.X0), dy = Real(py - f.Y0);
+    const Real dx = from_int<Real, Spe>(px - f.X0), dy = from_int<Real, Spe>(py - f.Y0);
+    if constexpr (Spe) {  // fma, fma
+      z = spu::fma(f.zy, dy, spu::fma(f.zx, dx, f.z0));
+      z = std::min(std::max(z, std::min({a.z, b.z, c.z})), std::max({a.z, b.z, c.z}));
+      const float q = spu::fma(f.sy, dy, spu::fma(f.sx, dx, f.s0));
+      s = std::min(std::max(q, std::min({a.s, b.s, c.s})), std::max({a.s, b.s, c.s}));
+      return;
+    }
     z = f.z0 + f.zx * dx + f.zy * dy;
     z = std::min(std::max(z, std::min({a.z, b.z, c.z})), std::max({a.z, b.z, c.z}));
     Real q = f.s0 + f.sx * dx + f.sy * dy;
@@ -826,12 +923,18 @@ class Renderer {
 
 template <typename F>
 auto dispatch(const RenderParams& p, const VfrayParams& vp, F&& f) {
-  if (vp.precision == Precision::kDouble) {
-    if (p.view.perspective) return f(static_cast<double*>(nullptr), std::true_type{});
-    return f(static_cast<double*>(nullptr), std::false_type{});
+  if (vp.float_mode == FloatMode::kSpe) {
+    vp.validate();
+    if (p.view.perspective)
+      throw param_error("vfray: the spe float mode renders the composite projection of an orthographic view");
+    return f(static_cast<float*>(nullptr), std::false_type{}, std::true_type{});
   }
-  if (p.view.perspective) return f(static_cast<float*>(nullptr), std::true_type{});
-  return f(static_cast<float*>(nullptr), std::false_type{});
+  if (vp.precision == Precision::kDouble) {
+    if (p.view.perspective) return f(static_cast<double*>(nullptr), std::true_type{}, std::false_type{});
+    return f(static_cast<double*>(nullptr), std::false_type{}, std::false_type{});
+  }
+  if (p.view.perspective) return f(static_cast<float*>(nullptr), std::true_type{}, std::false_type{});
+  return f(static_cast<float*>(nullptr), std::false_type{}, std::false_type{});
 }
 
 }  // namespace
@@ -847,9 +950,9 @@ double cpu_seconds() {
 Image render_vfray(const TetMesh& m, const RenderParams& p, const VfrayParams& vp, VfrayStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = cpu_seconds();
-  Image img = dispatch(p, vp, [&](auto* real, auto persp) {
+  Image img = dispatch(p, vp, [&](auto* real, auto persp, auto spe) {
     using Real = std::remove_pointer_t<decltype(real)>;
-    Renderer<Real, decltype(persp)::value> r(m, p, vp);
+    Renderer<Real, decltype(persp)::value, decltype(spe)::value> r(m, p, vp);
     return r.render(stats);
   });
   if (stats) {
@@ -860,9 +963,9 @@ Image render_vfray(const TetMesh& m, const RenderParams& p, const VfrayParams& v
 }
 
 Trace trace_pixel(const TetMesh& m, const RenderParams& p, const VfrayParams& vp, int x, int y) {
-  return dispatch(p, vp, [&](auto* real, auto persp) {
+  return dispatch(p, vp, [&](auto* real, auto persp, auto spe) {
     using Real = std::remove_pointer_t<decltype(real)>;
-    Renderer<Real, decltype(persp)::value> r(m, p, vp);
+    Renderer<Real, decltype(persp)::value, decltype(spe)::value> r(m, p, vp);
     return r.trace(x, y);
   });
 }

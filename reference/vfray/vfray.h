@@ -61,9 +61,21 @@ inline constexpr int kTableBins = 4096;   // lighting-integral table resolution 
 enum class Precision { kFloat, kDouble };
 const char* to_string(Precision p);
 
+// The float path's arithmetic. kIeee: IEEE single precision rounded to nearest, each
+// operation rounded on its own. kSpe: the SPE order of the Cell BE paper's SPU kernel (section
+// VIII: the SPU truncates single precision and its multiply-add does not round the product):
+// every single-precision result rounded toward zero, denormal results flushed to zero, and
+// each a*b+c / c-a*b of the SPU kernel fused (fma / fnms). Divide and exp: the truncation of
+// the exact quotient and of the double exp (the SDK's frest / expf4 sequences are not
+// reproduced bit for bit). Composite projection, orthographic view, float precision only;
+// the compositing of a pixel's segments stays IEEE (the PPE does it, and it rounds to nearest).
+enum class FloatMode { kIeee, kSpe };
+const char* to_string(FloatMode m);
+
 struct VfrayParams {
   Precision precision = Precision::kFloat;
-  int face_buffer = 1024;  // face-buffer entries per thread (a power of two); 0 = no buffer
+  FloatMode float_mode = FloatMode::kIeee;  // kSpe: only with Precision::kFloat
+  int face_buffer = 1024;                   // face-buffer entries per thread (a power of two); 0 = no buffer
   // Skip the lighting integral of cells whose scalars both lie in the TF's
   // fully transparent range at the bottom (their contribution is exact zeros,
   // so the image is the same bit for bit); false integrates every cell.

@@ -103,13 +103,19 @@ json CellResult::stats_json() const {
   return j;
 }
 
-GoldenCheck check_against_golden(const vfray::TetMesh& mesh, const RenderParams& p, const Image& img) {
+vfray::FloatMode golden_float_mode(const CellOptions& o) {
+  return !o.ppe_only && o.machine.spu.float_mode == FloatMode::kSpe ? vfray::FloatMode::kSpe : vfray::FloatMode::kIeee;
+}
+
+GoldenCheck check_against_golden(const vfray::TetMesh& mesh, const RenderParams& p, const Image& img,
+                                 vfray::FloatMode mode) {
   vfray::VfrayParams vp;
   vp.precision = vfray::Precision::kFloat;
+  vp.float_mode = mode;
   RenderParams gp = p;
   const Image g = vfray::render_vfray(mesh, gp, vp);
   GoldenCheck c;
-  c.golden = "vfray float";
+  c.golden = std::string("vfray float (") + vfray::to_string(mode) + ")";
   std::vector<int64_t> mb, gb, mq, gq;
   const size_t n = std::min(img.rgba.size(), g.rgba.size());
   for (size_t i = 0; i < n; ++i) {
@@ -131,7 +137,11 @@ GoldenCheck check_against_golden(const vfray::TetMesh& mesh, const RenderParams&
 ModelRun to_model_run(const CellResult& r, const CellOptions& o, const vfray::TetMesh& mesh, const RenderParams& p) {
   ModelRun run;
   run.model = o.ppe_only ? "cell-ppe-only" : "cell";
-  run.options = {{"spes", o.machine.spes}, {"core_mhz", o.machine.core_mhz}, {"ppe_only", o.ppe_only}};
+  run.options = {{"spes", o.machine.spes},
+                 {"core_mhz", o.machine.core_mhz},
+                 {"ppe_only", o.ppe_only},
+                 {"spu_float_mode", to_string(o.machine.spu.float_mode)},
+                 {"dma_lists", o.machine.sw.dma_lists}};
   run.volume = {{"mesh", mesh.name}, {"cells", mesh.lc.size()}, {"vertices", mesh.lv.size()}};
   run.params = p.to_json();
   run.frame.set(r.frame_cycles, o.machine.core_mhz);

@@ -11,6 +11,7 @@
 #include "reference/image.h"
 #include "reference/render_params.h"
 #include "reference/vfray/mesh.h"
+#include "reference/vfray/vfray.h"
 #include "testbench/common/golden_check.h"
 #include "testbench/common/model_run.h"
 
@@ -43,8 +44,13 @@ struct CellResult {
 
 CellResult run_cell(const vfray::TetMesh& mesh, const RenderParams& p, const CellOptions& o);
 // The golden VF-Ray float path of the same frame, compared bit for bit (float bits), and
-// as 16-bit values for the PSNR.
-GoldenCheck check_against_golden(const vfray::TetMesh& mesh, const RenderParams& p, const Image& img);
+// as 16-bit values for the PSNR. mode: the golden's float mode (kSpe: the SPE-order mode
+// the SPU's truncating arithmetic is checked against).
+GoldenCheck check_against_golden(const vfray::TetMesh& mesh, const RenderParams& p, const Image& img,
+                                 vfray::FloatMode mode = vfray::FloatMode::kIeee);
+// The golden float mode a run of these options is checked against (the PPE-only baseline
+// rounds as the PPE does: IEEE).
+vfray::FloatMode golden_float_mode(const CellOptions& o);
 ModelRun to_model_run(const CellResult& r, const CellOptions& o, const vfray::TetMesh& mesh, const RenderParams& p);
 
 // Paper figures.

@@ -192,12 +192,19 @@ inline Coef face_coef(Ops& o, int32_t ia, const PVr& a, int32_t ib, const PVr& b
   const F4 d = o.itof(dxy);  // dx1, dy1, dx2, dy2
   const float dx1 = d.v[0], dy1 = d.v[1], dx2 = d.v[2], dy2 = d.v[3];
   // det = dx1 * dy2 - dy1 * dx2
-  F4 pa = o.shuffle(d), pb = o.shuffle(d);
-  pa.v[0] = dx1, pa.v[1] = dy1, pb.v[0] = dy2, pb.v[1] = dx2;
-  F4 pr = o.fm(pa, pb);
-  F4 pr2 = o.shuffle(pr);
-  pr2.v[0] = pr.v[1];
-  F4 det = o.fs(pr, pr2);
+  F4 det;
+  if (o.spe()) {  // fm, then fnms: dx1 * dy2 - dy1 * dx2 with the second product unrounded
+    F4 b = o.shuffle(d), c = o.shuffle(d), e = o.shuffle(d);
+    b.v[0] = dy2, c.v[0] = dy1, e.v[0] = dx2;
+    det = o.nmsub(c, e, o.fm(d, b));
+  } else {
+    F4 pa = o.shuffle(d), pb = o.shuffle(d);
+    pa.v[0] = dx1, pa.v[1] = dy1, pb.v[0] = dy2, pb.v[1] = dx2;
+    F4 pr = o.fm(pa, pb);
+    F4 pr2 = o.shuffle(pr);
+    pr2.v[0] = pr.v[1];
+    det = o.fs(pr, pr2);
+  }
   F4 inv = o.frecip(det);
   inv.v[0] = det.v[0] != 0 ? inv.v[0] : 0.0f;
   inv = o.select(inv, o.c.issue(Pipe::kEven, o.p.fx, det.t));  // fceq + selb
@@ -215,8 +222,13 @@ inline Coef face_coef(Ops& o, int32_t ia, const PVr& a, int32_t ib, const PVr& b
   r.X0 = v[0]->v.X;
   r.Y0 = v[0]->v.Y;
   r.c0 = f0;
-  r.cx = o.fm(o.fs(o.fm(d1, DY2), o.fm(d2, DY1)), INV);
-  r.cy = o.fm(o.fs(o.fm(d2, DX1), o.fm(d1, DX2)), INV);
+  if (o.spe()) {
+    r.cx = o.fm(o.nmsub(d2, DY1, o.fm(d1, DY2)), INV);
+    r.cy = o.fm(o.nmsub(d1, DX2, o.fm(d2, DX1)), INV);
+  } else {
+    r.cx = o.fm(o.fs(o.fm(d1, DY2), o.fm(d2, DY1)), INV);
+    r.cy = o.fm(o.fs(o.fm(d2, DX1), o.fm(d1, DX2)), INV);
+  }
   return r;
 }
 
@@ -230,7 +242,7 @@ inline F4 eval(Ops& o, const Coef& f, const PVr& a, const PVr& b, const PVr& c, 
   dd = o.select(dd);
   const F4 dxy = o.itof(dd);
   const F4 DX = o.shuffle(splat<float, 4>(dxy.v[0], dxy.t)), DY = o.shuffle(splat<float, 4>(dxy.v[1], dxy.t));
-  F4 r = o.fa(o.fa(f.c0, o.fm(f.cx, DX)), o.fm(f.cy, DY));
+  F4 r = o.spe() ? o.madd(f.cy, DY, o.madd(f.cx, DX, f.c0)) : o.fa(o.fa(f.c0, o.fm(f.cx, DX)), o.fm(f.cy, DY));
   F4 A = splat<float, 4>(0, a.t), B = splat<float, 4>(0, b.t), C = splat<float, 4>(0, c.t);
   A.v[0] = a.v.z, A.v[1] = a.v.s, B.v[0] = b.v.z, B.v[1] = b.v.s, C.v[0] = c.v.z, C.v[1] = c.v.s;
   A = o.shuffle(A), B = o.shuffle(B), C = o.shuffle(C);
@@ -292,7 +304,10 @@ inline Light integrate(Ops& o, Mem& mem, F1 s0, F1 s1, F1 len_units) {
     for (int c = 0; c < 4; ++c)
       bls.v[c] = bl->slope[c], bhn.v[c] = bh->node[c], bnn.v[c] = bn->node[c], bhs.v[c] = bh->slope[c];
     bls.t = tl, bnn.t = tn, bhn.t = th, bhs.t = th;
-    d = o.fm(o.fa(o.fa(o.fm(bls, WLO), o.fs(bhn, bnn)), o.fm(bhs, WHI)), INV);
+    if (o.spe())
+      d = o.fm(o.madd(bhs, WHI, o.madd(bls, WLO, o.fs(bhn, bnn))), INV);
+    else
+      d = o.fm(o.fa(o.fa(o.fm(bls, WLO), o.fs(bhn, bnn)), o.fm(bhs, WHI)), INV);
   }
   Light L;
   const F1 kappa = o.fm(len_units, F1{{d.v[0]}, d.t});
@@ -301,22 +316,28 @@ inline Light integrate(Ops& o, Mem& mem, F1 s0, F1 s1, F1 len_units) {
   o.c.branch(!series, false, 2, o.c.issue(Pipe::kEven, o.p.fx, kappa.t));
   if (series) {
     const F1 k = kappa;
-    F1 t1 = o.fm(k, F1{{float(1.0 / 24)}, 0});
-    F1 t2 = o.fs(F1{{float(1.0 / 6)}, 0}, t1);
-    F1 t3 = o.fm(k, t2);
-    F1 t4 = o.fs(F1{{0.5f}, 0}, t3);
-    F1 t5 = o.fm(k, t4);
-    phi = o.fs(F1{{1.0f}, 0}, t5);
+    if (o.spe()) {  // Horner with fnms
+      const F1 t2 = o.nmsub(k, F1{{float(1.0 / 24)}, 0}, F1{{float(1.0 / 6)}, 0});
+      const F1 t4 = o.nmsub(k, t2, F1{{0.5f}, 0});
+      phi = o.nmsub(k, t4, F1{{1.0f}, 0});
+    } else {
+      F1 t1 = o.fm(k, F1{{float(1.0 / 24)}, 0});
+      F1 t2 = o.fs(F1{{float(1.0 / 6)}, 0}, t1);
+      F1 t3 = o.fm(k, t2);
+      F1 t4 = o.fs(F1{{0.5f}, 0}, t3);
+      F1 t5 = o.fm(k, t4);
+      phi = o.fs(F1{{1.0f}, 0}, t5);
+    }
     alpha = o.fm(kappa, phi);
   } else {
     // 1 - exp(-kappa): the SDK's expf4 (range reduction, polynomial, exponent insert: ~14
     // even, 4 odd instructions), then phi = alpha / kappa (reciprocal + Newton + correction).
     const F1 nk = o.select(kappa);
     F1 ex;
-    ex.v[0] = std::exp(-kappa.v[0]);
+    ex.v[0] = o.exp_value(-kappa.v[0]);
     ex.t = o.c.sequence(14, 4, 3, nk.t);
     alpha = o.fs(F1{{1.0f}, 0}, ex);
-    phi.v[0] = alpha.v[0] / kappa.v[0];
+    phi.v[0] = o.div_value(alpha.v[0], kappa.v[0]);
     phi.t = o.c.sequence(5, 1, o.p.fp, std::max(alpha.t, kappa.t));
   }
   L.alpha = alpha;
@@ -399,8 +420,13 @@ WalkResult walk(Ops& o, Mem& mem, const Layout& L, const VisRec& vr, int x, int 
       const Light Lc = integrate(o, mem, s_in, s_out, o.fm(len, inv_unit));
       const F1 w = o.fs(F1{{1.0f}, 0}, Aa);
       const F4 W = o.shuffle(splat<float, 4>(w.v[0], w.t));
-      Cc = o.fa(Cc, o.fm(W, Lc.e));
-      Aa = o.fa(Aa, o.fm(w, Lc.alpha));
+      if (o.spe()) {  // fma: the product is not rounded
+        Cc = o.madd(W, Lc.e, Cc);
+        Aa = o.madd(w, Lc.alpha, Aa);
+      } else {
+        Cc = o.fa(Cc, o.fm(W, Lc.e));
+        Aa = o.fa(Aa, o.fm(w, Lc.alpha));
+      }
     }
     if (next < 0) break;  // left the mesh
     const bool opaque = Aa.v[0] >= ert;
@@ -448,8 +474,8 @@ struct SpeMem {
   Spe& s;
   const Layout& L;
   Faults f;
-  uint32_t tables = 0, exit = 0, vis = 0, entry_cell_buf = 0, entry_pts = 0, cellbuf[2] = {0, 0}, kbuf[2] = {0, 0},
-           out[2] = {0, 0};
+  uint32_t tables = 0, exit = 0, vis = 0, list = 0, entry_cell_buf = 0, entry_pts = 0, cellbuf[2] = {0, 0},
+           kbuf[2] = {0, 0}, out[2] = {0, 0};
   int cur = 0, kcur = 0;
   bool in_flight = false;
   int32_t in_flight_cell = -1;
@@ -465,18 +491,27 @@ struct SpeMem {
     return v;
   }
   // The visible face's record, its entry cell and its three vertices (kept while the PPE
-  // sends rays of the same visible face).
+  // sends rays of the same visible face). The cell and the vertices lie apart in main memory
+  // but together in the local store: one DMA list (getl) fetches the four pieces.
   void begin(uint32_t vis_index) {
     if (vis_index == cached_vis) return;
     s.mfc_get(vis, L.vis + uint64_t(vis_index) * 16, 16, kTagEntry);
     s.tag_wait(1u << kTagEntry);
     uint64_t t;
     vr = ld<VisRec>(vis, s.spu().cycle(), &t);
-    s.spu().advance_to(t);
     const uint32_t c = (vr.code & 0x7fffffffu) >> 2;
-    s.mfc_get(entry_cell_buf, L.lc + uint64_t(c) * 32, 32, kTagEntry);
     const int32_t gv[3] = {vr.va, vr.vb, vr.vc};
-    for (int q = 0; q < 3; ++q) s.mfc_get(entry_pts + 16 * uint32_t(q), L.pv + uint64_t(gv[q]) * 16, 16, kTagEntry);
+    if (s.params().sw.dma_lists) {
+      const MfcListElement el[4] = {
+          MfcListElement::make(32, L.lc + uint64_t(c) * 32), MfcListElement::make(16, L.pv + uint64_t(gv[0]) * 16),
+          MfcListElement::make(16, L.pv + uint64_t(gv[1]) * 16), MfcListElement::make(16, L.pv + uint64_t(gv[2]) * 16)};
+      s.store_list(list, el, 4, t);
+      s.mfc_getl(entry_cell_buf, L.lc, list, 4 * 8, kTagEntry);
+    } else {
+      s.spu().advance_to(t);
+      s.mfc_get(entry_cell_buf, L.lc + uint64_t(c) * 32, 32, kTagEntry);
+      for (int q = 0; q < 3; ++q) s.mfc_get(entry_pts + 16 * uint32_t(q), L.pv + uint64_t(gv[q]) * 16, 16, kTagEntry);
+    }
     s.tag_wait(1u << kTagEntry);
     const CellR cr = entry_cell(int32_t(c));
     const int j = int(vr.code & 3u);
@@ -797,6 +832,7 @@ std::vector<std::pair<const char*, uint32_t>> spe_ls_budget(const CellParams& p)
           {"lighting table", uint32_t((kTableBins + 1) * sizeof(BinM))},
           {"exit table", 64},
           {"visible-face record", 16},
+          {"DMA list", 16 * 8},
           {"entry cell and vertices", 32 + 64},
           {"cell double buffer", 2 * 32},
           {"vertex double buffer", 2 * 16},
@@ -864,8 +900,10 @@ void spe_program(Spe& s, const Layout& L, const Faults& f) {
   m.tables = ls.allocate(budget[2].first, budget[2].second);
   m.exit = ls.allocate(budget[3].first, budget[3].second);
   m.vis = ls.allocate(budget[4].first, budget[4].second);
-  m.entry_cell_buf = ls.allocate("entry cell", 32);
-  m.entry_pts = ls.allocate("entry vertices", 64);
+  m.list = ls.allocate(budget[5].first, budget[5].second);
+  // The entry cell and its four vertices side by side: the DMA list's local-store area.
+  m.entry_cell_buf = ls.allocate(budget[6].first, budget[6].second);
+  m.entry_pts = m.entry_cell_buf + 32;
   m.cellbuf[0] = ls.allocate("cell buffer 0", 32);
   m.cellbuf[1] = ls.allocate("cell buffer 1", 32);
   m.kbuf[0] = ls.allocate("vertex buffer 0", 16);
@@ -874,8 +912,16 @@ void spe_program(Spe& s, const Layout& L, const Faults& f) {
   m.out[1] = ls.allocate("segment buffer 1", 32);
   // The lighting table (128 KB) and the exit table into the local store, 16 KB per DMA.
   const uint32_t tb = uint32_t((kTableBins + 1) * 32), chunk = uint32_t(s.params().mfc.max_dma_bytes);
-  for (uint32_t off = 0; off < tb; off += chunk)
-    s.mfc_get(m.tables + off, L.tables + off, std::min(chunk, tb - off), kTagInit);
+  if (s.params().sw.dma_lists) {
+    std::vector<MfcListElement> el;
+    for (uint32_t off = 0; off < tb; off += chunk)
+      el.push_back(MfcListElement::make(std::min(chunk, tb - off), L.tables + off));
+    s.store_list(m.list, el.data(), int(el.size()), s.spu().cycle());
+    s.mfc_getl(m.tables, L.tables, m.list, uint32_t(el.size()) * 8, kTagInit);
+  } else {
+    for (uint32_t off = 0; off < tb; off += chunk)
+      s.mfc_get(m.tables + off, L.tables + off, std::min(chunk, tb - off), kTagInit);
+  }
   s.mfc_get(m.exit, L.exit_table, 64, kTagInit);
   s.tag_wait(1u << kTagInit);
   Ops o(s.spu());

@@ -3,6 +3,10 @@
 // branch pays the mispredict, and the emulated 64-bit product is its counted sequence.
 #include <gtest/gtest.h>
 
+#include <cfenv>
+#include <cstring>
+#include <random>
+
 #include "models/cell/tlm/core.h"
 #include "reference/error.h"
 
@@ -105,4 +109,95 @@ TEST(CellSpu, InvalidCoreParametersAreOneLine) {
   } catch (const vrw::Error& e) {
     EXPECT_EQ(std::string(e.what()), "cell.SPU: fp latency 0 must be between 1 and 100");
   }
+}
+
+// ---- the SPU's single-precision arithmetic (FloatMode::kSpe) ------------------------------
+
+namespace {
+// The host's own round-toward-zero (SSE honours the rounding mode; volatile keeps the
+// operations between the mode switches): an independent reference for spu_float.
+float hw_rtz(int op, float a, float b, float c) {
+  volatile float va = a, vb = b, vc = c;
+  std::fesetround(FE_TOWARDZERO);
+  float r;
+  switch (op) {
+    case 0:
+      r = va + vb;
+      break;
+    case 1:
+      r = va - vb;
+      break;
+    case 2:
+      r = va * vb;
+      break;
+    case 3:
+      r = std::fmaf(va, vb, vc);
+      break;
+    case 4:
+      r = std::fmaf(-va, vb, vc);
+      break;
+    default:
+      r = va / vb;
+      break;
+  }
+  volatile float vr = r;
+  std::fesetround(FE_TONEAREST);
+  return vr;
+}
+uint32_t bits(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, 4);
+  return u;
+}
+}  // namespace
+
+TEST(CellSpuFloat, TruncatesTowardZero) {
+  EXPECT_EQ(bits(spu_float::div(1.0f, 3.0f)), 0x3eaaaaaau);  // round to nearest gives ...ab
+  EXPECT_EQ(bits(1.0f / 3.0f), 0x3eaaaaabu);
+  EXPECT_EQ(bits(spu_float::div(-1.0f, 3.0f)), 0xbeaaaaaau);  // toward zero, not down
+  // 1 - 2^-30: the exact result is just below 1, so it truncates to the float below 1.
+  EXPECT_EQ(spu_float::sub(1.0f, std::ldexp(1.0f, -30)), std::nextafter(1.0f, 0.0f));
+  EXPECT_EQ(spu_float::add(-1.0f, std::ldexp(1.0f, -30)), -std::nextafter(1.0f, 0.0f));
+  // fma does not round the product: (1 + 2^-12)^2 - 1 keeps the 2^-24 term.
+  const float a = 1.0f + std::ldexp(1.0f, -12);
+  EXPECT_EQ(spu_float::madd(a, a, -1.0f), std::ldexp(1.0f, -11) + std::ldexp(1.0f, -24));
+  EXPECT_EQ(spu_float::add(spu_float::mul(a, a), -1.0f), std::ldexp(1.0f, -11));   // two roundings lose it
+  EXPECT_EQ(spu_float::mul(std::ldexp(1.0f, -100), std::ldexp(1.0f, -30)), 0.0f);  // denormal: flushed
+}
+
+TEST(CellSpuFloat, AgreesWithTheHostsRoundTowardZero) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> mant(1.0f, 2.0f);
+  std::uniform_int_distribution<int> ex(-40, 40), sign(0, 1);
+  auto draw = [&] { return (sign(rng) ? -1.0f : 1.0f) * std::ldexp(mant(rng), ex(rng)); };
+  int checked = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const float a = draw(), b = draw(), c = i % 3 ? draw() : -a * b * (1 + std::ldexp(1.0f, -20));  // cancellation
+    const float got[6] = {spu_float::add(a, b),     spu_float::sub(a, b),      spu_float::mul(a, b),
+                          spu_float::madd(a, b, c), spu_float::nmsub(a, b, c), spu_float::div(a, b)};
+    for (int op = 0; op < 6; ++op) {
+      const float want = hw_rtz(op, a, b, c);
+      if (std::fabs(want) < FLT_MIN) continue;  // the host keeps denormals, the SPU flushes them
+      ASSERT_EQ(bits(got[op]), bits(want)) << "op " << op << " a " << a << " b " << b << " c " << c;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100000);
+}
+
+TEST(CellSpuFloat, FusedOpsAreOneInstructionInSpeModeAndTwoInIeee) {
+  CoreParams ps = spu_core();
+  ps.float_mode = FloatMode::kSpe;
+  Core cs(ps), ci(spu_core());
+  Ops os(cs), oi(ci);
+  const F4 a = splat<float, 4>(3.0f), b = splat<float, 4>(1.0f / 3.0f), c = splat<float, 4>(-1.0f);
+  const F4 rs = os.madd(a, b, c), ri = oi.madd(a, b, c);
+  EXPECT_EQ(cs.stats().instructions, 1u);
+  EXPECT_EQ(ci.stats().instructions, 2u);
+  EXPECT_EQ(rs.t, 1u + 6u);       // one fp latency
+  EXPECT_EQ(ri.t, 1u + 6u + 6u);  // fm, then the dependent fa
+  // 3 * 0.33333334f - 1: the fused result keeps the product's low bits, the IEEE one rounds them away.
+  EXPECT_EQ(rs.v[0], spu_float::madd(3.0f, 1.0f / 3.0f, -1.0f));
+  EXPECT_EQ(ri.v[0], 3.0f * (1.0f / 3.0f) - 1.0f);
+  EXPECT_NE(rs.v[0], ri.v[0]);
 }

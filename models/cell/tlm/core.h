@@ -6,14 +6,19 @@
 // odd pipe (SPU dual issue, [HB] 3.1); taken branches that were not hinted cost the mispredict
 // penalty ([PAPER] IV: "a branch costs around 20 cycles").
 //
-// Values are computed with the host's IEEE single-precision arithmetic, rounded to nearest,
-// every operation rounded on its own (fa, fm, fs: the SPU has them as separate instructions;
-// the kernel never fuses a multiply and an add where the golden rounds twice). The real SPU
-// rounds single precision by truncation ([PAPER] VIII) and its divide and exp are estimate +
-// Newton sequences; this layer counts those sequences but computes the IEEE result, so the
-// image can be compared bit for bit with the golden float path (see the model's README).
+// Values: CoreParams::float_mode. kIeee (default): the host's IEEE single precision, rounded to
+// nearest, every operation rounded on its own (fa, fm, fs are separate SPU instructions; the
+// kernel never fuses where the golden's default float path rounds twice), so the image
+// compares bit for bit with that path. kSpe: the SPU's own single precision (spu_float below):
+// every result truncated toward zero, denormal results flushed to zero, and madd / nmsub are
+// one fused instruction that does not round the product; checked against the golden's
+// SPE-order float mode. Divide and exp are estimate + Newton sequences on the SPU; the layer
+// counts those sequences, and computes the correctly rounded (kIeee) or correctly truncated
+// (kSpe) value: the frest table is not public bit for bit (see the model's README).
 #pragma once
 #include <algorithm>
+#include <cfloat>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +27,40 @@
 namespace vrw::cellbe {
 
 enum class Pipe : uint8_t { kEven, kOdd };
+
+// The SPU's single-precision arithmetic: round toward zero, denormals flushed to zero.
+// Why double works: a float has 24 significand bits, so a product of two floats (48 bits) is
+// exact in double. A sum (or a*b + c) may not be, so it is split into its double value s and
+// the exact error e (Knuth's TwoSum, exact in round-to-nearest double): the true result is
+// s + e with |e| <= half an ulp of s. Truncating s to float is then the truncation of the true
+// result, except when s itself is a float and e points toward zero: then the true result is
+// just inside |s| and truncates to the next float toward zero. A quotient of two floats is
+// never within 2^-47 (relative) of a float unless equal to it, far more than the double's
+// rounding, so truncating the double quotient is exact too. Inputs are floats the SPU made,
+// so they are never denormal; the SPU's extended range (no infinities) is not needed here:
+// the kernel's values stay far below 2^127.
+namespace spu_float {
+inline float ftz(float f) { return std::fabs(f) < FLT_MIN ? std::copysign(0.0f, f) : f; }
+// s + e (exact) truncated toward zero.
+inline float truncate(double s, double e = 0) {
+  float f = float(s);
+  if (std::fabs(double(f)) > std::fabs(s)) f = std::nextafter(f, 0.0f);
+  if (double(f) == s && e != 0 && (e < 0) != (s < 0) && s != 0) f = std::nextafter(f, 0.0f);
+  return ftz(f);
+}
+inline float sum(double a, double b) {
+  const double s = a + b, bb = s - a, e = (a - (s - bb)) + (b - bb);
+  return truncate(s, e);
+}
+inline float add(float a, float b) { return sum(a, b); }
+inline float sub(float a, float b) { return sum(a, -double(b)); }
+inline float mul(float a, float b) { return truncate(double(a) * double(b)); }
+inline float madd(float a, float b, float c) { return sum(double(a) * double(b), c); }      // fma: a*b + c
+inline float nmsub(float a, float b, float c) { return sum(c, -(double(a) * double(b))); }  // fnms: c - a*b
+inline float div(float a, float b) { return truncate(double(a) / double(b)); }
+inline float exp(float a) { return truncate(std::exp(double(a))); }  // CHOICE: truncated exp (see README)
+inline float from_int(int64_t v) { return truncate(double(v)); }     // csflt truncates (|v| < 2^53 here)
+}  // namespace spu_float
 
 struct CoreStats {
   uint64_t instructions = 0, even = 0, odd = 0, dual_issued = 0;
@@ -134,18 +173,44 @@ struct Ops {
     r.t = c.issue(pipe, lat, std::max(a.t, b.t));
     return r;
   }
+  bool spe() const { return p.float_mode == FloatMode::kSpe; }
   template <int N>
   Reg<float, N> fa(const Reg<float, N>& a, const Reg<float, N>& b) {
+    if (spe()) return map2(a, b, Pipe::kEven, p.fp, [](float x, float y) { return spu_float::add(x, y); });
     return map2(a, b, Pipe::kEven, p.fp, [](float x, float y) { return x + y; });
   }
   template <int N>
   Reg<float, N> fs(const Reg<float, N>& a, const Reg<float, N>& b) {
+    if (spe()) return map2(a, b, Pipe::kEven, p.fp, [](float x, float y) { return spu_float::sub(x, y); });
     return map2(a, b, Pipe::kEven, p.fp, [](float x, float y) { return x - y; });
   }
   template <int N>
   Reg<float, N> fm(const Reg<float, N>& a, const Reg<float, N>& b) {
+    if (spe()) return map2(a, b, Pipe::kEven, p.fp, [](float x, float y) { return spu_float::mul(x, y); });
     return map2(a, b, Pipe::kEven, p.fp, [](float x, float y) { return x * y; });
   }
+  // a * b + c and c - a * b. kSpe: fma / fnms, one even instruction, the product not rounded.
+  // kIeee: fm then fa / fs, two instructions, each rounded (the golden's default float path).
+  template <int N>
+  Reg<float, N> madd(const Reg<float, N>& a, const Reg<float, N>& b, const Reg<float, N>& c) {
+    if (!spe()) return fa(fm(a, b), c);
+    Reg<float, N> r;
+    for (int i = 0; i < N; ++i) r.v[i] = spu_float::madd(a.v[i], b.v[i], c.v[i]);
+    r.t = c_issue_fp(std::max({a.t, b.t, c.t}));
+    return r;
+  }
+  template <int N>
+  Reg<float, N> nmsub(const Reg<float, N>& a, const Reg<float, N>& b, const Reg<float, N>& c) {
+    if (!spe()) return fs(c, fm(a, b));
+    Reg<float, N> r;
+    for (int i = 0; i < N; ++i) r.v[i] = spu_float::nmsub(a.v[i], b.v[i], c.v[i]);
+    r.t = c_issue_fp(std::max({a.t, b.t, c.t}));
+    return r;
+  }
+  uint64_t c_issue_fp(uint64_t ready) { return c.issue(Pipe::kEven, p.fp, ready); }
+  // Values of the counted sequences (divide, exp), in the core's float mode.
+  float div_value(float a, float b) const { return spe() ? spu_float::div(a, b) : a / b; }
+  float exp_value(float a) const { return spe() ? spu_float::exp(a) : std::exp(a); }
   // fcgt + selb: two instructions.
   template <int N>
   Reg<float, N> fmin(const Reg<float, N>& a, const Reg<float, N>& b) {
@@ -163,7 +228,7 @@ struct Ops {
   template <int N>
   Reg<float, N> frecip(const Reg<float, N>& a) {
     Reg<float, N> r;
-    for (int i = 0; i < N; ++i) r.v[i] = 1.0f / a.v[i];
+    for (int i = 0; i < N; ++i) r.v[i] = div_value(1.0f, a.v[i]);
     uint64_t t = c.issue(Pipe::kOdd, p.shuf, a.t);
     t = c.issue(Pipe::kEven, p.conv, t);
     t = c.issue(Pipe::kEven, p.fp, t);
@@ -174,7 +239,7 @@ struct Ops {
   template <int N>
   Reg<float, N> itof(const Reg<int64_t, N>& a) {
     Reg<float, N> r;
-    for (int i = 0; i < N; ++i) r.v[i] = float(a.v[i]);
+    for (int i = 0; i < N; ++i) r.v[i] = spe() ? spu_float::from_int(a.v[i]) : float(a.v[i]);
     r.t = c.issue(Pipe::kEven, p.conv, a.t);
     return r;
   }

@@ -44,6 +44,16 @@ void MfcParams::validate(const std::string& who) const {
   check_range(who, "issue cycles", issue_core_cycles, 0, 10000);
   check_range(who, "inbound mailbox entries", inbound_mailbox, 1, 64);
   check_range(who, "outbound mailbox entries", outbound_mailbox, 1, 64);
+  check_range(who, "DMA-list elements", max_list_elements, 1, 2048);
+  check_range(who, "DMA-list element cycles", list_element_core_cycles, 0, 10000);
+}
+
+const char* to_string(FloatMode m) { return m == FloatMode::kIeee ? "ieee" : "spe"; }
+
+FloatMode parse_float_mode(const std::string& s) {
+  if (s == "ieee") return FloatMode::kIeee;
+  if (s == "spe") return FloatMode::kSpe;
+  throw param_error("cell: --float-mode '" + s + "' is not ieee or spe");
 }
 
 void CoreParams::validate(const std::string& who) const {

@@ -54,8 +54,21 @@ struct MfcParams {
   int issue_core_cycles = 20;  // CHOICE: channel writes + MFC decode of one mfc_get/put (~10 instructions)
   int inbound_mailbox = 4;     // [HB] ch.19 "Mailboxes": SPU inbound mailbox, 4 entries
   int outbound_mailbox = 1;    // [HB] ch.19: SPU outbound mailbox, 1 entry
+  // DMA lists (getl/putl, [HB] ch.19 "DMA-list transfers"): up to 2048 8-byte elements in the
+  // local store, one queue entry and one tag for the whole list.
+  int max_list_elements = 2048;      // [HB] ch.19: a list holds at most 2048 elements (16 KB)
+  int list_element_core_cycles = 8;  // CHOICE: the MFC reads one element from the LS and issues its transfer
   void validate(const std::string& who) const;
 };
+
+// How the core rounds single precision. kIeee: IEEE round to nearest, every fa/fm rounded on
+// its own (the golden's default float path). kSpe: the SPU's own single precision ([HB] ch.3
+// and the SPU ISA, "single-precision floating point"; [PAPER] VIII): results truncated
+// (rounded toward zero), denormal results flushed to zero, and the kernel uses the fused
+// multiply-adds (fma, fnms) that do not round the product.
+enum class FloatMode : uint8_t { kIeee, kSpe };
+const char* to_string(FloatMode m);
+FloatMode parse_float_mode(const std::string& s);  // "ieee" | "spe"; param_error otherwise
 
 // Issue model of an in-order core that counts what it executes ([HB] ch.3 "SPU", appendix B
 // "SPU instruction set and latencies"; the PPE: [HB] ch.2, "PPE instruction latencies").
@@ -71,6 +84,10 @@ struct CoreParams {
   int dp_stall = 6;               // [HB] app. B: DP ops stall issue 6 cycles on the SPU
   int branch_miss = 18;           // [PAPER] IV ("around 20"), [HB] 3.1: 18-cycle mispredict, no predictor
   bool branch_predictor = false;  // SPU: static (not taken unless hinted); PPE: has a predictor
+  // CHOICE: kIeee by default, so the image equals the golden's default float path; kSpe on the
+  // SPU is checked against the golden's SPE-order float mode. The PPE is always kIeee (its FPU
+  // and VMX round to nearest).
+  FloatMode float_mode = FloatMode::kIeee;
   // Instructions the core issues per operation of the kernel as written on this layer. 1 on the
   // SPU (the kernel is the SPE code). On the PPE the baseline is the original scalar C++ VF-Ray
   // (classes, accessors, calls, no software pipelining: [PAPER] VI says the Cell code was
@@ -96,6 +113,9 @@ struct SoftwareParams {
   // read and every mailbox write is a spufs system call. CHOICE (calibrated, see bench.cpp).
   int ppe_mbox_status_cycles = 1500;
   int ppe_mbox_write_cycles = 1500;
+  // The SPE program fetches a visible face's entry cell and its three vertices with one DMA
+  // list (mfc_getl), and the lighting table with another; false: one mfc_get per piece.
+  bool dma_lists = true;
   void validate(const std::string& who) const;
 };
 

@@ -44,8 +44,7 @@ void Spe::hazard(const Hazard& h) {
   if (hazards_fatal_) throw Error(kExitInternal, h.what);
 }
 
-void Spe::command(bool get, uint32_t lsa, uint64_t ea, uint32_t size, int tag) {
-  const std::string who = "cell.SPE" + std::to_string(index_) + (get ? " mfc_get" : " mfc_put");
+void Spe::check_transfer(const std::string& who, uint32_t lsa, uint64_t ea, uint32_t size) const {
   const auto& m = p_.mfc;
   // [HB] ch.19: 1, 2, 4, 8 bytes naturally aligned, or a multiple of 16 up to 16 KB,
   // 16-byte aligned; the local-store and effective addresses agree in their low 4 bits.
@@ -58,36 +57,49 @@ void Spe::command(bool get, uint32_t lsa, uint64_t ea, uint32_t size, int tag) {
     throw Error(kExitInternal, who + ": local store 0x" + LocalStore::hex(lsa) + " / effective address 0x" +
                                    LocalStore::hex(ea) + " of a " + std::to_string(size) + "-byte transfer are not " +
                                    std::to_string(align) + "-byte aligned");
-  if (tag < 0 || tag >= m.tag_groups)
-    throw Error(kExitInternal,
-                who + ": tag " + std::to_string(tag) + " is not a tag group 0.." + std::to_string(m.tag_groups - 1));
   if (uint64_t(lsa) + size > ls_.size())
     throw Error(kExitInternal, who + ": local store 0x" + LocalStore::hex(lsa) + "+" + std::to_string(size) +
                                    " is beyond the local store");
+}
+
+void Spe::check_tag(const std::string& who, int tag) const {
+  if (tag < 0 || tag >= p_.mfc.tag_groups)
+    throw Error(kExitInternal, who + ": tag " + std::to_string(tag) + " is not a tag group 0.." +
+                                   std::to_string(p_.mfc.tag_groups - 1));
+}
+
+void Spe::channel_writes() {
   // Channel writes (LSA, EAH, EAL, size, tag, command): six odd-pipe instructions.
-  uint64_t r = spu_.cycle();
-  for (int i = 0; i < 6; ++i) r = spu_.issue(Pipe::kOdd, 2, spu_.cycle());
+  for (int i = 0; i < 6; ++i) spu_.issue(Pipe::kOdd, 2, spu_.cycle());
+}
+
+void Spe::wait_queue_entry(const std::string& who) {
   // Queue full: the command channel blocks until an entry retires.
   auto retire = [&](uint64_t now) {
     queue_.erase(std::remove_if(queue_.begin(), queue_.end(), [&](const Cmd& c) { return c.complete <= now; }),
                  queue_.end());
   };
   retire(spu_.cycle());
-  if (int(queue_.size()) >= m.queue_entries) {
-    ++st_.queue_full_stalls;
-    uint64_t first = UINT64_MAX;
-    for (const Cmd& c : queue_) first = std::min(first, c.complete);
-    const uint64_t before = spu_.cycle();
-    set_state(kTagWait);
-    spu_.advance_to(first);
-    st_.dma_wait_cycles += spu_.cycle() - before;
-    retire(spu_.cycle());
-    set_state(kComputing);
-  }
-  sync();
+  if (int(queue_.size()) < p_.mfc.queue_entries) return;
+  ++st_.queue_full_stalls;
+  uint64_t first = UINT64_MAX;
+  for (const Cmd& c : queue_) first = std::min(first, c.complete);
+  if (first == UINT64_MAX)
+    throw Error(kExitInternal, who + ": the MFC queue is full of stalled DMA lists (no list_stall_ack): the SPU " +
+                                   "would wait forever");
+  const uint64_t before = spu_.cycle();
+  set_state(kTagWait);
+  spu_.advance_to(first);
+  st_.dma_wait_cycles += spu_.cycle() - before;
+  retire(spu_.cycle());
+  set_state(kComputing);
+}
+
+uint64_t Spe::transfer(const std::string& who, bool get, uint32_t lsa, uint64_t ea, uint32_t size, int tag,
+                       uint64_t ready) {
   BusStamp stamp;
   stamp.stop = stop();
-  stamp.ready = spu_.cycle() + uint64_t(m.issue_core_cycles);
+  stamp.ready = ready;
   tlm::tlm_generic_payload tx;
   std::vector<uint8_t> data(size);
   if (!get) {
@@ -110,17 +122,139 @@ void Spe::command(bool get, uint32_t lsa, uint64_t ea, uint32_t size, int tag) {
     throw Error(kExitInternal, who + ": effective address 0x" + LocalStore::hex(ea) + "+" + std::to_string(size) +
                                    " is outside every main-memory region");
   ls_.add_pending({lsa, size, tag, get, stamp.end, get ? std::move(data) : std::vector<uint8_t>{}});
-  queue_.push_back({stamp.end, tag});
-  st_.max_queue_depth = std::max(st_.max_queue_depth, int(queue_.size()));
-  queue_sig_.write(int(queue_.size()));
   ++(get ? st_.dma_gets : st_.dma_puts);
   st_.dma_bytes += size;
-  if (ea % uint64_t(m.best_align) || size % uint32_t(m.best_align)) ++st_.dma_not_128_aligned;
-  (void)r;
+  if (ea % uint64_t(p_.mfc.best_align) || size % uint32_t(p_.mfc.best_align)) ++st_.dma_not_128_aligned;
+  return stamp.end;
+}
+
+void Spe::command(bool get, uint32_t lsa, uint64_t ea, uint32_t size, int tag) {
+  const std::string who = "cell.SPE" + std::to_string(index_) + (get ? " mfc_get" : " mfc_put");
+  check_transfer(who, lsa, ea, size);
+  check_tag(who, tag);
+  channel_writes();
+  wait_queue_entry(who);
+  sync();
+  const uint64_t end = transfer(who, get, lsa, ea, size, tag, spu_.cycle() + uint64_t(p_.mfc.issue_core_cycles));
+  queue_.push_back({end, tag, next_id_++});
+  st_.max_queue_depth = std::max(st_.max_queue_depth, int(queue_.size()));
+  queue_sig_.write(int(queue_.size()));
+}
+
+void Spe::list_command(bool get, uint32_t lsa, uint64_t ea, uint32_t list_lsa, uint32_t list_bytes, int tag) {
+  const std::string who = "cell.SPE" + std::to_string(index_) + (get ? " mfc_getl" : " mfc_putl");
+  const uint32_t n = list_bytes / 8;
+  // [HB] ch.19: the list is 8-byte aligned in the local store, 1..2048 elements of 8 bytes.
+  if (list_bytes == 0 || list_bytes % 8 || n > uint32_t(p_.mfc.max_list_elements))
+    throw Error(kExitInternal, who + ": list size " + std::to_string(list_bytes) + " bytes is not 1 to " +
+                                   std::to_string(p_.mfc.max_list_elements) + " elements of 8 bytes");
+  if (list_lsa % 8 || uint64_t(list_lsa) + list_bytes > ls_.size())
+    throw Error(kExitInternal, who + ": list at local store 0x" + LocalStore::hex(list_lsa) +
+                                   " is not 8-byte aligned inside the local store");
+  check_tag(who, tag);
+  channel_writes();
+  wait_queue_entry(who);
+  sync();
+  ++st_.dma_lists;
+  List l{get, tag, next_id_++, ea & ~uint64_t(0xffffffffu), lsa, list_lsa, int(n), 0, 0, 0, false};
+  queue_.push_back({UINT64_MAX, tag, l.id});
+  st_.max_queue_depth = std::max(st_.max_queue_depth, int(queue_.size()));
+  queue_sig_.write(int(queue_.size()));
+  run_list(l, spu_.cycle() + uint64_t(p_.mfc.issue_core_cycles));
+}
+
+// The MFC unrolls a list: it reads each element from the local store when it reaches it (so
+// the SPU may rewrite the elements after a stall point before it acknowledges), checks it as
+// it checks a single transfer, and issues its transfer; the elements' transfers overlap.
+void Spe::run_list(List& l, uint64_t ready) {
+  const std::string who = "cell.SPE" + std::to_string(index_) + (l.get ? " mfc_getl" : " mfc_putl");
+  for (; l.next < l.n; ++l.next) {
+    const uint32_t at = l.list_lsa + 8u * uint32_t(l.next);
+    Hazard h;
+    if (ls_.check(at, 8, spu_.cycle(), false, &h)) hazard(h);  // a get still writing the list
+    MfcListElement e;
+    std::memcpy(&e, ls_.raw() + at, 8);
+    const std::string el = who + " list element " + std::to_string(l.next);
+    if (e.size_notify & 0x7fff0000u)
+      throw Error(kExitInternal, el + ": reserved bits set in word 0x" + LocalStore::hex(e.size_notify));
+    const uint32_t size = e.size_notify & 0xffffu;
+    const uint64_t ea = l.eah | e.eal;
+    check_transfer(el, l.lsa, ea, size);
+    const uint64_t end = transfer(el, l.get, l.lsa, ea, size, l.tag, ready);
+    ++st_.dma_list_elements;
+    l.end = std::max(l.end, end);
+    ready += uint64_t(p_.mfc.list_element_core_cycles);
+    // CHOICE (our reading of [HB] ch.19): an element under 16 bytes still takes its own
+    // quadword of the local-store area; the next element starts at the next 16-byte boundary.
+    l.lsa += size < 16 ? 16 - (l.lsa & 15u) : size;
+    if (e.size_notify >> 31) {
+      // Stall-and-notify: the list stops after this element until the SPU acknowledges.
+      ++l.next;
+      l.stalled = true;
+      l.stall_at = end;
+      ++st_.list_stalls;
+      stalled_.push_back(l);
+      return;
+    }
+  }
+  for (Cmd& c : queue_)
+    if (c.id == l.id) c.complete = l.end;
+}
+
+void Spe::store_list(uint32_t list_lsa, const MfcListElement* e, int n, uint64_t ready) {
+  uint64_t t = ready;
+  for (int k = 0; k < n; ++k) {
+    t = std::max(t, spu_.issue(Pipe::kEven, p_.spu.fx, ready));  // size | notify into the word
+    t = std::max(t, spu_.issue(Pipe::kOdd, p_.spu.shuf, t));     // the element into its quadword half
+    if (k % 2 == 1 || k == n - 1)
+      std::memcpy(store(list_lsa + 16u * uint32_t(k / 2), 16, t), e + (k & ~1), k % 2 ? 16 : 8);
+  }
+}
+
+uint32_t Spe::read_list_stall_status() {
+  spu_.issue(Pipe::kOdd, 6, spu_.cycle());  // rdch MFC_RdListStallStat
+  if (stalled_.empty())
+    throw Error(kExitInternal,
+                "cell.SPE" + std::to_string(index_) +
+                    ": read of the list stall status with no DMA list stalled: the SPU would wait forever");
+  uint64_t first = UINT64_MAX;
+  for (const List& l : stalled_) first = std::min(first, l.stall_at);
+  if (first > spu_.cycle()) {
+    set_state(kTagWait);
+    const uint64_t before = spu_.cycle();
+    spu_.advance_to(first);
+    st_.dma_wait_cycles += spu_.cycle() - before;
+    sync();
+    set_state(kComputing);
+  }
+  uint32_t mask = 0;
+  for (const List& l : stalled_)
+    if (l.stall_at <= spu_.cycle()) mask |= 1u << l.tag;
+  return mask;
+}
+
+void Spe::list_stall_ack(int tag) {
+  const std::string who = "cell.SPE" + std::to_string(index_) + " list_stall_ack";
+  check_tag(who, tag);
+  spu_.issue(Pipe::kOdd, 2, spu_.cycle());  // wrch MFC_WrListStallAck
+  auto it = std::find_if(stalled_.begin(), stalled_.end(), [&](const List& l) { return l.tag == tag; });
+  if (it == stalled_.end())
+    throw Error(kExitInternal, who + ": no DMA list of tag " + std::to_string(tag) + " is stalled");
+  List l = *it;
+  stalled_.erase(it);
+  if (l.stall_at > spu_.cycle()) spu_.advance_to(l.stall_at);  // the stall is seen only once it happened
+  sync();
+  l.stalled = false;
+  run_list(l, spu_.cycle() + uint64_t(p_.mfc.list_element_core_cycles));
 }
 
 void Spe::tag_wait(uint32_t mask) {
   ++st_.tag_waits;
+  for (const List& l : stalled_)
+    if (mask >> l.tag & 1)
+      throw Error(kExitInternal, "cell.SPE" + std::to_string(index_) + ": tag wait on tag " + std::to_string(l.tag) +
+                                     " whose DMA list is stalled after element " + std::to_string(l.next - 1) +
+                                     " (stall-and-notify, no list_stall_ack): the SPU would wait forever");
   spu_.issue(Pipe::kOdd, 6, spu_.cycle());  // rdch MFC_RdTagStat
   const uint64_t t = ls_.last_completion(mask);
   if (t > spu_.cycle()) {
