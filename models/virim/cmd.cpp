@@ -34,7 +34,7 @@ struct VirimCmd {
   unsigned fifo = 512, cpe = 15, light_pass = 1, page_words = 512, hit = 1, miss = 4;
   size_t dram_words = size_t(1) << 21;
   double link_mbps = 40;
-  std::string data_dir, layout = "brick", model = "rtl";
+  std::string data_dir, layout = "brick", model, window;
   uint64_t drop = 0;
 };
 
@@ -61,8 +61,14 @@ VirimOptions options(const VirimCmd& s) {
   o.hw.memory.layout = s.layout == "brick" ? rtl::virim::DramLayout::kBrick : rtl::virim::DramLayout::kLinear;
   o.hw.master.link_mbytes_per_s = s.link_mbps;
   o.hw.inject_bus_drop = s.drop;
-  if (s.model != "rtl" && s.model != "tlm") throw param_error("virim: --model must be rtl or tlm, not " + s.model);
-  o.model = s.model == "rtl" ? VirimModel::kRtl : VirimModel::kTlm;
+  // Defaults: a frame on the pin-level model over the box; Table 1 on the TLM model with per-ray
+  // entry and exit (its one rule, bench.h: table1_params).
+  const std::string model = !s.model.empty() ? s.model : s.table1 ? "tlm" : "rtl";
+  const std::string window = !s.window.empty() ? s.window : s.table1 ? "ray" : "box";
+  if (model != "rtl" && model != "tlm") throw param_error("virim: --model must be rtl or tlm, not " + model);
+  if (window != "box" && window != "ray") throw param_error("virim: --resample must be box or ray, not " + window);
+  o.model = model == "rtl" ? VirimModel::kRtl : VirimModel::kTlm;
+  o.ray_clip = window == "ray";
   o.vcd = s.out.vcd_stem();
   o.check = s.out.check;
   return o;
@@ -71,13 +77,17 @@ VirimOptions options(const VirimCmd& s) {
 int run_table1(const VirimCmd& s) {
   std::string data = s.data_dir;
   if (data.empty()) data = std::getenv("VRW_DATA_DIR") ? std::getenv("VRW_DATA_DIR") : "../shared/data";
-  std::printf("VIRIM Table 1 from simulated time (view 45/0, image edge = volume diagonal, step 1 voxel, ramp TF)\n");
+  const VirimOptions o = options(s);
+  std::printf(
+      "VIRIM Table 1 from simulated time (%s model, %s; view 45/0, image edge = volume diagonal, step 1 "
+      "voxel, ramp TF)\n",
+      o.model == VirimModel::kTlm ? "TLM" : "pin-level", o.ray_clip ? "per-ray entry and exit" : "whole box");
   std::printf("%-8s %-12s %-26s %12s %14s %9s %7s %7s %s\n", "modules", "dataset", "window (W x planes x K)",
               "elements", "frame cycles", "sim Hz", "paper", "diff", "bounded by");
   int bad = 0;
   for (const Table1Row& row : kTable1) {
     const nlohmann::json j = bench::run_in_child("virim --table1", [&] {
-      nlohmann::json out = run_table1_row(row, data, options(s));
+      nlohmann::json out = run_table1_row(row, data, o);
       return out;
     });
     const double hz = j["frame"]["frame_rate_hz"].get<double>();
@@ -139,8 +149,10 @@ void register_virim(CLI::App& root, std::vector<Command>& cmds) {
   app->add_flag("--light-right", s->light_right, "Second light from the right");
   app->add_option("--model", s->model,
                   "rtl: the pin-level modules; tlm: the loosely-timed modules (same cores and latencies, "
-                  "tens of times faster, no VCD)")
-      ->capture_default_str();
+                  "tens of times faster, no VCD). Default rtl, --table1: tlm");
+  app->add_option("--resample", s->window,
+                  "What the geometry unit resamples: box (the view-aligned box of the rotated volume) or ray "
+                  "(each ray between its entry and exit; --model tlm). Default box, --table1: ray");
   app->add_option("--modules", s->opt.modules, "VIRIM modules (the frame split into bands of planes)")
       ->capture_default_str();
   app->add_option("--dsps", s->dsps, "DSPs per module")->capture_default_str();

@@ -28,6 +28,10 @@ namespace vrw::rtl::virim {
 
 struct RayRegisters {
   int64_t p0[3] = {}, dp[3] = {};
+  // Per-ray entry and exit (frames with ray clipping, VirimFrame::ray_clip): the slices (from
+  // -1) whose locations the geometry unit generates, and those whose words it sends to the
+  // DSP; inclusive, lo > hi for none. Unused without clipping.
+  int32_t gen_lo = -1, gen_hi = -2, word_lo = -1, word_hi = -2;
 };
 
 // Frame configuration of the generator (decoded from the frame registers at start).

@@ -41,6 +41,10 @@ RegisterLayout<VirimFrame> make_register_layout(int lut_value_bits, int slices) 
       .field(
           "centres", [](auto& f) -> auto& { return f.centres; }, 0, 1)
       .field(
+          "ray_clip", [](auto& f) -> auto& { return f.ray_clip; }, 0, 1)
+      .field(
+          "outside", [](auto& f) -> auto& { return f.outside; }, 0, 65535)
+      .field(
           "dsp.density_bits", [](auto& f) -> auto& { return f.dsp.density_bits; }, 8, 16)
       .field(
           "dsp.grad_bits", [](auto& f) -> auto& { return f.dsp.grad_bits; }, 6, 16)

@@ -15,6 +15,11 @@ struct VirimFrame {
   int dims[3] = {1, 1, 1};
   int pos_frac_bits = 16, weight_frac_bits = 6, voxel_bits = 16, weight_bits = 16;
   bool centres = false;
+  // Per-ray clipping (the host's choice, a parameter): the geometry unit generates each ray only
+  // between its entry and exit slices (ray memory) and sends only the words the DSP needs; the
+  // DSP skips the rest as outside (density `outside`). Off: the whole window.
+  bool ray_clip = false;
+  int outside = 0;
   DspProgram dsp;
   AddressConfig address() const;
 };

@@ -120,6 +120,10 @@ VirimFrame decode_frame(const std::string& who, const VirimParams& p, const std:
 
 void Virim::request_start() {
   const VirimFrame f = decode_frame(name(), p_, regs_, lut_bits_, slices_, ag_->ray_memory().size());
+  if (f.ray_clip)
+    throw param_error(std::string(name()) +
+                      ": per-ray clipping is modelled by the loosely-timed module only (--model tlm); the "
+                      "pin-level address generator walks the whole window");
   mem_->set_dims(f.dims[0], f.dims[1], f.dims[2]);
   frame_ = f;
   ag_->configure(f.address());

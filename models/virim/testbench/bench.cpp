@@ -20,6 +20,8 @@ void VirimOptions::validate() const {
   host.validate("virim host link");
   if (model == VirimModel::kTlm && !vcd.empty())
     throw param_error("virim: a VCD needs the pin-level model (--model rtl); the TLM model has no signals");
+  if (model == VirimModel::kRtl && ray_clip)
+    throw param_error("virim: per-ray clipping (--ray-clip) is modelled by the TLM model only (--model tlm)");
   if (model == VirimModel::kTlm && (hw.inject_bus_drop || hw.inject_weight_fault))
     throw param_error("virim: fault injection needs the pin-level model (--model rtl)");
 }
@@ -29,6 +31,7 @@ nlohmann::json VirimOptions::to_json() const {
   j["modules"] = modules;
   j["model"] = model == VirimModel::kRtl ? "rtl" : "tlm";
   j["module_split"] = "bands";
+  j["ray_clip"] = ray_clip;
   j["host_link_mhz"] = host.clock_mhz;
   return j;
 }
@@ -65,7 +68,7 @@ ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o) {
   apply_widths(o.hw, p);
   o.validate();
   check_volume_fits(o.hw.memory, vol);
-  const HostSetup setup = make_host_setup(vol, p, o.modules);
+  const HostSetup setup = make_host_setup(vol, p, o.modules, true, o.ray_clip);
 
   const bool tlm = o.model == VirimModel::kTlm;
   sc::Simulation sim(tlm ? "VIRIM TLM bench" : "VIRIM RTL bench", {o.vcd});
@@ -144,8 +147,15 @@ ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o) {
   r.details["grid"] = {{"width", W}, {"height", H}, {"slices", setup.grid_slices}};
   r.details["window"] = {{"u0", win.u0}, {"width", win.width},   {"v0", win.v0},      {"planes", win.planes},
                          {"k0", win.k0}, {"slices", win.slices}, {"boxed", win.boxed}};
-  r.details["resampled_locations"] = (long long)(win.width + 2) * (win.planes + 2 * o.modules) * (win.slices + 2);
-  r.details["dsp_elements"] = (long long)win.width * win.planes * (win.slices + 2);
+  // Every module's share of the frame, as the machines counted it.
+  long long locations = 0, elements = 0;
+  for (int m = 0; m < o.modules; ++m) {
+    const nlohmann::json b = tlm ? lts[size_t(m)]->block_stats() : rtls[size_t(m)]->block_stats();
+    locations += b["memory"]["locations"].get<long long>();
+    elements += b["dsps"]["elements"].get<long long>();
+  }
+  r.details["resampled_locations"] = locations;
+  r.details["dsp_elements"] = elements;
   r.details["voxels"] = (long long)vol.voxel_count();
   r.simulation.wall_seconds = sim.wall_seconds();
   uint64_t simulated = 0;
@@ -181,6 +191,13 @@ oo::ObjectOrderParams table1_params(const Volume& vol) {
   p.tf = TransferFunction::preset("ramp");
   p.bit_accurate = true;
   return p;
+}
+
+VirimOptions table1_options() {
+  VirimOptions o;
+  o.model = VirimModel::kTlm;
+  o.ray_clip = true;
+  return o;
 }
 
 ModelRun run_table1_row(const Table1Row& row, const std::string& data_dir, VirimOptions o) {

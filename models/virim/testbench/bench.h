@@ -24,6 +24,8 @@ struct VirimOptions {
   rtl::virim::VirimParams hw;
   VirimModel model = VirimModel::kRtl;
   int modules = 1;
+  // Per-ray entry and exit instead of the whole box (HostSetup; the TLM model implements it).
+  bool ray_clip = false;
   tlmc::virim::HostLinkParams host{10, 4, 2};  // open choice: a VME-class host bus, 4 bytes at 10 MHz
   std::string vcd;                             // without .vcd; module 0 is traced
   bool check = false;
@@ -43,9 +45,13 @@ std::vector<int64_t> golden_pixels(const Volume& vol, const oo::ObjectOrderParam
 ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o);
 
 // Table 1 (Section 3.4). One rule for every row: a 45-degree rotation about one axis (azimuth
-// 45, elevation 0: the resampled box is about twice the data); one ray and
-// one slice per voxel spacing (image edge = ceil(volume diagonal), step 1 voxel); ramp TF;
-// Heidelberg shading with two lights; the default hardware (40 MHz, 16 DSPs x 15 cycles).
+// 45, elevation 0: the view-aligned box of the rotated volume is 2.2-2.5x the data); one ray
+// and one slice per voxel spacing (image edge = ceil(volume diagonal), step 1 voxel); ramp TF;
+// Heidelberg shading with two lights; the default hardware (40 MHz, 16 DSPs x 15 cycles, 512-word
+// FIFOs, brick pages); and the host's per-ray entry and exit (table1_options): Section 3.2 stores
+// "the starting point of the ray" per ray, so the host starts each ray where it enters the data
+// cube and the geometry unit resamples about one location per voxel, not the whole box. The
+// TLM model runs it (the pin-level address generator walks the box only).
 struct Table1Row {
   int modules;
   const char* file;  // under the data directory
@@ -54,6 +60,7 @@ struct Table1Row {
 };
 extern const Table1Row kTable1[3];
 oo::ObjectOrderParams table1_params(const Volume& vol);
+VirimOptions table1_options();  // the TLM model, per-ray entry and exit, default hardware
 ModelRun run_table1_row(const Table1Row& row, const std::string& data_dir, VirimOptions base);
 
 // Why the frame takes as long as it does, from the run's stats (ModelRun::details["explain"]).

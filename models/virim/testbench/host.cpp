@@ -48,7 +48,10 @@ void VirimHost::run() {
   write32(a::kRayWidth, uint32_t(h_.width));
   write32(a::kRayPlanes, uint32_t(m.frame.planes));
   std::vector<int64_t> rays;
-  for (const auto& r : m.rays) rays.insert(rays.end(), {r.p0[0], r.p0[1], r.p0[2], r.dp[0], r.dp[1], r.dp[2]});
+  auto pack = [](int32_t lo, int32_t hi) { return int64_t(uint64_t(uint32_t(lo)) | uint64_t(uint32_t(hi)) << 32); };
+  for (const auto& r : m.rays)
+    rays.insert(rays.end(), {r.p0[0], r.p0[1], r.p0[2], r.dp[0], r.dp[1], r.dp[2], pack(r.gen_lo, r.gen_hi),
+                             pack(r.word_lo, r.word_hi)});
   burst(a::kRays, rays.data(), rays.size() * 8);
   burst(a::kRegs, m.words.data(), m.words.size() * 4);
   write32(a::kCtrl, 1);

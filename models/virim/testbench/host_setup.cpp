@@ -38,7 +38,8 @@ Window find_window(const oo::SliceGrid& g, const oo::ObjectOrderParams& p, bool 
 
 }  // namespace
 
-HostSetup make_host_setup(const Volume& vol, const oo::ObjectOrderParams& p, int modules, bool allow_box) {
+HostSetup make_host_setup(const Volume& vol, const oo::ObjectOrderParams& p, int modules, bool allow_box,
+                          bool ray_clip) {
   p.validate();
   const oo::SliceGrid g(vol, p);
   const oo::FixedGeometryUnit gu(vol, p, g);  // host: ray registers, density LUT, weight tables
@@ -65,6 +66,8 @@ HostSetup make_host_setup(const Volume& vol, const oo::ObjectOrderParams& p, int
   f.pos_frac_bits = p.fixed.pos_frac_bits, f.weight_frac_bits = p.fixed.weight_frac_bits;
   f.voxel_bits = p.fixed.voxel_bits, f.weight_bits = p.fixed.weight_bits;
   f.centres = p.cube == oo::DataCube::kCentres;
+  f.ray_clip = ray_clip && win.boxed;
+  f.outside = fill;
   auto& d = f.dsp;
   const auto& c = dsp.cfg;
   d.density_bits = c.density_bits, d.grad_bits = c.grad_bits, d.lut_value_bits = c.lut_value_bits;
@@ -90,6 +93,24 @@ HostSetup make_host_setup(const Volume& vol, const oo::ObjectOrderParams& p, int
     ms.frame = f;
     ms.frame.planes = ms.v1 - ms.v0;
     ms.words = layout.encode(ms.frame);
+    // Per-ray entry and exit (window slices from -1): words S, generated locations G.
+    const int RW = win.width + 2, RR = ms.frame.planes + 2;
+    std::vector<int> s_lo(size_t(RW) * size_t(RR), 0), s_hi(size_t(RW) * size_t(RR), -1);
+    if (f.ray_clip) {
+      const bool centres = p.cube == oo::DataCube::kCentres;
+      const double drift = (g.slices + 3) * std::ldexp(0.5, -p.fixed.pos_frac_bits);
+      for (int r = 1; r + 1 < RR; ++r)
+        for (int c = 1; c + 1 < RW; ++c) {
+          Vec3 p0, dp;
+          g.ray(win.u0 + c - 1, ms.v0 + r - 1, p0, dp);
+          int k0, k1;
+          oo::ray_slice_range(g, p0, dp, (centres ? -0.5 : -1.5) - drift, (centres ? 0.5 : 1.5) + drift, k0, k1);
+          k0 = std::max(k0, 0), k1 = std::min(k1, g.slices - 1);
+          if (k0 > k1) continue;
+          s_lo[size_t(r * RW + c)] = std::max(-1, k0 - win.k0 - 1);
+          s_hi[size_t(r * RW + c)] = std::min(win.slices, k1 - win.k0 + 1);
+        }
+    }
     for (int v = ms.v0 - 1; v <= ms.v1; ++v)
       for (int u = win.u0 - 1; u <= win.u0 + win.width; ++u) {
         // The ray's start point is its location at the window's first (border) slice k0-1:
@@ -97,6 +118,20 @@ HostSetup make_host_setup(const Volume& vol, const oo::ObjectOrderParams& p, int
         const oo::RayAddress r = gu.address(u, v);
         rtl::virim::RayRegisters rr;
         for (int a = 0; a < 3; ++a) rr.p0[a] = r.p0[a] + int64_t(win.k0) * r.dp[a], rr.dp[a] = r.dp[a];
+        if (f.ray_clip) {
+          const int rr_r = v - ms.v0 + 1, rr_c = u - win.u0 + 1;
+          rr.word_lo = s_lo[size_t(rr_r * RW + rr_c)], rr.word_hi = s_hi[size_t(rr_r * RW + rr_c)];
+          int lo = win.slices + 1, hi = -2;
+          for (int a = -1; a <= 1; ++a)
+            for (int b = -1; b <= 1; ++b) {
+              const int y = rr_r + a, x = rr_c + b;
+              if (y < 0 || y >= RR || x < 0 || x >= RW) continue;
+              const size_t i = size_t(y * RW + x);
+              if (s_lo[i] > s_hi[i]) continue;
+              lo = std::min(lo, s_lo[i]), hi = std::max(hi, s_hi[i]);
+            }
+          rr.gen_lo = lo, rr.gen_hi = hi;
+        }
         ms.rays.push_back(rr);
       }
     h.modules.push_back(std::move(ms));

@@ -45,6 +45,12 @@ struct HostSetup {
 
 // `modules` contiguous bands of planes (the frame split among modules; open choice: bands,
 // sizes differing by at most one plane).
-HostSetup make_host_setup(const Volume& vol, const oo::ObjectOrderParams& p, int modules, bool allow_box = true);
+// ray_clip: per-ray entry and exit (VirimFrame::ray_clip) inside the box, when the outside is
+// transparent (else the whole window is walked). A ray's words are the slices where it may
+// touch the data cube (the same conservative range as the box) and one more on each side (the
+// DSP's along-ray gradient); its generated locations are the words of its 3x3 neighbourhood
+// (the Sobel window), so every word sent is computed exactly as without clipping.
+HostSetup make_host_setup(const Volume& vol, const oo::ObjectOrderParams& p, int modules, bool allow_box = true,
+                          bool ray_clip = false);
 
 }  // namespace vrw::bench::virim

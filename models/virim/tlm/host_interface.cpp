@@ -146,16 +146,27 @@ tlm::tlm_response_status HostInterface::access(tlm::tlm_generic_payload& tx) {
     }
     if (name == "rays") {
       auto& rays = m_.ray_memory();
-      if (off / 8 + len / 8 > rays.size() * 6) return tlm::TLM_ADDRESS_ERROR_RESPONSE;
+      if (off / 8 + len / 8 > rays.size() * 8) return tlm::TLM_ADDRESS_ERROR_RESPONSE;
       for (unsigned o = 0; o < len; o += 8) {
         const uint64_t i = off / 8 + o / 8;
-        auto& r = rays[size_t(i / 6)];
-        const int f = int(i % 6);
-        int64_t& e = f < 3 ? r.p0[f] : r.dp[f - 3];
-        if (wr)
-          e = get<int64_t>(d + o);
-        else
-          put(d + o, e);
+        auto& r = rays[size_t(i / 8)];
+        const int f = int(i % 8);
+        if (f < 6) {
+          int64_t& e = f < 3 ? r.p0[f] : r.dp[f - 3];
+          if (wr)
+            e = get<int64_t>(d + o);
+          else
+            put(d + o, e);
+          continue;
+        }
+        int32_t& lo = f == 6 ? r.gen_lo : r.word_lo;
+        int32_t& hi = f == 6 ? r.gen_hi : r.word_hi;
+        if (wr) {
+          const uint64_t v = get<uint64_t>(d + o);
+          lo = int32_t(uint32_t(v)), hi = int32_t(uint32_t(v >> 32));
+        } else {
+          put(d + o, uint64_t(uint32_t(lo)) | uint64_t(uint32_t(hi)) << 32);
+        }
       }
       return tlm::TLM_OK_RESPONSE;
     }

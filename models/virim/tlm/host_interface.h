@@ -10,7 +10,8 @@
 //   dims       nx, ny, nz (written before the volume; checked against the DRAM size)
 //   dlut       density LUT, 16-bit entries
 //   weights    weight memory n, address a at 2*(n*2^(3b) + a)
-//   rays       ray (u, r): P0.xyz, DP.xyz as six int64 at 48*(r*(W+2) + u+1)
+//   rays       ray (u, r): P0.xyz, DP.xyz, entry/exit (gen_lo | gen_hi << 32, word_lo | word_hi << 32)
+//              as eight int64 at 64*(r*(W+2) + u+1)
 //   image      frame buffer, read only: plane p, column u, channel q at 4*(4*(p*W + u) + q)
 // The debug path (transport_dbg) moves bulk loads in zero time; the bench models their time.
 // Timing: every access costs latency + ceil(bytes / bytes_per_cycle) host-link cycles.
@@ -36,7 +37,7 @@ constexpr uint64_t kDims = 0x00000100;
 constexpr uint64_t kRegs = 0x01000000, kVolume = 0x10000000, kDlut = 0x20000000, kWeights = 0x30000000,
                    kRays = 0x40000000, kImage = 0x50000000;
 constexpr uint64_t kRegionSize = 0x10000000;
-constexpr unsigned kRayBytes = 48;
+constexpr unsigned kRayBytes = 64;
 }  // namespace addr
 
 using HostLinkStats = vrw::tlmc::HostLinkStats;

@@ -139,81 +139,94 @@ void VirimLt::frame() {
     for (int r = 0; r < R; ++r) {
       const int plane = r - 2, d = plane >= 0 ? plane % n : 0;
       Dsp& D = dsp[size_t(d)];
-      long long row_first = -1;
+      int row_n = 0;
       for (int ui = 0; ui <= W + 1; ++ui) {
-        // Address generation, memory, density LUT, weight memory, interpolator.
+        // Address generation: every position register steps; with ray clipping only the
+        // locations between the ray's entry and exit are generated.
         const size_t ray = size_t(r) * row_locs + size_t(ui);
+        const rv::RayRegisters& ry = rays_[ray];
         int64_t* Pp = &pos[ray * 3];
-        const rv::Location l = rv::AddressGenerator::split(Pp, ac);
-        for (int a = 0; a < 3; ++a) Pp[a] += rays_[ray].dp[a];
-        rv::Cell cell, dens;
-        const long long c = dram_.access(l, cell);
-        rv::DensityLut::map(cell, dens, dlut_, p_.voxel_bits);
-        rv::Weighted wt;
-        rv::WeightMemory::fetch(weights_, dens, dens.waddr, wt);
-        const uint16_t rho = rv::Interpolator::interpolate(wt, p_.weight_bits, p_.density_bits);
-        lines[size_t(r % 3)][size_t(ui)] = rho;
-        // Timing: the memory accepts when its last read is done and the pipeline has room.
-        const long long s = std::max(mem_free, leave[loc_no % lat::kInFlight]);
-        mem_free = s + c;
-        mem_last_done = mem_free;
+        const bool gen = !F.ray_clip || (k >= ry.gen_lo && k <= ry.gen_hi);
+        if (!gen) {
+          for (int a = 0; a < 3; ++a) Pp[a] += ry.dp[a];
+          lines[size_t(r % 3)][size_t(ui)] = uint16_t(F.outside);  // never part of a word sent
+        } else {
+          // Memory, density LUT, weight memory, interpolator.
+          const rv::Location l = rv::AddressGenerator::split(Pp, ac);
+          for (int a = 0; a < 3; ++a) Pp[a] += ry.dp[a];
+          rv::Cell cell, dens;
+          const long long c = dram_.access(l, cell);
+          rv::DensityLut::map(cell, dens, dlut_, p_.voxel_bits);
+          rv::Weighted wt;
+          rv::WeightMemory::fetch(weights_, dens, dens.waddr, wt);
+          lines[size_t(r % 3)][size_t(ui)] = rv::Interpolator::interpolate(wt, p_.weight_bits, p_.density_bits);
+          // Timing: the memory accepts when its last read is done and the pipeline has room.
+          const long long s = std::max(mem_free, leave[loc_no % lat::kInFlight]);
+          mem_free = s + c;
+          mem_last_done = mem_free;
+          ++loc_no;
+        }
         const long long arrive = mem_free + lat::kMemToBus;
         long long out = arrive;
         if (r >= 2 && ui >= 2) {
           // Sobel: the 3x3 window centred at (r-1, ui-1) is complete; its word goes to DSP d.
-          int32_t win[3][3];
-          for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) win[a][b] = lines[size_t((r - 2 + a) % 3)][size_t(ui - 2 + b)];
-          rv::BusWord w;
-          w.rho = uint16_t(win[1][1]);
-          rv::Sobel::window(win, p_.density_bits, p_.grad_bits, w.gx, w.gy);
           const int col = ui - 2;
-          row_words[size_t(col)] = w;
-          // Bus and FIFO: one word per clock, and room in DSP d's FIFO.
-          const uint64_t j = D.elements;
-          const long long unstalled = std::max(arrive, bus_last + 1);
-          const long long room = j >= depth ? D.take[j % depth] + 1 - lat::kBusToFifo : 0;
-          const long long b = std::max(unstalled, room);
-          if (b > unstalled) bus_full_stall += uint64_t(b - unstalled), D.full_wait += b - unstalled;
-          bus_last = b;
-          if (row_first < 0) row_first = b;
-          const long long push = b + lat::kBusToFifo;
-          const long long take = std::max(push + lat::kFifoToDsp, D.free);
-          while (D.popped < j && D.take[D.popped % depth] <= push) ++D.popped;
-          D.max_occ = std::max(D.max_occ, unsigned(j + 1 - D.popped));
-          D.take[j % depth] = take;
-          D.free = take + cpe;
-          D.last_take = take;
-          ++D.elements;
-          ++words;
-          count(D.push_bins, push);
-          count(D.pop_bins, take);
-          out = b;
-          // The DSP program: store the element; a complete row of slice k shades slice k-1.
           rv::PlaneState& ps = planes[size_t(plane)];
-          ps.store(k, col, w.rho, w.gx, w.gy);
-          if (col == W - 1) {
-            const int ks = k - 1;
-            if (ks >= 0 && ks < K) {
-              if (prog.slice(ps, ks)) D.free += light, D.light += light;
-              if (ks == K - 1) {
-                prog.pixels(ps, &image_[size_t(plane) * size_t(W) * 4]);
-                D.shaded += ps.shaded, D.early += ps.early_terminated;
-              }
-            }
+          const rv::RayRegisters& cr = rays_[size_t(r - 1) * row_locs + size_t(ui - 1)];
+          if (F.ray_clip && !(k >= cr.word_lo && k <= cr.word_hi)) {
+            ps.store(k, col, uint16_t(F.outside), 0, 0);  // outside the ray: the DSP skips it
+          } else {
+            int32_t win[3][3];
+            for (int a = 0; a < 3; ++a)
+              for (int b = 0; b < 3; ++b) win[a][b] = lines[size_t((r - 2 + a) % 3)][size_t(ui - 2 + b)];
+            rv::BusWord w;
+            w.rho = uint16_t(win[1][1]);
+            rv::Sobel::window(win, p_.density_bits, p_.grad_bits, w.gx, w.gy);
+            row_words[size_t(row_n++)] = w;
+            // Bus and FIFO: one word per clock, and room in DSP d's FIFO.
+            const uint64_t j = D.elements;
+            const long long unstalled = std::max(arrive, bus_last + 1);
+            const long long room = j >= depth ? D.take[j % depth] + 1 - lat::kBusToFifo : 0;
+            const long long b = std::max(unstalled, room);
+            if (b > unstalled) bus_full_stall += uint64_t(b - unstalled), D.full_wait += b - unstalled;
+            bus_last = b;
+            const long long push = b + lat::kBusToFifo;
+            const long long take = std::max(push + lat::kFifoToDsp, D.free);
+            while (D.popped < j && D.take[D.popped % depth] <= push) ++D.popped;
+            D.max_occ = std::max(D.max_occ, unsigned(j + 1 - D.popped));
+            D.take[j % depth] = take;
+            D.free = take + cpe;
+            D.last_take = take;
+            ++D.elements;
+            ++words;
+            count(D.push_bins, push);
+            count(D.pop_bins, take);
+            out = b;
+            ps.store(k, col, w.rho, w.gx, w.gy);  // the DSP program stores the element
           }
         }
-        leave[loc_no % lat::kInFlight] = out;
-        ++loc_no;
+        if (gen) leave[(loc_no - 1) % lat::kInFlight] = out;
       }
-      if (row_first >= 0) {
-        // The row's W words cross the bus as one transaction (the bus target grants it).
-        stamp.ready = start_cycle + uint64_t(bus_last - W + 1);
+      if (r >= 2) {
+        // The row of slice k is complete: the DSP shades slice k-1 of the plane (and moves light 1).
+        rv::PlaneState& ps = planes[size_t(plane)];
+        const int ks = k - 1;
+        if (ks >= 0 && ks < K) {
+          if (prog.slice(ps, ks)) D.free += light, D.light += light;
+          if (ks == K - 1) {
+            prog.pixels(ps, &image_[size_t(plane) * size_t(W) * 4]);
+            D.shaded += ps.shaded, D.early += ps.early_terminated;
+          }
+        }
+      }
+      if (row_n > 0) {
+        // The row's words cross the bus as one transaction (the bus target grants it).
+        stamp.ready = start_cycle + uint64_t(bus_last - row_n + 1);
         btx.set_command(tlm::TLM_WRITE_COMMAND);
         btx.set_address(uint64_t(d));
         btx.set_data_ptr(reinterpret_cast<unsigned char*>(row_words.data()));
-        btx.set_data_length(unsigned(W) * rv::Bus::kWordBytes);
-        btx.set_streaming_width(unsigned(W) * rv::Bus::kWordBytes);
+        btx.set_data_length(unsigned(row_n) * rv::Bus::kWordBytes);
+        btx.set_streaming_width(unsigned(row_n) * rv::Bus::kWordBytes);
         btx.set_byte_enable_ptr(nullptr);
         btx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
         sc_core::sc_time bd = sc_core::SC_ZERO_TIME;
