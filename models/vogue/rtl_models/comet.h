@@ -66,6 +66,8 @@ class CometCore {
     for (int q = 0; q < 3; ++q) C_[q] = s.C[q];
   }
   int64_t accumulated_opacity() const { return A_; }
+  // True when `ray` is the current ray and has ended: its samples still arriving are discarded.
+  bool ended(int32_t ray) const { return ray == cur_ray_ && finished_; }
 
  private:
   CometParams p_;

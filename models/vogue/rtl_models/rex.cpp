@@ -42,8 +42,8 @@ void REX::configure(const RexFrame& f) {
 
 int REX::occupancy() const { return rex_occupancy(accesses_, p_.stencil_corners_per_clock); }
 
-void rex_reconstruct(const RexParams& p_, const RexFrame& f_, const int32_t win[64], const SampleTag& tag,
-                     RexSample& r) {
+void rex_reconstruct(const RexParams& p_, const RexFrame& f_, const int32_t win[64], const SampleTag& tag, RexSample& r,
+                     bool value_only) {
   const int W = p_.weight_bits;
   const int64_t half = int64_t(1) << (W - 1);
   auto V = [&](int dx, int dy, int dz) -> int64_t { return win[window_index(dx, dy, dz)]; };
@@ -58,6 +58,7 @@ void rex_reconstruct(const RexParams& p_, const RexFrame& f_, const int32_t win[
   for (int n = 0; n < 8; ++n) v[n] = V(n & 1, (n >> 1) & 1, n >> 2);
   r.tag = tag;
   r.S = trilerp(v);
+  if (value_only) return;  // G and |G| stay 0
   int64_t g[3];
   if (f_.gradient == GradientMode::kFast) {
     auto bilerp = [&](int64_t a, int64_t b, int64_t c, int64_t d, int64_t wu, int64_t wv) {

@@ -52,9 +52,11 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RexStats, octets, windows, busy_cycles, max_f
 uint64_t bit_serial_sqrt(uint64_t x);  // floor(sqrt(x)), two result bits per step
 
 // The reconstruction unit's arithmetic (the untimed core the pin-level REX and the TLM unit
-// model share): a complete 4x4x4 window (voxel_bits values) -> S, G, |G|.
+// model share): a complete 4x4x4 window (voxel_bits values) -> S, G, |G| (value_only: S alone,
+// for a consumer that reads nothing else).
 constexpr int window_index(int dx, int dy, int dz) { return (dz + 1) * 16 + (dy + 1) * 4 + (dx + 1); }
-void rex_reconstruct(const RexParams& p, const RexFrame& f, const int32_t win[64], const SampleTag& tag, RexSample& r);
+void rex_reconstruct(const RexParams& p, const RexFrame& f, const int32_t win[64], const SampleTag& tag, RexSample& r,
+                     bool value_only = false);
 
 class REX : public ClockedBlock {
  public:

@@ -118,7 +118,7 @@ VogueRtlResult run_vogue_rtl(const Volume& vol, const RenderParams& p, const Vog
   if (opt.with_timing_model) {
     tmem = std::make_unique<tlmc::vogue::VoluMemTarget>("tlm_volumem", up.memory, up.clock_mhz);
     tunit = std::make_unique<tlmc::vogue::UnitModel>("tlm_vogue", unit.params());
-    tunit->volumem.bind(tmem->socket);
+    tunit->bind(*tmem);
     load_untimed(*tmem, vol);
     tunit->configure(r.setup.frame, r.setup.rays);
   }
@@ -182,7 +182,7 @@ VogueTlmResult run_vogue_tlm(const Volume& vol, const RenderParams& p, const Vog
   vrw::sc::Simulation sim("VOGUE TLM bench");
   tlmc::vogue::VoluMemTarget mem("volumem", up.memory, up.clock_mhz);
   tlmc::vogue::UnitModel unit("vogue_tlm", up);
-  unit.volumem.bind(mem.socket);
+  unit.bind(mem);
   load_untimed(mem, vol);
   unit.configure(setup.frame, setup.rays);
   sim.run();

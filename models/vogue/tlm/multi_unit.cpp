@@ -38,23 +38,24 @@ void MultiUnitParams::validate(const std::string& who) const {
     throw param_error(who + ": link latency " + std::to_string(link_latency_ns) + " ns must be >= 0");
 }
 
-// Per unit: the single unit model's cycle counters and the compositing core.
+// Per unit: the unit pipeline (the single unit model's timing and datapath, its own VoluMem and
+// COMET), its own rays and the hand-offs that have reached it.
 struct MultiUnitModel::Unit {
-  uint64_t prev = 1, mem_end = 0, rex_next = 0, last_c = 0, point = 0;
-  std::vector<uint64_t> pops;
+  std::unique_ptr<UnitPipeline> pipe;
+  UnitPipeline::Box box;
   size_t next_ray = 0;      // next ray of its own (host's table) not yet started
   std::vector<size_t> own;  // its own rays (first point in its subvolume), raster order
   struct Job {
     uint64_t ready;
-    size_t ray;
-    int k;
-    int64_t P[3], cue;
+    UnitPipeline::Segment seg;
     CometCore::RayState comet;
     uint64_t seq;
     bool operator>(const Job& o) const { return ready != o.ready ? ready > o.ready : seq > o.seq; }
   };
   std::priority_queue<Job, std::vector<Job>, std::greater<Job>> inbox;
 };
+
+MultiUnitModel::~MultiUnitModel() { msg_.clear_extension(&msg_stamp_); }  // a member, not the payload's to delete
 
 MultiUnitModel::MultiUnitModel(sc_core::sc_module_name name, const VogueParams& up, const MultiUnitParams& mp)
     : sc_module(name), up_(up), mp_(mp) {
@@ -76,9 +77,11 @@ MultiUnitModel::MultiUnitModel(sc_core::sc_module_name name, const VogueParams& 
     mem_sockets_.push_back(std::make_unique<tlm_utils::simple_initiator_socket<MultiUnitModel>>(
         ("volumem_port" + std::to_string(u)).c_str()));
     mem_sockets_.back()->bind(mems_.back()->socket);
-    CometParams cp;
-    cp.accum_bits = up_.widths.accum_bits, cp.alpha_bits = up_.widths.alpha_bits;
-    comets_.push_back(std::make_unique<CometCore>(cp));
+    auto un = std::make_unique<Unit>();
+    const std::array<int, 3> origin{lo_[size_t(u)][0] - 1, lo_[size_t(u)][1] - 1, lo_[size_t(u)][2] - 1};
+    un->pipe = std::make_unique<UnitPipeline>(up_, *mems_.back(), origin);  // its VoluMem holds [lo-1, hi+2)
+    un->box.lo = lo_[size_t(u)], un->box.hi = hi_[size_t(u)], un->box.dims = dims_;
+    units_.push_back(std::move(un));
   }
   ResourceParams rp;
   rp.clock_mhz = mp_.link_mbps;  // one byte per link clock
@@ -89,6 +92,7 @@ MultiUnitModel::MultiUnitModel(sc_core::sc_module_name name, const VogueParams& 
                                           [](uint64_t a) { return size_t(a); });
   network.bind(net_->socket);
   link_msgs_.assign(nlinks, 0);
+  msg_.set_extension(&msg_stamp_);  // the one hand-off payload, reused (released in the destructor)
   SC_THREAD(run);
 }
 
@@ -156,9 +160,8 @@ int MultiUnitModel::owner(const int base[3]) const {
 int64_t MultiUnitModel::send(int from, int to, uint64_t ready) {
   const double r = mp_.link_mbps / up_.clock_mhz;              // link clocks per unit clock
   uint64_t t = uint64_t(std::ceil(double(ready) * r - 1e-9));  // link clocks
-  tlm::tlm_generic_payload tx;
-  auto* st = new CycleStamp;
-  tx.set_extension(st);
+  tlm::tlm_generic_payload& tx = msg_;
+  CycleStamp* st = &msg_stamp_;
   unsigned char msg[kHandOffBytes] = {};
   auto hop = [&](size_t link) {
     st->ready = t;
@@ -200,36 +203,20 @@ int64_t MultiUnitModel::send(int from, int to, uint64_t ready) {
 void MultiUnitModel::run() {
   if (!configured_) return;
   const auto wall0 = std::chrono::steady_clock::now();
-  const FixedPointConfig& w = up_.widths;
-  const int D = up_.rex_windows, A = gradient_accesses(f_.gradient);
-  const int occ = rex_occupancy(A, up_.stencil_corners_per_clock);
-  const int NC = up_.colossus_units, U = mp_.units;
-  const uint64_t pipe = uint64_t(kRexLatency + kLutLatency + NC * kColossusLatency + kCometLatency);
+  const int F = up_.widths.pos_frac_bits, U = mp_.units;
   const sc_core::sc_time T(1e6 / up_.clock_mhz, sc_core::SC_PS);
-  UnitDatapath dp = unit_datapath(up_, f_);
-  auto& [rp, rf, lp, lf, cf, cps, mf] = dp;
-  for (auto& c : comets_) c->configure(mf);
   fb_.assign(size_t(f_.width) * size_t(f_.height) * 4, 0);
-  const int F = w.pos_frac_bits, W = w.weight_bits, vshift = 16 - w.voxel_bits;
-  const int64_t fmask = (int64_t(1) << F) - 1;
-
-  std::vector<Unit> units(static_cast<size_t>(U));
-  for (auto& u : units) u.pops.assign(size_t(D), 0);
+  for (auto& un : units_) un->pipe->configure(f_, fb_), un->next_ray = 0, un->own.clear();
   for (size_t r = 0; r < rays_.size(); ++r) {
     int base[3];
     for (int a = 0; a < 3; ++a) base[a] = int(rays_[r].p0[size_t(a)] >> F);
-    units[size_t(owner(base))].own.push_back(r);
+    units_[size_t(owner(base))]->own.push_back(r);
   }
   stats_.unit_points.assign(size_t(U), 0);
   stats_.unit_busy_until.assign(size_t(U), 0);
   uint64_t seq = 0, frame_end = 0;
-
-  tlm::tlm_generic_payload tx;
-  auto* stampp = new CycleStamp;
-  tx.set_extension(stampp);
-  CycleStamp& stamp = *stampp;
-  VoxelAccess acc;
-  int32_t win[64] = {};
+  tlm_utils::tlm_quantumkeeper qk;
+  qk.reset();
 
   for (;;) {
     // The unit whose next segment starts earliest: an arrived hand-off first, else its own
@@ -238,13 +225,14 @@ void MultiUnitModel::run() {
     uint64_t best_t = ~uint64_t(0);
     bool best_inbox = false;
     for (int u = 0; u < U; ++u) {
-      Unit& un = units[size_t(u)];
+      Unit& un = *units_[size_t(u)];
+      const uint64_t prev = un.pipe->prev();
       uint64_t t;
       bool ib;
-      if (!un.inbox.empty() && un.inbox.top().ready <= un.prev)
-        t = un.prev, ib = true;
+      if (!un.inbox.empty() && un.inbox.top().ready <= prev)
+        t = prev, ib = true;
       else if (un.next_ray < un.own.size())
-        t = un.prev, ib = false;
+        t = prev, ib = false;
       else if (!un.inbox.empty())
         t = un.inbox.top().ready, ib = true;
       else
@@ -252,136 +240,51 @@ void MultiUnitModel::run() {
       if (t < best_t) best_t = t, best = u, best_inbox = ib;
     }
     if (best < 0) break;
-    Unit& un = units[size_t(best)];
-    CometCore& comet = *comets_[size_t(best)];
-    auto& mem = *mem_sockets_[size_t(best)];
-    const auto& lo = lo_[size_t(best)];
+    Unit& un = *units_[size_t(best)];
+    UnitPipeline& pipe = *un.pipe;
     Unit::Job job;
     if (best_inbox) {
       job = un.inbox.top();
       un.inbox.pop();
-      comet.resume_ray(job.comet);
-      if (job.ready > un.prev) stats_.idle_cycles += job.ready - un.prev;
+      pipe.comet().resume_ray(job.comet);
+      if (job.ready > pipe.prev()) stats_.idle_cycles += job.ready - pipe.prev();
     } else {
       const size_t r = un.own[un.next_ray++];
-      job.ready = 0, job.ray = r, job.k = 0, job.cue = rays_[r].cue0, job.seq = 0;
-      for (int a = 0; a < 3; ++a) job.P[a] = rays_[r].p0[size_t(a)];
+      job.ready = 0, job.seq = 0;
+      job.seg.ray = int32_t(r), job.seg.k = 0, job.seg.cue = rays_[r].cue0;
+      for (int a = 0; a < 3; ++a) job.seg.P[a] = rays_[r].p0[size_t(a)];
       ++stats_.rays;
     }
     ++stats_.segments;
-    const RayEntry& ray = rays_[job.ray];
-    int64_t P[3] = {job.P[0], job.P[1], job.P[2]}, cue = job.cue;
-    uint64_t present = std::max(un.prev, job.ready) + kAsqRaySetupCycles;
-    bool stopped = false;
-    uint64_t stop_seen = 0, ray_c = 0;
-    int next_owner = -1;
-    int k = job.k;
-    for (; k < ray.count; ++k) {
-      const uint64_t credit = un.point >= uint64_t(D) ? un.pops[size_t(un.point % uint64_t(D))] + 1 : 0;
-      const uint64_t pres = std::max(present, credit);
-      stats_.credit_wait_cycles += pres - present;
-      const uint64_t ready = pres + 1;
-      const uint64_t t0 = std::max(ready, un.mem_end);
-      if (stopped && stop_seen + 1 <= t0) {
-        un.prev = std::max(stop_seen, present);
-        ++stats_.terminated_rays;
-        stats_.points_skipped += uint64_t(ray.count - k);
-        break;
-      }
-      SampleTag tag;
-      int base[3];
-      for (int a = 0; a < 3; ++a) {
-        base[a] = int(P[a] >> F);
-        tag.w[a] = int32_t((P[a] & fmask) >> (F - W));
-        tag.P[a] = P[a];
-      }
-      if (k > job.k && U > 1) {
-        const int o = owner(base);
-        if (o != best) {
-          if (stopped) {  // COMET has ended the ray: nothing to send
-            un.prev = std::max(stop_seen, present);
-            ++stats_.terminated_rays;
-            stats_.points_skipped += uint64_t(ray.count - k);
-          } else {
-            next_owner = o;
-          }
-          break;
-        }
-      }
-      tag.ray = int32_t(job.ray), tag.pixel = ray.pixel, tag.k = k, tag.last = k == ray.count - 1, tag.cue = cue;
-      uint64_t t = 0, end = 0, rdy = ready;
-      for (int a = 0; a < A; ++a) {
-        for (int n = 0; n < 8; ++n) {
-          int d[3];
-          access_offset(a, n, d);
-          // The unit's VoluMem holds [lo-1, hi+2): local coordinates.
-          acc.x[n] = base[0] + d[0] - lo[0] + 1, acc.y[n] = base[1] + d[1] - lo[1] + 1;
-          acc.z[n] = base[2] + d[2] - lo[2] + 1;
-        }
-        stamp.ready = rdy;
-        tx.set_command(tlm::TLM_READ_COMMAND);
-        tx.set_address(kAccess);
-        tx.set_data_ptr(reinterpret_cast<unsigned char*>(&acc));
-        tx.set_data_length(unsigned(sizeof acc));
-        tx.set_streaming_width(unsigned(sizeof acc));
-        tx.set_byte_enable_ptr(nullptr);
-        tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-        sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
-        mem->b_transport(tx, delay);
-        if (tx.is_response_error()) throw Error(kExitInternal, std::string(name()) + ": VoluMem access failed");
-        t = stamp.start, end = stamp.end;
-        stats_.memory_wait_cycles += t - rdy;
-        un.mem_end = end;
-        rdy = t + 1;
-        for (int n = 0; n < 8; ++n) {
-          int d[3];
-          access_offset(a, n, d);
-          win[window_index(d[0], d[1], d[2])] = int32_t(acc.v[n] >> vshift);
-        }
-      }
-      stats_.accesses += uint64_t(A);
-      ++stats_.points;
-      ++stats_.unit_points[size_t(best)];
-      const uint64_t pop = std::max(end + 2, un.rex_next);
-      un.rex_next = pop + uint64_t(occ);
-      un.pops[size_t(un.point % uint64_t(D))] = pop;
-      ++un.point;
-      const uint64_t c = pop + uint64_t(occ - 1) + pipe;
-      un.last_c = c, ray_c = c;
-      RexSample rs;
-      rex_reconstruct(rp, rf, win, tag, rs);
-      ShadedSample s = lut_classify(lp, lf, rs);
-      for (const auto& cp : cps) colossus_shade(cp, cf, s);
-      PixelWrite px;
-      bool stop = false;
-      if (comet.accept(s, px, stop)) {
-        for (int q = 0; q < 4; ++q) fb_[size_t(px.pixel) * 4 + size_t(q)] = px.rgba[q];
-        if (stop) stopped = true, stop_seen = c + 1;
-      }
-      present = t;
-      un.prev = t;
-      for (int a = 0; a < 3; ++a) P[a] += ray.dp[size_t(a)];
-      cue += ray.dcue;
-    }
-    if (next_owner >= 0) {
+    const RayEntry& ray = rays_[size_t(job.seg.ray)];
+    const uint64_t points0 = pipe.stats().points;
+    int base[3];
+    UnitPipeline::Segment seg = job.seg;
+    const UnitPipeline::End end = pipe.run(ray, seg, std::max(pipe.prev(), job.ready), U > 1 ? &un.box : nullptr, base);
+    stats_.unit_points[size_t(best)] += pipe.stats().points - points0;
+    if (end == UnitPipeline::End::kLeft) {
       // The state leaves once the segment's last sample is through COMET.
+      const int next_owner = owner(base);
       Unit::Job h;
-      h.ray = job.ray, h.k = k, h.cue = cue, h.comet = comet.ray_state(), h.seq = ++seq;
-      for (int a = 0; a < 3; ++a) h.P[a] = P[a];
-      h.ready = uint64_t(send(best, next_owner, ray_c + 1));
-      units[size_t(next_owner)].inbox.push(h);
+      h.seg = seg, h.comet = pipe.comet().ray_state(), h.seq = ++seq;
+      h.ready = uint64_t(send(best, next_owner, pipe.segment_comet() + 1));
+      units_[size_t(next_owner)]->inbox.push(h);
     }
-    frame_end = std::max(frame_end, std::max(un.prev, un.last_c) + 1);
-    stats_.unit_busy_until[size_t(best)] = std::max(un.prev, un.last_c) + 1;
+    frame_end = std::max(frame_end, pipe.busy_until());
+    stats_.unit_busy_until[size_t(best)] = pipe.busy_until();
   }
   stats_.frame_cycles = rays_.empty() ? 2 : frame_end;
+  for (const auto& un : units_) {
+    const PipelineStats& ps = un->pipe->stats();
+    stats_.points += ps.points, stats_.accesses += ps.accesses, stats_.terminated_rays += ps.terminated_rays;
+    stats_.points_skipped += ps.points_skipped, stats_.credit_wait_cycles += ps.credit_wait_cycles;
+    stats_.memory_wait_cycles += ps.memory_wait_cycles;
+  }
   for (size_t l = 0; l < link_msgs_.size(); ++l)
     if (link_msgs_[l]) {
       const ResourceStats& rs = net_->bank(l).stats();
       stats_.links.push_back({link_name(l), link_msgs_[l], rs.bytes, rs.busy_cycles, rs.wait_cycles});
     }
-  tlm_utils::tlm_quantumkeeper qk;
-  qk.reset();
   qk.set(T * double(stats_.frame_cycles) - sc_core::sc_time_stamp());
   qk.sync();
   stats_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -402,7 +305,8 @@ VoluMemStats MultiUnitModel::volumem_stats() const {
 
 CometStats MultiUnitModel::comet_stats() const {
   CometStats s;
-  for (const auto& c : comets_) {
+  for (const auto& un : units_) {
+    const CometCore* c = &un->pipe->comet();
     s.samples += c->stats.samples, s.composited += c->stats.composited, s.pixels += c->stats.pixels;
     s.early_terminated += c->stats.early_terminated, s.opaque_stops += c->stats.opaque_stops;
     s.discarded += c->stats.discarded;

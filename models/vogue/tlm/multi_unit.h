@@ -21,8 +21,9 @@
 //   COMET) per unit; the unit whose next ray segment starts earliest runs next, so transactions
 //   reach the shared links in time order; a unit takes a hand-off that has arrived before a new
 //   ray of its own. Frame time = the edge the last sample of the last ray leaves its unit.
-// Each unit's per-point timing is the single unit model's (tlm/unit_model.h; same latencies,
-// same VoluMem target): with one unit the multi-unit model gives the unit model's cycles.
+// Each unit is a unit pipeline (tlm/unit_pipeline.h), the single unit model's timing and
+// datapath on its own VoluMem target: with one unit the multi-unit model gives the unit model's
+// cycles.
 #pragma once
 #include <tlm_utils/simple_initiator_socket.h>
 #include <array>
@@ -36,6 +37,7 @@
 
 #include "models/vogue/rtl_models/vogue.h"
 #include "models/vogue/tlm/unit_model.h"
+#include "models/vogue/tlm/unit_pipeline.h"
 #include "models/vogue/tlm/volumem_target.h"
 #include "reference/volume.h"
 #include "tlm/common/resource.h"
@@ -86,6 +88,7 @@ class MultiUnitModel : public sc_core::sc_module {
   // `up`: one unit's parameters (memory.dims = the whole dataset; each unit's VoluMem gets its
   // subvolume's dims, the same capacity, bank cycle and mapping).
   MultiUnitModel(sc_core::sc_module_name name, const rtl::vogue::VogueParams& up, const MultiUnitParams& mp);
+  ~MultiUnitModel() override;
   // Host side: the dataset into the units' VoluMem targets (untimed, x-row transactions; each
   // unit receives its subvolume with the replicated boundary).
   void load(const Volume& vol);
@@ -118,8 +121,10 @@ class MultiUnitModel : public sc_core::sc_module {
   bool configured_ = false, done_ = false;
   MultiUnitStats stats_;
   std::vector<int32_t> fb_;
-  std::vector<std::unique_ptr<rtl::vogue::CometCore>> comets_;
+  std::vector<std::unique_ptr<Unit>> units_;
   std::vector<uint64_t> link_msgs_;
+  tlm::tlm_generic_payload msg_;  // the hand-off message (its stamp is a member: no allocation per message)
+  CycleStamp msg_stamp_;
 };
 
 }  // namespace vrw::tlmc::vogue

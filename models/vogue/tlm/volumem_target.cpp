@@ -11,8 +11,14 @@ using rtl::vogue::volumem_map;
 VoluMemTarget::VoluMemTarget(sc_core::sc_module_name name, const rtl::vogue::VoluMemParams& p, double clock_mhz)
     : sc_module(name), p_(p), T_(1e6 / clock_mhz, sc_core::SC_PS) {
   p_.validate(this->name());
-  mem_ = BankedStorage<uint16_t>(std::string(this->name()), 8, p_.words_per_bank());
   socket.register_b_transport(this, &VoluMemTarget::b_transport);
+  size_t words = p_.words_per_bank();  // the capacity check (validate) counts the unpadded words
+  if (p_.mapping == rtl::vogue::BankMapping::kParity) {
+    auto bricks = [&](int a) { return (size_t((p_.dims[size_t(a)] + 1) / 2) + 3) / 4; };
+    bx_ = bricks(0) + 1, bxy_ = bx_ * (bricks(1) + 1);
+    words = bxy_ * bricks(2) * 64;
+  }
+  mem_ = BankedStorage<uint16_t>(std::string(this->name()), 8, words);
 }
 
 rtl::vogue::VoluMemStats VoluMemTarget::stats() const {
@@ -30,11 +36,13 @@ void VoluMemTarget::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& 
   if (a >= kVoxels && a - kVoxels < 2 * nvox && (a - kVoxels) % 2 == 0 && len % 2 == 0 &&
       len <= 2 * nvox - (a - kVoxels)) {
     const uint64_t i0 = (a - kVoxels) / 2, nx = uint64_t(dims[0]), nxy = nx * uint64_t(dims[1]);
+    const bool parity = p_.mapping == rtl::vogue::BankMapping::kParity;
+    int x = int(i0 % nx), y = int((i0 / nx) % uint64_t(dims[1])), z = int(i0 / nxy);  // then stepped
     for (unsigned o = 0; o < len; o += 2) {
-      const uint64_t i = i0 + o / 2;
       int b;
       size_t w;
-      volumem_map(p_, int(i % nx), int((i / nx) % uint64_t(dims[1])), int(i / nxy), b, w);
+      map(parity, x, y, z, b, w);
+      if (++x == dims[0] && (x = 0, ++y == dims[1])) y = 0, ++z;
       uint16_t v;
       if (tx.is_write())
         std::memcpy(&v, d + o, 2), mem_.write(size_t(b), w, v), ++st_.host_writes;
@@ -53,34 +61,9 @@ void VoluMemTarget::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& 
   tx.get_extension(stamp);
   const sc_core::sc_time now = sc_core::sc_time_stamp();
   const uint64_t ready = stamp ? stamp->ready : uint64_t(std::ceil((now + delay) / T_ - 1e-9));
-  int count[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  for (int n = 0; n < 8; ++n) {
-    const int x = acc.x[n], y = acc.y[n], z = acc.z[n];
-    if (x < 0 || y < 0 || z < 0 || x >= dims[0] || y >= dims[1] || z >= dims[2]) {
-      acc.v[n] = 0;
-      ++st_.zero_lanes;
-      continue;
-    }
-    int b;
-    size_t w;
-    volumem_map(p_, x, y, z, b, w);
-    if (count[b]++ > 0) ++st_.bank_conflicts[size_t(b)];
-    ++st_.bank_reads[size_t(b)];
-    acc.v[n] = mem_.at(size_t(b), w);
-  }
-  // The access starts when the port and every bank it uses are free.
-  uint64_t start = std::max(ready, port_.free_at());
-  int most = 1;
-  for (int b = 0; b < 8; ++b)
-    if (count[b]) start = std::max(start, banks_[size_t(b)].free_at()), most = std::max(most, count[b]);
-  const uint64_t bc = uint64_t(p_.bank_cycle), C = uint64_t(most) * bc;
-  for (int b = 0; b < 8; ++b)
-    if (count[b]) banks_[size_t(b)].acquire(start, uint64_t(count[b]) * bc, uint64_t(count[b]) * 2);
-  port_.acquire(start, C, 16);
-  ++st_.accesses;
-  st_.conflict_cycles += C - bc;
-  if (stamp) stamp->start = start, stamp->end = start + C;
-  const sc_core::sc_time done = T_ * double(start + C);
+  const Served s = serve(acc, ready);
+  if (stamp) stamp->start = s.start, stamp->end = s.end;
+  const sc_core::sc_time done = T_ * double(s.end);
   if (done > now + delay) delay = done - now;
   tx.set_response_status(tlm::TLM_OK_RESPONSE);
 }
