@@ -51,7 +51,9 @@ TEST(VirimBench, MarschnerLobb16TrilinearHeidelbergBitExact) {
   expect_exact(r);
   EXPECT_TRUE(r.details["window"]["boxed"].get<bool>());
   // The DSPs took every element the geometry unit produced.
-  EXPECT_EQ(r.blocks["dsps"]["elements"].get<long long>(), r.details["dsp_elements"].get<long long>());
+  const auto& w = r.details["window"];
+  EXPECT_EQ(r.blocks["dsps"]["elements"].get<long long>(),
+            w["width"].get<long long>() * w["planes"].get<long long>() * (w["slices"].get<long long>() + 2));
 }
 
 TEST(VirimBench, MarschnerLobb24SincPhongOffAxisBitExact) {
