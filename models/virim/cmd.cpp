@@ -78,6 +78,7 @@ int run_table1(const VirimCmd& s) {
   std::string data = s.data_dir;
   if (data.empty()) data = std::getenv("VRW_DATA_DIR") ? std::getenv("VRW_DATA_DIR") : "../shared/data";
   const VirimOptions o = options(s);
+  o.validate();
   std::printf(
       "VIRIM Table 1 from simulated time (%s model, %s; view 45/0, image edge = volume diagonal, step 1 "
       "voxel, ramp TF)\n",
