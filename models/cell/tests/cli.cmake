@@ -10,3 +10,11 @@ vrw_add_cli_test(CellCli.VcdIsWritten
   COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 16x16 --spes 2 --vcd ${CMAKE_BINARY_DIR}/cell_cli.vcd
           -o ${CMAKE_BINARY_DIR}/cell_cli_vcd.png
   PASS_REGEX "cell_cli.vcd")
+# The SPU's truncating single precision, checked against the golden's SPE-order float mode.
+vrw_add_cli_test(CellCli.SpeFloatModeIsBitExact
+  COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 32x32 --spes 2 --float-mode spe --check
+          -o ${CMAKE_BINARY_DIR}/cell_cli_spe.png
+  PASS_REGEX "vs golden vfray float \\(spe\\): bit-exact")
+vrw_add_cli_test(CellCli.BadFloatModeIsOneLine
+  COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --float-mode fast -q -o ${CMAKE_BINARY_DIR}/cell_cli_bad2.png
+  PASS_REGEX "cell: --float-mode 'fast' is not ieee or spe")

@@ -65,23 +65,34 @@ EibGrant Eib::packet(int src, int dst, uint32_t bytes, uint64_t ready) {
     const uint64_t occ = beats;
     const uint64_t ramp_free = ramps_free(hops);
     auto& ring = busy_[size_t(r)];
-    // Earliest start: the ramp time or the end of a reservation on this ring.
-    std::vector<uint64_t> cand{ramp_free};
-    for (const Busy& b : ring)
-      if (b.end > ramp_free) cand.push_back(b.end);
-    std::sort(cand.begin(), cand.end());
-    for (uint64_t s : cand)
-      if (fits(ring, s, s + occ, seg)) {
-        const bool better = s < best_start || (s == best_start && hops < best.hops);
-        if (better) {
-          best_start = s;
-          best.ring = r;
-          best.hops = hops;
-          best.clockwise = clockwise;
-          best_seg = seg;
+    // Earliest start: the ramp time or the end of a reservation on this ring. Every start is
+    // at or after the ramp time: a ring that cannot beat the best so far is not searched, and
+    // the ramp time itself (it usually fits) is tried before the other candidates are sorted.
+    if (ramp_free > best_start || (ramp_free == best_start && hops >= best.hops)) continue;
+    uint64_t start = UINT64_MAX;
+    if (fits(ring, ramp_free, ramp_free + occ, seg)) {
+      start = ramp_free;
+    } else {
+      std::vector<uint64_t>& cand = cand_;
+      cand.clear();
+      for (const Busy& b : ring)
+        if (b.end > ramp_free) cand.push_back(b.end);
+      std::sort(cand.begin(), cand.end());
+      for (uint64_t c : cand)
+        if (fits(ring, c, c + occ, seg)) {
+          start = c;
+          break;
         }
-        break;
-      }
+    }
+    if (start == UINT64_MAX) continue;
+    const bool better = start < best_start || (start == best_start && hops < best.hops);
+    if (better) {
+      best_start = start;
+      best.ring = r;
+      best.hops = hops;
+      best.clockwise = clockwise;
+      best_seg = seg;
+    }
   }
   if (best.ring < 0) throw Error(kExitInternal, "cell.EIB: no ring can carry the packet");
   ramp_wait_ += ramps_free(best.hops) - r0;

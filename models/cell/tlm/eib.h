@@ -62,6 +62,7 @@ class Eib {
   std::vector<std::vector<Busy>> busy_;  // per ring, reservations not yet known to be over
   std::vector<RingStats> rs_;
   std::vector<tlmc::Resource> out_ramp_, in_ramp_;
+  std::vector<uint64_t> cand_;  // scratch: candidate start cycles (kept to save an allocation per packet)
   uint64_t packets_ = 0, bytes_ = 0, first_ = UINT64_MAX, last_ = 0, ramp_wait_ = 0;
 };
 

@@ -14,6 +14,8 @@ Spe::Spe(sc_core::sc_module_name name, int index, const CellParams& p)
       p_(p),
       spu_(p.spu),
       ls_(std::string("cell.SPE") + std::to_string(index), uint32_t(p.sw.ls_bytes)) {
+  const std::string n = "cell.SPE" + std::to_string(index);
+  name_[0] = n + " mfc_get", name_[1] = n + " mfc_put", name_[2] = n + " mfc_getl", name_[3] = n + " mfc_putl";
   SC_THREAD(run);
 }
 
@@ -44,22 +46,27 @@ void Spe::hazard(const Hazard& h) {
   if (hazards_fatal_) throw Error(kExitInternal, h.what);
 }
 
-void Spe::check_transfer(const std::string& who, uint32_t lsa, uint64_t ea, uint32_t size) const {
+std::string Spe::where(const std::string& who, int element) {
+  return element < 0 ? who : who + " list element " + std::to_string(element);
+}
+
+void Spe::check_transfer(const std::string& who0, int element, uint32_t lsa, uint64_t ea, uint32_t size) const {
   const auto& m = p_.mfc;
   // [HB] ch.19: 1, 2, 4, 8 bytes naturally aligned, or a multiple of 16 up to 16 KB,
   // 16-byte aligned; the local-store and effective addresses agree in their low 4 bits.
   const bool small = size == 1 || size == 2 || size == 4 || size == 8;
   if (!small && (size == 0 || size % uint32_t(m.min_align) != 0 || size > uint32_t(m.max_dma_bytes)))
-    throw Error(kExitInternal, who + ": size " + std::to_string(size) + " bytes is not 1, 2, 4, 8 or a multiple of " +
-                                   std::to_string(m.min_align) + " up to " + std::to_string(m.max_dma_bytes));
+    throw Error(kExitInternal, where(who0, element) + ": size " + std::to_string(size) +
+                                   " bytes is not 1, 2, 4, 8 or a multiple of " + std::to_string(m.min_align) +
+                                   " up to " + std::to_string(m.max_dma_bytes));
   const uint32_t align = small ? size : uint32_t(m.min_align);
   if (lsa % align || ea % align || (lsa & 15u) != (ea & 15u))
-    throw Error(kExitInternal, who + ": local store 0x" + LocalStore::hex(lsa) + " / effective address 0x" +
-                                   LocalStore::hex(ea) + " of a " + std::to_string(size) + "-byte transfer are not " +
-                                   std::to_string(align) + "-byte aligned");
+    throw Error(kExitInternal, where(who0, element) + ": local store 0x" + LocalStore::hex(lsa) +
+                                   " / effective address 0x" + LocalStore::hex(ea) + " of a " + std::to_string(size) +
+                                   "-byte transfer are not " + std::to_string(align) + "-byte aligned");
   if (uint64_t(lsa) + size > ls_.size())
-    throw Error(kExitInternal, who + ": local store 0x" + LocalStore::hex(lsa) + "+" + std::to_string(size) +
-                                   " is beyond the local store");
+    throw Error(kExitInternal, where(who0, element) + ": local store 0x" + LocalStore::hex(lsa) + "+" +
+                                   std::to_string(size) + " is beyond the local store");
 }
 
 void Spe::check_tag(const std::string& who, int tag) const {
@@ -95,7 +102,7 @@ void Spe::wait_queue_entry(const std::string& who) {
   set_state(kComputing);
 }
 
-uint64_t Spe::transfer(const std::string& who, bool get, uint32_t lsa, uint64_t ea, uint32_t size, int tag,
+uint64_t Spe::transfer(const std::string& who, int element, bool get, uint32_t lsa, uint64_t ea, uint32_t size, int tag,
                        uint64_t ready) {
   BusStamp stamp;
   stamp.stop = stop();
@@ -119,8 +126,8 @@ uint64_t Spe::transfer(const std::string& who, bool get, uint32_t lsa, uint64_t 
   socket->b_transport(tx, delay);
   tx.clear_extension(&stamp);
   if (tx.get_response_status() != tlm::TLM_OK_RESPONSE)
-    throw Error(kExitInternal, who + ": effective address 0x" + LocalStore::hex(ea) + "+" + std::to_string(size) +
-                                   " is outside every main-memory region");
+    throw Error(kExitInternal, where(who, element) + ": effective address 0x" + LocalStore::hex(ea) + "+" +
+                                   std::to_string(size) + " is outside every main-memory region");
   ls_.add_pending({lsa, size, tag, get, stamp.end, get ? std::move(data) : std::vector<uint8_t>{}});
   ++(get ? st_.dma_gets : st_.dma_puts);
   st_.dma_bytes += size;
@@ -129,20 +136,20 @@ uint64_t Spe::transfer(const std::string& who, bool get, uint32_t lsa, uint64_t 
 }
 
 void Spe::command(bool get, uint32_t lsa, uint64_t ea, uint32_t size, int tag) {
-  const std::string who = "cell.SPE" + std::to_string(index_) + (get ? " mfc_get" : " mfc_put");
-  check_transfer(who, lsa, ea, size);
+  const std::string& who = name_[get ? 0 : 1];
+  check_transfer(who, -1, lsa, ea, size);
   check_tag(who, tag);
   channel_writes();
   wait_queue_entry(who);
   sync();
-  const uint64_t end = transfer(who, get, lsa, ea, size, tag, spu_.cycle() + uint64_t(p_.mfc.issue_core_cycles));
+  const uint64_t end = transfer(who, -1, get, lsa, ea, size, tag, spu_.cycle() + uint64_t(p_.mfc.issue_core_cycles));
   queue_.push_back({end, tag, next_id_++});
   st_.max_queue_depth = std::max(st_.max_queue_depth, int(queue_.size()));
   queue_sig_.write(int(queue_.size()));
 }
 
 void Spe::list_command(bool get, uint32_t lsa, uint64_t ea, uint32_t list_lsa, uint32_t list_bytes, int tag) {
-  const std::string who = "cell.SPE" + std::to_string(index_) + (get ? " mfc_getl" : " mfc_putl");
+  const std::string& who = name_[get ? 2 : 3];
   const uint32_t n = list_bytes / 8;
   // [HB] ch.19: the list is 8-byte aligned in the local store, 1..2048 elements of 8 bytes.
   if (list_bytes == 0 || list_bytes % 8 || n > uint32_t(p_.mfc.max_list_elements))
@@ -167,20 +174,20 @@ void Spe::list_command(bool get, uint32_t lsa, uint64_t ea, uint32_t list_lsa, u
 // the SPU may rewrite the elements after a stall point before it acknowledges), checks it as
 // it checks a single transfer, and issues its transfer; the elements' transfers overlap.
 void Spe::run_list(List& l, uint64_t ready) {
-  const std::string who = "cell.SPE" + std::to_string(index_) + (l.get ? " mfc_getl" : " mfc_putl");
+  const std::string& who = name_[l.get ? 2 : 3];
   for (; l.next < l.n; ++l.next) {
     const uint32_t at = l.list_lsa + 8u * uint32_t(l.next);
     Hazard h;
     if (ls_.check(at, 8, spu_.cycle(), false, &h)) hazard(h);  // a get still writing the list
     MfcListElement e;
     std::memcpy(&e, ls_.raw() + at, 8);
-    const std::string el = who + " list element " + std::to_string(l.next);
     if (e.size_notify & 0x7fff0000u)
-      throw Error(kExitInternal, el + ": reserved bits set in word 0x" + LocalStore::hex(e.size_notify));
+      throw Error(kExitInternal,
+                  where(who, l.next) + ": reserved bits set in word 0x" + LocalStore::hex(e.size_notify));
     const uint32_t size = e.size_notify & 0xffffu;
     const uint64_t ea = l.eah | e.eal;
-    check_transfer(el, l.lsa, ea, size);
-    const uint64_t end = transfer(el, l.get, l.lsa, ea, size, l.tag, ready);
+    check_transfer(who, l.next, l.lsa, ea, size);
+    const uint64_t end = transfer(who, l.next, l.get, l.lsa, ea, size, l.tag, ready);
     ++st_.dma_list_elements;
     l.end = std::max(l.end, end);
     ready += uint64_t(p_.mfc.list_element_core_cycles);

@@ -111,12 +111,14 @@ class Spe : public sc_core::sc_module {
   void sync();  // SystemC time catches up with the SPU's cycle
   void command(bool get, uint32_t lsa, uint64_t ea, uint32_t size, int tag);
   void list_command(bool get, uint32_t lsa, uint64_t ea, uint32_t list_lsa, uint32_t list_bytes, int tag);
-  void check_transfer(const std::string& who, uint32_t lsa, uint64_t ea, uint32_t size) const;
+  // Errors name the command, and the list element when element >= 0 (built only on error).
+  static std::string where(const std::string& who, int element);
+  void check_transfer(const std::string& who, int element, uint32_t lsa, uint64_t ea, uint32_t size) const;
   void check_tag(const std::string& who, int tag) const;
   void wait_queue_entry(const std::string& who);
   void channel_writes();
   // One transfer on the bus, ready at core cycle `ready`; returns its completion cycle.
-  uint64_t transfer(const std::string& who, bool get, uint32_t lsa, uint64_t ea, uint32_t size, int tag,
+  uint64_t transfer(const std::string& who, int element, bool get, uint32_t lsa, uint64_t ea, uint32_t size, int tag,
                     uint64_t ready);
   struct List;
   void run_list(List& l, uint64_t ready);
@@ -136,6 +138,7 @@ class Spe : public sc_core::sc_module {
   };
   std::vector<Cmd> queue_;
   uint64_t next_id_ = 0;
+  std::string name_[4];  // "cell.SPEi mfc_get", put, getl, putl: for error messages
   // A DMA list in progress: stalled lists wait here for their acknowledgement.
   struct List {
     bool get;
