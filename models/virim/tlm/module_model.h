@@ -18,8 +18,11 @@
 //   DSP       takes a word kFifoToDsp after it entered and when it is free, busy
 //             cycles_per_element, plus the light-1 pass after a slice of a plane;
 //   master    the image transfer after the last DSP is done.
-// The tests require its frame cycles to match the pin-level machine's within 1 % (they are
-// equal to a few clocks on the sizes tested) and its image to be bit-exact.
+// The tests require its frame cycles to match the pin-level machine's within 1 % (equal where
+// no FIFO fills; 0.3 % off under heavy back-pressure, where kInFlight approximates the
+// pipeline's capacity) and its image to be bit-exact. Per-ray entry and exit
+// (VirimFrame::ray_clip) is modelled here only: skipped locations cost no clock, skipped
+// elements no DSP time.
 #pragma once
 #include <tlm_utils/simple_initiator_socket.h>
 #include <nlohmann/json.hpp>
