@@ -207,6 +207,8 @@ VogueTlmResult run_vogue_tlm(const Volume& vol, const RenderParams& p, const Vog
       m.simulation.wall_seconds > 0 ? double(r.stats.frame_cycles) / m.simulation.wall_seconds : 0;
   m.details["points_per_wall_second"] =
       m.simulation.wall_seconds > 0 ? double(r.stats.points) / m.simulation.wall_seconds : 0;
+  m.details["frame_cpu_seconds"] = r.stats.cpu_seconds;
+  m.details["points_per_cpu_second"] = r.stats.cpu_seconds > 0 ? double(r.stats.points) / r.stats.cpu_seconds : 0;
   m.images.push_back({"image", pixels_to_image(r.pixels, p.view.width, p.view.height, p)});
   return r;
 }

@@ -75,6 +75,8 @@ VogueMultiResult run_vogue_multi(const Volume& vol, const RenderParams& p, const
       run.simulation.wall_seconds > 0 ? double(r.stats.frame_cycles) / run.simulation.wall_seconds : 0;
   run.details["points_per_wall_second"] =
       run.simulation.wall_seconds > 0 ? double(r.stats.points) / run.simulation.wall_seconds : 0;
+  run.details["frame_cpu_seconds"] = r.stats.cpu_seconds;
+  run.details["points_per_cpu_second"] = r.stats.cpu_seconds > 0 ? double(r.stats.points) / r.stats.cpu_seconds : 0;
   run.images.push_back({"image", pixels_to_image(r.pixels, p.view.width, p.view.height, p)});
   return r;
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <deque>
 #include <queue>
 
@@ -203,6 +204,7 @@ int64_t MultiUnitModel::send(int from, int to, uint64_t ready) {
 void MultiUnitModel::run() {
   if (!configured_) return;
   const auto wall0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();  // this process's CPU time: the speed on a shared machine
   const int F = up_.widths.pos_frac_bits, U = mp_.units;
   const sc_core::sc_time T(1e6 / up_.clock_mhz, sc_core::SC_PS);
   fb_.assign(size_t(f_.width) * size_t(f_.height) * 4, 0);
@@ -288,6 +290,7 @@ void MultiUnitModel::run() {
   qk.set(T * double(stats_.frame_cycles) - sc_core::sc_time_stamp());
   qk.sync();
   stats_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  stats_.cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   done_ = true;
 }
 

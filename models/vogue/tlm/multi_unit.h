@@ -74,12 +74,12 @@ struct MultiUnitStats {
   uint64_t credit_wait_cycles = 0, memory_wait_cycles = 0, network_wait_link_cycles = 0;
   std::vector<uint64_t> unit_points, unit_busy_until;  // per unit
   std::vector<LinkStats> links;                        // links that carried something
-  double wall_seconds = 0;
+  double wall_seconds = 0, cpu_seconds = 0;            // the frame's wall and CPU time
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MultiUnitStats, frame_cycles, rays, points, accesses, terminated_rays,
                                    points_skipped, handoffs, handoff_bytes, hops, segments, idle_cycles,
                                    credit_wait_cycles, memory_wait_cycles, network_wait_link_cycles, unit_points,
-                                   unit_busy_until, links, wall_seconds)
+                                   unit_busy_until, links, wall_seconds, cpu_seconds)
 
 class MultiUnitModel : public sc_core::sc_module {
  public:

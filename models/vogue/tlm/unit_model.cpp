@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 
 namespace vrw::tlmc::vogue {
 
@@ -32,6 +33,7 @@ void UnitModel::run() {
   if (!configured_) return;
   if (!pipe_) throw Error(kExitInternal, std::string(name()) + ": not bound to a VoluMem target");
   const auto wall0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();  // this process's CPU time: the speed on a shared machine
   const sc_core::sc_time T(1e6 / p_.clock_mhz, sc_core::SC_PS);
   fb_.assign(size_t(f_.width) * size_t(f_.height) * 4, 0);
   UnitPipeline& u = *pipe_;
@@ -56,6 +58,7 @@ void UnitModel::run() {
   qk.set(T * double(stats_.frame_cycles) - sc_core::sc_time_stamp());
   qk.sync();
   stats_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  stats_.cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   done_ = true;
 }
 

@@ -24,12 +24,12 @@ namespace vrw::tlmc::vogue {
 struct UnitModelStats {
   uint64_t frame_cycles = 0, rays = 0, points = 0, accesses = 0, terminated_rays = 0, points_skipped = 0;
   uint64_t credit_wait_cycles = 0, memory_wait_cycles = 0, rex_busy_cycles = 0;
-  uint64_t syncs = 0;  // quantum-keeper synchronisations (one wait each)
-  double wall_seconds = 0;
+  uint64_t syncs = 0;                        // quantum-keeper synchronisations (one wait each)
+  double wall_seconds = 0, cpu_seconds = 0;  // the frame's wall and CPU time
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(UnitModelStats, frame_cycles, rays, points, accesses, terminated_rays,
                                    points_skipped, credit_wait_cycles, memory_wait_cycles, rex_busy_cycles, syncs,
-                                   wall_seconds)
+                                   wall_seconds, cpu_seconds)
 
 class UnitModel : public sc_core::sc_module {
  public:
