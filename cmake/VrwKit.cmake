@@ -65,10 +65,11 @@ function(vrw_add_test name)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
+  list(GET T_LABELS 0 first)
   if(NOT T_TIMEOUT)
-    list(GET T_LABELS 0 first)
     set(T_TIMEOUT ${VRW_TIMEOUT_${first}})
   endif()
+  set_property(GLOBAL APPEND PROPERTY VRW_TEST_TARGETS_${first} ${name})  # -> target <label>-tests
   # SystemC's kernel keeps allocations alive to process exit; LeakSanitizer would report them
   # after the test has passed.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60

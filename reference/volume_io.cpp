@@ -5,6 +5,7 @@
 
 #include <sys/stat.h>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -76,16 +77,80 @@ GzipInfo inspect_gzip(const std::string& file, uint64_t offset, uint64_t limit) 
   return g;
 }
 
-// Where an attached NRRD's data begins: after the blank line that ends the header.
-int64_t attached_data_offset(const std::string& path) {
+// What teem is not asked to judge, checked on the header as teem's airOneLine reads it (lines end
+// at "\n", "\r\n" or a lone "\r"; an attached header ends at the first empty line).
+//  - Only NRRD itself: nrrdLoad would also read PNM, PNG, VTK and plain-text files given a .nrrd
+//    name (and its text reader leaks when the numbers do not parse).
+//  - Lines of sane length: teem formats a field line it cannot parse into a fixed buffer on its
+//    stack, which overflows from about 900 bytes on; real header lines are a few dozen bytes.
+//  - The field order the format requires: teem leaks its parse state (and says only "don't yet
+//    have a valid dimension") when a per-axis field comes before "dimension", or a space field
+//    before "space"/"space dimension". Field names as teem matches them: case and spaces do not
+//    count.
+//  - One data file: teem's LIST reader overruns its line buffer when the list ends without a
+//    newline, and neither a list nor a file-name pattern would get the size checks.
+// Returns where an attached header's data begins (the byte after the empty line), -1 if no empty
+// line ends the header.
+constexpr size_t kMaxHeaderLine = 512;
+int64_t check_nrrd_header(const std::string& path) {
+  static const char* const kPerAxis[] = {"sizes",    "spacings", "thicknesses",    "axismins",
+                                         "axismaxs", "centers",  "centerings",     "labels",
+                                         "units",    "kinds",    "spacedirections"};
+  static const char* const kPerSpace[] = {"spaceunits", "spaceorigin", "measurementframe", "spacedirections"};
   std::ifstream f(path, std::ios::binary);
-  std::string line;
+  std::streambuf* in = f.rdbuf();
+  bool have_dim = false, have_space = false;
   int64_t pos = 0;
-  while (std::getline(f, line)) {
-    pos += int64_t(line.size()) + 1;
-    if (line.empty() || line == "\r") return pos;
+  size_t n = 0;
+  std::string line;
+  for (int c = in->sbumpc();; c = in->sbumpc()) {
+    if (c != EOF && c != '\n' && c != '\r') {
+      ++pos;
+      line += char(c);
+      if (line.size() > kMaxHeaderLine && line[0] != '#')
+        throw input_error(path, "bad NRRD header: line " + std::to_string(n + 1) + " is longer than " +
+                                    std::to_string(kMaxHeaderLine) + " bytes");
+      continue;
+    }
+    if (c == EOF && line.empty()) return -1;
+    if (c != EOF) ++pos;
+    if (c == '\r' && in->sgetc() == '\n') {
+      in->sbumpc();
+      ++pos;
+    }
+    ++n;
+    if (n == 1) {
+      if (line.size() != 8 || line.compare(0, 7, "NRRD000") != 0 || line[7] < '1' || line[7] > '5')
+        throw input_error(path, "not a NRRD file (its first line must be NRRD0001 to NRRD0005)");
+    } else if (line.empty()) {
+      return pos;
+    } else if (line[0] != '#') {
+      const size_t colon = line.find(':');
+      if (colon != std::string::npos && line.compare(colon, 2, ":=") != 0) {  // else: key:=value, or teem says
+        std::string field;
+        for (char ch : line.substr(0, colon))
+          if (ch != ' ') field += char(std::tolower(static_cast<unsigned char>(ch)));
+        if (field == "datafile") {
+          std::string value = line.substr(colon + 1);
+          value.erase(0, value.find_first_not_of(" \t"));
+          if (value.rfind("LIST", 0) == 0 || value.find('%') != std::string::npos)
+            throw input_error(path, "bad NRRD header: data file '" + value.substr(0, 40) +
+                                        "': vrw reads one data file (no LIST or file-name pattern)");
+        }
+        if (field == "dimension") have_dim = true;
+        if (field == "space" || field == "spacedimension") have_space = true;
+        for (const char* a : kPerAxis)
+          if (field == a && !have_dim)
+            throw input_error(path, "bad NRRD header: field '" + line.substr(0, colon) + "' comes before 'dimension'");
+        for (const char* a : kPerSpace)
+          if (field == a && !have_space)
+            throw input_error(path, "bad NRRD header: field '" + line.substr(0, colon) +
+                                        "' comes before 'space' or 'space dimension'");
+      }
+    }
+    if (c == EOF) return -1;
+    line.clear();
   }
-  return -1;
 }
 
 template <typename T>
@@ -204,6 +269,7 @@ Volume load_nrrd(const std::string& path, const LoadOptions& opt) {
   const int64_t fsize = file_size(path);
   if (fsize == -1) throw input_error(path, "cannot open file");
   if (fsize == -2) throw input_error(path, "not a regular file");
+  const int64_t attached_offset = check_nrrd_header(path);
   // Read the header first, without data, to check sizes before allocating.
   std::unique_ptr<NrrdIoState, NrrdIoState* (*)(NrrdIoState*)> nio(nrrdIoStateNew(), nrrdIoStateNix);
   nrrdIoStateSet(nio.get(), nrrdIoStateSkipData, AIR_TRUE);
@@ -263,21 +329,35 @@ Volume load_nrrd(const std::string& path, const LoadOptions& opt) {
     dn = static_cast<char**>(nio->dataFNArr->data)[0];
     if (!dn.empty() && dn[0] != '/') dn = dir_of(path) + dn;
   } else if (nio->dataFNArr->len == 0) {
-    offset = attached_data_offset(path);
+    offset = attached_offset;
+    if (offset < 0) throw input_error(path, "bad NRRD header: no empty line ends the header before its data");
+  }
+  if (detached) {  // a FIFO or device would block or never end
+    const int64_t ds = file_size(dn);
+    if (ds == -1) throw input_error(path, "data file " + dn + " cannot be opened");
+    if (ds == -2) throw input_error(path, "data file " + dn + " is not a regular file");
+  }
+  // Raw data: exactly the implied bytes after a byte skip (teem only warns about extra bytes, on
+  // stderr, and goes on), attached or detached. A line skip or a skip from the end (-1) leaves the
+  // exact length unknown; teem then checks that there is enough.
+  if (nio->dataFNArr->len <= 1 && nio->encoding == nrrdEncodingRaw && nio->lineSkip == 0 && nio->byteSkip >= 0 &&
+      offset >= 0) {
+    const int64_t have = (detached ? file_size(dn) : fsize - offset) - int64_t(nio->byteSkip);
+    const std::string skip = nio->byteSkip ? " after a byte skip of " + std::to_string(nio->byteSkip) : "";
+    if (have != want)
+      throw input_error(path, (detached ? "data file " + dn : std::string("attached data")) + " has " +
+                                  std::to_string(have) + " bytes" + skip + ", the header implies " +
+                                  std::to_string(want));
   }
   if (nio->dataFNArr->len <= 1 && nio->byteSkip == 0 && nio->lineSkip == 0 && offset >= 0) {
-    if (nio->encoding == nrrdEncodingRaw && detached) {
-      const int64_t ds = file_size(dn);
-      if (ds == -1) throw input_error(path, "data file " + dn + " cannot be opened");
-      if (ds != want)
-        throw input_error(path, "data file " + dn + " has " + std::to_string(ds) + " bytes, the header implies " +
-                                    std::to_string(want));
-    } else if (nio->encoding == nrrdEncodingGzip) {
+    if (nio->encoding == nrrdEncodingGzip) {
       const GzipInfo g = inspect_gzip(dn, uint64_t(offset), uint64_t(want));
       if (g.out_bytes != uint64_t(want))
-        throw input_error(path, "gzip data " + std::string(g.out_bytes > uint64_t(want) ? "holds more than" : "holds " +
-                                    std::to_string(g.out_bytes) + " bytes, not") + " the " + std::to_string(want) +
-                                    " bytes the header implies");
+        throw input_error(path, "gzip data " +
+                                    std::string(g.out_bytes > uint64_t(want)
+                                                    ? "holds more than"
+                                                    : "holds " + std::to_string(g.out_bytes) + " bytes, not") +
+                                    " the " + std::to_string(want) + " bytes the header implies");
       if (!g.complete) throw input_error(path, "gzip data stream is truncated or corrupt");
       if (g.trailing > 0)
         throw input_error(path, "gzip data is followed by " + std::to_string(g.trailing) + " bytes of junk");
@@ -294,8 +374,10 @@ Volume load_nrrd(const std::string& path, const LoadOptions& opt) {
 
 Volume load_volume(const std::string& spec, const std::optional<RawLayout>& raw, const LoadOptions& opt) {
   if (spec.rfind("gen:", 0) == 0) {
-    if (opt.window) throw param_error("--window applies to volumes read from files (gen: volumes are generated in "
-                                      "the 16-bit datapath range)");
+    if (opt.window)
+      throw param_error(
+          "--window applies to volumes read from files (gen: volumes are generated in "
+          "the 16-bit datapath range)");
     return generate_volume(spec);
   }
   auto ends_with = [&](const char* e) {

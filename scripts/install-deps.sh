@@ -3,7 +3,8 @@
 # Skips apt entirely when everything is already installed.
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config zlib1g-dev libsystemc-dev libgtest-dev libgmock-dev libopenimageio-dev
-      libteem-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev)
+      libteem-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev
+      clang libclang-rt-14-dev)  # clang and its runtimes: the fuzz targets (scripts/fuzz.sh, libFuzzer)
 missing=()
 for p in "${pkgs[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -242,6 +242,15 @@ class VtkParser {
       if (l.find_first_not_of(" \t") == std::string::npos) return;
     }
   }
+  // Fails unless `count` values of `type` can still follow: checked before allocating for them, so
+  // a header cannot make the reader allocate more than the file holds (ASCII: at least a digit and
+  // a separator per value).
+  void check_room(size_t count, VtkType type, bool binary, const std::string& what) const {
+    const size_t left = d_.size() - pos_, per = binary ? size_t(vtk_size(type)) : 2;
+    if (count > left / per + 1)
+      fail("truncated data: " + what + " needs " + std::to_string(count) + " values, " + std::to_string(left) +
+           " bytes remain");
+  }
   size_t pos() const { return pos_; }
   void seek(size_t p) { pos_ = p; }
   [[noreturn]] void fail(const std::string& msg) const {
@@ -420,6 +429,7 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
         keep = &first_any;
       }
     }
+    p.check_room(size_t(ncomp * ntuples), type, binary, "array '" + name + "'");
     if (keep) keep->v.assign(size_t(ntuples), 0.0);
     p.values(size_t(ncomp * ntuples), type, binary, skip_line, name.c_str(), [&](size_t i, double v) {
       if (!keep) return;
@@ -447,6 +457,7 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
       if (npoints < 4 || npoints > std::numeric_limits<int32_t>::max())
         p.fail("bad point count " + std::to_string(npoints));
       if (size_t(npoints) > p.pos() + (size_t(1) << 40)) p.fail("bad point count");
+      p.check_room(size_t(npoints) * 3, t, binary, "POINTS");
       m.lv.assign(size_t(npoints), Vertex{0, 0, 0, 0});
       p.values(size_t(npoints) * 3, t, binary, "POINTS", [&](size_t i, double v) {
         float* q = &m.lv[i / 3].x;
@@ -471,6 +482,7 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
         });
         if (p.expect_token("CONNECTIVITY") != "CONNECTIVITY") p.fail("expected CONNECTIVITY");
         t = vtk_type(p.expect_token("a connectivity type"), path);
+        p.check_room(size_t(b), t, binary, "CONNECTIVITY");
         m.lc.assign(size_t(ncells), Cell{{0, 0, 0, 0}, {-1, -1, -1, -1}});
         p.values(size_t(b), t, binary, "CONNECTIVITY",
                  [&](size_t i, double v) { m.lc[i / 4].v[i % 4] = cell_index(v, i / 4, path); });
@@ -479,6 +491,7 @@ TetMesh read_vtk(const std::string& path, const ReadOptions& opt) {
         if (ncells < 1 || size_t(ncells) > kMaxCells) p.fail("bad cell count " + std::to_string(ncells));
         if (b != 5 * ncells)
           p.fail("only linear tetrahedra are supported (cell list size " + std::to_string(b) + " is not 5 per cell)");
+        p.check_room(size_t(b), VtkType::kI32, binary, "CELLS");
         m.lc.assign(size_t(ncells), Cell{{0, 0, 0, 0}, {-1, -1, -1, -1}});
         p.values(size_t(b), VtkType::kI32, binary, "CELLS", [&](size_t i, double v) {
           const size_t c = i / 5, k = i % 5;
