@@ -83,6 +83,9 @@ void write_image(const Image& img, const std::string& path) {
   const bool is_float = ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff";
   const int channels = is_float ? 4 : 3;
   OIIO::ImageSpec spec(img.width, img.height, channels, is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  // OpenImageIO stamps the time of writing into an EXR (capDate): a fixed one, so the same render
+  // gives the same file (tests/determinism/).
+  spec.attribute("DateTime", "1970:01:01 00:00:00");
   if (!out->open(tmp, spec)) {
     std::remove(tmp.c_str());
     throw output_error(path, "cannot write here (missing directory or no permission)");

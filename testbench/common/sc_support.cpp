@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <fstream>
 
 #include "reference/error.h"
 #include "reference/image.h"  // check_writable
@@ -71,10 +72,32 @@ VcdTrace::VcdTrace(const std::string& path) : path_(path), exceptions_(std::unca
   }
 }
 
+namespace {
+
+// SystemC heads a VCD with the local date and time; the same run must give the same file
+// (tests/determinism/), so the date is overwritten in place, with the same length, by a fixed text.
+void drop_vcd_date(const std::string& file) {
+  std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+  char head[128] = {};
+  f.read(head, sizeof head);
+  const std::string h(head, size_t(f.gcount()));
+  const std::string open = "$date\n";
+  const size_t end = h.find("\n$end");
+  if (h.compare(0, open.size(), open) != 0 || end == std::string::npos) return;
+  std::string text = "     " + std::string(kVcdDate);
+  text.resize(end - open.size(), ' ');
+  f.clear();
+  f.seekp(std::streamoff(open.size()));
+  f.write(text.data(), std::streamsize(text.size()));
+}
+
+}  // namespace
+
 VcdTrace::~VcdTrace() {
   if (!tf_) return;
   sc_core::sc_close_vcd_trace_file(tf_);
   const std::string tmp = tmp_ + ".vcd";
+  drop_vcd_date(tmp);
   if (std::uncaught_exceptions() > exceptions_ || std::rename(tmp.c_str(), (path_ + ".vcd").c_str()) != 0)
     std::remove(tmp.c_str());  // closed by a failure (or the rename failed): no partial VCD stays
 }

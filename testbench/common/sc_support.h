@@ -9,7 +9,8 @@
 //   process per test, or with --gtest_filter naming one test).
 // - Warnings are printed; set_warning_hook() lets the test kit turn them into failures.
 // - VcdTrace opens a VCD trace file and closes it when it goes out of scope. It writes under a
-//   temporary name and renames it when closed, or removes it when closed by an exception.
+//   temporary name and renames it when closed, or removes it when closed by an exception. Its
+//   $date is a fixed text (kVcdDate), so the same run gives the same file.
 #pragma once
 #include <exception>
 #include <string>
@@ -25,6 +26,9 @@ std::exception_ptr take_pending_exception();
 // running test, so a warning in a model is a test failure; a bench leaves it unset.
 void set_warning_hook(void (*hook)(const std::string& message));
 void claim_elaboration(const std::string& who);
+
+// What a VCD's $date holds instead of the time of the run: the same run gives the same file.
+inline constexpr const char* kVcdDate = "no date (reproducible)";
 
 class VcdTrace {
  public:
