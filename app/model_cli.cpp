@@ -1,11 +1,16 @@
 #include "app/model_cli.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 
 #include "app/options.h"
 #include "reference/error.h"
 #include "reference/image.h"
+#include "reference/progress.h"
 #include "testbench/common/child_process.h"
 
 namespace vrw::cli {
@@ -18,11 +23,14 @@ void ModelOutputOptions::add(CLI::App& app, const std::string& default_out, cons
       ->capture_default_str();
   app.add_option("--stats", stats, "Stats JSON (default: <output stem>.json)");
   app.add_option("--vcd", vcd, "Write a VCD waveform to this file (open it with " + gtkw + ")");
+  app.add_flag("--fst", fst, "With --vcd: write GTKWave's compressed FST (<stem>.fst, through vcd2fst) instead");
   app.add_flag("--check", check, "Compare with the " + golden + " bit for bit (exit 1 on a mismatch)");
   app.add_option("--repeat", repeat,
                  "Simulate the frame N times (the extra runs in child processes) and report the median wall time")
       ->capture_default_str();
-  app.add_flag("-q,--quiet", quiet, "No summary");
+  app.add_flag("-q,--quiet", quiet, "No summary or progress")->each([](const std::string&) {
+    set_progress_enabled(false);  // the simulation's progress has no options of its own
+  });
 }
 
 std::string ModelOutputOptions::stats_path() const { return stats.empty() ? path_stem(out) + ".json" : stats; }
@@ -39,7 +47,31 @@ void ModelOutputOptions::check_writable_outputs(const std::vector<std::string>& 
   for (const auto& r : roles) check_writable(image_path(r));
   check_writable(stats_path());
   if (!vcd.empty()) check_writable(vcd_stem() + ".vcd");
+  if (fst) {
+    if (vcd.empty()) throw param_error("--fst needs --vcd (the waveform to write)");
+    if (std::system("command -v vcd2fst >/dev/null 2>&1") != 0)
+      throw param_error("--fst needs vcd2fst, which comes with GTKWave (apt-get install gtkwave)");
+    check_writable(vcd_stem() + ".fst");
+  }
 }
+
+namespace {
+// The finished VCD as FST: converted beside it under a temporary name, renamed, VCD removed.
+std::string to_fst(const std::string& vcd, const std::string& stem) {
+  const std::string tmp = stem + ".fst.partial-" + std::to_string(getpid()), fst = stem + ".fst";
+  const std::string cmd = "vcd2fst -v '" + vcd + "' -f '" + tmp + "' >/dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0 || std::rename(tmp.c_str(), fst.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw output_error(fst, "vcd2fst could not convert " + vcd);
+  }
+  std::remove(vcd.c_str());
+  return fst;
+}
+uint64_t file_bytes(const std::string& path) {
+  struct stat st;
+  return stat(path.c_str(), &st) == 0 ? uint64_t(st.st_size) : 0;
+}
+}  // namespace
 
 void repeat_frames(bench::ModelRun& r, int repeat, const std::function<double()>& frame_wall_seconds) {
   std::vector<double> all{r.simulation.wall_seconds};
@@ -57,13 +89,21 @@ int finish(const bench::ModelRun& r, const ModelOutputOptions& o) {
   nlohmann::json files = nlohmann::json::object();
   for (const auto& im : r.images) files[im.role] = o.image_path(im.role);
   j["files"] = files;
+  std::string wave = r.vcd;
+  if (!wave.empty()) {
+    if (o.fst) wave = to_fst(wave, o.vcd_stem());
+    // How big the dump is: a 256^3 RTL frame writes gigabytes of VCD; FST is a tenth or less.
+    j["waveform"] = {{"path", wave}, {"format", o.fst ? "fst" : "vcd"}, {"bytes", file_bytes(wave)}};
+  }
   for (const auto& im : r.images) write_image(im.image, o.image_path(im.role));
   write_text_file(o.stats_path(), j.dump(2) + "\n");
   if (!o.quiet) {
     print_model_run(r, stdout);
     std::string w;
     for (const auto& im : r.images) w += o.image_path(im.role) + ", ";
-    std::printf("wrote %s%s%s%s\n", w.c_str(), o.stats_path().c_str(), r.vcd.empty() ? "" : ", ", r.vcd.c_str());
+    std::printf("wrote %s%s", w.c_str(), o.stats_path().c_str());
+    if (!wave.empty()) std::printf(", %s (%.1f MB)", wave.c_str(), double(file_bytes(wave)) / 1e6);
+    std::printf("\n");
   }
   return r.golden && !r.golden->exact() ? kExitMismatch : kExitOk;
 }

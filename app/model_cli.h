@@ -13,7 +13,7 @@ namespace vrw::cli {
 
 struct ModelOutputOptions {
   std::string out, stats, vcd;
-  bool check = false, quiet = false;
+  bool check = false, quiet = false, fst = false;
   int repeat = 1;
   // `golden` names what --check compares with; `gtkw` the waveform save file for --vcd's help.
   void add(CLI::App& app, const std::string& default_out, const std::string& golden, const std::string& gtkw);
@@ -28,8 +28,8 @@ struct ModelOutputOptions {
 // process), and sets the run's wall time to the median of all N.
 void repeat_frames(bench::ModelRun& r, int repeat, const std::function<double()>& frame_wall_seconds);
 
-// Writes the images (every role) and the stats JSON, prints the summary unless --quiet, and
-// returns the exit code: 1 when --check found a difference.
+// Writes the images (every role) and the stats JSON, turns the VCD into FST with --fst, prints
+// the summary unless --quiet, and returns the exit code: 1 when --check found a difference.
 int finish(const bench::ModelRun& r, const ModelOutputOptions& o);
 
 // The summary: frame cycles, time and rate at the clock; bottleneck; each block's scalar stats;

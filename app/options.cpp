@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "reference/error.h"
+#include "reference/histogram.h"
 
 namespace vrw::cli {
 
@@ -54,9 +55,10 @@ Volume VolumeOptions::load() const {
 }
 
 void RenderOptions::add(CLI::App& app) {
-  app.add_option("--tf", tf,
-                 "Transfer function: a preset (ramp, ml, iso, ct) or a JSON file (see README). Default: ml for gen:ml, "
-                 "ramp otherwise");
+  app.add_option(
+      "--tf", tf,
+      "Transfer function: a preset (auto, ramp, ml, iso, ct) or a JSON file (see README). Default: auto (from "
+      "the data's histogram, see vrw info) for files, ml for gen:ml, ramp for other gen: volumes");
   app.add_option("--opacity", opacity, "Opacity points value:alpha,... in the data's native units (overrides --tf)");
   app.add_option("--color", color, "Colour points value:r:g:b,... in native units (overrides --tf)");
   app.add_option("--gradient-opacity", gradient_opacity,
@@ -137,6 +139,20 @@ void apply_bits(FixedPointConfig& cfg, const std::string& spec) {
   cfg.validate();
 }
 
+TransferFunction transfer_function_for(const Volume& vol, const std::string& tf) {
+  // Generated volumes have known values and a preset made for them; a file's
+  // values are unknown, so its default comes from its histogram.
+  std::string name = tf;
+  // A mesh's frame volume has no voxels: its meshes keep the ramp.
+  if (name.empty())
+    name = vol.name.rfind("gen:ml", 0) == 0                     ? "ml"
+           : vol.name.rfind("gen:", 0) == 0 || vol.data.empty() ? "ramp"
+                                                                : "auto";
+  if (name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0) return TransferFunction::load(name, &vol);
+  if (name == "auto") return derive_transfer_function(ValueHistogram(vol));
+  return TransferFunction::preset(name);
+}
+
 RenderParams RenderOptions::build(const Volume& vol) const {
   RenderParams p;
   if (!size.empty()) {
@@ -152,11 +168,7 @@ RenderParams RenderOptions::build(const Volume& vol) const {
   p.view.zoom = zoom;
   p.view.perspective = perspective;
   p.view.distance = distance;
-  std::string preset = tf.empty() ? (vol.name.rfind("gen:ml", 0) == 0 ? "ml" : "ramp") : tf;
-  if (preset.size() > 5 && preset.compare(preset.size() - 5, 5, ".json") == 0)
-    p.tf = TransferFunction::load(preset, &vol);
-  else
-    p.tf = TransferFunction::preset(preset);
+  p.tf = transfer_function_for(vol, tf);
   auto curve = [&](const std::string& s, size_t fields, int channel, bool native, const char* what) {
     std::vector<std::pair<double, double>> pts;
     for (const auto& pt : parse_point_list(s, fields, what)) {

@@ -48,6 +48,10 @@ struct RenderOptions {
   RenderParams build(const Volume& vol) const;
 };
 
+// The transfer function `tf` names for `vol` (a preset, "auto" or a .json file); empty:
+// the volume's default ("auto" for files: derived from the histogram).
+TransferFunction transfer_function_for(const Volume& vol, const std::string& tf);
+
 // The path without its extension ("out/a.png" -> "out/a"): where a command's other outputs go.
 std::string path_stem(const std::string& path);
 

@@ -89,7 +89,7 @@ int run(const VfrayOptions& o) {
   r.step = o.step;
   const Volume frame = vfray::frame_volume(mesh);
   RenderParams p = r.build(from_volume ? vol : frame);
-  p.progress = false;
+  p.progress = !o.quiet;
   vfray::VfrayParams vp;
   if (o.precision == "float")
     vp.precision = vfray::Precision::kFloat;

@@ -1,7 +1,7 @@
 // vrw: the volume-rendering workbench's one command-line program.
 //   vrw render  [volume] [options]   render with a golden caster
 //   vrw compare A B                  PSNR, max error, differing pixels
-//   vrw info    [volume]             dims, type, spacing, checksum
+//   vrw info    [volume] [--json]    dims, type, spacing, value range, histogram, default TF
 //   vrw widths  [volume] [options]   what each datapath width costs (PSNR vs float)
 // Exit codes: 0 ok, 1 images differ, 2 bad command line or parameter,
 // 3 bad input file, 4 output not writable, 5 internal error.
@@ -15,6 +15,7 @@
 #include "app/options.h"
 #include "app/registry.h"
 #include "reference/error.h"
+#include "reference/histogram.h"
 #include "reference/image.h"
 #include "reference/image_order.h"
 
@@ -110,14 +111,46 @@ int cmd_compare(const std::string& a, const std::string& b, double threshold, do
   return same ? kExitOk : kExitMismatch;
 }
 
-int cmd_info(const cli::VolumeOptions& vo) {
+int cmd_info(const cli::VolumeOptions& vo, bool as_json) {
   const Volume v = vo.load();
-  uint16_t lo = 65535, hi = 0;
-  for (uint16_t d : v.data) lo = std::min(lo, d), hi = std::max(hi, d);
-  json j = volume_json(v);
-  j["datapath_min"] = lo;
-  j["datapath_max"] = hi;
-  std::cout << j.dump(2) << "\n";
+  const ValueHistogram h(v);
+  const TransferFunction tf = cli::transfer_function_for(v, "");
+  if (as_json) {
+    json j = volume_json(v);
+    j["datapath_min"] = h.min();
+    j["datapath_max"] = h.max();
+    j["values"] = h.to_json();
+    j["default_tf"] = tf.to_json();
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  const auto ext = v.extent();
+  std::printf("%s\n  %d x %d x %d %s, spacing %g x %g x %g (extent %g x %g x %g), %.1f MiB as 16-bit voxels\n",
+              v.name.c_str(), v.dims[0], v.dims[1], v.dims[2], to_string(v.source_type), v.spacing[0], v.spacing[1],
+              v.spacing[2], ext[0], ext[1], ext[2], double(v.data.size() * 2) / (1 << 20));
+  std::printf("  orientation: voxel axes are x, y, z with +y up; the file's space directions are not used\n");
+  std::printf("  values: %g .. %g (window %g .. %g maps to the datapath 0 .. 65535)\n", h.native(h.min()),
+              h.native(h.max()), v.window_lo, v.window_hi);
+  std::printf("  percentiles:");
+  for (int p : {1, 5, 25, 50, 75, 95, 99}) std::printf(" %d%%=%g", p, h.native(h.percentile(p / 100.0)));
+  std::printf("\n  histogram (%d bins over the values, log scale):\n", 16);
+  const auto counts = h.binned(16);
+  const double span = double(h.max()) - double(h.min()) + 1;
+  const double top = std::log1p(double(*std::max_element(counts.begin(), counts.end())));
+  for (size_t b = 0; b < counts.size(); ++b) {
+    const double lo = h.native(h.min() + span * double(b) / 16), hi = h.native(h.min() + span * double(b + 1) / 16);
+    const int bar = top > 0 ? int(std::lround(40 * std::log1p(double(counts[b])) / top)) : 0;
+    std::printf("  %10.4g .. %-10.4g %6.2f%% %s\n", lo, hi, 100.0 * double(counts[b]) / double(h.total()),
+                std::string(size_t(bar), '#').c_str());
+  }
+  const auto& op = tf.opacity.points();
+  std::printf("  background/material threshold (Otsu): %g\n", h.native(h.otsu()));
+  std::printf(
+      "  default transfer function (auto): opacity 0 up to %g, rising to %g at %g (--json prints it;\n"
+      "    save its \"default_tf\" as a file and pass it with --tf to edit it)\n",
+      v.window_lo + op.front().first * (v.window_hi - v.window_lo), op.back().second,
+      v.window_lo + op.back().first * (v.window_hi - v.window_lo));
+  std::printf("  checksum %016llx\n", static_cast<unsigned long long>(v.checksum()));
   return kExitOk;
 }
 
@@ -208,8 +241,11 @@ int main(int argc, char** argv) {
   compare->add_flag("--json", as_json, "Print JSON");
 
   cli::VolumeOptions vi;
-  auto* info = app.add_subcommand("info", "Describe a volume: dims, type, spacing, value window, checksum");
+  bool info_json = false;
+  auto* info = app.add_subcommand(
+      "info", "Describe a volume: dims, type, spacing, value range, percentiles, histogram, default TF, checksum");
   vi.add(*info);
+  info->add_flag("--json", info_json, "Print JSON (the histogram and the default transfer function included)");
 
   cli::VolumeOptions vw;
   cli::RenderOptions rw;
@@ -230,7 +266,7 @@ int main(int argc, char** argv) {
   try {
     if (*render) return cmd_render(vo, ro, out, exr, stats_path, vs_float, quiet, repeat);
     if (*compare) return cmd_compare(ca, cb, threshold, min_psnr, as_json);
-    if (*info) return cmd_info(vi);
+    if (*info) return cmd_info(vi, info_json);
     if (*widths) return cmd_widths(vw, rw);
     for (auto& c : more)
       if (*c.app) return c.run();

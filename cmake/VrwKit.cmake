@@ -88,6 +88,18 @@ function(vrw_add_cli_test name)
   endif()
 endfunction()
 
+# vrw_add_gtkwave_test(<name> <save> ARGS <vrw arguments>): renders a small frame with --vcd and
+# opens it with build/waveforms/<save>.gtkw in the real GTKWave, headless (scripts/gtkwave-check.sh);
+# fails when a signal the save file names is not shown. Skipped (77) without gtkwave and xvfb-run.
+function(vrw_add_gtkwave_test name save)
+  cmake_parse_arguments(G "" "" "ARGS" ${ARGN})
+  list(JOIN G_ARGS " " args)
+  set(out ${CMAKE_BINARY_DIR}/gtkwave_${save})
+  add_test(NAME ${name} COMMAND sh -c "\"$<TARGET_FILE:vrw>\" ${args} --vcd ${out}.vcd -q -o ${out}.png && \
+\"${PROJECT_SOURCE_DIR}/scripts/gtkwave-check.sh\" ${out}.vcd ${CMAKE_BINARY_DIR}/waveforms/${save}.gtkw")
+  set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT ${VRW_TIMEOUT_cli} SKIP_RETURN_CODE 77)
+endfunction()
+
 # vrw_add_model(<arch> [GOLDEN target...] [LIBS target...]): see the top of this file.
 # GOLDEN names the golden caster(s) the bench checks against; without them the model is skipped.
 function(vrw_add_model arch)

@@ -1,7 +1,5 @@
 #include "reference/parallel.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -9,6 +7,8 @@
 #include <mutex>
 #include <thread>
 #include <vector>
+
+#include "reference/progress.h"
 
 namespace vrw {
 
@@ -23,7 +23,7 @@ void parallel_tiles(int w, int h, int tile, int threads, const std::function<voi
   const int tx = (w + tile - 1) / tile, ty = (h + tile - 1) / tile;
   const int total = tx * ty;
   threads = std::max(1, std::min(resolve_threads(threads), total));
-  const bool show = progress && isatty(STDERR_FILENO);
+  Progress bar("rendering", progress);
   std::atomic<int> next{0}, done{0};
   std::exception_ptr error;
   std::mutex error_mutex;
@@ -40,14 +40,13 @@ void parallel_tiles(int w, int h, int tile, int threads, const std::function<voi
         next = total;
       }
       const int d = done.fetch_add(1) + 1;
-      if (show && t == 0) std::fprintf(stderr, "\rrendering %3d%%", d * 100 / total);
+      if (t == 0) bar.update(double(d) / total);
     }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
   worker(0);
   for (auto& th : pool) th.join();
-  if (show) std::fprintf(stderr, "\rrendering 100%%\n");
   if (error) std::rethrow_exception(error);
 }
 

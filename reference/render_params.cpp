@@ -138,7 +138,8 @@ nlohmann::json RenderParams::to_json() const {
                       {"specular_power", specular_power},
                       {"depth_cue", depth_cue},
                       {"ert_threshold", ert_threshold},
-                      {"bit_accurate", bit_accurate}};
+                      {"bit_accurate", bit_accurate},
+                      {"tf", tf.to_json()}};  // loadable with --tf: edit a derived default and pass it back
   if (bit_accurate) j["fixed"] = fixed.to_json();
   return j;
 }

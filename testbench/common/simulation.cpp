@@ -2,6 +2,10 @@
 
 #include <tlm_utils/tlm_quantumkeeper.h>
 
+#include <cstdio>
+
+#include "reference/progress.h"
+
 namespace vrw::sc {
 
 Simulation::Simulation(const std::string& who, const SimulationOptions& o)
@@ -28,14 +32,35 @@ void start(Start&& fn) {
 }
 }  // namespace
 
-void Simulation::run() {
-  start([] { sc_core::sc_start(); });
-  vcd_.reset();  // closes the trace file: a VCD is complete when run() returns
-}
+void Simulation::run() { run_until(nullptr); }
 
-void Simulation::run(const sc_core::sc_time& duration) {
-  start([&] { sc_core::sc_start(duration); });
-  vcd_.reset();
+void Simulation::run(const sc_core::sc_time& duration) { run_until(&duration); }
+
+void Simulation::run_until(const sc_core::sc_time* duration) {
+  using namespace sc_core;
+  Progress bar(who_);
+  if (!bar.active()) {
+    start([&] { duration ? sc_start(*duration) : sc_start(); });
+  } else {
+    // On a terminal: the same simulation in slices of simulated time, with the
+    // progress shown between them. EXIT_ON_STARVATION keeps time where the last
+    // event left it, so the frame's time is the one an unsliced run gives.
+    const sc_time end = duration ? sc_time_stamp() + *duration : sc_max_time();
+    sc_time slice(1, SC_US);
+    do {
+      const sc_time left = end - sc_time_stamp();
+      if (left == SC_ZERO_TIME) break;
+      const auto w0 = std::chrono::steady_clock::now();
+      start([&] { sc_start(left < slice ? left : slice, SC_EXIT_ON_STARVATION); });
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+      if (wall < 0.05) slice = slice * 2;  // aim at a few updates a second
+      if (wall > 0.5 && slice > sc_time(2, SC_NS)) slice = slice / 2;
+      char t[48];
+      std::snprintf(t, sizeof t, "%.3f ms simulated", sc_time_stamp().to_seconds() * 1e3);
+      bar.update(-1, t);
+    } while (sc_get_status() != SC_STOPPED && sc_pending_activity());
+  }
+  vcd_.reset();  // closes the trace file: a VCD is complete when run() returns
 }
 
 double Simulation::wall_seconds() const {

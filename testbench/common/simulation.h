@@ -29,12 +29,14 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
   VcdTrace& vcd() { return *vcd_; }
   // Runs to completion (sc_stop or no more events), or for `duration`; closes the VCD.
+  // On a terminal (and not --quiet) it shows the simulated time after a second.
   void run();
   void run(const sc_core::sc_time& duration);
   double wall_seconds() const;  // since construction (elaboration included)
   std::string vcd_path() const { return vcd_path_; }
 
  private:
+  void run_until(const sc_core::sc_time* duration);
   std::string who_;
   std::unique_ptr<VcdTrace> vcd_;
   std::string vcd_path_;

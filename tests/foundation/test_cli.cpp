@@ -126,6 +126,47 @@ TEST(Cli, HelpAndInfo) {
   EXPECT_EQ(run("info " + kData + "tooth.nrrd").code, 0);
 }
 
+// vrw info: a human summary by default, JSON with --json; the default TF it shows is the one a
+// render without --tf uses, and the stats JSON's params.tf renders the same image through --tf.
+TEST(Cli, InfoShowsTheHistogramAndTheDefaultTfRoundTrips) {
+  const std::string txt = tmp("info.txt");
+  ASSERT_EQ(std::system((kVrw + " info " + kData + "tooth.nrrd >" + txt).c_str()), 0);
+  std::ifstream t(txt);
+  const std::string text((std::istreambuf_iterator<char>(t)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("percentiles:"), std::string::npos) << text;
+  EXPECT_NE(text.find("(Otsu): 128"), std::string::npos) << text;  // the tooth's noise ends below 128
+  const std::string js = tmp("info.json");
+  ASSERT_EQ(std::system((kVrw + " info --json " + kData + "tooth.nrrd >" + js).c_str()), 0);
+  std::ifstream jf(js);
+  const auto info = nlohmann::json::parse(jf);
+  EXPECT_EQ(info["values"]["max"], 255);
+  ASSERT_TRUE(info.contains("default_tf"));
+
+  const std::string a = tmp("auto.png"), b = tmp("again.png"), tf = tmp("tf.json");
+  ASSERT_EQ(run("render " + kData + "tooth.nrrd --size 48x48 -q -o " + a).code, 0);
+  std::ifstream sf(tmp("auto.json"));
+  const auto stats = nlohmann::json::parse(sf);
+  EXPECT_EQ(stats["params"]["tf"], info["default_tf"]);
+  write_file(tf, stats["params"]["tf"].dump());
+  ASSERT_EQ(run("render " + kData + "tooth.nrrd --size 48x48 --tf " + tf + " -q -o " + b).code, 0);
+  EXPECT_EQ(run("compare " + a + " " + b).code, 0);
+}
+
+// --fst turns the model's VCD into GTKWave's FST (the VCD is gone); the stats give its size.
+TEST(Cli, FstWaveformAndItsSize) {
+  if (std::system("command -v vcd2fst >/dev/null 2>&1") != 0) GTEST_SKIP() << "vcd2fst (gtkwave) not installed";
+  const std::string stem = tmp("wave"), out = tmp("wave.png");
+  const CliRun r = run("kit-passthrough --vcd " + stem + ".vcd --fst -q -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(exists(stem + ".fst"));
+  EXPECT_FALSE(exists(stem + ".vcd"));
+  std::ifstream f(tmp("wave.json"));
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["waveform"]["format"], "fst");
+  EXPECT_GT(j["waveform"]["bytes"].get<long>(), 100);
+  expect_failure("kit-passthrough --fst", 2, "--fst needs --vcd", tmp("nofst.png"));
+}
+
 // Issue 14's corpus: inputs that used to be accepted, or refused only after memory was spent.
 TEST(Cli, BadInputsAreRefusedBeforeMemoryIsSpent) {
   const std::string out = tmp("bad14.png");
@@ -133,13 +174,15 @@ TEST(Cli, BadInputsAreRefusedBeforeMemoryIsSpent) {
   const std::string dir = tmp("nrrddir");
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
   write_file(dir + "/d.raw", std::string(1001, '\x10'));
-  write_file(dir + "/h.nhdr", "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 10 10 10\nencoding: raw\ndata file: d.raw\n");
+  write_file(dir + "/h.nhdr",
+             "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 10 10 10\nencoding: raw\ndata file: d.raw\n");
   expect_failure("render " + dir + "/h.nhdr", 3, "has 1001 bytes, the header implies 1000", out);
   // gzip data followed by junk, and a small gzip file whose header claims a huge volume.
   ASSERT_EQ(std::system(("head -c 1000 /dev/zero | gzip -c > " + dir + "/z.raw.gz").c_str()), 0);
-  ASSERT_EQ(std::system(("cp " + dir + "/z.raw.gz " + dir + "/j.raw.gz && printf junk >> " + dir + "/j.raw.gz").c_str()),
-            0);
-  write_file(dir + "/j.nhdr", "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 10 10 10\nencoding: gzip\ndata file: j.raw.gz\n");
+  ASSERT_EQ(
+      std::system(("cp " + dir + "/z.raw.gz " + dir + "/j.raw.gz && printf junk >> " + dir + "/j.raw.gz").c_str()), 0);
+  write_file(dir + "/j.nhdr",
+             "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 10 10 10\nencoding: gzip\ndata file: j.raw.gz\n");
   expect_failure("render " + dir + "/j.nhdr", 3, "followed by 4 bytes of junk", out);
   write_file(dir + "/big.nhdr",
              "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 1024 1024 1024\nencoding: gzip\ndata file: z.raw.gz\n");
@@ -150,8 +193,9 @@ TEST(Cli, BadInputsAreRefusedBeforeMemoryIsSpent) {
   write_file(small, std::string(100, '\x01'));
   {
     const std::string errf = tmp("ulimit.err");
-    const int st = std::system(("ulimit -v 1500000; " + kVrw + " render " + small +
-                                " --raw-dims 1024,1024,1024 -q -o " + out + " 2>" + errf).c_str());
+    const int st = std::system(
+        ("ulimit -v 1500000; " + kVrw + " render " + small + " --raw-dims 1024,1024,1024 -q -o " + out + " 2>" + errf)
+            .c_str());
     std::ifstream f(errf);
     const std::string err((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
     EXPECT_EQ(WEXITSTATUS(st), 3) << err;
@@ -165,8 +209,10 @@ TEST(Cli, BadInputsAreRefusedBeforeMemoryIsSpent) {
   expect_failure("cube3 --table3 --table3-bus-width 0", 2, "--table3-bus-width", out);
   // A VTK file with an absurd cell type names it, without an integer overflow.
   const std::string vtk = tmp("bad.vtk");
-  write_file(vtk, "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n0 0 0 1 0 0 0 1 0 0 0 1\n"
-                  "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n1e12\n");
+  write_file(
+      vtk,
+      "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n0 0 0 1 0 0 0 1 0 0 0 1\n"
+      "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n1e12\n");
   expect_failure("vfray " + vtk, 3, "VTK type 1000000000000 (not a VTK cell type)", out);
 }
 

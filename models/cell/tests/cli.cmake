@@ -10,3 +10,5 @@ vrw_add_cli_test(CellCli.VcdIsWritten
   COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 16x16 --spes 2 --vcd ${CMAKE_BINARY_DIR}/cell_cli.vcd
           -o ${CMAKE_BINARY_DIR}/cell_cli_vcd.png
   PASS_REGEX "cell_cli.vcd")
+# The save file opens in the real GTKWave and shows every signal it names.
+vrw_add_gtkwave_test(CellCli.WaveformOpensInGtkwave cell ARGS cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 32x32)

@@ -10,3 +10,5 @@ vrw_add_cli_test(Cube3Cli.Table3HonoursBusWidth COMMAND vrw cube3 --table3 --bus
   PASS_REGEX "bus width: 16 voxels per cycle for every row")
 vrw_add_cli_test(Cube3Cli.ZeroBusWidthIsRejected COMMAND vrw cube3 gen:ml:16 --bus-width 0 -q -o ${CMAKE_BINARY_DIR}/cube3_cli_bad.png
   PASS_REGEX "^vrw: --bus-width: Value 0 not in range 1 to 512 \\(see vrw --help\\)\n$")
+# The save file opens in the real GTKWave and shows every signal it names.
+vrw_add_gtkwave_test(Cube3Cli.WaveformOpensInGtkwave cube3 ARGS cube3 gen:ml:16 --azimuth 30 --elevation 20)

@@ -15,3 +15,5 @@ vrw_add_cli_test(virim_cli_volume_too_big COMMAND vrw virim gen:ml:32 --dram-wor
   PASS_REGEX "does not fit the DRAM")
 vrw_add_cli_test(virim_cli_bad_exit_code COMMAND vrw virim gen:ml:16 --fifo-depth 0 -q -o ${CMAKE_BINARY_DIR}/virim_bad.png
   WILL_FAIL)
+# The save file opens in the real GTKWave and shows every signal it names.
+vrw_add_gtkwave_test(VirimCli.WaveformOpensInGtkwave virim ARGS virim gen:ml:16 --size 16x16 --azimuth 30 --elevation 20 --step 1)

@@ -26,3 +26,5 @@ vrw_add_cli_test(VogueCli.BusWithSixtyFourUnitsIsRejected
 vrw_add_cli_test(VogueCli.ZeroLinkBandwidthIsRejected
   COMMAND vrw vogue gen:ml:16 --units 8 --link-mbps 0 -q -o ${CMAKE_BINARY_DIR}/vogue_cli_bad5.png
   PASS_REGEX "vogue: link bandwidth 0.000000 MB/s must be > 0")
+# The save file opens in the real GTKWave and shows every signal it names.
+vrw_add_gtkwave_test(VogueCli.WaveformOpensInGtkwave vogue ARGS vogue gen:ml:16 --size 16x16 --azimuth 30 --elevation 20)
