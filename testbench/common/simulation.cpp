@@ -2,14 +2,16 @@
 
 #include <tlm_utils/tlm_quantumkeeper.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "reference/progress.h"
+#include "testbench/common/watchdog.h"
 
 namespace vrw::sc {
 
 Simulation::Simulation(const std::string& who, const SimulationOptions& o)
-    : who_(who), t0_(std::chrono::steady_clock::now()) {
+    : who_(who), stall_cycles_(o.stall_cycles), t0_(std::chrono::steady_clock::now()) {
   install_report_handler();
   claim_elaboration(who);
   tlm_utils::tlm_quantumkeeper::set_global_quantum(o.quantum);
@@ -39,21 +41,24 @@ void Simulation::run(const sc_core::sc_time& duration) { run_until(&duration); }
 void Simulation::run_until(const sc_core::sc_time* duration) {
   using namespace sc_core;
   Progress bar(who_);
-  if (!bar.active()) {
+  StallWatchdog watchdog(stall_cycles_);
+  if (!bar.active() && !watchdog.armed()) {
     start([&] { duration ? sc_start(*duration) : sc_start(); });
   } else {
-    // On a terminal: the same simulation in slices of simulated time, with the
-    // progress shown between them. EXIT_ON_STARVATION keeps time where the last
-    // event left it, so the frame's time is the one an unsliced run gives.
+    // The same simulation in slices of simulated time, with the progress shown and the
+    // watchdog checked between them. EXIT_ON_STARVATION keeps time where the last event
+    // left it, so the frame's time is the one an unsliced run gives.
     const sc_time end = duration ? sc_time_stamp() + *duration : sc_max_time();
-    sc_time slice(1, SC_US);
+    const sc_time most = watchdog.check_interval();
+    sc_time slice = std::min(sc_time(1, SC_US), most);
     do {
       const sc_time left = end - sc_time_stamp();
       if (left == SC_ZERO_TIME) break;
       const auto w0 = std::chrono::steady_clock::now();
-      start([&] { sc_start(left < slice ? left : slice, SC_EXIT_ON_STARVATION); });
+      start([&] { sc_start(std::min(left, slice), SC_EXIT_ON_STARVATION); });
+      watchdog.check(who_);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-      if (wall < 0.05) slice = slice * 2;  // aim at a few updates a second
+      if (wall < 0.05) slice = std::min(slice * 2, most);  // a few updates a second
       if (wall > 0.5 && slice > sc_time(2, SC_NS)) slice = slice / 2;
       char t[48];
       std::snprintf(t, sizeof t, "%.3f ms simulated", sc_time_stamp().to_seconds() * 1e3);

@@ -19,6 +19,10 @@ namespace vrw::sc {
 struct SimulationOptions {
   std::string vcd;  // VCD path without .vcd; empty: no waveform
   sc_core::sc_time quantum = sc_core::sc_time(10, sc_core::SC_US);
+  // Deadlock watchdog (watchdog.h): a clocked design in which no signal changes for this many
+  // cycles of its fastest clock stops with an error naming the waiting valid/ready pairs.
+  // 0 turns it off. Ten million cycles is seconds of wall time and no real frame's quiet spell.
+  uint64_t stall_cycles = 10'000'000;
 };
 
 class Simulation {
@@ -29,7 +33,8 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
   VcdTrace& vcd() { return *vcd_; }
   // Runs to completion (sc_stop or no more events), or for `duration`; closes the VCD.
-  // On a terminal (and not --quiet) it shows the simulated time after a second.
+  // On a terminal (and not --quiet) it shows the simulated time after a second; a clocked
+  // design that deadlocks stops with an Error naming what waits (SimulationOptions).
   void run();
   void run(const sc_core::sc_time& duration);
   double wall_seconds() const;  // since construction (elaboration included)
@@ -38,6 +43,7 @@ class Simulation {
  private:
   void run_until(const sc_core::sc_time* duration);
   std::string who_;
+  uint64_t stall_cycles_;
   std::unique_ptr<VcdTrace> vcd_;
   std::string vcd_path_;
   std::chrono::steady_clock::time_point t0_;
