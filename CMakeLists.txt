@@ -31,6 +31,7 @@ find_package(ZLIB REQUIRED)
 # OpenCV include dir on Debian 12, so both come through pkg-config.
 pkg_check_modules(SystemC REQUIRED IMPORTED_TARGET systemc)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(PNG REQUIRED)
 # teem's CMake config points at its build machine's paths.
 find_library(TEEM_LIBRARY teem REQUIRED)
 find_path(TEEM_INCLUDE_DIR teem/nrrd.h REQUIRED)

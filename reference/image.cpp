@@ -1,17 +1,19 @@
 #include "reference/image.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
+#include <png.h>
 #include <unistd.h>
 
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 
 #include "reference/error.h"
+#include "reference/image_oiio.h"
 
 namespace vrw {
 namespace {
@@ -38,14 +40,32 @@ void commit(const std::string& tmp, const std::string& path) {
   }
 }
 
-OIIO::ImageBuf to_buf(const Image& img, int channels) {
-  OIIO::ImageSpec spec(img.width, img.height, channels, OIIO::TypeDesc::FLOAT);
-  OIIO::ImageBuf buf(spec);
-  std::vector<float> tmp(size_t(img.width) * img.height * channels);
-  for (size_t i = 0, n = size_t(img.width) * img.height; i < n; ++i)
-    for (int c = 0; c < channels; ++c) tmp[i * channels + c] = img.rgba[i * 4 + c];
-  buf.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, tmp.data());
-  return buf;
+// OpenImageIO, loaded on first use (image_oiio.h says why). VRW_OIIO_MODULE overrides where.
+struct OiioModule {
+  vrw_oiio_write_fn write = nullptr;
+  vrw_oiio_read_fn read = nullptr;
+  vrw_oiio_compare_fn compare = nullptr;
+};
+const OiioModule& oiio() {
+  static const OiioModule m = [] {
+    const char* env = std::getenv("VRW_OIIO_MODULE");
+    const std::string path = env && *env ? env : VRW_OIIO_MODULE_PATH;
+    void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!h) throw Error(kExitInternal, "cannot load the OpenImageIO module " + path + ": " + dlerror());
+    OiioModule o;
+    o.write = reinterpret_cast<vrw_oiio_write_fn>(dlsym(h, "vrw_oiio_write"));
+    o.read = reinterpret_cast<vrw_oiio_read_fn>(dlsym(h, "vrw_oiio_read"));
+    o.compare = reinterpret_cast<vrw_oiio_compare_fn>(dlsym(h, "vrw_oiio_compare"));
+    if (!o.write || !o.read || !o.compare) throw Error(kExitInternal, path + " is not the vrw OpenImageIO module");
+    return o;
+  }();
+  return m;
+}
+
+bool is_png(const std::string& path) {
+  std::string ext = ext_of(path);
+  for (auto& ch : ext) ch = char(std::tolower(ch));
+  return ext == ".png";
 }
 
 }  // namespace
@@ -78,45 +98,66 @@ void write_image(const Image& img, const std::string& path) {
   std::string ext = ext_of(path);
   for (auto& ch : ext) ch = char(std::tolower(ch));
   const std::string tmp = temp_name(path);
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) throw output_error(path, "no image writer for this file extension (use .png or .exr)");
-  const bool is_float = ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff";
-  const int channels = is_float ? 4 : 3;
-  OIIO::ImageSpec spec(img.width, img.height, channels, is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-  if (!out->open(tmp, spec)) {
-    std::remove(tmp.c_str());
-    throw output_error(path, "cannot write here (missing directory or no permission)");
-  }
-  bool ok;
-  if (is_float) {
-    ok = out->write_image(OIIO::TypeDesc::FLOAT, img.rgba.data());
-  } else {
-    std::vector<unsigned char> px(size_t(img.width) * img.height * 3);
+  if (ext == ".png") {
+    // 8-bit RGB through libpng's simplified API.
+    std::vector<png_byte> px(size_t(img.width) * img.height * 3);
     for (size_t i = 0, n = size_t(img.width) * img.height; i < n; ++i)
       for (int c = 0; c < 3; ++c) px[i * 3 + c] = to_u8(img.rgba[i * 4 + c]);
-    ok = out->write_image(OIIO::TypeDesc::UINT8, px.data());
-  }
-  ok = out->close() && ok;
-  if (!ok) {
-    std::remove(tmp.c_str());
-    throw output_error(path, "image write failed");
+    png_image im;
+    std::memset(&im, 0, sizeof im);
+    im.version = PNG_IMAGE_VERSION;
+    im.width = png_uint_32(img.width);
+    im.height = png_uint_32(img.height);
+    im.format = PNG_FORMAT_RGB;
+    if (!png_image_write_to_file(&im, tmp.c_str(), 0, px.data(), 0, nullptr)) {
+      std::remove(tmp.c_str());
+      throw output_error(path, std::string("cannot write the PNG (") + im.message + ")");
+    }
+  } else {
+    const bool is_float = ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff";
+    char err[512] = "";
+    if (oiio().write(path.c_str(), tmp.c_str(), img.width, img.height, is_float, img.rgba.data(), err, sizeof err)) {
+      std::remove(tmp.c_str());
+      throw output_error(path, err);
+    }
   }
   commit(tmp, path);
 }
 
 Image read_image(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw input_error(path, "cannot read image: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  Image img(spec.width, spec.height);
-  std::vector<float> tmp(size_t(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, tmp.data()))
-    throw input_error(path, "cannot decode image: " + in->geterror());
-  for (size_t i = 0, n = size_t(spec.width) * spec.height; i < n; ++i) {
-    for (int c = 0; c < 3; ++c) img.rgba[i * 4 + c] = tmp[i * spec.nchannels + std::min(c, spec.nchannels - 1)];
-    img.rgba[i * 4 + 3] = spec.nchannels >= 4 ? tmp[i * spec.nchannels + 3] : 1.0f;
+  if (!is_png(path)) {
+    char err[512] = "";
+    int w = 0, h = 0;
+    float* px = nullptr;
+    if (oiio().read(path.c_str(), &w, &h, &px, err, sizeof err)) throw input_error(path, err);
+    Image img(w, h);
+    std::memcpy(img.rgba.data(), px, img.rgba.size() * sizeof(float));
+    std::free(px);
+    return img;
   }
-  in->close();
+  png_image im;
+  std::memset(&im, 0, sizeof im);
+  im.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&im, path.c_str()))
+    throw input_error(path, std::string("cannot read image: ") + im.message);
+  // 16-bit files are read as they are (linear), 8-bit ones as their 8-bit values, as OIIO does;
+  // colour comes back premultiplied, as OIIO's associated-alpha default gives (libpng's
+  // linear formats are premultiplied already, its 8-bit ones are not).
+  const bool wide = (im.format & PNG_FORMAT_FLAG_LINEAR) != 0;
+  im.format = wide ? PNG_FORMAT_LINEAR_RGB_ALPHA : PNG_FORMAT_RGBA;
+  std::vector<png_byte> buf(PNG_IMAGE_SIZE(im));
+  if (!png_image_finish_read(&im, nullptr, buf.data(), 0, nullptr)) {
+    png_image_free(&im);
+    throw input_error(path, std::string("cannot decode image: ") + im.message);
+  }
+  Image img(int(im.width), int(im.height));
+  const auto* w16 = reinterpret_cast<const uint16_t*>(buf.data());
+  for (size_t i = 0, n = size_t(img.width) * img.height; i < n; ++i) {
+    float v[4];
+    for (int c = 0; c < 4; ++c) v[c] = wide ? w16[i * 4 + c] / 65535.0f : buf[i * 4 + c] / 255.0f;
+    for (int c = 0; c < 3; ++c) img.rgba[i * 4 + c] = v[c] * (wide ? 1.0f : v[3]);
+    img.rgba[i * 4 + 3] = v[3];
+  }
   return img;
 }
 
@@ -124,15 +165,12 @@ CompareResult compare_images(const Image& a, const Image& b, double threshold) {
   if (a.width != b.width || a.height != b.height)
     throw Error(kExitInput, "image sizes differ: " + std::to_string(a.width) + "x" + std::to_string(a.height) + " vs " +
                                 std::to_string(b.width) + "x" + std::to_string(b.height));
-  OIIO::ImageBuf A = to_buf(a, 3), B = to_buf(b, 3);
-  // OIIO counts a pixel as failing when a channel differs by more than failthresh.
-  const auto r = OIIO::ImageBufAlgo::compare(A, B, float(threshold), float(threshold));
   CompareResult out;
+  double rms = 0;
+  oiio().compare(a.width, a.height, a.rgba.data(), b.rgba.data(), threshold, &out.max_error, &out.mean_error, &rms,
+                 &out.differing_pixels);
   out.pixels = (long long)a.width * a.height;
-  out.max_error = r.maxerror;
-  out.mean_error = r.meanerror;
-  out.differing_pixels = (long long)r.nfail;
-  out.psnr = r.rms_error > 0 ? 20.0 * std::log10(1.0 / r.rms_error) : std::numeric_limits<double>::infinity();
+  out.psnr = rms > 0 ? 20.0 * std::log10(1.0 / rms) : std::numeric_limits<double>::infinity();
   return out;
 }
 

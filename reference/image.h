@@ -1,5 +1,6 @@
-// Images: linear float RGBA, premultiplied (colour over black). Written and
-// compared with OpenImageIO: PNG (8-bit RGB) for viewing, EXR for float data.
+// Images: linear float RGBA, premultiplied (colour over black). PNG (8-bit RGB,
+// for viewing) through libpng; EXR (float data), other formats and comparison
+// through OpenImageIO, loaded on first use (image_oiio.h).
 #pragma once
 #include <string>
 #include <vector>

@@ -3,7 +3,7 @@
 # Skips apt entirely when everything is already installed.
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config zlib1g-dev libsystemc-dev libgtest-dev libgmock-dev libopenimageio-dev
-      libteem-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev
+      libteem-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev libpng-dev
       gtkwave xvfb xauth)  # gtkwave: the waveform tests open every save file in the real viewer
 missing=()
 for p in "${pkgs[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p"); done

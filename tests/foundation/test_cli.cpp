@@ -167,6 +167,23 @@ TEST(Cli, FstWaveformAndItsSize) {
   expect_failure("kit-passthrough --fst", 2, "--fst needs --vcd", tmp("nofst.png"));
 }
 
+// A run that writes a PNG never loads OpenImageIO (its ~260 libraries cost 0.6-0.9 s and 130 MiB
+// at start-up); an EXR or a comparison loads it on demand.
+TEST(Cli, PngRunsDoNotLoadOpenImageIo) {
+  auto loads_oiio = [](const std::string& args) {
+    const std::string log = tmp("ld.txt");
+    const std::string cmd = "LD_DEBUG=files " + kVrw + " " + args + " >/dev/null 2>" + log;
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << args;
+    std::ifstream f(log);
+    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    return text.find("libOpenImageIO") != std::string::npos;
+  };
+  EXPECT_FALSE(loads_oiio("--help"));
+  EXPECT_FALSE(loads_oiio("render gen:ml:16 --size 16x16 -q -o " + tmp("plain.png")));
+  EXPECT_TRUE(loads_oiio("render gen:ml:16 --size 16x16 -q -o " + tmp("float.exr")));
+  EXPECT_TRUE(loads_oiio("compare " + tmp("plain.png") + " " + tmp("plain.png")));
+}
+
 // Issue 14's corpus: inputs that used to be accepted, or refused only after memory was spent.
 TEST(Cli, BadInputsAreRefusedBeforeMemoryIsSpent) {
   const std::string out = tmp("bad14.png");
