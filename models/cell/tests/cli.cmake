@@ -18,3 +18,5 @@ vrw_add_cli_test(CellCli.SpeFloatModeIsBitExact
 vrw_add_cli_test(CellCli.BadFloatModeIsOneLine
   COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --float-mode fast -q -o ${CMAKE_BINARY_DIR}/cell_cli_bad2.png
   PASS_REGEX "cell: --float-mode 'fast' is not ieee or spe")
+# The save file opens in the real GTKWave and shows every signal it names.
+vrw_add_gtkwave_test(CellCli.WaveformOpensInGtkwave cell ARGS cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 32x32)

@@ -23,3 +23,5 @@ vrw_add_cli_test(virim_cli_rtl_refuses_ray_clip COMMAND vrw virim gen:ml:16 --re
   PASS_REGEX "modelled by the TLM model only")
 vrw_add_cli_test(virim_cli_bad_model COMMAND vrw virim gen:ml:16 --model gate -o ${CMAKE_BINARY_DIR}/virim_bad.png
   PASS_REGEX "--model must be rtl or tlm, not gate")
+# The save file opens in the real GTKWave and shows every signal it names.
+vrw_add_gtkwave_test(VirimCli.WaveformOpensInGtkwave virim ARGS virim gen:ml:16 --size 16x16 --azimuth 30 --elevation 20 --step 1)
