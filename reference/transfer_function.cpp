@@ -100,7 +100,8 @@ TransferFunction TransferFunction::from_json(const nlohmann::json& j, const Volu
     const std::string& k = it.key();
     if (k != "units" && k != "opacity" && k != "color" && k != "specular" && k != "gradient_opacity" &&
         k != "gradient_max" && k != "red" && k != "green" && k != "blue")
-      throw input_error(what, "unknown key '" + k + "'");
+      // The key as JSON text: a key may hold a newline, and the error is one line.
+      throw input_error(what, "unknown key " + nlohmann::json(k).dump());
   }
   if (j.contains("units")) {
     const std::string u = j["units"].is_string() ? j["units"].get<std::string>() : "";
