@@ -8,3 +8,9 @@ scripts/build.sh
 cd build
 # Each test carries its label's timeout (cmake/VrwKit.cmake); pick a level with -L unit|bench|paper-table|cli|slow.
 ctest --output-on-failure -j"$(nproc)" "$@"
+# The whole suite (no arguments) ends with a 10 s run of each parser's fuzz target (clang's
+# libFuzzer, ASan + UBSan; tests/fuzz/README.md has the long run).
+if [ $# -eq 0 ]; then
+  cd ..
+  scripts/fuzz.sh -t 10
+fi
