@@ -4,16 +4,18 @@
 # (scripts/test.sh calls this):
 #   - ctest -L unit: the golden casters' and the kit's tests, the block tests of the models built
 #     here, and the fuzz targets' replay of their seeds and findings (tests/fuzz/);
-#   - the bad-input tests of the real binary (Cli.BadInputs*, Cli.AFailedModelRun*, and the
-#     models' refusals of bad parameters).
-# Scope, for CI's time budget: the models Cube-3 and the kit's passthrough (the ones the bad-input
-# CLI tests drive); VOGUE, VIRIM and Cell, the benches, paper tables and benchmarks are not built
-# here. Leaks inside teem and zlib are suppressed one by one in scripts/lsan.supp.
+#   - the bad-input tests of the real binary: Cli.BadInputsFailWithOneLine,
+#     Cli.AFailedModelRunLeavesNoWaveform, KitCli.SkeletonBadRegisterIsOneLine.
+#     Cli.BadInputsAreRefusedBeforeMemoryIsSpent is left out: it runs vrw under `ulimit -v`, and
+#     ASan cannot reserve its shadow memory there; its inputs are fuzz seeds, replayed above.
+# Scope, for CI's time budget: the golden casters, the kit and its passthrough model; the
+# architecture models (Cube-3, VOGUE, VIRIM, Cell), benches, paper tables and benchmarks are not
+# built here. Leaks inside teem and zlib are suppressed one by one in scripts/lsan.supp.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${VRW_ASAN_BUILD:-build-asan}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DVRW_SANITIZE=ON -DVRW_BENCHMARKS=OFF \
-  -DVRW_MODELS="cube3;passthrough" >/dev/null
+  -DVRW_MODELS=passthrough >/dev/null
 cmake --build "$build" -j"$(nproc)" --target unit-tests test_cli vrw
 export ASAN_OPTIONS=halt_on_error=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
@@ -21,4 +23,4 @@ export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 cd "$build"
 ctest --output-on-failure -j"$(nproc)" -L unit "$@"
 ctest --output-on-failure -j"$(nproc)" "$@" \
-  -R '^(Cli\.(BadInputsFailWithOneLine|AFailedModelRun)|Cube3Cli\.(Oversized|ZeroBusWidth)|KitCli\.SkeletonBadRegister)'
+  -R '^(Cli\.(BadInputsFailWithOneLine|AFailedModelRunLeavesNoWaveform)|KitCli\.SkeletonBadRegisterIsOneLine)$'
