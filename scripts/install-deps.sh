@@ -5,7 +5,8 @@ set -euo pipefail
 pkgs=(cmake g++ make pkg-config zlib1g-dev libsystemc-dev libgtest-dev libgmock-dev libopenimageio-dev
       libteem-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev libpng-dev
       clang libclang-rt-14-dev  # clang and its runtimes: the fuzz targets (scripts/fuzz.sh, libFuzzer)
-      gtkwave xvfb xauth)  # gtkwave: the waveform tests open every save file in the real viewer
+      gtkwave xvfb xauth  # gtkwave: the waveform tests open every save file in the real viewer
+      python3-matplotlib)  # scripts/plot.py: the sweep plots (vrw sweep, tests/sweep)
 missing=()
 for p in "${pkgs[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

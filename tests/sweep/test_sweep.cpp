@@ -1,0 +1,337 @@
+// vrw sweep and vrw report through the real binary (issue 13): spec expansion (cross, zip,
+// ranges, deterministic ids), resume, failure recording, the CSV, bad-input refusals, the plots
+// (when Debian's python3-matplotlib is installed) and the report's images. Tiny sizes
+// (gen:ml:16, 16x16 images) keep each test to a second or two.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+const std::string kVrw = std::string(VRW_BINARY_DIR) + "/vrw";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+struct Run {
+  int code;
+  std::string out, err;
+};
+
+class Sweep : public testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(testing::TempDir()) / ("vrw_sweep_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  fs::path write_spec(const std::string& name, const json& spec) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << spec.dump(2);
+    return p;
+  }
+  Run vrw(const std::string& args) {
+    const std::string cmd =
+        kVrw + " " + args + " >" + (dir_ / "out.txt").string() + " 2>" + (dir_ / "err.txt").string();
+    const int st = std::system(cmd.c_str());
+    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(dir_ / "out.txt"), slurp(dir_ / "err.txt")};
+  }
+  std::vector<json> dry_run(const fs::path& spec) {
+    const Run r = vrw("sweep " + spec.string() + " --dry-run");
+    EXPECT_EQ(r.code, 0) << r.err;
+    std::vector<json> v;
+    std::stringstream ss(r.out);
+    for (std::string line; std::getline(ss, line);) v.push_back(json::parse(line));
+    return v;
+  }
+  fs::path dir_;
+};
+
+// A render sweep of four tiny points.
+json render_spec() {
+  return {{"command", "render"},
+          {"args", {"gen:ml:16"}},
+          {"options", {{"--size", "16x16"}}},
+          {"axes", {{"--azimuth", {0, 30}}, {"--elevation", {0, 10}}}},
+          {"fields", {{"rays", "/stats/rays"}, {"samples", "/stats/samples"}, {"missing", "/no/such/field"}}}};
+}
+
+std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p, std::vector<std::string>* header) {
+  std::stringstream ss(slurp(p));
+  std::string line;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto split = [](const std::string& l) {  // the cells used here have no quotes or commas
+    std::vector<std::string> c;
+    std::stringstream s(l);
+    for (std::string x; std::getline(s, x, ',');) c.push_back(x);
+    if (!l.empty() && l.back() == ',') c.push_back("");
+    return c;
+  };
+  if (!std::getline(ss, line)) return rows;
+  *header = split(line);
+  while (std::getline(ss, line)) {
+    const auto c = split(line);
+    std::map<std::string, std::string> r;
+    for (size_t i = 0; i < header->size() && i < c.size(); ++i) r[(*header)[i]] = c[i];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+TEST_F(Sweep, ExpansionCrossesZipsAndRanges) {
+  json spec = {
+      {"command", "render"},
+      {"args", {"gen:ml:16"}},
+      {"options", {{"--size", "16x16"}, {"--no-shading", true}}},
+      {"axes",
+       {{"--azimuth", {0, 30}}, {"--elevation", "0/20/10"}, {"--zoom", "0.5/0.7/0.1"}, {"--step", {0.5, 1, 0.25}}}},
+      {"zip", {{"--zoom", "--step"}}}};
+  const auto pts = dry_run(write_spec("s.json", spec));
+  // azimuth (2) x elevation (3) x zipped {zoom, step} (3).
+  ASSERT_EQ(pts.size(), 18u);
+  std::set<std::string> ids;
+  for (const auto& p : pts) ids.insert(p["id"].get<std::string>());
+  EXPECT_EQ(ids.size(), 18u);
+  EXPECT_EQ(pts[0]["params"]["azimuth"], 0);
+  EXPECT_EQ(pts[0]["params"]["elevation"], 0);
+  EXPECT_EQ(pts[3]["params"]["elevation"], 10);  // the zip group is the fastest dimension
+  EXPECT_EQ(pts[17]["params"]["azimuth"], 30);
+  EXPECT_EQ(pts[17]["params"]["elevation"], 20);  // the range is inclusive, integers stay integers
+  // Zipped axes move together; the float range prints as 0.6, not 0.6000000000000001.
+  EXPECT_DOUBLE_EQ(pts[1]["params"]["zoom"].get<double>(), 0.6);
+  EXPECT_DOUBLE_EQ(pts[1]["params"]["step"].get<double>(), 1.0);
+  const auto argv = pts[1]["argv"].get<std::vector<std::string>>();
+  const std::vector<std::string> head = {"render", "gen:ml:16",   "--size", "16x16",  "--no-shading", "--azimuth",
+                                         "0",      "--elevation", "0",      "--zoom", "0.6",          "--step",
+                                         "1"};
+  ASSERT_GE(argv.size(), head.size());
+  EXPECT_EQ(std::vector<std::string>(argv.begin(), argv.begin() + long(head.size())), head);
+  // Ids are deterministic: the same spec with its base options in another order gives the same ids;
+  // another value gives another id.
+  json reordered = spec;
+  reordered["options"] = json::object({{"--no-shading", true}, {"--size", "16x16"}});
+  const auto again = dry_run(write_spec("r.json", reordered));
+  ASSERT_EQ(again.size(), pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) EXPECT_EQ(again[i]["id"], pts[i]["id"]);
+  json other = spec;
+  other["options"]["--size"] = "17x16";
+  const auto moved = dry_run(write_spec("o.json", other));
+  EXPECT_NE(moved[0]["id"], pts[0]["id"]);
+}
+
+TEST_F(Sweep, ResultsCsvAndResume) {
+  const fs::path spec = write_spec("s.json", render_spec());
+  const fs::path out = dir_ / "out";
+  Run r = vrw("sweep " + spec.string() + " --out " + out.string() + " --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("4 points: 4 run, 0 skipped, 0 failed"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err, "");  // no progress bar when stderr is not a terminal
+  std::vector<std::string> header;
+  auto rows = read_csv(out / "results.csv", &header);
+  EXPECT_EQ(header, (std::vector<std::string>{"id", "azimuth", "elevation", "status", "exit_code", "rays", "samples",
+                                              "missing", "error"}));
+  ASSERT_EQ(rows.size(), 4u);
+  const auto pts = dry_run(spec);
+  std::map<std::string, fs::file_time_type> stamp;
+  for (size_t i = 0; i < 4; ++i) {
+    const auto& row = rows[i];
+    EXPECT_EQ(row.at("id"), pts[i]["id"].get<std::string>());  // the spec's order
+    EXPECT_EQ(row.at("azimuth"), pts[i]["params"]["azimuth"].dump());
+    EXPECT_EQ(row.at("status"), "ok");
+    EXPECT_EQ(row.at("exit_code"), "0");
+    EXPECT_EQ(row.at("missing"), "");
+    EXPECT_EQ(row.at("error"), "");
+    // The fields are the point's own stats.
+    const json st = json::parse(slurp(out / "points" / row.at("id") / "stats.json"));
+    EXPECT_EQ(row.at("rays"), std::to_string(st["stats"]["rays"].get<long long>()));
+    EXPECT_EQ(row.at("samples"), std::to_string(st["stats"]["samples"].get<long long>()));
+    EXPECT_GT(std::stoll(row.at("samples")), 0);
+    EXPECT_TRUE(fs::exists(out / "points" / row.at("id") / "image.png"));
+    stamp[row.at("id")] = fs::last_write_time(out / "points" / row.at("id") / "result.json");
+  }
+  // Different views: the samples differ between at least two points.
+  std::set<std::string> samples;
+  for (const auto& row : rows) samples.insert(row.at("samples"));
+  EXPECT_GT(samples.size(), 1u);
+  // The JSON-lines file holds the same points.
+  std::stringstream jl(slurp(out / "results.jsonl"));
+  size_t n = 0;
+  for (std::string line; std::getline(jl, line); ++n) {
+    const json j = json::parse(line);
+    EXPECT_EQ(j["id"], rows[n].at("id"));
+    EXPECT_EQ(j["fields"]["rays"].dump(), rows[n].at("rays"));
+  }
+  EXPECT_EQ(n, 4u);
+
+  // Resume: nothing starts, no result is rewritten, the CSV is the same.
+  const std::string csv = slurp(out / "results.csv");
+  r = vrw("sweep " + spec.string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("4 points: 0 run, 4 skipped"), std::string::npos) << r.out;
+  for (const auto& [id, t] : stamp) EXPECT_EQ(fs::last_write_time(out / "points" / id / "result.json"), t);
+  EXPECT_EQ(slurp(out / "results.csv"), csv);
+  // A removed result reruns just that point; --force reruns all.
+  fs::remove(out / "points" / rows[2].at("id") / "result.json");
+  r = vrw("sweep " + spec.string() + " --out " + out.string());
+  EXPECT_NE(r.out.find("4 points: 1 run, 3 skipped"), std::string::npos) << r.out;
+  r = vrw("sweep " + spec.string() + " --out " + out.string() + " --force -q");
+  EXPECT_EQ(r.out, "");  // --quiet
+  EXPECT_NE(fs::last_write_time(out / "points" / rows[0].at("id") / "result.json"), stamp[rows[0].at("id")]);
+}
+
+TEST_F(Sweep, FailedPointIsRecorded) {
+  json spec = render_spec();
+  spec["axes"] = {{"--step", {0.5, -1}}};
+  const fs::path out = dir_ / "out";
+  const Run r = vrw("sweep " + write_spec("s.json", spec).string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;  // a failing point is not fatal
+  EXPECT_NE(r.out.find("2 points: 2 run, 0 skipped, 1 failed"), std::string::npos) << r.out;
+  std::vector<std::string> header;
+  const auto rows = read_csv(out / "results.csv", &header);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].at("status"), "ok");
+  EXPECT_EQ(rows[1].at("step"), "-1");
+  EXPECT_EQ(rows[1].at("status"), "failed");
+  EXPECT_EQ(rows[1].at("exit_code"), "2");
+  EXPECT_EQ(rows[1].at("rays"), "");
+  // The child's one error line, as it printed it.
+  const std::string err = slurp(out / "points" / rows[1].at("id") / "stderr.txt");
+  EXPECT_NE(err.find("step -1"), std::string::npos) << err;
+  EXPECT_EQ(rows[1].at("error") + "\n", err);
+}
+
+TEST_F(Sweep, BadInputIsRefusedAndStartsNothing) {
+  const fs::path out = dir_ / "out";
+  auto refuse = [&](const json& spec, const std::string& extra, const std::string& expect) {
+    const Run r = vrw("sweep " + write_spec("bad.json", spec).string() + " --out " + out.string() + " " + extra);
+    EXPECT_EQ(r.code, 2) << expect << ": " << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;  // one line
+    EXPECT_FALSE(fs::exists(out)) << expect;                              // nothing started
+  };
+  json s = render_spec();
+  s["command"] = "no-such-command";
+  refuse(s, "", "unknown subcommand \"no-such-command\"");
+  s = render_spec();
+  s["axes"]["--bus-width"] = {8, 16};
+  refuse(s, "", "axis --bus-width is not an option of vrw render");
+  s = render_spec();
+  s["options"]["--warp-factor"] = 9;
+  refuse(s, "", "option --warp-factor is not an option of vrw render");
+  s = render_spec();
+  s["axes"]["--zoom"] = json::array();
+  refuse(s, "", "axis --zoom is empty");
+  s["axes"]["--zoom"] = "2/1/1";
+  refuse(s, "", "range \"2/1/1\"");
+  s = render_spec();
+  s["axes"]["--zoom"] = "1/600/1";  // 4 x 600 points
+  refuse(s, "", "2400 points exceed --max-points 1000 (pass --yes to run them)");
+  const Run yes = vrw("sweep " + write_spec("big.json", s).string() + " --yes --dry-run");  // --yes lifts it
+  EXPECT_EQ(yes.code, 0) << yes.err;
+  EXPECT_EQ(std::count(yes.out.begin(), yes.out.end(), '\n'), 2400);
+  s = render_spec();
+  s["zip"] = {{"--azimuth", "--size"}};
+  refuse(s, "", "zip names --size, which is not an axis");
+  s = render_spec();
+  s["axes"]["--output"] = {"a.png"};
+  refuse(s, "", "axis --output is set by the sweep");
+  s = render_spec();
+  s["colour"] = 1;
+  refuse(s, "", "unknown key \"colour\"");
+  {
+    std::ofstream(dir_ / "notjson.json") << "{\"command\": ";
+    const Run r = vrw("sweep " + (dir_ / "notjson.json").string() + " --out " + out.string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("bad JSON"), std::string::npos) << r.err;
+  }
+  // An unwritable output folder: under a regular file.
+  std::ofstream(dir_ / "file") << "x";
+  const Run r =
+      vrw("sweep " + write_spec("ok.json", render_spec()).string() + " --out " + (dir_ / "file" / "o").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("is not writable"), std::string::npos) << r.err;
+}
+
+bool have_matplotlib() { return std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0; }
+
+TEST_F(Sweep, PlotsAreValidPngAndSvg) {
+  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib is not installed (scripts/install-deps.sh)";
+  json spec = render_spec();
+  spec["plots"] = {{{"type", "line"}, {"x", "azimuth"}, {"y", "samples"}, {"series", "elevation"}, {"name", "line"}},
+                   {{"type", "heatmap"}, {"x", "azimuth"}, {"y", "elevation"}, {"z", "samples"}, {"name", "heat"}}};
+  spec["paper"] = {{0, 1000}, {30, 1200}};
+  const fs::path out = dir_ / "out";
+  const Run r = vrw("sweep " + write_spec("s.json", spec).string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  for (const char* name : {"line", "heat"}) {
+    const std::string png = slurp(out / "plots" / (std::string(name) + ".png"));
+    ASSERT_GT(png.size(), 1000u) << name;
+    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << name;
+    EXPECT_NE(png.find("IEND"), std::string::npos) << name;
+    const std::string svg = slurp(out / "plots" / (std::string(name) + ".svg"));
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
+    EXPECT_NE(svg.find("</svg>"), std::string::npos) << name;
+  }
+  // The paper's points are drawn: the legend names them.
+  EXPECT_NE(slurp(out / "plots" / "line.svg").find("paper"), std::string::npos);
+  // A plot of a column that does not exist: the results stand, one line says why.
+  spec["plots"] = {{{"type", "line"}, {"x", "azimuth"}, {"y", "fps"}}};
+  const Run bad = vrw("sweep " + write_spec("b.json", spec).string() + " --out " + out.string());
+  EXPECT_EQ(bad.code, 0);
+  EXPECT_NE(bad.err.find("plots not drawn (plot.py: plot column \"fps\""), std::string::npos) << bad.err;
+}
+
+TEST_F(Sweep, ReportImagesExist) {
+  json spec = render_spec();
+  spec["axes"] = {{"--azimuth", {0, 30}}, {"--step", {0.5, -1}}};  // one failing point per azimuth
+  if (have_matplotlib()) spec["plots"] = {{{"type", "line"}, {"x", "azimuth"}, {"y", "samples"}, {"name", "s"}}};
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(vrw("sweep " + write_spec("s.json", spec).string() + " --out " + out.string()).code, 0);
+  const Run r = vrw("report " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string html = slurp(out / "report.html");
+  ASSERT_NE(html.find("</html>"), std::string::npos);
+  EXPECT_EQ(html.find("http"), std::string::npos);  // nothing from the network
+  const std::regex img("<img src=\"([^\"]+)\"");
+  size_t n = 0, point_images = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), img); it != std::sregex_iterator(); ++it, ++n) {
+    const std::string src = (*it)[1];
+    EXPECT_TRUE(fs::is_regular_file(out / src)) << src;
+    EXPECT_GT(fs::file_size(out / src), 0u) << src;
+    point_images += src.rfind("points/", 0) == 0;
+  }
+  EXPECT_EQ(point_images, 2u);  // the two points that rendered
+  EXPECT_EQ(n, point_images + (have_matplotlib() ? 1 : 0));
+  // The results table: a row per point, the failing ones with their error line.
+  const std::regex row("<tr class=\"(ok|failed|mismatch)\">");
+  EXPECT_EQ(std::distance(std::sregex_iterator(html.begin(), html.end(), row), std::sregex_iterator()), 4);
+  EXPECT_NE(html.find("step -1 must be"), std::string::npos);
+  // Not a sweep folder: one line, exit 2.
+  const Run bad = vrw("report " + dir_.string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("is not a sweep folder"), std::string::npos) << bad.err;
+}
+
+}  // namespace
