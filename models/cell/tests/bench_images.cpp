@@ -7,25 +7,18 @@
 #include <string>
 
 #include "models/cell/testbench/bench.h"
+#include "models/cell/tests/views.h"
 #include "reference/error.h"
 
 using namespace vrw;
 using namespace vrw::bench::cell;
 using vrw::bench::GoldenCheck;
 
+using vrw::cell_tests::view;
+
 namespace {
 
 const std::string kTetra = std::string(VRW_DATA_DIR) + "/tetra/";
-
-RenderParams view(int size, double az = 30, double el = 20) {
-  RenderParams p;
-  p.shading = false;
-  p.view.width = p.view.height = size;
-  p.view.azimuth = az;
-  p.view.elevation = el;
-  p.threads = 1;
-  return p;
-}
 
 CellOptions spes(int n) {
   CellOptions o;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "models/cell/testbench/bench.h"
+#include "models/cell/tests/views.h"
 #include "reference/vfray/vfray.h"
 #include "testbench/common/child_process.h"
 
@@ -15,19 +16,11 @@ using namespace vrw;
 using namespace vrw::bench::cell;
 using vrw::bench::GoldenCheck;
 
+using vrw::cell_tests::view;
+
 namespace {
 
 const std::string kTetra = std::string(VRW_DATA_DIR) + "/tetra/";
-
-RenderParams view(int size, double az, double el) {
-  RenderParams p;
-  p.shading = false;
-  p.view.width = p.view.height = size;
-  p.view.azimuth = az;
-  p.view.elevation = el;
-  p.threads = 1;
-  return p;
-}
 
 CellOptions spe_mode(int spes) {
   CellOptions o;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "models/virim/testbench/bench.h"
+#include "models/virim/tests/views.h"
 #include "reference/generators.h"
 #include "reference/volume_io.h"
 #include "testbench/common/vcd_check.h"
@@ -16,16 +17,9 @@
 using namespace vrw;
 using namespace vrw::bench::virim;
 
-namespace {
+using vrw::virim_tests::view;
 
-oo::ObjectOrderParams view(int w, int h, double az, double el, double step = 1.0) {
-  oo::ObjectOrderParams p;
-  p.view.width = w, p.view.height = h, p.view.azimuth = az, p.view.elevation = el;
-  p.step = step;
-  p.tf = TransferFunction::preset("ml");
-  p.bit_accurate = true;
-  return p;
-}
+namespace {
 
 void expect_exact(const bench::ModelRun& r) {
   ASSERT_TRUE(r.golden.has_value());
