@@ -6,10 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
-#include <deque>
 #include <queue>
 
-#include "models/vogue/rtl_models/timing.h"
 #include "rtl_models/common/params.h"
 
 namespace vrw::tlmc::vogue {
