@@ -22,7 +22,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
+using json = nlohmann::ordered_json;  // keeps the specs' key order: axes and fields are ordered
 const std::string kVrw = std::string(VRW_BINARY_DIR) + "/vrw";
 
 std::string slurp(const fs::path& p) {
@@ -30,7 +30,7 @@ std::string slurp(const fs::path& p) {
   return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
 }
 
-struct Run {
+struct VrwRun {
   int code;
   std::string out, err;
 };
@@ -51,14 +51,14 @@ class Sweep : public testing::Test {
     std::ofstream(p) << spec.dump(2);
     return p;
   }
-  Run vrw(const std::string& args) {
+  VrwRun vrw(const std::string& args) {
     const std::string cmd =
         kVrw + " " + args + " >" + (dir_ / "out.txt").string() + " 2>" + (dir_ / "err.txt").string();
     const int st = std::system(cmd.c_str());
     return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(dir_ / "out.txt"), slurp(dir_ / "err.txt")};
   }
   std::vector<json> dry_run(const fs::path& spec) {
-    const Run r = vrw("sweep " + spec.string() + " --dry-run");
+    const VrwRun r = vrw("sweep " + spec.string() + " --dry-run");
     EXPECT_EQ(r.code, 0) << r.err;
     std::vector<json> v;
     std::stringstream ss(r.out);
@@ -71,7 +71,7 @@ class Sweep : public testing::Test {
 // A render sweep of four tiny points.
 json render_spec() {
   return {{"command", "render"},
-          {"args", {"gen:ml:16"}},
+          {"args", json::array({"gen:ml:16"})},
           {"options", {{"--size", "16x16"}}},
           {"axes", {{"--azimuth", {0, 30}}, {"--elevation", {0, 10}}}},
           {"fields", {{"rays", "/stats/rays"}, {"samples", "/stats/samples"}, {"missing", "/no/such/field"}}}};
@@ -102,11 +102,11 @@ std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p, std:
 TEST_F(Sweep, ExpansionCrossesZipsAndRanges) {
   json spec = {
       {"command", "render"},
-      {"args", {"gen:ml:16"}},
+      {"args", json::array({"gen:ml:16"})},
       {"options", {{"--size", "16x16"}, {"--no-shading", true}}},
       {"axes",
        {{"--azimuth", {0, 30}}, {"--elevation", "0/20/10"}, {"--zoom", "0.5/0.7/0.1"}, {"--step", {0.5, 1, 0.25}}}},
-      {"zip", {{"--zoom", "--step"}}}};
+      {"zip", json::array({json::array({"--zoom", "--step"})})}};
   const auto pts = dry_run(write_spec("s.json", spec));
   // azimuth (2) x elevation (3) x zipped {zoom, step} (3).
   ASSERT_EQ(pts.size(), 18u);
@@ -143,7 +143,7 @@ TEST_F(Sweep, ExpansionCrossesZipsAndRanges) {
 TEST_F(Sweep, ResultsCsvAndResume) {
   const fs::path spec = write_spec("s.json", render_spec());
   const fs::path out = dir_ / "out";
-  Run r = vrw("sweep " + spec.string() + " --out " + out.string() + " --jobs 2");
+  VrwRun r = vrw("sweep " + spec.string() + " --out " + out.string() + " --jobs 2");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("4 points: 4 run, 0 skipped, 0 failed"), std::string::npos) << r.out;
   EXPECT_EQ(r.err, "");  // no progress bar when stderr is not a terminal
@@ -204,7 +204,7 @@ TEST_F(Sweep, FailedPointIsRecorded) {
   json spec = render_spec();
   spec["axes"] = {{"--step", {0.5, -1}}};
   const fs::path out = dir_ / "out";
-  const Run r = vrw("sweep " + write_spec("s.json", spec).string() + " --out " + out.string());
+  const VrwRun r = vrw("sweep " + write_spec("s.json", spec).string() + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;  // a failing point is not fatal
   EXPECT_NE(r.out.find("2 points: 2 run, 0 skipped, 1 failed"), std::string::npos) << r.out;
   std::vector<std::string> header;
@@ -224,7 +224,7 @@ TEST_F(Sweep, FailedPointIsRecorded) {
 TEST_F(Sweep, BadInputIsRefusedAndStartsNothing) {
   const fs::path out = dir_ / "out";
   auto refuse = [&](const json& spec, const std::string& extra, const std::string& expect) {
-    const Run r = vrw("sweep " + write_spec("bad.json", spec).string() + " --out " + out.string() + " " + extra);
+    const VrwRun r = vrw("sweep " + write_spec("bad.json", spec).string() + " --out " + out.string() + " " + extra);
     EXPECT_EQ(r.code, 2) << expect << ": " << r.err;
     EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;  // one line
@@ -247,11 +247,11 @@ TEST_F(Sweep, BadInputIsRefusedAndStartsNothing) {
   s = render_spec();
   s["axes"]["--zoom"] = "1/600/1";  // 4 x 600 points
   refuse(s, "", "2400 points exceed --max-points 1000 (pass --yes to run them)");
-  const Run yes = vrw("sweep " + write_spec("big.json", s).string() + " --yes --dry-run");  // --yes lifts it
+  const VrwRun yes = vrw("sweep " + write_spec("big.json", s).string() + " --yes --dry-run");  // --yes lifts it
   EXPECT_EQ(yes.code, 0) << yes.err;
   EXPECT_EQ(std::count(yes.out.begin(), yes.out.end(), '\n'), 2400);
   s = render_spec();
-  s["zip"] = {{"--azimuth", "--size"}};
+  s["zip"] = json::array({json::array({"--azimuth", "--size"})});
   refuse(s, "", "zip names --size, which is not an axis");
   s = render_spec();
   s["axes"]["--output"] = {"a.png"};
@@ -261,13 +261,13 @@ TEST_F(Sweep, BadInputIsRefusedAndStartsNothing) {
   refuse(s, "", "unknown key \"colour\"");
   {
     std::ofstream(dir_ / "notjson.json") << "{\"command\": ";
-    const Run r = vrw("sweep " + (dir_ / "notjson.json").string() + " --out " + out.string());
+    const VrwRun r = vrw("sweep " + (dir_ / "notjson.json").string() + " --out " + out.string());
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("bad JSON"), std::string::npos) << r.err;
   }
   // An unwritable output folder: under a regular file.
   std::ofstream(dir_ / "file") << "x";
-  const Run r =
+  const VrwRun r =
       vrw("sweep " + write_spec("ok.json", render_spec()).string() + " --out " + (dir_ / "file" / "o").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("is not writable"), std::string::npos) << r.err;
@@ -282,7 +282,7 @@ TEST_F(Sweep, PlotsAreValidPngAndSvg) {
                    {{"type", "heatmap"}, {"x", "azimuth"}, {"y", "elevation"}, {"z", "samples"}, {"name", "heat"}}};
   spec["paper"] = {{0, 1000}, {30, 1200}};
   const fs::path out = dir_ / "out";
-  const Run r = vrw("sweep " + write_spec("s.json", spec).string() + " --out " + out.string());
+  const VrwRun r = vrw("sweep " + write_spec("s.json", spec).string() + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   for (const char* name : {"line", "heat"}) {
@@ -298,7 +298,7 @@ TEST_F(Sweep, PlotsAreValidPngAndSvg) {
   EXPECT_NE(slurp(out / "plots" / "line.svg").find("paper"), std::string::npos);
   // A plot of a column that does not exist: the results stand, one line says why.
   spec["plots"] = {{{"type", "line"}, {"x", "azimuth"}, {"y", "fps"}}};
-  const Run bad = vrw("sweep " + write_spec("b.json", spec).string() + " --out " + out.string());
+  const VrwRun bad = vrw("sweep " + write_spec("b.json", spec).string() + " --out " + out.string());
   EXPECT_EQ(bad.code, 0);
   EXPECT_NE(bad.err.find("plots not drawn (plot.py: plot column \"fps\""), std::string::npos) << bad.err;
 }
@@ -309,7 +309,7 @@ TEST_F(Sweep, ReportImagesExist) {
   if (have_matplotlib()) spec["plots"] = {{{"type", "line"}, {"x", "azimuth"}, {"y", "samples"}, {"name", "s"}}};
   const fs::path out = dir_ / "out";
   ASSERT_EQ(vrw("sweep " + write_spec("s.json", spec).string() + " --out " + out.string()).code, 0);
-  const Run r = vrw("report " + out.string());
+  const VrwRun r = vrw("report " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string html = slurp(out / "report.html");
   ASSERT_NE(html.find("</html>"), std::string::npos);
@@ -329,7 +329,7 @@ TEST_F(Sweep, ReportImagesExist) {
   EXPECT_EQ(std::distance(std::sregex_iterator(html.begin(), html.end(), row), std::sregex_iterator()), 4);
   EXPECT_NE(html.find("step -1 must be"), std::string::npos);
   // Not a sweep folder: one line, exit 2.
-  const Run bad = vrw("report " + dir_.string());
+  const VrwRun bad = vrw("report " + dir_.string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("is not a sweep folder"), std::string::npos) << bad.err;
 }
