@@ -54,7 +54,9 @@ for t in "${targets[@]}"; do
     -malloc_limit_mb=512 -print_final_stats=1 -artifact_prefix="$findings/" >"$log" 2>&1 || rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   secs=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
-  if [ $rc -ne 0 ]; then
+  if [ $rc -eq 72 ]; then  # libFuzzer's exit code when interrupted (^C): no finding
+    echo "fuzz_$t: interrupted after ${execs:-?} executions, no finding"
+  elif [ $rc -ne 0 ]; then
     status=1
     echo "fuzz_$t: FINDING (exit $rc) after ${execs:-?} executions; see $log and $findings/"
     grep -m3 -E "ERROR|runtime error|fuzz:|uncaught" "$log" || true
