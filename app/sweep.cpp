@@ -593,7 +593,7 @@ int Sweep::run() {
   {
     std::error_code ec;
     fs::create_directories(out_ / "points", ec);
-    const fs::path probe = out_ / ".write_probe";
+    const fs::path probe = out_ / (".write_probe." + std::to_string(getpid()));  // --only jobs run at once
     std::ofstream t(probe);
     if (ec || !t) throw param_error("sweep: output folder " + out_.string() + " is not writable");
     t.close();

@@ -51,9 +51,9 @@ class Sweep : public testing::Test {
     std::ofstream(p) << spec.dump(2);
     return p;
   }
-  VrwRun vrw(const std::string& args) {
+  VrwRun vrw(const std::string& args, const std::string& env = "") {
     const std::string cmd =
-        kVrw + " " + args + " >" + (dir_ / "out.txt").string() + " 2>" + (dir_ / "err.txt").string();
+        env + kVrw + " " + args + " >" + (dir_ / "out.txt").string() + " 2>" + (dir_ / "err.txt").string();
     const int st = std::system(cmd.c_str());
     return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(dir_ / "out.txt"), slurp(dir_ / "err.txt")};
   }
@@ -271,6 +271,30 @@ TEST_F(Sweep, BadInputIsRefusedAndStartsNothing) {
       vrw("sweep " + write_spec("ok.json", render_spec()).string() + " --out " + (dir_ / "file" / "o").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("is not writable"), std::string::npos) << r.err;
+}
+
+// --executor parallel without GNU parallel on PATH: the joblist, one `vrw sweep --only ID` line
+// per point; run by hand (here: sh) and gathered with --collect, it gives the local executor's CSV.
+TEST_F(Sweep, ParallelJoblistGivesTheLocalResults) {
+  const fs::path spec = write_spec("s.json", render_spec());
+  const fs::path local = dir_ / "local", par = dir_ / "par";
+  ASSERT_EQ(vrw("sweep " + spec.string() + " --out " + local.string() + " -q").code, 0);
+  VrwRun r = vrw("sweep " + spec.string() + " --out " + par.string() + " --executor parallel", "PATH=/nonexistent ");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("GNU parallel is not installed"), std::string::npos) << r.out;
+  const std::string list = slurp(par / "joblist.txt");
+  EXPECT_EQ(std::count(list.begin(), list.end(), '\n'), 4);
+  for (const auto& p : dry_run(spec)) EXPECT_NE(list.find("--only " + p["id"].get<std::string>()), std::string::npos);
+  EXPECT_FALSE(fs::exists(par / "points" / dry_run(spec)[0]["id"].get<std::string>() / "result.json"));
+  ASSERT_EQ(std::system(("sh " + (par / "joblist.txt").string()).c_str()), 0);
+  r = vrw("sweep " + spec.string() + " --out " + par.string() + " --collect");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("4 points: 0 run"), std::string::npos) << r.out;
+  EXPECT_EQ(slurp(par / "results.csv"), slurp(local / "results.csv"));
+  // Slurm is not implemented: refused like any bad option value.
+  r = vrw("sweep " + spec.string() + " --out " + (dir_ / "slurm").string() + " --executor slurm");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--executor slurm is not supported"), std::string::npos) << r.err;
 }
 
 bool have_matplotlib() { return std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0; }
