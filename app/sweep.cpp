@@ -468,7 +468,10 @@ int Sweep::run_local(const std::vector<const Point*>& todo) {
     if (code != 0) ++failed;
     running.erase(it);
   }
-  if (tty && !todo.empty()) std::fprintf(stderr, "\n");
+  if (tty && !todo.empty()) {
+    progress();  // the final count
+    std::fprintf(stderr, "\n");
+  }
   return int(failed);
 }
 

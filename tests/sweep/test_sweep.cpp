@@ -297,6 +297,19 @@ TEST_F(Sweep, ParallelJoblistGivesTheLocalResults) {
   EXPECT_NE(r.err.find("--executor slurm is not supported"), std::string::npos) << r.err;
 }
 
+// The progress line appears on a terminal (util-linux's `script` gives the sweep one) and not
+// otherwise (the other tests see an empty stderr); --quiet silences it.
+TEST_F(Sweep, ProgressOnATerminalOnly) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1) to make a terminal";
+  const fs::path spec = write_spec("s.json", render_spec());
+  const std::string sweep = kVrw + " sweep " + spec.string() + " --out " + (dir_ / "o").string();
+  const std::string tty = (dir_ / "tty.txt").string();
+  ASSERT_EQ(std::system(("script -qec '" + sweep + "' /dev/null >" + tty).c_str()), 0);
+  EXPECT_NE(slurp(tty).find("sweep: 4/4 done, 0 failed, 0 running"), std::string::npos) << slurp(tty);
+  ASSERT_EQ(std::system(("script -qec '" + sweep + " --force -q' /dev/null >" + tty).c_str()), 0);
+  EXPECT_EQ(slurp(tty).find("done"), std::string::npos) << slurp(tty);
+}
+
 bool have_matplotlib() { return std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0; }
 
 TEST_F(Sweep, PlotsAreValidPngAndSvg) {
