@@ -12,6 +12,7 @@
 #include "reference/image.h"
 #include "reference/progress.h"
 #include "testbench/common/child_process.h"
+#include "testbench/common/sc_support.h"
 
 namespace vrw::cli {
 
@@ -23,6 +24,8 @@ void ModelOutputOptions::add(CLI::App& app, const std::string& default_out, cons
       ->capture_default_str();
   app.add_option("--stats", stats, "Stats JSON (default: <output stem>.json)");
   app.add_option("--vcd", vcd, "Write a VCD waveform to this file (open it with " + gtkw + ")");
+  app.add_option("--trace-from", trace_from, "With --vcd: keep the waveform from this clock cycle on");
+  app.add_option("--trace-cycles", trace_cycles, "With --vcd: keep this many clock cycles of waveform");
   app.add_flag("--fst", fst, "With --vcd: write GTKWave's compressed FST (<stem>.fst, through vcd2fst) instead");
   app.add_flag("--check", check, "Compare with the " + golden + " bit for bit (exit 1 on a mismatch)");
   app.add_option("--repeat", repeat,
@@ -47,6 +50,13 @@ void ModelOutputOptions::check_writable_outputs(const std::vector<std::string>& 
   for (const auto& r : roles) check_writable(image_path(r));
   check_writable(stats_path());
   if (!vcd.empty()) check_writable(vcd_stem() + ".vcd");
+  if (trace_from >= 0 || trace_cycles >= 0) {
+    if (vcd.empty()) throw param_error("--trace-from/--trace-cycles need --vcd (the waveform to write)");
+    if (trace_from < -1 || trace_cycles == 0 || trace_cycles < -1)
+      throw param_error("--trace-from must be >= 0 and --trace-cycles > 0");
+    sc::set_trace_window(uint64_t(std::max<int64_t>(trace_from, 0)),
+                         trace_cycles > 0 ? uint64_t(trace_cycles) : 0);  // 0: to the end
+  }
   if (fst) {
     if (vcd.empty()) throw param_error("--fst needs --vcd (the waveform to write)");
     if (std::system("command -v vcd2fst >/dev/null 2>&1") != 0)

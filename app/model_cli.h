@@ -15,6 +15,7 @@ struct ModelOutputOptions {
   std::string out, stats, vcd;
   bool check = false, quiet = false, fst = false;
   int repeat = 1;
+  int64_t trace_from = -1, trace_cycles = -1;  // the VCD's cycle window (-1: not given)
   // `golden` names what --check compares with; `gtkw` the waveform save file for --vcd's help.
   void add(CLI::App& app, const std::string& default_out, const std::string& golden, const std::string& gtkw);
   std::string stats_path() const;                         // --stats, or <output stem>.json

@@ -1,5 +1,9 @@
 #include "testbench/common/sc_support.h"
 
+#include "testbench/common/vcd_window.h"
+
+#include <sysc/tracing/sc_tracing_ids.h>  // SC_ID_TRACING_CLOSE_EMPTY_FILE_
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -60,16 +64,36 @@ void claim_elaboration(const std::string& who) {
   claimed_by = who;
 }
 
+namespace {
+TraceWindow g_window;
+}
+
+void set_trace_window(uint64_t from_cycle, uint64_t cycles) {
+  g_window.set = true;
+  g_window.from = from_cycle;
+  g_window.cycles = cycles;
+}
+TraceWindow trace_window() { return g_window; }
+
 VcdTrace::VcdTrace(const std::string& path) : path_(path), exceptions_(std::uncaught_exceptions()) {
   if (!path.empty()) {
     check_writable(path + ".vcd");
     // Written under a temporary name beside the target and renamed when closed, as every other
     // output is: a run that fails leaves no half-written waveform.
     tmp_ = path + ".partial-" + std::to_string(getpid());
+    // With a window SystemC writes into a pipe and a filter keeps the window (vcd_window.h).
+    if (g_window.set) window_ = std::make_unique<VcdWindowFilter>(tmp_ + ".vcd", tmp_ + ".window.vcd", kVcdDate);
     tf_ = sc_core::sc_create_vcd_trace_file(tmp_.c_str());
     if (!tf_) throw output_error(path + ".vcd", "cannot create VCD trace file");
     tf_->set_time_unit(1, sc_core::SC_PS);
   }
+}
+
+void VcdTrace::set_window(const sc_core::sc_time& from, const sc_core::sc_time& to) {
+  // The VCD's time unit is 1 ps (set_time_unit above).
+  if (window_)
+    window_->set_window(uint64_t(from.to_seconds() * 1e12 + 0.5),
+                        to == sc_core::sc_max_time() ? UINT64_MAX : uint64_t(to.to_seconds() * 1e12 + 0.5));
 }
 
 namespace {
@@ -95,10 +119,20 @@ void drop_vcd_date(const std::string& file) {
 
 VcdTrace::~VcdTrace() {
   if (!tf_) return;
+  // A run refused before its first cycle closes an empty trace file: the refusal is the one
+  // line the user sees, not SystemC's warning about the empty file.
+  if (std::uncaught_exceptions() > exceptions_)
+    sc_core::sc_report_handler::set_actions(sc_core::SC_ID_TRACING_CLOSE_EMPTY_FILE_, sc_core::SC_DO_NOTHING);
   sc_core::sc_close_vcd_trace_file(tf_);
-  const std::string tmp = tmp_ + ".vcd";
-  drop_vcd_date(tmp);
-  if (std::uncaught_exceptions() > exceptions_ || std::rename(tmp.c_str(), (path_ + ".vcd").c_str()) != 0)
+  std::string tmp = tmp_ + ".vcd";
+  bool ok = true;
+  if (window_) {
+    ok = window_->finish();  // the pipe is gone; the window is in its own file
+    tmp = tmp_ + ".window.vcd";
+  } else {
+    drop_vcd_date(tmp);
+  }
+  if (!ok || std::uncaught_exceptions() > exceptions_ || std::rename(tmp.c_str(), (path_ + ".vcd").c_str()) != 0)
     std::remove(tmp.c_str());  // closed by a failure (or the rename failed): no partial VCD stays
 }
 

@@ -12,7 +12,9 @@
 //   temporary name and renames it when closed, or removes it when closed by an exception. Its
 //   $date is a fixed text (kVcdDate), so the same run gives the same file.
 #pragma once
+#include <cstdint>
 #include <exception>
+#include <memory>
 #include <string>
 #include <systemc>
 
@@ -30,6 +32,18 @@ void claim_elaboration(const std::string& who);
 // What a VCD's $date holds instead of the time of the run: the same run gives the same file.
 inline constexpr const char* kVcdDate = "no date (reproducible)";
 
+// A cycle window for every VCD of this process (--trace-from, --trace-cycles): only cycles
+// [from, from + cycles) of the fastest clock are kept (vcd_window.h); cycles 0: to the end.
+// Set before the bench runs.
+struct TraceWindow {
+  bool set = false;
+  uint64_t from = 0, cycles = 0;
+};
+void set_trace_window(uint64_t from_cycle, uint64_t cycles);
+TraceWindow trace_window();
+
+class VcdWindowFilter;
+
 class VcdTrace {
  public:
   // `path` without the .vcd suffix (SystemC appends it); empty = no tracing.
@@ -40,6 +54,9 @@ class VcdTrace {
   sc_core::sc_trace_file* file() const { return tf_; }
   explicit operator bool() const { return tf_ != nullptr; }
   std::string path() const { return path_.empty() ? "" : path_ + ".vcd"; }
+  // With a trace window: the window in simulated time (Simulation::run gives it from the clock).
+  bool windowed() const { return window_ != nullptr; }
+  void set_window(const sc_core::sc_time& from, const sc_core::sc_time& to);
   template <typename T>
   void trace(const T& obj, const std::string& name) {
     if (tf_) sc_core::sc_trace(tf_, obj, name);
@@ -47,6 +64,7 @@ class VcdTrace {
 
  private:
   sc_core::sc_trace_file* tf_ = nullptr;
+  std::unique_ptr<VcdWindowFilter> window_;
   std::string path_, tmp_;
   int exceptions_ = 0;
 };

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "reference/error.h"
 #include "reference/progress.h"
 #include "testbench/common/watchdog.h"
 
@@ -42,6 +43,14 @@ void Simulation::run_until(const sc_core::sc_time* duration) {
   using namespace sc_core;
   Progress bar(who_);
   StallWatchdog watchdog(stall_cycles_);
+  if (vcd_ && vcd_->windowed()) {
+    // The window is given in cycles of the fastest clock; an unclocked (TLM) design has none.
+    const sc_time period = watchdog.clock_period();
+    if (period == SC_ZERO_TIME)
+      throw param_error(who_ + ": --trace-from/--trace-cycles count clock cycles, and this model has no clock");
+    const TraceWindow w = trace_window();
+    vcd_->set_window(period * double(w.from), w.cycles ? period * double(w.from + w.cycles) : sc_max_time());
+  }
   if (!bar.active() && !watchdog.armed()) {
     start([&] { duration ? sc_start(*duration) : sc_start(); });
   } else {

@@ -19,6 +19,8 @@ class StallWatchdog {
   // Collects the signals and the clocks of the elaborated design.
   explicit StallWatchdog(uint64_t stall_cycles);
   bool armed() const { return period_ != sc_core::SC_ZERO_TIME && !signals_.empty() && stall_cycles_ > 0; }
+  // The fastest clock's period (zero when the design has no clock).
+  sc_core::sc_time clock_period() const { return period_; }
   // The simulated time the watchdog may let pass between two checks.
   sc_core::sc_time check_interval() const;
   // After a slice: throws vrw::Error (exit code internal) when the design has stalled.

@@ -184,6 +184,43 @@ TEST(Cli, PngRunsDoNotLoadOpenImageIo) {
   EXPECT_TRUE(loads_oiio("compare " + tmp("plain.png") + " " + tmp("plain.png")));
 }
 
+// --trace-from/--trace-cycles keep a window of clock cycles: the same signals, time steps only
+// inside the window, the values at its start as a $dumpvars; the image is the run's own.
+TEST(Cli, TraceWindowKeepsOnlyTheCyclesAsked) {
+  const std::string full = tmp("full"), win = tmp("win");
+  ASSERT_EQ(run("kit-passthrough --vcd " + full + ".vcd -q -o " + full + ".png").code, 0);
+  ASSERT_EQ(run("kit-passthrough --vcd " + win + ".vcd --trace-from 20 --trace-cycles 10 -q -o " + win + ".png").code,
+            0);
+  auto steps = [](const std::string& path, std::string* header) {
+    std::ifstream f(path);
+    std::vector<long long> t;
+    bool in_header = true;
+    for (std::string line; std::getline(f, line);) {
+      if (in_header) {
+        *header += line + "\n";
+        in_header = line.find("$enddefinitions") == std::string::npos;
+      } else if (!line.empty() && line[0] == '#') {
+        t.push_back(std::stoll(line.substr(1)));
+      }
+    }
+    return t;
+  };
+  std::string hf, hw;
+  const auto tf = steps(full + ".vcd", &hf), tw = steps(win + ".vcd", &hw);
+  // The same variables (the $date block is padded differently: its text is the same).
+  EXPECT_EQ(hf.substr(hf.find("$version")), hw.substr(hw.find("$version")));
+  ASSERT_GE(tf.size(), 60u);
+  ASSERT_GE(tw.size(), 2u);
+  // The clock's period from the full dump: two time steps per cycle.
+  const long long period = tf[3] - tf[1];
+  EXPECT_EQ(tw.front(), 20 * period);
+  EXPECT_EQ(tw.back(), 30 * period);
+  EXPECT_LT(tw.size(), 25u);
+  EXPECT_EQ(run("compare " + full + ".png " + win + ".png").code, 0);
+  expect_failure("kit-passthrough --trace-cycles 0 --vcd " + win + "2.vcd", 2, "--trace-cycles > 0", tmp("tw.png"));
+  expect_failure("kit-passthrough --trace-from 5", 2, "need --vcd", tmp("tw.png"));
+}
+
 // Issue 14's corpus: inputs that used to be accepted, or refused only after memory was spent.
 TEST(Cli, BadInputsAreRefusedBeforeMemoryIsSpent) {
   const std::string out = tmp("bad14.png");
