@@ -1,18 +1,7 @@
 // Legacy VTK unstructured grids, ASCII and BINARY (the seeds hold both), through
 // vrw::vfray::read_mesh as `vrw vfray x.vtk` calls it.
-#include "reference/vfray/mesh_io.h"
-#include "tests/fuzz/fuzz_input.h"
+#include "tests/fuzz/fuzz_mesh.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string path = vrw::fuzz::work_dir().write("in.vtk", data, size);
-  try {
-    const vrw::vfray::TetMesh m = vrw::vfray::read_mesh(path);
-    for (const auto& c : m.lc)
-      for (int v : c.v)
-        if (v < 0 || size_t(v) >= m.lv.size()) std::abort();
-    vrw::fuzz::accepted();
-  } catch (const vrw::Error& e) {
-    vrw::fuzz::check_refusal(e);
-  }
-  return 0;
+  return vrw::fuzz::mesh_target(data, size, "in.vtk");
 }
