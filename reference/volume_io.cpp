@@ -349,6 +349,10 @@ Volume load_nrrd(const std::string& path, const LoadOptions& opt) {
                                   std::to_string(have) + " bytes" + skip + ", the header implies " +
                                   std::to_string(want));
   }
+  // teem's bzip2 reader leaks its stream state on corrupt data (found by fuzzing), and nothing
+  // here needs bzip2: the datasets and the README's formats are raw and gzip (and teem's text).
+  if (nio->encoding == nrrdEncodingBzip2)
+    throw input_error(path, "bzip2-encoded NRRD data is not supported (use raw or gzip encoding)");
   if (nio->dataFNArr->len <= 1 && nio->byteSkip == 0 && nio->lineSkip == 0 && offset >= 0) {
     if (nio->encoding == nrrdEncodingGzip) {
       const GzipInfo g = inspect_gzip(dn, uint64_t(offset), uint64_t(want));

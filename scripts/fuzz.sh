@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets of tests/fuzz (clang, ASan + UBSan) and runs each on its corpus.
-#   scripts/fuzz.sh                 30 s per target (what CI runs: scripts/test.sh)
+#   scripts/fuzz.sh                 30 s per target
 #   scripts/fuzz.sh -t 600          600 s per target
+#   scripts/fuzz.sh -n 10000 -r 1   10,000 executions per target from seed 1: the same inputs
+#                                   every time (what CI runs, scripts/test.sh: a smoke run that
+#                                   cannot fail by luck; the long runs explore)
 #   scripts/fuzz.sh -n 10000000     10 M executions per target (the long run)
 #   scripts/fuzz.sh -n 1000 vtk     one target
 #   scripts/fuzz.sh -s ...          skip the build and the seeds (runs of several targets at once)
@@ -14,11 +17,13 @@ root=$PWD
 build=${VRW_FUZZ_BUILD:-build-fuzz}
 limit=(-max_total_time=30)
 skip_build=0
-while getopts "t:n:s" o; do
+seed=()
+while getopts "t:n:r:s" o; do
   case $o in
     s) skip_build=1 ;;
     t) limit=(-max_total_time="$OPTARG") ;;
     n) limit=(-runs="$OPTARG") ;;
+    r) seed=(-seed="$OPTARG") ;;
     *) exit 2 ;;
   esac
 done
@@ -50,7 +55,7 @@ for t in "${targets[@]}"; do
   for d in "$build/seeds/$t" tests/fuzz/seeds/$t tests/fuzz/regressions/$t; do [ ! -d "$d" ] || dirs+=("$d"); done
   log=$build/fuzz_$t.log
   rc=0
-  "$build/tests/fuzz/fuzz_$t" "${dirs[@]}" "${limit[@]}" -max_len=$max_len -timeout=10 -rss_limit_mb=2048 \
+  "$build/tests/fuzz/fuzz_$t" "${dirs[@]}" "${limit[@]}" "${seed[@]}" -max_len=$max_len -timeout=10 -rss_limit_mb=2048 \
     -malloc_limit_mb=512 -print_final_stats=1 -artifact_prefix="$findings/" >"$log" 2>&1 || rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   secs=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
