@@ -14,11 +14,10 @@ using namespace vrw;
 using namespace vrw::bench::cell;
 using vrw::bench::GoldenCheck;
 
+using vrw::cell_tests::kTetra;
 using vrw::cell_tests::view;
 
 namespace {
-
-const std::string kTetra = std::string(VRW_DATA_DIR) + "/tetra/";
 
 CellOptions spes(int n) {
   CellOptions o;
