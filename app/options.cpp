@@ -54,6 +54,47 @@ Volume VolumeOptions::load() const {
   return load_volume(spec, raw, opt);
 }
 
+void ViewOptions::add(CLI::App& app, bool with_perspective) {
+  app.add_option("--size", size, "Image size WxH (default 256x256)");
+  app.add_option("--azimuth", azimuth,
+                 "View azimuth in degrees, as vtkCamera::Azimuth: turns the camera about the view-up (0: looking "
+                 "along -z, +x right, +y up)");
+  app.add_option("--elevation", elevation, "View elevation in degrees, as vtkCamera::Elevation (positive: from above)");
+  app.add_option("--view-up", view_up, "World direction shown upward x,y,z (default 0,1,0)");
+  app.add_option("--zoom", zoom, "Zoom (1: the diagonal of the data's bounding box fills the image)");
+  if (with_perspective) {
+    app.add_flag("--perspective", perspective, "Perspective projection (default orthographic)");
+    app.add_option("--distance", distance, "Perspective eye distance in diagonals");
+  }
+}
+
+ViewParams ViewOptions::build() const {
+  ViewParams v;
+  if (!size.empty()) {
+    int w = 0, h = 0;
+    char x = 0, extra = 0;
+    std::stringstream ss(size);
+    if (!(ss >> w >> x >> h) || x != 'x' || (ss >> extra)) throw param_error("--size must be WxH, e.g. 512x512");
+    v.width = w;
+    v.height = h;
+  }
+  v.azimuth = azimuth;
+  v.elevation = elevation;
+  v.zoom = zoom;
+  v.perspective = perspective;
+  v.distance = distance;
+  if (!view_up.empty()) {
+    double c[3];
+    char comma1 = 0, comma2 = 0, extra = 0;
+    std::stringstream ss(view_up);
+    if (!(ss >> c[0] >> comma1 >> c[1] >> comma2 >> c[2]) || comma1 != ',' || comma2 != ',' || (ss >> extra))
+      throw param_error("--view-up must be x,y,z, e.g. 0,0,1");
+    v.view_up = {c[0], c[1], c[2]};
+  }
+  v.validate();
+  return v;
+}
+
 void RenderOptions::add(CLI::App& app) {
   app.add_option(
       "--tf", tf,
@@ -64,12 +105,7 @@ void RenderOptions::add(CLI::App& app) {
   app.add_option("--gradient-opacity", gradient_opacity,
                  "Gradient-opacity points g:factor,... (g = |grad|/gradient-max)");
   app.add_option("--gradient-max", gradient_max, "Gradient magnitude (normalised value per voxel) mapped to 1");
-  app.add_option("--size", size, "Image size WxH (default 256x256)");
-  app.add_option("--azimuth", azimuth, "View azimuth in degrees (turns from +z toward +x)");
-  app.add_option("--elevation", elevation, "View elevation in degrees");
-  app.add_option("--zoom", zoom, "Zoom (1: the volume's diagonal fills the image)");
-  app.add_flag("--perspective", perspective, "Perspective projection (default orthographic)");
-  app.add_option("--distance", distance, "Perspective eye distance in volume diagonals");
+  ViewOptions::add(app);
   app.add_option("--step", step, "Sample distance in voxels (of the smallest spacing)")->capture_default_str();
   app.add_option("--gradient", gradient, "Gradient mode: fast (8 voxels), central4 (32), stencil7 (56)")
       ->capture_default_str();
@@ -155,19 +191,7 @@ TransferFunction transfer_function_for(const Volume& vol, const std::string& tf)
 
 RenderParams RenderOptions::build(const Volume& vol) const {
   RenderParams p;
-  if (!size.empty()) {
-    int w = 0, h = 0;
-    char x = 0, extra = 0;
-    std::stringstream ss(size);
-    if (!(ss >> w >> x >> h) || x != 'x' || (ss >> extra)) throw param_error("--size must be WxH, e.g. 512x512");
-    p.view.width = w;
-    p.view.height = h;
-  }
-  p.view.azimuth = azimuth;
-  p.view.elevation = elevation;
-  p.view.zoom = zoom;
-  p.view.perspective = perspective;
-  p.view.distance = distance;
+  p.view = ViewOptions::build();
   p.tf = transfer_function_for(vol, tf);
   auto curve = [&](const std::string& s, size_t fields, int channel, bool native, const char* what) {
     std::vector<std::pair<double, double>> pts;

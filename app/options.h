@@ -28,14 +28,23 @@ struct VolumeOptions {
   Volume load() const;
 };
 
-struct RenderOptions {
+// The view: image size, vtkCamera-style azimuth/elevation/view-up (reference/camera.h),
+// zoom and projection. Every caster and model takes these flags the same way.
+struct ViewOptions {
+  std::string size;
+  double azimuth = 0, elevation = 0, zoom = 1, distance = 2;
+  std::string view_up;  // "x,y,z"; empty: +y
+  bool perspective = false;
+  // Adds --size, --azimuth, --elevation, --view-up, --zoom and, for a command that
+  // projects in perspective, --perspective and --distance.
+  void add(CLI::App& app, bool with_perspective = true);
+  ViewParams build() const;
+};
+
+struct RenderOptions : ViewOptions {
   std::string tf = "";  // preset name or JSON file; default depends on the volume
   std::string opacity, color, gradient_opacity;
   double gradient_max = 0;
-  std::string size;
-  int width = 256, height = 256;
-  double azimuth = 0, elevation = 0, zoom = 1, distance = 2;
-  bool perspective = false;
   double step = 0.5;
   std::string gradient = "central4", projection = "composite";
   bool no_shading = false;

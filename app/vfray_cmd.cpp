@@ -24,12 +24,12 @@ using nlohmann::json;
 
 struct VfrayOptions {
   std::string mesh;
-  std::string scalar, window, precision = "float", size;
+  std::string scalar, window, precision = "float";
   double unit_length = 0;
   int split = 5;
   std::string tf, opacity, color, projection = "composite";
-  double azimuth = 0, elevation = 0, zoom = 1, distance = 2, ert = 0.99, xray_gain = 1, step = 0.25;
-  bool perspective = false;
+  ViewOptions view;
+  double ert = 0.99, xray_gain = 1, step = 0.25;
   int threads = 0, face_buffer = 1024, repeat = 1;
   std::vector<int> pixel;
   std::string out = "vfray.png", exr, stats;
@@ -72,15 +72,10 @@ int run(const VfrayOptions& o) {
   // The shared render options parse the TF (native units through the mesh's
   // value window) and the view exactly as `vrw render` does.
   RenderOptions r;
+  static_cast<ViewOptions&>(r) = o.view;
   r.tf = o.tf;
   r.opacity = o.opacity;
   r.color = o.color;
-  r.size = o.size;
-  r.azimuth = o.azimuth;
-  r.elevation = o.elevation;
-  r.zoom = o.zoom;
-  r.perspective = o.perspective;
-  r.distance = o.distance;
   r.projection = o.projection;
   r.no_shading = true;
   r.ert = o.ert;
@@ -207,12 +202,7 @@ void register_vfray(CLI::App& root, std::vector<Command>& out) {
   app->add_option("--tf", o->tf, "Transfer function: a preset (ramp, ml, ct) or a JSON file");
   app->add_option("--opacity", o->opacity, "Opacity points value:alpha,... in native units (overrides --tf)");
   app->add_option("--color", o->color, "Colour points value:r:g:b,... in native units (overrides --tf)");
-  app->add_option("--size", o->size, "Image size WxH (default 256x256)");
-  app->add_option("--azimuth", o->azimuth, "View azimuth in degrees");
-  app->add_option("--elevation", o->elevation, "View elevation in degrees");
-  app->add_option("--zoom", o->zoom, "Zoom (1: the bounding-box diagonal fills the image)");
-  app->add_flag("--perspective", o->perspective, "Perspective projection");
-  app->add_option("--distance", o->distance, "Perspective eye distance in diagonals");
+  o->view.add(*app);
   app->add_option("--projection", o->projection, "composite, mip or weighted-sum")->capture_default_str();
   app->add_option("--ert", o->ert, "Early ray termination opacity")->capture_default_str();
   app->add_option("--xray-gain", o->xray_gain, "Gain of the weighted-sum projection");

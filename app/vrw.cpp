@@ -121,6 +121,7 @@ int cmd_info(const cli::VolumeOptions& vo, bool as_json) {
     j["datapath_max"] = h.max();
     j["values"] = h.to_json();
     j["default_tf"] = tf.to_json();
+    j["orientation"] = v.orientation;  // the file's own fields, reported and not applied
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
@@ -128,7 +129,12 @@ int cmd_info(const cli::VolumeOptions& vo, bool as_json) {
   std::printf("%s\n  %d x %d x %d %s, spacing %g x %g x %g (extent %g x %g x %g), %.1f MiB as 16-bit voxels\n",
               v.name.c_str(), v.dims[0], v.dims[1], v.dims[2], to_string(v.source_type), v.spacing[0], v.spacing[1],
               v.spacing[2], ext[0], ext[1], ext[2], double(v.data.size() * 2) / (1 << 20));
-  std::printf("  orientation: voxel axes are x, y, z with +y up; the file's space directions are not used\n");
+  std::printf("  orientation: world x, y, z are the voxel axes i, j, k; views look along -z with +y up by default\n");
+  if (!v.orientation.empty())
+    std::printf(
+        "  file orientation: %s\n    not applied (their lengths are the spacing); for LPS data "
+        "--view-up 0,0,1 shows the front, superior up\n",
+        v.orientation.c_str());
   std::printf("  values: %g .. %g (window %g .. %g maps to the datapath 0 .. 65535)\n", h.native(h.min()),
               h.native(h.max()), v.window_lo, v.window_hi);
   std::printf("  percentiles:");

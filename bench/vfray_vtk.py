@@ -41,15 +41,6 @@ def rss_mib():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def camera_basis(az, el):
-    a, e = math.radians(az), math.radians(el)
-    fwd = (math.sin(a) * math.cos(e), math.sin(e), math.cos(a) * math.cos(e))
-    right = (math.cos(a), 0.0, -math.sin(a))
-    down = (fwd[1] * right[2] - fwd[2] * right[1], fwd[2] * right[0] - fwd[0] * right[2],
-            fwd[0] * right[1] - fwd[1] * right[0])
-    return fwd, right, down
-
-
 def run_vtk(args, stats):
     import vtk
     base = rss_mib()
@@ -114,12 +105,15 @@ def run_vtk(args, stats):
     bmin, bmax = stats["mesh"]["bbox_min"], stats["mesh"]["bbox_max"]
     centre = [(a + b) / 2 for a, b in zip(bmin, bmax)]
     diag = math.sqrt(sum((b - a) ** 2 for a, b in zip(bmin, bmax)))
-    fwd, right, down = camera_basis(args.azimuth, args.elevation)
+    # vrw's camera is vtkCamera's: VTK's default position (+z, +y up), then Azimuth, Elevation.
     cam = ren.GetActiveCamera()
     cam.ParallelProjectionOn()
     cam.SetFocalPoint(*centre)
-    cam.SetPosition(*[c - f * 2 * diag for c, f in zip(centre, fwd)])
-    cam.SetViewUp(*[-d for d in down])
+    cam.SetPosition(centre[0], centre[1], centre[2] + 2 * diag)
+    cam.SetViewUp(0, 1, 0)
+    cam.Azimuth(args.azimuth)
+    cam.Elevation(args.elevation)
+    cam.OrthogonalizeViewUp()
     cam.SetParallelScale(diag / args.zoom / 2)
     cam.SetClippingRange(0.5 * diag, 3.5 * diag)
     t0 = time.perf_counter()

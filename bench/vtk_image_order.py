@@ -96,13 +96,13 @@ win.SetOffScreenRendering(1)
 win.AddRenderer(ren)
 win.SetSize(a.size, a.size)
 
-# vrw's camera at azimuth = elevation = 0: looking along +z, image down = +y,
+# vrw's camera at azimuth = elevation = 0 is VTK's default: looking along -z with +y up,
 # orthographic, the volume diagonal across the image.
 cam = ren.GetActiveCamera()
 c = [e / 2 for e in ext]
 cam.SetFocalPoint(*c)
-cam.SetPosition(c[0], c[1], c[2] - 2 * diag)
-cam.SetViewUp(0, -1, 0)
+cam.SetPosition(c[0], c[1], c[2] + 2 * diag)
+cam.SetViewUp(0, 1, 0)
 cam.ParallelProjectionOn()
 cam.SetParallelScale(diag / 2)
 cam.SetClippingRange(0.5 * diag, 4 * diag)

@@ -10,6 +10,8 @@ namespace vrw {
 
 void ViewParams::validate() const {
   if (!std::isfinite(azimuth) || !std::isfinite(elevation)) throw param_error("view angles must be finite");
+  if (!std::isfinite(view_up.x) || !std::isfinite(view_up.y) || !std::isfinite(view_up.z) || length(view_up) < 1e-9)
+    throw param_error("view-up must be a finite, non-zero vector");
   if (!std::isfinite(zoom) || zoom <= 0) throw param_error("zoom must be positive");
   if (!std::isfinite(distance) || distance <= 0.5) throw param_error("perspective distance must exceed 0.5 diagonals");
   if (width < 1 || height < 1 || width > 16384 || height > 16384)
@@ -18,10 +20,33 @@ void ViewParams::validate() const {
 
 Camera::Camera(const Volume& vol, const ViewParams& view) {
   view.validate();
-  const double az = view.azimuth * M_PI / 180, el = view.elevation * M_PI / 180;
-  forward_ = {std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)};
-  right_ = {std::cos(az), 0, -std::sin(az)};
+  const Vec3 up = normalize(view.view_up);
+  // Where the camera starts: +z (VTK's default position), made perpendicular to the up.
+  Vec3 back = Vec3{0, 0, 1} - up * up.z;
+  back = length(back) < 1e-6 ? Vec3{0, -1, 0} : normalize(back);  // up along z: from -y, ParaView's "+Y"
+  // Rodrigues: v turned by `deg` about the unit axis k (right-handed). Multiples of 90
+  // degrees are exact, so azimuth 90 or 180 is an exactly axis-aligned view.
+  auto turn = [](Vec3 v, Vec3 k, double deg) {
+    double c, s;
+    const double q = deg / 90;
+    if (q == std::floor(q) && std::fabs(q) < 1e9) {
+      const int quarter = int(std::fmod(q, 4.0) + 4) % 4;
+      c = quarter == 0 ? 1 : quarter == 2 ? -1 : 0;
+      s = quarter == 1 ? 1 : quarter == 3 ? -1 : 0;
+    } else {
+      c = std::cos(deg * M_PI / 180);
+      s = std::sin(deg * M_PI / 180);
+    }
+    return v * c + cross(k, v) * s + k * (dot(k, v) * (1 - c));
+  };
+  back = turn(back, up, view.azimuth);         // vtkCamera::Azimuth: about the view-up
+  right_ = normalize(cross(-back, up));        // the image's right, unchanged by elevation
+  back = turn(back, -right_, view.elevation);  // vtkCamera::Elevation: about -right
+  forward_ = normalize(-back);
   down_ = cross(forward_, right_);
+  // -0 components become +0, so axis-aligned views give the same reciprocal directions
+  // (1/d = +inf) in every caster's slab and traversal tests.
+  for (Vec3* v : {&right_, &down_, &forward_}) *v = *v + Vec3{0, 0, 0};
   setup(vol, view);
 }
 

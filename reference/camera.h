@@ -1,11 +1,19 @@
-// Cameras. One convention for every caster and model (documented in README):
+// Cameras. One convention for every caster and model (documented in README), the one
+// vtkCamera and ParaView use, so the same numbers give the same picture there:
 //
-// World space is the volume's: voxel (i,j,k) at (i*sx, j*sy, k*sz). The camera
-// basis is (right, down, forward), right-handed (right x down = forward), so an
-// image row index grows along `down`. At azimuth = elevation = 0 the camera
-// looks along +z with right = +x and down = +y: pixel (u,v) sees voxel column
-// (x,y). Azimuth turns forward from +z toward +x about the y axis; positive
-// elevation raises the camera (toward -y) so it looks down along +y.
+// World space is the volume's: voxel (i,j,k) at (i*sx, j*sy, k*sz). The view-up is +y by
+// default. At azimuth = elevation = 0 the camera sits on the +z side of the volume's centre
+// and looks along -z with +x to the right and +y up, so the image's top row shows the
+// largest y. Azimuth turns the camera about the view-up through the centre (positive:
+// toward +x, as vtkCamera::Azimuth); positive elevation then raises it about the image's
+// right axis so it looks down (vtkCamera::Elevation). Another view-up tilts the whole
+// frame: the camera starts on the side of +z perpendicular to the view-up (or on -y when
+// the view-up is along z, as ParaView's "+Y" view), and turns about that view-up.
+// Up to |elevation| < 90 this is vtkCamera's picture; beyond, the camera goes on over the
+// pole (VTK, keeping its view-up, would turn the image the other way up).
+//
+// Internally the basis is (right, down, forward), right-handed (right x down = forward),
+// so an image row index grows along `down`.
 //
 // Orthographic: the image spans D/zoom world units across its larger side,
 // D = the diagonal of the volume's extent, so the whole volume is visible at
@@ -25,6 +33,7 @@ struct Ray {
 
 struct ViewParams {
   double azimuth = 0, elevation = 0;  // degrees
+  Vec3 view_up{0, 1, 0};              // world direction shown upward (any length)
   double zoom = 1.0;
   bool perspective = false;
   double distance = 2.0;  // perspective eye distance, in volume diagonals

@@ -126,6 +126,7 @@ nlohmann::json RenderParams::to_json() const {
                       {"height", view.height},
                       {"azimuth", view.azimuth},
                       {"elevation", view.elevation},
+                      {"view_up", {view.view_up.x, view.view_up.y, view.view_up.z}},
                       {"zoom", view.zoom},
                       {"perspective", view.perspective},
                       {"step", step},

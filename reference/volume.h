@@ -34,6 +34,10 @@ struct Volume {
   VoxelType source_type = VoxelType::kUInt16;
   double window_lo = 0, window_hi = 65535;  // native values mapped to 0 and 65535
   std::string name;
+  // The file's own orientation fields as read ("space left-posterior-superior, directions
+  // (1,0,0) (0,1,0) (0,0,1)"), empty when it has none. Reported, not applied: world x, y, z
+  // are always the voxel axes i, j, k scaled by the spacing (the directions' lengths).
+  std::string orientation;
 
   size_t voxel_count() const { return size_t(dims[0]) * dims[1] * dims[2]; }
   size_t index(int i, int j, int k) const { return (size_t(k) * dims[1] + j) * dims[0] + i; }

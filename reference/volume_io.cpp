@@ -195,6 +195,24 @@ std::string biff_message() {
   return last;
 }
 
+// The header's space and space directions in words (Volume::orientation).
+std::string orientation_of(const Nrrd& hdr) {
+  if (hdr.spaceDim == 0) return "";
+  std::string s;
+  if (hdr.space != nrrdSpaceUnknown) s = std::string("space ") + airEnumStr(nrrdSpace, hdr.space) + ", ";
+  s += "directions";
+  for (unsigned a = 0; a < 3 && a < hdr.dim; ++a) {
+    s += " (";
+    for (unsigned c = 0; c < hdr.spaceDim; ++c) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%s%g", c ? "," : "", hdr.axis[a].spaceDirection[c]);
+      s += b;
+    }
+    s += ")";
+  }
+  return s;
+}
+
 }  // namespace
 
 void convert_native(Volume& v, const void* src, VoxelType type, const LoadOptions& opt) {
@@ -308,7 +326,7 @@ Volume load_nrrd(const std::string& path, const LoadOptions& opt) {
     double vec[NRRD_SPACE_DIM_MAX];
     int status = nrrdSpacingCalculate(hdr.get(), unsigned(a), &s, vec);
     // "spacings:" gives s directly; "space directions:" gives the vector length.
-    // Orientation is not modelled: the volume is always axis-aligned.
+    // Orientation is not applied (Volume::orientation): the volume is always axis-aligned.
     if (status == nrrdSpacingStatusNone)
       s = 1.0;  // no spacing given: unit voxels
     else if (status != nrrdSpacingStatusScalarNoSpace && status != nrrdSpacingStatusScalarWithSpace &&
@@ -373,6 +391,7 @@ Volume load_nrrd(const std::string& path, const LoadOptions& opt) {
   if (nrrdElementNumber(nrrd.get()) != v.voxel_count())
     throw input_error(path, "NRRD data size disagrees with the header");
   convert_native(v, nrrd->data, type, opt);  // teem has already fixed endianness
+  v.orientation = orientation_of(*hdr);
   return v;
 }
 

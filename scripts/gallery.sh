@@ -17,7 +17,7 @@ view="--azimuth 30 --elevation 20"
 # name | what | command (without -o); the stats go to a scratch directory.
 entries=(
   "render_bonsai|golden image-order caster, bonsai 256^3, default TF|render $R/bonsai_256x256x256_uint8.nhdr --size 192x192 $view"
-  "render_tooth|golden image-order caster, tooth, default TF|render $R/tooth.nrrd --size 192x192 $view"
+  "render_tooth|golden image-order caster, tooth (LPS: superior up), default TF|render $R/tooth.nrrd --size 192x192 --view-up 0,0,1 $view"
   "object_order_engine|golden object-order caster (Heidelberg model), engine|object-order $R/engine_256x256x128_uint8.nhdr --size 192x192 $view"
   "hybrid_neghip|golden hybrid caster (Cube-3 ray projection cone), neghip|hybrid $R/neghip_64x64x64_uint8.nhdr --size 192x192 $view"
   "vfray_post|golden VF-Ray, Oxygen Post tetrahedral mesh|vfray $T/post_q4energy.off --size 192x192 $view"

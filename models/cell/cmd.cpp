@@ -22,8 +22,9 @@ namespace {
 using namespace vrw::bench::cell;
 
 struct CellCmd {
-  std::string mesh, scalar, window, tf, opacity, color, size, float_mode = "ieee";
-  double azimuth = 0, elevation = 0, zoom = 1, ert = 0.99, unit_length = 0;
+  std::string mesh, scalar, window, tf, opacity, color, float_mode = "ieee";
+  ViewOptions view;  // orthographic: the SPE kernel casts parallel rays
+  double ert = 0.99, unit_length = 0;
   int spes = 6, physical = 8, table_size = 256;
   double core_mhz = 3200;
   int mbox_cycles = -1;
@@ -47,13 +48,10 @@ struct CellCmd {
   }
   RenderParams params(const vfray::TetMesh& m) const {
     RenderOptions r;
+    static_cast<ViewOptions&>(r) = view;
     r.tf = tf;
     r.opacity = opacity;
     r.color = color;
-    r.size = size;
-    r.azimuth = azimuth;
-    r.elevation = elevation;
-    r.zoom = zoom;
     r.no_shading = true;
     r.ert = ert;
     r.threads = 1;
@@ -134,10 +132,7 @@ void register_cell(CLI::App& root, std::vector<Command>& cmds) {
   app->add_option("--tf", c->tf, "Transfer function: a preset (ramp, ml, ct, iso) or a JSON file");
   app->add_option("--opacity", c->opacity, "Opacity points value:alpha,... in native units (overrides --tf)");
   app->add_option("--color", c->color, "Colour points value:r:g:b,... in native units (overrides --tf)");
-  app->add_option("--size", c->size, "Image size WxH (default 256x256)");
-  app->add_option("--azimuth", c->azimuth, "View azimuth in degrees");
-  app->add_option("--elevation", c->elevation, "View elevation in degrees");
-  app->add_option("--zoom", c->zoom, "Zoom (1: the bounding-box diagonal fills the image)");
+  c->view.add(*app, /*with_perspective=*/false);
   app->add_option("--ert", c->ert, "Early ray termination opacity")->capture_default_str();
   app->add_option("--spes", c->spes, "SPEs running the walk (PS3: 6; a full Cell: 8 with --physical-spes 8)")
       ->capture_default_str();

@@ -106,6 +106,7 @@ nlohmann::json ObjectOrderParams::to_json() const {
                       {"height", view.height},
                       {"azimuth", view.azimuth},
                       {"elevation", view.elevation},
+                      {"view_up", {view.view_up.x, view.view_up.y, view.view_up.z}},
                       {"zoom", view.zoom},
                       {"perspective", view.perspective},
                       {"distance", view.distance},

@@ -113,6 +113,8 @@ TEST(Cli, BadInputsFailWithOneLine) {
   expect_failure("render gen:ml:16 --step 0", 2, "step", out);
   expect_failure("render gen:ml:16 --bits weight=40", 2, "weight_bits", out);
   expect_failure("render gen:ml:16 --size 0x10", 2, "image size", out);
+  expect_failure("render gen:ml:16 --view-up 0,1", 2, "--view-up", out);
+  expect_failure("render gen:ml:16 --view-up 0,0,0", 2, "view-up", out);
   const CliRun r = run("render gen:ml:16 -q -o /nonexistent-dir/out.png");
   EXPECT_EQ(r.code, 4);
   EXPECT_NE(r.err.find("/nonexistent-dir/out.png"), std::string::npos) << r.err;
@@ -141,6 +143,9 @@ TEST(Cli, InfoShowsTheHistogramAndTheDefaultTfRoundTrips) {
   const auto info = nlohmann::json::parse(jf);
   EXPECT_EQ(info["values"]["max"], 255);
   ASSERT_TRUE(info.contains("default_tf"));
+  // The file's orientation fields are read and reported (not applied).
+  EXPECT_NE(text.find("space left-posterior-superior, directions (1,0,0) (0,1,0) (0,0,1)"), std::string::npos) << text;
+  EXPECT_EQ(info["orientation"], "space left-posterior-superior, directions (1,0,0) (0,1,0) (0,0,1)");
 
   const std::string a = tmp("auto.png"), b = tmp("again.png"), tf = tmp("tf.json");
   ASSERT_EQ(run("render " + kData + "tooth.nrrd --size 48x48 -q -o " + a).code, 0);

@@ -25,7 +25,7 @@ RenderParams unshaded(int w, int h) {
   return p;
 }
 
-// Samples of the ray through image centre at az=el=0 (along +z), by the
+// Samples of the ray through image centre at azimuth 180 (looking along +z), by the
 // camera convention: origin plane at z = ext_z/2 - D, samples at t = k*step.
 std::vector<double> axis_ray_sample_z(const Volume& v, double step) {
   const auto e = v.extent();
@@ -45,6 +45,7 @@ TEST(ImageOrder, ConstantSlabClosedForm) {
   for (bool fixed : {false, true}) {
     for (double step : {0.5, 0.25, 1.0}) {
       RenderParams p = unshaded(33, 33);
+      p.view.azimuth = 180;  // along +z (axis_ray_sample_z)
       p.tf.opacity = PiecewiseLinear(0.3);
       p.tf.color = {PiecewiseLinear(1.0), PiecewiseLinear(1.0), PiecewiseLinear(1.0)};
       p.ert_threshold = 1.0;
@@ -93,6 +94,54 @@ TEST(ImageOrder, MipOfOneBrightVoxel) {
       }
     EXPECT_EQ(maxv, centre);
   }
+}
+
+// The camera is vtkCamera's: at azimuth = elevation = 0 it looks along -z with +x right and
+// +y up; azimuth turns it about the view-up toward +x, elevation raises it; a view-up along z
+// starts it on -y. The basis for a few views, then an image: a bright cube at high x and high
+// y shows in the top-right quarter at the default view (an upside-down or mirrored camera
+// puts it elsewhere).
+TEST(ImageOrder, ViewConventionIsVtks) {
+  const Volume v = make_slab(33, 0.5, 0, 32);
+  auto basis = [&](double az, double el, Vec3 up = {0, 1, 0}) {
+    ViewParams view;
+    view.azimuth = az, view.elevation = el, view.view_up = up;
+    return Camera(v, view);
+  };
+  auto expect_vec = [](Vec3 got, Vec3 want, const char* what) {
+    EXPECT_NEAR(got.x, want.x, 1e-12) << what;
+    EXPECT_NEAR(got.y, want.y, 1e-12) << what;
+    EXPECT_NEAR(got.z, want.z, 1e-12) << what;
+  };
+  Camera c = basis(0, 0);
+  expect_vec(c.forward(), {0, 0, -1}, "forward at 0,0");
+  expect_vec(c.right(), {1, 0, 0}, "right at 0,0");
+  expect_vec(c.down(), {0, -1, 0}, "down at 0,0");
+  c = basis(90, 0);  // the camera has moved to +x
+  expect_vec(c.forward(), {-1, 0, 0}, "forward at 90,0");
+  expect_vec(c.right(), {0, 0, -1}, "right at 90,0");
+  c = basis(0, 90);  // above, looking down
+  expect_vec(c.forward(), {0, -1, 0}, "forward at 0,90");
+  expect_vec(c.down(), {0, 0, 1}, "down at 0,90");
+  c = basis(0, 0, {0, 0, 1});  // ParaView's "+Y" view
+  expect_vec(c.forward(), {0, 1, 0}, "forward, z up");
+  expect_vec(c.down(), {0, 0, -1}, "down, z up");
+  c = basis(30, 20);
+  const double a = 30 * M_PI / 180, e = 20 * M_PI / 180;
+  expect_vec(c.forward(), {-std::sin(a) * std::cos(e), -std::sin(e), -std::cos(a) * std::cos(e)}, "forward 30,20");
+
+  Volume cube = make_volume({32, 32, 32}, {1, 1, 1}, "cube");
+  for (int k = 12; k < 20; ++k)
+    for (int j = 22; j < 30; ++j)
+      for (int i = 22; i < 30; ++i) cube.data[cube.index(i, j, k)] = 65535;
+  RenderParams p = unshaded(64, 64);
+  p.projection = Projection::kMip;
+  const Image img = render_image_order(cube, p);
+  double quarter[2][2] = {{0, 0}, {0, 0}};  // [top/bottom][left/right]
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) quarter[y >= 32][x >= 32] += img.px(x, y)[0];
+  EXPECT_GT(quarter[0][1], 0);
+  EXPECT_EQ(quarter[0][0] + quarter[1][0] + quarter[1][1], 0) << "the cube is not only top right";
 }
 
 TEST(ImageOrder, SphereSilhouette) {
@@ -157,7 +206,8 @@ TEST(ImageOrder, GradientsExactOnLinearFields) {
 }
 
 // Two slabs along z: value 0.4 (red) from the front face to z=8, value 0.8
-// (blue) from z=20 to the back face. Samples at the faces lie fully inside.
+// (blue) from z=20 to the back face, seen along +z (azimuth 180). Samples at the
+// faces lie fully inside.
 struct TwoSlabs : testing::TestWithParam<bool> {
   Volume v = make_volume({32, 32, 32}, {1, 1, 1}, "two-slabs");
   RenderParams p = unshaded(32, 32);
@@ -172,6 +222,7 @@ struct TwoSlabs : testing::TestWithParam<bool> {
     p.tf.color = {PiecewiseLinear({{0.45, 1}, {0.55, 0}}, "r"), PiecewiseLinear(0.0),
                   PiecewiseLinear({{0.45, 0}, {0.55, 1}}, "b")};
     p.bit_accurate = GetParam();
+    p.view.azimuth = 180;
   }
   // Independent profile along z of the tri-linear interpolant on this volume.
   static double profile(double z) {

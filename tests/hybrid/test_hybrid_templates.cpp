@@ -43,10 +43,13 @@ TEST(HybridTemplates, BasePlaneIsTheFaceMostPerpendicularToTheView) {
   EXPECT_EQ(geometry_for(v, 0, 60).major(), 1);
   EXPECT_EQ(geometry_for(v, 0, 44.9).major(), 2);
   EXPECT_EQ(geometry_for(v, 0, 45.1).major(), 1);
-  // Looking along -z: the major axis is flipped so rays still run front to back.
-  const HybridGeometry back = geometry_for(v, 180, 0);
+  // Looking along -z (azimuth 0): the major axis is flipped so rays still run front to
+  // back; along +z (azimuth 180) it is not.
+  const HybridGeometry front = geometry_for(v, 0, 0), back = geometry_for(v, 180, 0);
+  EXPECT_EQ(front.major(), 2);
+  EXPECT_TRUE(front.flip[2]);
   EXPECT_EQ(back.major(), 2);
-  EXPECT_TRUE(back.flip[2]);
+  EXPECT_FALSE(back.flip[2]);
   // Slopes stay in [0, 1] whatever the view.
   for (double az = -180; az <= 180; az += 15)
     for (double el = -80; el <= 80; el += 20) {
