@@ -9,7 +9,7 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 vol="${1:-$here/../shared/data/regular/bonsai_256x256x256_uint8.nhdr}"
 rounds="${2:-3}"
-vrw="$here/build/vrw"
+vrw="${VRW:-$here/build/vrw}"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 best() { sort -g | head -1; }
@@ -23,8 +23,12 @@ for mode in shaded unshaded; do
     "$vrw" render "$vol" --size 512x512 --step 0.5 --tf ramp --threads 2 --repeat 3 $flag --gradient central4 -q -o "$tmp/c.png"
     ours_c4+=("$(/usr/bin/python3 -c "import json;print(json.load(open('$tmp/c.json'))['stats']['seconds'])")")
     vtk+=("$(xvfb-run -a /usr/bin/python3 "$here/bench/vtk_image_order.py" "$vol" --size 512 --step 0.5 --shade $shade \
-             --repeat 3 2>/dev/null | tail -1 | /usr/bin/python3 -c "import json,sys;print(json.load(sys.stdin)['seconds'])")")
+             --repeat 3 --out "$tmp/v.png" 2>/dev/null | tail -1 | /usr/bin/python3 -c "import json,sys;print(json.load(sys.stdin)['seconds'])")")
   done
   f=$(printf '%s\n' "${ours_fast[@]}" | best); c=$(printf '%s\n' "${ours_c4[@]}" | best); v=$(printf '%s\n' "${vtk[@]}" | best)
-  /usr/bin/python3 -c "print('%-9s vtk %.3f s | vrw fast %.3f s (%.2fx) | vrw central4 %.3f s (%.2fx)' % ('$mode', $v, $f, $v/$f, $c, $v/$c))"
+  # A timing counts only when the images agree: the PSNR of vrw (central4) against VTK is printed
+  # beside it. Unshaded they agree (about 38 dB on bonsai); shaded, the lighting models differ
+  # (VTK's headlight on encoded normals against vrw's point lights), so the shaded PSNR is lower.
+  psnr=$( ("$vrw" compare --json "$tmp/c.png" "$tmp/v.png" || true) | /usr/bin/python3 -c "import json,sys;print('%.1f' % json.load(sys.stdin)['psnr_db'])")
+  /usr/bin/python3 -c "print('%-9s vtk %.3f s | vrw fast %.3f s (%.2fx) | vrw central4 %.3f s (%.2fx) | PSNR vrw vs vtk %s dB' % ('$mode', $v, $f, $v/$f, $c, $v/$c, '$psnr'))"
 done

@@ -9,9 +9,10 @@ Run with Debian's python3-vtk9 under a virtual X server:
 
 Both renderers get the "ramp" transfer function over the scalar's min:max,
 opacity per the mesh's mean cell edge length (what `vrw vfray` uses by
-default and VTK calls the scalar opacity unit distance), an orthographic
-camera along the vrw convention's forward axis spanning the bounding-box
-diagonal / zoom. VTK's first render includes its preprocessing; the timed
+default and VTK calls the scalar opacity unit distance), VTK's own orthographic
+camera (vrw's azimuth/elevation are vtkCamera's) spanning the bounding-box
+diagonal / zoom, and VTK's homogeneous ray integrator (see run_vtk). The PSNR
+between the two images is printed beside the timing. VTK's first render includes its preprocessing; the timed
 renders are the following ones (each after marking the volume modified).
 Our time is `vrw vfray --repeat`'s best frame (its preprocessing is reported
 apart). Peak memory: the VTK process's peak RSS growth from just before
@@ -89,6 +90,11 @@ def run_vtk(args, stats):
     prop.SetInterpolationTypeToLinear()
     mapper = vtk.vtkUnstructuredGridVolumeRayCastMapper()
     mapper.SetInputData(grid)
+    # VTK's default integrator here (pre-integration) and its linear ones glow where the
+    # opacity is 0 (they show the colour of the transparent background: 18.5 dB against vrw
+    # on Blunt Fin); the homogeneous integrator composites as vrw does (41.4 dB) in the same
+    # time as the default, so the timing compares like with like.
+    mapper.SetRayIntegrator(vtk.vtkUnstructuredGridHomogeneousRayIntegrator())
     mapper.SetNumberOfThreads(args.threads)
     mapper.AutoAdjustSampleDistancesOff()
     mapper.SetImageSampleDistance(1.0)
@@ -165,6 +171,9 @@ def main():
     ours, cmd = run_vrw(args)  # first: its stats give the window and unit length VTK must use
     theirs = run_vtk(args, ours)
     ours_best = min(ours["render_seconds"])
+    # A timing counts only when the images agree: the PSNR between the two is printed beside it.
+    cmp = subprocess.run([args.vrw, "compare", "--json", ours["image"], theirs["image"]], capture_output=True, text=True)
+    psnr = json.loads(cmp.stdout)["psnr_db"]
     mem = ours["memory"]
     row = {
         "mesh": os.path.basename(args.mesh), "size": args.size, "threads": args.threads,
@@ -175,14 +184,14 @@ def main():
         "vfray_peak_rss_growth_mib": (mem["peak_rss_bytes"] - mem["rss_before_load_bytes"]) / 2**20,
         "vtk_best_seconds": theirs["best_seconds"], "vtk_first_render_seconds": theirs["first_render_seconds"],
         "vtk_peak_rss_growth_mib": theirs["peak_rss_growth_mib"],
-        "speedup_vs_vtk": theirs["best_seconds"] / ours_best,
+        "speedup_vs_vtk": theirs["best_seconds"] / ours_best, "psnr_vrw_vs_vtk_db": psnr,
         "vfray_command": " ".join(cmd), "images": [ours["image"], theirs["image"]],
     }
     print("%-28s %5dx%-5d threads %d: VF-Ray %.3f s (CPU %.3f s, %.1f MiB structures, %.1f MiB RSS growth), "
-          "VTK %.3f s (first %.3f s, %.1f MiB RSS growth): %.1fx faster"
+          "VTK %.3f s (first %.3f s, %.1f MiB RSS growth): %.1fx faster, images %.1f dB apart"
           % (row["mesh"], args.size, args.size, args.threads, ours_best, row["vfray_cpu_seconds"],
              row["vfray_data_structures_mib"], row["vfray_peak_rss_growth_mib"], row["vtk_best_seconds"],
-             row["vtk_first_render_seconds"], row["vtk_peak_rss_growth_mib"], row["speedup_vs_vtk"]))
+             row["vtk_first_render_seconds"], row["vtk_peak_rss_growth_mib"], row["speedup_vs_vtk"], psnr))
     if args.json:
         with open(args.json, "w") as f:
             json.dump(row, f, indent=2)
