@@ -157,6 +157,17 @@ void register_cube3(CLI::App& root, std::vector<Command>& out) {
       "lut_grad, depth, tau, color, ks, normal, accum, warp, warp_weight).");
   cmd->vo.add(*app);
   cmd->ro.add(*app);
+  // The shared render options name every caster's features; the model takes only Cube-3's, so the
+  // rest are not offered (the hybrid's parameter checks would refuse them anyway).
+  for (const char* name :
+       {"--step", "--gradient", "--depth-cue", "--threads", "--bit-accurate", "--perspective", "--distance"})
+    app->remove_option(app->get_option(name));
+  app->get_option("--light")->description(
+      "The light (Cube-3 has one, parallel): direction x,y,z[,intensity] from the centre in the camera frame "
+      "(right, down, forward). Default -1,-1,-2");
+  app->get_option("--bits")->description(
+      "Hybrid datapath widths name=bits,... (voxel, pos, weight, grad, lut_value, lut_grad, depth, tau, color, ks, "
+      "normal, accum, warp, warp_weight)");
   cmd->out.add(*app, "cube3.png", "golden hybrid caster (base plane and final image)", "waveforms/cube3.gtkw");
   app->add_option("--n", cmd->opt.n, "CFB edge n (power of two, 4..512; default: the smallest that holds the volume)")
       ->check(CLI::Range(1, 512));

@@ -12,3 +12,9 @@ vrw_add_cli_test(Cube3Cli.ZeroBusWidthIsRejected COMMAND vrw cube3 gen:ml:16 --b
   PASS_REGEX "^vrw: --bus-width: Value 0 not in range 1 to 512 \\(see vrw --help\\)\n$")
 # The save file opens in the real GTKWave and shows every signal it names.
 vrw_add_gtkwave_test(Cube3Cli.WaveformOpensInGtkwave cube3 ARGS cube3 gen:ml:16 --azimuth 30 --elevation 20)
+# The help lists only what the model takes: not the image-order caster's gradient modes, step,
+# four lights, depth cueing or threads (the model refuses them), but the Cube-3 ones.
+vrw_add_cli_test(Cube3Cli.HelpListsOnlyTheModelsOptions COMMAND vrw cube3 --help
+  PASS_REGEX "--ert FLOAT")
+set_tests_properties(Cube3Cli.HelpListsOnlyTheModelsOptions PROPERTIES
+  FAIL_REGULAR_EXPRESSION "--gradient TEXT|--step |--depth-cue|--threads|--bit-accurate|up to 4")
