@@ -26,7 +26,7 @@ struct Cube3Cmd {
   RenderOptions ro;
   ModelOutputOptions out;
   Cube3Options opt;
-  std::string mapping = "skewed", model = "rtl";
+  std::string mapping = "skewed", model = "rtl", fetch = "cfb";
   bool table3 = false;
   int table3_width = -1;
 
@@ -67,6 +67,7 @@ struct Cube3Cmd {
     const Volume vol = vo.load();
     const HybridParams p = params(vol);
     opt.mapping = rtl::cube3::cfb_mapping_from_string(mapping);
+    opt.fetch = rtl::cube3::fetch_region_from_string(fetch);
     opt.vcd = out.vcd_stem();
     if (model == "tlm") {
       if (out.check) throw param_error("--check needs --model rtl (the TLM timing model computes no image)");
@@ -177,6 +178,11 @@ void register_cube3(CLI::App& root, std::vector<Command>& out) {
   app->add_option("--bus-mhz", cmd->opt.bus_mhz, "Fast Bus clock in MHz (default: Table 3's for this n: 8, 33 or 125)")
       ->check(CLI::Range(0.001, 100000.0));
   app->add_option("--mapping", cmd->mapping, "CFB mapping: skewed (k=(x+y+z) mod n) or naive (k=z)")
+      ->capture_default_str();
+  app->add_option("--fetch", cmd->fetch,
+                  "Fetch region: cfb (every beam of the n^3 CFB crosses the Fast Bus each frame, as in the paper's "
+                  "machine and Table 3) or data (only the beams of the data box the base plane's PRPs use); the image "
+                  "is the same, the frame time is not. The stats JSON names it (options.fetch_region)")
       ->capture_default_str();
   app->add_option("--ray-buffer-slots", cmd->opt.ray_buffer_slots, "PRP slots in the ray buffers")
       ->capture_default_str();

@@ -18,13 +18,17 @@ struct BeamTag {
   int shift = 0;         // ray-buffer column of traversal u = 0 (aligns the beam with the discrete rays)
   bool reverse = false;  // the traversal u axis runs against the volume axis: beam position p is u = n-1-p
   bool last = false;
+  // A beam of the whole-CFB sweep that no PRP of the frame uses (fetch region cfb): it crosses the
+  // Fast Bus without a ray-buffer slot (no credit needed) and the ray buffers drop it.
+  bool discard = false;
   bool operator==(const BeamTag& o) const {
-    return prp == o.prp && row == o.row && shift == o.shift && reverse == o.reverse && last == o.last;
+    return prp == o.prp && row == o.row && shift == o.shift && reverse == o.reverse && last == o.last &&
+           discard == o.discard;
   }
 };
 inline std::ostream& operator<<(std::ostream& os, const BeamTag& t) {
   return os << "{prp " << t.prp << " row " << t.row << " shift " << t.shift << (t.reverse ? " rev" : "")
-            << (t.last ? " last}" : "}");
+            << (t.last ? " last" : "") << (t.discard ? " discard}" : "}");
 }
 inline void sc_trace(sc_core::sc_trace_file* tf, const BeamTag& t, const std::string& name) {
   sc_core::sc_trace(tf, t.prp, name + ".prp");
@@ -32,6 +36,7 @@ inline void sc_trace(sc_core::sc_trace_file* tf, const BeamTag& t, const std::st
   sc_core::sc_trace(tf, t.shift, name + ".shift");
   sc_core::sc_trace(tf, t.reverse, name + ".reverse");
   sc_core::sc_trace(tf, t.last, name + ".last");
+  sc_core::sc_trace(tf, t.discard, name + ".discard");
 }
 
 // A beam with its tag, as the CFB's output register and the Fast Bus latches hold it.

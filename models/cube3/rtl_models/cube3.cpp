@@ -102,6 +102,8 @@ void Cube3::request_start() {
   rpc_->configure(frame_.rpc);
   base_.assign(size_t(frame_.base_width) * size_t(frame_.base_height) * 4, 0);
   pixels_ = 0;
+  beams_ = 0;
+  frame_beams_ = BeamSweep(frame_.seq, p_.n).count();
   done_ = false;
   start_req_ = true;
 }
@@ -119,20 +121,29 @@ void Cube3::control() {
 }
 
 void Cube3::pixel_sink() {
-  if (!running_ || !px_valid_.read()) return;
-  const int a = px_ray_.read() - 1, b = px_plane_.read() - frame_.b_min;
-  if (a < 0 || a >= frame_.base_width || b < 0 || b >= frame_.base_height)
-    throw Error(kExitInternal, "Cube-3: RPC pixel outside the base plane");
-  const auto& px = px_rgba_.read();
-  for (int q = 0; q < 4; ++q)
-    base_[(size_t(b) * size_t(frame_.base_width) + size_t(a)) * 4 + size_t(q)] = px[size_t(q)];
-  if (++pixels_ == uint64_t(frame_.base_width) * uint64_t(frame_.base_height)) {
+  if (!running_) return;
+  // The frame ends when every base-plane pixel is written and every beam of the sweep has
+  // crossed the Fast Bus (with fetch region cfb the sweep may outlast the image).
+  if (bus_valid_.read() && bus_pos_.read() + bus_count_.read() >= p_.n) ++beams_;
+  const uint64_t pixels = uint64_t(frame_.base_width) * uint64_t(frame_.base_height);
+  if (px_valid_.read()) write_pixel();
+  if (pixels_ == pixels && beams_ == frame_beams_) {
     running_ = false;
     done_ = true;
     end_cycle_ = cycle_;
     frame_cycles_ = end_cycle_ - start_cycle_ + 1;
     done_ev_.notify(sc_core::SC_ZERO_TIME);
   }
+}
+
+void Cube3::write_pixel() {
+  const int a = px_ray_.read() - 1, b = px_plane_.read() - frame_.b_min;
+  if (a < 0 || a >= frame_.base_width || b < 0 || b >= frame_.base_height)
+    throw Error(kExitInternal, "Cube-3: RPC pixel outside the base plane");
+  const auto& px = px_rgba_.read();
+  for (int q = 0; q < 4; ++q)
+    base_[(size_t(b) * size_t(frame_.base_width) + size_t(a)) * 4 + size_t(q)] = px[size_t(q)];
+  ++pixels_;
 }
 
 Cube3Stats Cube3::stats() const {

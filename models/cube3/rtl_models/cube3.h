@@ -96,12 +96,14 @@ class Cube3 : public sc_core::sc_module {
  private:
   void control();
   void pixel_sink();
+  void write_pixel();
   Cube3Params p_;
   RegisterWords regs_{"Cube-3 registers", 0};
   Cube3Frame frame_;
   std::vector<int32_t> base_;
   bool start_req_ = false, running_ = false, done_ = false;
   uint64_t cycle_ = 0, start_cycle_ = 0, end_cycle_ = 0, pixels_ = 0;
+  uint64_t beams_ = 0, frame_beams_ = 0;  // beams across the Fast Bus so far / in the frame's sweep
   sc_core::sc_event done_ev_;
 
   sc_core::sc_signal<bool> rst_{"rst"}, start_{"start"};

@@ -41,7 +41,7 @@ void FastBus::tick() {
   bool sent = false;
   if (!latch_.empty()) {
     const BeamTag& tag = latch_.front().tag;
-    if (tag.prp <= wr_limit.read()) {
+    if (tag.discard || tag.prp <= wr_limit.read()) {
       const int cnt = std::min(p_.width, p_.n - pos_);
       const auto& src = latch_.front().beam.v;
       std::copy(src.begin() + pos_, src.begin() + pos_ + cnt, word_.v.begin());

@@ -112,7 +112,14 @@ void RayBuffers::tick() {
     }
     rd_done.write(false);
   }
-  if (running_ && bus_valid.read()) write_word();
+  if (bus_valid.read()) {
+    if (bus_tag.read().discard) {
+      ++stats_.words_discarded;
+      stats_.voxels_discarded += uint64_t(bus_count.read());
+    } else if (running_) {
+      write_word();
+    }
+  }
   bool out = false;
   if (running_ && rd_prp_ < frame_.last_prp) {
     if (complete(rd_prp_) && complete(rd_prp_ + 1)) {

@@ -52,11 +52,12 @@ struct RayBufferFrame {
 
 struct RayBufferStats {
   uint64_t words_written = 0, voxels_written = 0, rays_read = 0;
-  uint64_t write_conflicts = 0, read_conflicts = 0;  // module accessed twice in one cycle
-  uint64_t read_waits = 0;                           // cycles the reader waited for a PRP to complete
+  uint64_t write_conflicts = 0, read_conflicts = 0;    // module accessed twice in one cycle
+  uint64_t read_waits = 0;                             // cycles the reader waited for a PRP to complete
+  uint64_t words_discarded = 0, voxels_discarded = 0;  // bus words of beams no PRP of the frame uses (fetch cfb)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RayBufferStats, words_written, voxels_written, rays_read, write_conflicts,
-                                   read_conflicts, read_waits)
+                                   read_conflicts, read_waits, words_discarded, voxels_discarded)
 
 class RayBuffers : public ClockedBlock {
  public:

@@ -41,6 +41,8 @@ RegisterLayout<Cube3Frame> register_layout(int n, const Cube3Widths& wd) {
   l.field(
       "seq.col0", [](auto& f) -> auto& { return f.seq.col0; });
   l.field(
+      "seq.fetch", [](auto& f) -> auto& { return f.seq.fetch; }, 0, 1);
+  l.field(
       "rb.width", [](auto& f) -> auto& { return f.rb.width; });
   l.field(
       "rb.volume_rows", [](auto& f) -> auto& { return f.rb.volume_rows; });

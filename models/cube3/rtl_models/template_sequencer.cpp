@@ -1,6 +1,58 @@
 #include "models/cube3/rtl_models/template_sequencer.h"
 
+#include <algorithm>
+
 namespace vrw::rtl::cube3 {
+
+FetchRegion fetch_region_from_string(const std::string& s) {
+  if (s == "cfb") return FetchRegion::kCfb;
+  if (s == "data") return FetchRegion::kData;
+  throw param_error("cube3: fetch region must be cfb or data, not '" + s + "'");
+}
+
+const char* to_string(FetchRegion f) { return f == FetchRegion::kCfb ? "cfb" : "data"; }
+
+BeamSweep::BeamSweep(const SequencerFrame& f, int n) : f_(&f), n_(n) {
+  if (f.fetch == FetchRegion::kData) {
+    j0_ = f.first_prp, j1_ = f.last_prp;
+    t0_ = 0, t1_ = f.dims[2] - 1;
+    w0_ = 0, w1_ = f.dims[1] - 1;
+  } else {
+    t0_ = f.flip[2] ? f.dims[2] - n : 0, t1_ = t0_ + n - 1;
+    w0_ = f.flip[1] ? f.dims[1] - n : 0, w1_ = w0_ + n - 1;
+    // Tw is non-decreasing from Tw = 0: the PRPs with a CFB row in some slice.
+    j0_ = std::min(f.first_prp, w0_ - tw(t1_)), j1_ = std::max(f.last_prp, w1_ - tw(t0_));
+  }
+  j_ = j0_, t_ = t0_ - 1;
+}
+
+bool BeamSweep::next(SweepBeam& b) {
+  for (;;) {
+    if (++t_ > t1_) {
+      t_ = t0_;
+      if (++j_ > j1_) return false;
+    }
+    const int w = j_ + tw(t_);
+    if (w < w0_ || w > w1_) continue;
+    b.prp = j_, b.t = t_, b.w = w;
+    b.discard = !is_data(j_, t_, w);
+    int c[3];
+    c[f_->vol_axis[1]] = f_->flip[1] ? f_->dims[1] - 1 - w : w;
+    c[f_->vol_axis[2]] = f_->flip[2] ? f_->dims[2] - 1 - t_ : t_;
+    b.axis = f_->vol_axis[0];
+    b.c0 = c[b.axis == 0 ? 1 : 0];
+    b.c1 = c[b.axis == 2 ? 1 : 2];
+    return true;
+  }
+}
+
+uint64_t BeamSweep::count() const {
+  BeamSweep s(*f_, n_);
+  SweepBeam b;
+  uint64_t c = 0;
+  while (s.next(b)) ++c;
+  return c;
+}
 
 TemplateSequencer::TemplateSequencer(sc_core::sc_module_name name, int n) : ClockedBlock(name), n_(n) {
   if (n < 2) throw param_error(std::string(this->name()) + ": n must be at least 2");
@@ -18,40 +70,20 @@ void TemplateSequencer::configure(const SequencerFrame& f) {
   f_ = f;
 }
 
-bool TemplateSequencer::next_beam() {
-  for (;;) {
-    if (++t_ == n_) {
-      t_ = 0;
-      if (++j_ > f_.last_prp) return false;
-    }
-    const int w = j_ + f_.tw[size_t(t_)];
-    if (w >= 0 && w < f_.dims[1] && t_ < f_.dims[2]) return true;
-  }
-}
-
 void TemplateSequencer::drive() {
-  const int w = j_ + f_.tw[size_t(t_)];
-  int c[3];
-  c[f_.vol_axis[1]] = f_.flip[1] ? f_.dims[1] - 1 - w : w;
-  c[f_.vol_axis[2]] = f_.flip[2] ? f_.dims[2] - 1 - t_ : t_;
-  const int ax = f_.vol_axis[0];
-  req_axis.write(ax);
-  req_c0.write(c[ax == 0 ? 1 : 0]);
-  req_c1.write(c[ax == 2 ? 1 : 2]);
+  req_axis.write(beam_.axis);
+  req_c0.write(beam_.c0);
+  req_c1.write(beam_.c1);
   BeamTag tag;
-  tag.prp = j_;
-  tag.row = t_;
-  tag.shift = -f_.tu[size_t(t_)] - f_.col0;
+  tag.prp = beam_.prp;
+  tag.row = beam_.t;
+  tag.shift = beam_.discard ? 0 : -f_.tu[size_t(beam_.t)] - f_.col0;
   tag.reverse = f_.flip[0];
-  // Last beam of its PRP: no later slice of this PRP is inside the volume.
-  tag.last = true;
-  for (int t = t_ + 1; t < n_; ++t) {
-    const int ww = j_ + f_.tw[size_t(t)];
-    if (ww >= 0 && ww < f_.dims[1] && t < f_.dims[2]) {
-      tag.last = false;
-      break;
-    }
-  }
+  tag.discard = beam_.discard;
+  // Last data beam of its PRP: no later slice of this PRP is inside the volume.
+  tag.last = !beam_.discard;
+  for (int t = beam_.t + 1; tag.last && t < n_; ++t)
+    if (sweep_->is_data(beam_.prp, t, beam_.prp + f_.tw[size_t(t)])) tag.last = false;
   req_tag.write(tag);
 }
 
@@ -64,17 +96,16 @@ void TemplateSequencer::tick() {
   }
   if (start.read() && !running_ && !pending_) {
     running_ = true;
-    j_ = f_.first_prp;
-    t_ = -1;
+    sweep_ = std::make_unique<BeamSweep>(f_, n_);
     done.write(false);
-    pending_ = next_beam();
+    pending_ = sweep_->next(beam_);
     if (pending_)
       drive();
     else
       running_ = false, done.write(true);
   } else if (pending_ && req_valid.read() && req_ready.read()) {
     ++issued_;
-    pending_ = next_beam();
+    pending_ = sweep_->next(beam_);
     if (pending_) {
       drive();
     } else {

@@ -3,8 +3,9 @@
 // the frame (base-plane row, first_prp..last_prp) and every slice t, the PRP's
 // row in that slice is w = j + Tw[t]; if it lies inside the volume, the beam
 // along the traversal u axis at (w, t) is requested from the CFB. Rows outside
-// are not fetched (they read 0 in the ray buffers), so every voxel is fetched
-// exactly once per frame: n^2 beams for an n^3 volume, whatever the view.
+// are not fetched with --fetch data (they read 0 in the ray buffers); with the
+// default --fetch cfb every beam of the CFB is fetched once per frame (n^2 beams
+// whatever the volume and view) and those outside the data's PRPs are dropped.
 //
 // Traversal (u, w, m) -> volume axes: vol_axis[] with flips (the golden
 // hybrid's HybridGeometry): the request names the volume axis of u and the
@@ -12,6 +13,7 @@
 // of u = 0 (shift = -Tu[t] - col0) and whether u runs against the volume axis.
 #pragma once
 #include <array>
+#include <memory>
 #include <string>
 #include <systemc>
 #include <vector>
@@ -22,6 +24,15 @@
 
 namespace vrw::rtl::cube3 {
 
+// Fetch region. kCfb (the paper's frame, the default): every one of the CFB's n^2 beams crosses
+// the Fast Bus once per frame, as the paper's machine streams its whole CFB (Table 3's rates are
+// for full frames). kData: only the beams of the frame's PRPs that lie inside the data box.
+// Both give the same image: the beams kData leaves out hold only zero padding or voxels no ray of
+// the base plane uses, and in kCfb they are tagged `discard` and dropped at the ray buffers.
+enum class FetchRegion { kCfb, kData };
+FetchRegion fetch_region_from_string(const std::string& s);  // "cfb" or "data"; param_error otherwise
+const char* to_string(FetchRegion f);
+
 struct SequencerFrame {
   std::array<int, 3> vol_axis{0, 1, 2};
   std::array<bool, 3> flip{false, false, false};
@@ -29,6 +40,36 @@ struct SequencerFrame {
   int first_prp = 0, last_prp = 0;
   int col0 = 0;                      // continuous/discrete ray index of ray-buffer column 0
   std::array<int, 3> dims{0, 0, 0};  // the data's extent along u, w, m (<= n; the rest of the CFB is zero padding)
+  FetchRegion fetch = FetchRegion::kCfb;
+};
+
+// The order in which a frame's beams are fetched, shared by the pin-level sequencer and the TLM
+// model (so the two fetch the same beams in the same order). PRP by PRP, slice by slice within a
+// PRP: PRP j's beam in slice t is row w = j + Tw[t] (Tw = 0 in front of the base plane, t < 0).
+// kData: j in [first_prp, last_prp], 0 <= w < n_w, 0 <= t < n_m. kCfb: the CFB in traversal
+// coordinates spans w in [w_lo, w_lo + n), t in [t_lo, t_lo + n) (w_lo = n_w - n when w is
+// flipped, else 0; the same for t), and j runs over every PRP that holds one of its beams, so each
+// CFB beam is fetched exactly once; beams outside kData's set are `discard`.
+struct SweepBeam {
+  int prp = 0, t = 0, w = 0;
+  bool discard = false;
+  int axis = 0, c0 = 0, c1 = 0;  // the CFB beam request: volume axis of u and the other two coordinates
+};
+class BeamSweep {
+ public:
+  BeamSweep(const SequencerFrame& f, int n);
+  bool next(SweepBeam& b);  // the next beam of the frame; false after the last
+  uint64_t count() const;   // beams in the frame (walks a copy of the sweep)
+  // A data beam: inside the data box and on a PRP of the frame.
+  bool is_data(int j, int t, int w) const {
+    return j >= f_->first_prp && j <= f_->last_prp && w >= 0 && w < f_->dims[1] && t >= 0 && t < f_->dims[2];
+  }
+  int tw(int t) const { return t < 0 ? 0 : f_->tw[size_t(t)]; }
+
+ private:
+  const SequencerFrame* f_;
+  int n_, j0_ = 0, j1_ = 0, t0_ = 0, t1_ = 0, w0_ = 0, w1_ = 0;
+  int j_ = 0, t_ = 0;
 };
 
 class TemplateSequencer : public ClockedBlock {
@@ -47,12 +88,12 @@ class TemplateSequencer : public ClockedBlock {
 
  private:
   void tick();
-  bool next_beam();  // advance (j_, t_) to the next beam inside the volume; false at the end
   void drive();
   int n_;
   SequencerFrame f_;
   bool running_ = false, pending_ = false;
-  int j_ = 0, t_ = -1;
+  std::unique_ptr<BeamSweep> sweep_;
+  SweepBeam beam_;
   uint64_t issued_ = 0;
 };
 

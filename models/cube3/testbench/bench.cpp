@@ -37,6 +37,7 @@ json Cube3Options::to_json() const {
           {"bus_mhz", bus_mhz},
           {"cfb_mapping", to_string(mapping)},
           {"ray_buffer_slots", ray_buffer_slots},
+          {"fetch_region", to_string(fetch)},
           {"host_link_mhz", host.clock_mhz},
           {"host_link_bytes_per_cycle", host.bytes_per_cycle}};
 }
@@ -52,13 +53,24 @@ std::string bottleneck(uint64_t frame, uint64_t bus, uint64_t cfb, uint64_t rpc)
                 100 * std::max({b, c, r}), 100 * b, 100 * c, 100 * r);
   return line;
 }
+int ceil_div(int a, int b) { return (a + b - 1) / b; }
+// Which fetch region ran, for the summary line.
+std::string fetch_note(const Cube3Options& o, uint64_t beams, uint64_t discarded) {
+  char line[200];
+  if (o.fetch == FetchRegion::kCfb)
+    std::snprintf(line, sizeof line, "; fetch region cfb: the whole CFB, %llu beams (%llu used by no ray)",
+                  (unsigned long long)beams, (unsigned long long)discarded);
+  else
+    std::snprintf(line, sizeof line, "; fetch region data: %llu beams inside the data box", (unsigned long long)beams);
+  return line;
+}
 }  // namespace
 
 Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Options opt) {
   opt.resolve(vol);
   Cube3RtlResult r;
   r.options = opt;
-  r.setup = make_cube3_setup(vol, p, opt.n);
+  r.setup = make_cube3_setup(vol, p, opt.n, opt.fetch);
   vrw::sc::Simulation sim("Cube-3 RTL bench", {opt.vcd});
   Cube3Params cp;
   cp.n = opt.n, cp.bus_width = opt.bus_width, cp.bus_mhz = opt.bus_mhz, cp.mapping = opt.mapping;
@@ -128,7 +140,10 @@ Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Opti
   m.blocks["rpc"]["pixels_per_active_clock"] = r.stats.rpc_pixels_per_clock;
   m.add_block("host_link", r.host);
   m.bottleneck =
-      bottleneck(F, r.stats.bus_busy_cycles, machine->cfb().stats().busy_cycles, machine->rpc().stats().cycles_active);
+      bottleneck(F, r.stats.bus_busy_cycles, machine->cfb().stats().busy_cycles, machine->rpc().stats().cycles_active) +
+      fetch_note(opt, r.stats.beams,
+                 machine->ray_buffers().stats().words_discarded / uint64_t(ceil_div(opt.n, opt.bus_width)));
+  m.details["fetch"] = {{"region", to_string(opt.fetch)}, {"beams", r.stats.beams}};
   m.details["geometry"] = {
       {"major_axis", g.major()}, {"traversal_axes", g.vol_axis}, {"flip", g.flip}, {"DU", g.DU}, {"DW", g.DW},
       {"base_width", g.width()}, {"base_height", g.height()}};
@@ -157,7 +172,7 @@ Cube3TlmResult run_cube3_tlm(const Volume& vol, const HybridParams& p, Cube3Opti
   opt.resolve(vol);
   Cube3TlmResult r;
   r.options = opt;
-  const Cube3Setup s = make_cube3_setup(vol, p, opt.n);
+  const Cube3Setup s = make_cube3_setup(vol, p, opt.n, opt.fetch);
   vrw::sc::Simulation sim("Cube-3 TLM bench");
   tlmc::cube3::CfbTargetParams cp{opt.n, opt.mapping, opt.bus_mhz};
   tlmc::cube3::CfbTarget cfb("cfb", cp);
@@ -203,7 +218,9 @@ Cube3TlmResult run_cube3_tlm(const Volume& vol, const HybridParams& p, Cube3Opti
   m.blocks["reader"] = {{"wait_cycles", r.stats.reader_wait_cycles}};
   m.details["transactions"] = r.stats.transactions;
   m.details["quantum_syncs"] = r.stats.syncs;
-  m.bottleneck = bottleneck(r.stats.frame_cycles, r.stats.bus_busy_cycles, 0, 0);
+  m.bottleneck = bottleneck(r.stats.frame_cycles, r.stats.bus_busy_cycles, 0, 0) +
+                 fetch_note(opt, r.stats.beams, r.stats.discarded_beams);
+  m.details["fetch"] = {{"region", to_string(opt.fetch)}, {"beams", r.stats.beams}};
   m.simulation.wall_seconds = r.wall_seconds;
   m.simulation.simulated_cycles = r.stats.frame_cycles;
   m.simulation.cycles_per_wall_second = r.wall_seconds > 0 ? double(r.stats.frame_cycles) / r.wall_seconds : 0;

@@ -30,6 +30,8 @@ struct Cube3Options {
   // (0 or other invalid values are rejected with a clear error when the blocks are built.)
   rtl::cube3::CfbMapping mapping = rtl::cube3::CfbMapping::kSkewed;
   int ray_buffer_slots = 3;
+  // Whole CFB (the paper's frame: n^2 beams) or only the data's beams; the image is the same.
+  rtl::cube3::FetchRegion fetch = rtl::cube3::FetchRegion::kCfb;
   std::string vcd;  // VCD path without .vcd; empty = none
   int trace_module = 0, trace_lane = 0;
   tlmc::cube3::HostLinkParams host;

@@ -40,7 +40,7 @@ void check_cube3_params(const Volume& vol, const HybridParams& p, int n) {
                         "); use a larger n or crop/resample the volume");
 }
 
-Cube3Setup make_cube3_setup(const Volume& vol, const HybridParams& p, int n) {
+Cube3Setup make_cube3_setup(const Volume& vol, const HybridParams& p, int n, FetchRegion fetch) {
   check_cube3_params(vol, p, n);
   Cube3Setup s;
   s.n = n;
@@ -73,6 +73,7 @@ Cube3Setup make_cube3_setup(const Volume& vol, const HybridParams& p, int n) {
   f.seq.last_prp = g.b_max + 2;
   f.seq.col0 = g.a_min - 1;
   f.seq.dims = g.n;
+  f.seq.fetch = fetch;
   f.rb.first_prp = f.seq.first_prp, f.rb.last_prp = f.seq.last_prp;
   f.rb.width = R + 1;
   f.rb.tw = f.seq.tw;

@@ -35,7 +35,9 @@ struct Cube3Setup {
 rtl::cube3::Cube3Widths widths_from(const HybridFixedConfig& c);
 // Checks the parameters are ones the Cube-3 machine implements; throws param_error.
 void check_cube3_params(const Volume& vol, const HybridParams& p, int n);
-Cube3Setup make_cube3_setup(const Volume& vol, const HybridParams& p, int n);
+// `fetch`: the fetch region (rtl_models/template_sequencer.h); the image does not depend on it.
+Cube3Setup make_cube3_setup(const Volume& vol, const HybridParams& p, int n,
+                            rtl::cube3::FetchRegion fetch = rtl::cube3::FetchRegion::kCfb);
 // The smallest power of two >= every dim (and >= 4): the CFB a volume needs.
 int cfb_size_for(const Volume& vol);
 

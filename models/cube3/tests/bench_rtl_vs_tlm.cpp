@@ -33,3 +33,39 @@ void rtl_vs_tlm(int n, double az, double el) {
 TEST(Cube3Tlm, CyclesMatchRtlAt16) { rtl_vs_tlm(16, 30, 20); }
 TEST(Cube3Tlm, CyclesMatchRtlAt32) { rtl_vs_tlm(32, 150, -35); }
 TEST(Cube3Tlm, CyclesMatchRtlAt64) { rtl_vs_tlm(64, 62, 15); }
+
+namespace {
+
+// A 20^3 volume in a 32^3 CFB on a view that flips every traversal axis (the padding lies in
+// front of the base plane along m and w): both fetch regions, the TLM cycles equal the RTL's.
+Cube3RtlResult padded_frame(vrw::rtl::cube3::FetchRegion fetch) {
+  Cube3Options o;
+  o.n = 32;
+  o.fetch = fetch;
+  o.with_timing_model = true;
+  const Cube3RtlResult r = run_cube3_rtl(make_marschner_lobb(20), view(-100, -50), o);
+  EXPECT_TRUE(r.have_timing);
+  EXPECT_EQ(r.timing.frame_cycles, r.stats.frame_cycles);
+  EXPECT_EQ(r.timing.beams, r.stats.beams);
+  EXPECT_EQ(r.timing.bus_busy_cycles, r.stats.bus_busy_cycles);
+  EXPECT_EQ(r.run.options["fetch_region"], to_string(fetch));
+  return r;
+}
+
+}  // namespace
+
+TEST(Cube3Tlm, WholeCfbFetchMovesEveryBeamOfTheCfb) {
+  const Cube3RtlResult r = padded_frame(vrw::rtl::cube3::FetchRegion::kCfb);
+  // The paper's frame: all n^2 beams of the CFB, whatever the data's size; a 16-cycle beam each.
+  EXPECT_EQ(r.stats.beams, 32u * 32u);
+  EXPECT_GE(r.timing.discarded_beams, 32u * 32u - 20u * 20u);  // at least the padding rows and slices
+  EXPECT_GE(r.stats.frame_cycles, 16u * 32u * 32u);
+}
+
+TEST(Cube3Tlm, DataFetchMovesOnlyTheDataBeams) {
+  const Cube3RtlResult r = padded_frame(vrw::rtl::cube3::FetchRegion::kData);
+  EXPECT_LE(r.stats.beams, 20u * 20u);  // at most the data's n_w x n_m beams
+  EXPECT_GT(r.stats.beams, 20u * 20u * 9 / 10);
+  EXPECT_EQ(r.timing.discarded_beams, 0u);
+  EXPECT_LT(r.stats.frame_cycles, 16u * 32u * 32u / 2);
+}

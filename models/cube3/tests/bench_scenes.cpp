@@ -11,9 +11,9 @@
 #include <sstream>
 
 #include "models/cube3/testbench/bench.h"
-#include "testbench/common/vcd_check.h"
 #include "reference/generators.h"
 #include "reference/volume_io.h"
+#include "testbench/common/vcd_check.h"
 
 using namespace vrw;
 using namespace vrw::bench;
@@ -188,4 +188,24 @@ TEST(Cube3Bench, VcdHoldsEverySignalOfTheGtkwaveSaveFile) {
     EXPECT_TRUE(vcd_in.variables.count(line)) << "save file names " << line << ", which the VCD does not hold";
   EXPECT_GT(saved.size(), 30u);
   std::remove(r.vcd_path.c_str());
+}
+
+TEST(Cube3Bench, DataFetchRegionGivesTheSameImageInFewerCycles) {
+  // The padded headsq crop of NonCubicVolumeIsZeroPaddedInTheCfb (whole-CFB fetch, the default)
+  // with --fetch data: bit-exact too, fewer beams than the CFB's n^2.
+  const Volume full = load_volume(std::string(VRW_DATA_DIR) + "/regular/headsq_64x64x93_int16le.nhdr", {}, {});
+  Volume v = full;
+  v.dims = {64, 48, 40};
+  v.data.assign(v.voxel_count(), 0);
+  for (int z = 0; z < 40; ++z)
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 64; ++x) v.data[v.index(x, y, z)] = full.at(x, y, z + 30);
+  Cube3Options o;
+  o.n = 64;
+  o.fetch = vrw::rtl::cube3::FetchRegion::kData;
+  const HybridParams p = scene(160, 30, Projection::kComposite, "ct", 64);
+  const Cube3RtlResult r = run_cube3_rtl(v, p, o);
+  EXPECT_TRUE(check_against_golden(v, p, r).exact());
+  EXPECT_LT(r.stats.beams, 48u * 40u + 1);
+  EXPECT_LT(r.stats.frame_cycles, 16u * 64u * 64u * 6 / 10);
 }

@@ -15,6 +15,9 @@ vrw_add_gtkwave_test(Cube3Cli.WaveformOpensInGtkwave cube3 ARGS cube3 gen:ml:16 
 # The help lists only what the model takes: not the image-order caster's gradient modes, step,
 # four lights, depth cueing or threads (the model refuses them), but the Cube-3 ones.
 vrw_add_cli_test(Cube3Cli.HelpListsOnlyTheModelsOptions COMMAND vrw cube3 --help
-  PASS_REGEX "--ert FLOAT")
+  PASS_REGEX "--ert FLOAT.*--fetch TEXT=cfb")
 set_tests_properties(Cube3Cli.HelpListsOnlyTheModelsOptions PROPERTIES
   FAIL_REGULAR_EXPRESSION "--gradient TEXT|--step |--depth-cue|--threads|--bit-accurate|up to 4")
+# A fetch region other than cfb or data is one line naming it, exit code 2.
+vrw_add_cli_test(Cube3Cli.UnknownFetchRegionIsRejected COMMAND vrw cube3 gen:ml:16 --fetch beams -q -o ${CMAKE_BINARY_DIR}/cube3_cli_bad.png
+  PASS_REGEX "^vrw: cube3: fetch region must be cfb or data, not 'beams'\n$")

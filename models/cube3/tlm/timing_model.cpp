@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "models/cube3/rtl_models/latency.h"
 #include "models/cube3/tlm/cfb_target.h"
@@ -63,21 +64,32 @@ void Cube3Timing::run() {
   int64_t cfb_next = lat::kCfbAcceptEdge, bus_free = 0, reader_free = 0;
   std::vector<int64_t> recent(lat::kBeamsInFlight, 0);  // bus start edges of the beams in flight
   uint64_t beam_no = 0;
-  for (int j = first; j <= last; ++j) {
+  // Completes PRPs up to j: the reader takes the pair (i-1, i) in R + 1 columns, one per clock.
+  int done_prp = first;  // PRPs [first, done_prp) have their load time
+  auto complete_up_to = [&](int j) {
+    for (; done_prp <= std::min(j, last); ++done_prp) {
+      const size_t ji = size_t(done_prp - first);
+      if (done_prp == first) continue;
+      const int64_t avail = std::max(loaded[ji - 1], loaded[ji]);
+      const int64_t rstart = std::max(reader_free, avail);
+      stats_.reader_wait_cycles += uint64_t(std::max<int64_t>(0, avail - reader_free));
+      freed[ji - 1] = rstart + R;
+      reader_free = rstart + R + lat::kReaderPairOverhead;
+    }
+  };
+  rtl::cube3::BeamSweep sweep(f_.seq, n);
+  rtl::cube3::SweepBeam sb;
+  int cur = std::numeric_limits<int>::min();  // PRP of the previous beam
+  while (sweep.next(sb)) {
+    const int j = sb.prp, t = sb.t;
+    // A new PRP: every PRP before it has all its beams (the sweep is PRP by PRP).
+    if (j != cur) complete_up_to(j - 1), cur = j;
+    const bool data = !sb.discard;
     const size_t ji = size_t(j - first);
-    const int64_t credit = j <= first + S - 1 ? 0 : freed[size_t(j - S - first)] + lat::kCreditLatency;
-    bool any = false;
-    for (int t = 0; t < d[2]; ++t) {
-      const int w = j + f_.seq.tw[size_t(t)];
-      if (w < 0 || w >= d[1]) continue;
-      // Beam read from the CFB.
-      int c[3];
-      c[f_.seq.vol_axis[1]] = f_.seq.flip[1] ? d[1] - 1 - w : w;
-      c[f_.seq.vol_axis[2]] = f_.seq.flip[2] ? d[2] - 1 - t : t;
-      const int ax = f_.seq.vol_axis[0];
-      const int c0 = c[ax == 0 ? 1 : 0], c1 = c[ax == 2 ? 1 : 2];
+    const int64_t credit = !data || j <= first + S - 1 ? 0 : freed[size_t(j - S - first)] + lat::kCreditLatency;
+    {
       tx.set_command(tlm::TLM_READ_COMMAND);
-      tx.set_address(kCfbBeams + 2ull * n * ((uint64_t(ax) * n + c0) * n + c1));
+      tx.set_address(kCfbBeams + 2ull * n * ((uint64_t(sb.axis) * n + sb.c0) * n + sb.c1));
       tx.set_data_ptr(reinterpret_cast<unsigned char*>(beam.data()));
       tx.set_data_length(unsigned(2 * n));
       tx.set_streaming_width(unsigned(2 * n));
@@ -113,31 +125,29 @@ void Cube3Timing::run() {
       stats_.bus_busy_cycles += stamp.end - stamp.start;
       stats_.bus_voxels += uint64_t(n);
       ++stats_.beams;
-      auto& slot = slots_[size_t(((j - first) % S + S) % S)];
-      const int shift = -f_.seq.tu[size_t(t)] - f_.seq.col0;
-      for (int p = 0; p < n; ++p) {
-        const int u = f_.seq.flip[0] ? d[0] - 1 - p : p;
-        if (u >= 0 && u < d[0]) slot[size_t(t) * size_t(2 * n + 3) + size_t(shift + u)] = beam[size_t(p)];
+      if (data) {
+        auto& slot = slots_[size_t(((j - first) % S + S) % S)];
+        const int shift = -f_.seq.tu[size_t(t)] - f_.seq.col0;
+        for (int p = 0; p < n; ++p) {
+          const int u = f_.seq.flip[0] ? d[0] - 1 - p : p;
+          if (u >= 0 && u < d[0]) slot[size_t(t) * size_t(2 * n + 3) + size_t(shift + u)] = beam[size_t(p)];
+        }
+        // Complete one edge after its last word (0: no row inside, complete at once).
+        loaded[ji] = bus_free;
+      } else {
+        ++stats_.discarded_beams;
       }
-      any = true;
       qk.set(T * double(bus_free) - sc_core::sc_time_stamp());
       if (qk.need_sync()) {
         qk.sync();
         ++stats_.syncs;
       }
     }
-    // Complete one edge after its last word (0: no row inside, complete at once).
-    loaded[ji] = any ? bus_free : 0;
-    if (j > first) {
-      // The reader takes the pair (j-1, j): R + 1 columns, one per clock.
-      const int64_t avail = std::max(loaded[ji - 1], loaded[ji]);
-      const int64_t rstart = std::max(reader_free, avail);
-      stats_.reader_wait_cycles += uint64_t(std::max<int64_t>(0, avail - reader_free));
-      freed[ji - 1] = rstart + R;
-      reader_free = rstart + R + lat::kReaderPairOverhead;
-    }
   }
-  const int64_t end_edge = reader_free - lat::kReaderPairOverhead + lat::frame_tail(L);
+  complete_up_to(last);
+  // The last pixel, or the last beam of the sweep if it crosses the bus later (its last word
+  // reaches the ray buffers one edge before bus_free, the edge its PRP could be read).
+  const int64_t end_edge = std::max(reader_free - lat::kReaderPairOverhead + lat::frame_tail(L), bus_free - 1);
   stats_.frame_cycles = uint64_t(end_edge + 1);
   qk.set(T * double(stats_.frame_cycles) - sc_core::sc_time_stamp());
   qk.sync();

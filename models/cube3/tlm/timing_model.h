@@ -3,15 +3,14 @@
 // instead of one process activation per clock, so a 512^3 frame takes
 // seconds.
 //
-// Per beam, in the sequencer's order (PRP by PRP, slice by slice, rows inside
-// the volume only): a b_transport beam read from the CFB target (n voxels,
-// annotated with the access cycles: 1 skewed, up to n naive), then the Fast
-// Bus transfer of ceil(n / width) cycles, which may not start before the
-// beam's PRP has a ray-buffer slot (the reader frees slot p after reading the
-// pair (p, p+1)); the beam's voxels are written into that slot. The reader
-// (TRILIN side) reads a pair in R + 1 cycles once both PRPs are complete; the
-// frame ends when the last pixel has crossed the TRILIN, ABC, shader and RPC
-// pipeline (3 log2 n + 6 cycles after the last column). The cycle constants
+// Per beam, in the sequencer's order (rtl_models/template_sequencer.h's
+// BeamSweep: PRP by PRP, slice by slice, the whole CFB or the data's beams): a b_transport beam read from the CFB
+// target (n voxels, annotated with the access cycles: 1 skewed, up to n naive), then the Fast Bus transfer of ceil(n /
+// width) cycles, which may not start before the beam's PRP has a ray-buffer slot (the reader frees slot p after reading
+// the pair (p, p+1)); the beam's voxels are written into that slot. A discarded beam (no PRP of the frame uses it)
+// needs no slot and is written nowhere. The frame ends at the later of the last pixel and the last beam's bus transfer.
+// The reader (TRILIN side) reads a pair in R + 1 cycles once both PRPs are complete; the frame ends when the last pixel
+// has crossed the TRILIN, ABC, shader and RPC pipeline (3 log2 n + 6 cycles after the last column). The cycle constants
 // (request, access and credit latencies) are those of the pin-level blocks
 // (rtl_models/latency.h), so the two agree (the tests require 1 percent; they
 // are equal on the sizes tested). Contention comes from targets: the CFB target
@@ -50,7 +49,7 @@ struct TimingFrame {
 };
 
 struct TimingStats {
-  uint64_t frame_cycles = 0, beams = 0, bus_busy_cycles = 0, bus_voxels = 0;
+  uint64_t frame_cycles = 0, beams = 0, discarded_beams = 0, bus_busy_cycles = 0, bus_voxels = 0;
   uint64_t credit_stall_cycles = 0, reader_wait_cycles = 0, transactions = 0, syncs = 0;
   std::array<uint64_t, 3> cfb_conflicts{0, 0, 0};
   double frame_seconds = 0, frame_rate_hz = 0, bus_utilisation = 0;
