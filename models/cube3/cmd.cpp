@@ -26,7 +26,7 @@ struct Cube3Cmd {
   RenderOptions ro;
   ModelOutputOptions out;
   Cube3Options opt;
-  std::string mapping = "skewed", model = "rtl", fetch = "cfb";
+  std::string mapping = "skewed", model = "rtl", fetch = "cfb", shading = "phong";
   bool table3 = false;
   int table3_width = -1;
 
@@ -36,6 +36,7 @@ struct Cube3Cmd {
     HybridParams p;
     p.render = r.build(vol);
     p.render.bit_accurate = true;  // the model is the bit-accurate datapath
+    p.shading_model = hybrid_shading_from_string(shading);
     if (!ro.bits.empty()) apply_hybrid_bits(p.fixed, ro.bits);
     p.validate();
     return p;
@@ -178,6 +179,10 @@ void register_cube3(CLI::App& root, std::vector<Command>& out) {
   app->add_option("--bus-mhz", cmd->opt.bus_mhz, "Fast Bus clock in MHz (default: Table 3's for this n: 8, 33 or 125)")
       ->check(CLI::Range(0.001, 100000.0));
   app->add_option("--mapping", cmd->mapping, "CFB mapping: skewed (k=(x+y+z) mod n) or naive (k=z)")
+      ->capture_default_str();
+  app->add_option("--shading-model", cmd->shading,
+                  "phong or gouraud (the golden hybrid's Gouraud: light at the slice-plane samples, interpolated "
+                  "along the ray; with Cube-3's one sample per slice it gives Phong's integers)")
       ->capture_default_str();
   app->add_option("--fetch", cmd->fetch,
                   "Fetch region: cfb (every beam of the n^3 CFB crosses the Fast Bus each frame, as in the paper's "

@@ -5,7 +5,14 @@
 // last opaque) and whether it lies inside the data box.
 //
 // Bit-accurate, exactly the golden hybrid's shader (reference/hybrid/shader.h;
-// NB = normal_bits, AB = accum_bits), Phong evaluation at every sample:
+// NB = normal_bits, AB = accum_bits), Phong evaluation at every sample.
+// Gouraud (the golden's HybridShading::kGouraud: the light evaluated at the
+// slice-plane samples only and interpolated along the ray between slices) is
+// this same datapath: with one TRILIN per slice (one sample per slice) every
+// sample is a slice-plane sample, so the golden's Gouraud and Phong are the
+// same integers. The host accepts either and the bench checks against the
+// golden's Gouraud; a Gouraud that differs from Phong needs several samples
+// per slice, which Cube-3's n TRILINs (one per slice) do not produce.
 //   |G| = floor(sqrt(gu^2 + gw^2 + gm^2)); vi = S >> (V - lut_value_bits);
 //   gi = min(2^lut_grad_bits - 1, (|G|*GS) >> 24);
 //   tau = min(PSAT, (TAU[vi][gi]*LEN + 2^15) >> 16); opaque = OPQ[vi][gi]

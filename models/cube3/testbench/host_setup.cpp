@@ -32,7 +32,7 @@ void check_cube3_params(const Volume& vol, const HybridParams& p, int n) {
     throw param_error("Cube-3 model: one sample per slice (slice samples = 1); the TRILINs are one per slice");
   if (p.ray_oversample != 1) throw param_error("Cube-3 model: one ray per base-plane pixel (ray oversampling = 1)");
   if (p.render.view.perspective) throw param_error("Cube-3 model: parallel projection only");
-  if (p.shading_model != HybridShading::kPhong) throw param_error("Cube-3 model: Phong shading at every sample");
+  // Gouraud is accepted: at one sample per slice it is the Phong datapath (rtl_models/shader.h).
   for (int a = 0; a < 3; ++a)
     if (vol.dims[size_t(a)] > n)
       throw param_error("Cube-3 model: volume " + std::to_string(vol.dims[0]) + "x" + std::to_string(vol.dims[1]) +

@@ -11,7 +11,8 @@
 // image comes out of the model.
 //
 // Cube-3 proper: one sample per slice (slice_samples = 1), one ray per
-// base-plane pixel (ray_oversample = 1), parallel projection, Phong, and a
+// base-plane pixel (ray_oversample = 1), parallel projection, Phong or Gouraud
+// (the same datapath at one sample per slice, rtl_models/shader.h), and a
 // volume of at most n^3 voxels (smaller ones are zero-padded at the high end
 // of each axis, as the golden hybrid specifies). Anything else is a clear
 // param_error.

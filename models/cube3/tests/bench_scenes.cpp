@@ -209,3 +209,15 @@ TEST(Cube3Bench, DataFetchRegionGivesTheSameImageInFewerCycles) {
   EXPECT_LT(r.stats.beams, 48u * 40u + 1);
   EXPECT_LT(r.stats.frame_cycles, 16u * 64u * 64u * 6 / 10);
 }
+
+TEST(Cube3Bench, GouraudShadingIsBitExactWithTheGoldensGouraud) {
+  // The golden's Gouraud lights the slice-plane samples and interpolates between slices; with
+  // one sample per slice (Cube-3's TRILINs) that is every sample, so it equals its Phong.
+  const Volume vol = halve(neghip());
+  HybridParams p = scene(-30, 40, Projection::kComposite, "ramp");
+  p.shading_model = HybridShading::kGouraud;
+  expect_bit_exact(vol, p);
+  HybridParams phong = p;
+  phong.shading_model = HybridShading::kPhong;
+  EXPECT_EQ(render_hybrid(vol, p).base_fixed.rgba, render_hybrid(vol, phong).base_fixed.rgba);
+}
