@@ -1,26 +1,45 @@
 #!/usr/bin/env bash
 # The AddressSanitizer + UBSan build (-fsanitize=address,undefined,float-cast-overflow,
-# -fno-sanitize-recover=all: the first report stops the program) and the tests CI runs under it
-# (scripts/test.sh calls this):
-#   - ctest -L unit: the golden casters' and the kit's tests, the block tests of the models built
-#     here, and the fuzz targets' replay of their seeds and findings (tests/fuzz/);
-#   - the bad-input tests of the real binary: Cli.BadInputsFailWithOneLine,
-#     Cli.AFailedModelRunLeavesNoWaveform, KitCli.SkeletonBadRegisterIsOneLine.
-#     Cli.BadInputsAreRefusedBeforeMemoryIsSpent is left out: it runs vrw under `ulimit -v`, and
-#     ASan cannot reserve its shadow memory there; its inputs are fuzz seeds, replayed above.
-# Scope, for CI's time budget: the golden casters, the kit and its passthrough model; the
-# architecture models (Cube-3, VOGUE, VIRIM, Cell), benches, paper tables and benchmarks are not
-# built here. Leaks inside teem and zlib are suppressed one by one in scripts/lsan.supp.
+# -fno-sanitize-recover=all, halt_on_error: the first report stops the program) and the tests CI
+# runs under it (scripts/test.sh calls this):
+#   - ctest -L unit: the golden casters' and the kit's tests, the passthrough model's block tests,
+#     and the fuzz targets' replay of their seeds and findings (tests/fuzz/);
+#   - ctest -L cli: the real binary's tests of this build (tests/foundation/test_cli.cpp: the
+#     bad-input, exit-code and no-leftover-file tests; the passthrough model's CLI tests), but
+#     one, excluded by name below.
+# Scope, for CI's time budget (about 5 min on an idle 2-core machine without ccache: 533 s of CPU
+# to build, 70 s to test): the golden casters, the kit and its passthrough model. The four
+# architecture models are not built here: their -O3 SystemC blocks and tests would multiply the
+# build's CPU time several times over the budget (their bad-parameter tests run in the normal build). Leaks inside teem and zlib are suppressed one by one in scripts/lsan.supp.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${VRW_ASAN_BUILD:-build-asan}
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DVRW_SANITIZE=ON -DVRW_BENCHMARKS=OFF \
-  -DVRW_MODELS=passthrough >/dev/null
+# clang (installed for the fuzz targets) at -O1 with line tables only: the cheapest build whose
+# reports still name file and line; -O3 and full debug info cost minutes of CI for nothing here.
+flags="-O1 -gline-tables-only -DNDEBUG"
+CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DVRW_SANITIZE=ON -DVRW_BENCHMARKS=OFF \
+  -DVRW_MODELS=passthrough -DCMAKE_C_FLAGS_RELEASE="$flags" -DCMAKE_CXX_FLAGS_RELEASE="$flags" >/dev/null
 cmake --build "$build" -j"$(nproc)" --target unit-tests test_cli vrw
-export ASAN_OPTIONS=halt_on_error=1
-export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+# Every report goes to a file of $logs as well as failing its test: a CLI test that matches its
+# expected output (PASS_REGULAR_EXPRESSION ignores the exit code) would pass on a report made
+# after the output, so the script fails on any report file after the runs. It also keeps ASan's
+# warning about SystemC's coroutine stacks (__asan_handle_no_return, not an error) off stderr,
+# where the one-line tests would count it. (The GoogleTest entries set ASAN_OPTIONS=detect_leaks=0
+# themselves, cmake/VrwKit.cmake: their ASan reports fail them through the exit code.)
+logs=$PWD/$build/sanitizer-logs
+rm -rf "$logs" && mkdir -p "$logs"
+export ASAN_OPTIONS=halt_on_error=1:log_path=$logs/asan
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:log_path=$logs/ubsan
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
+# Cli.BadInputsAreRefusedBeforeMemoryIsSpent runs vrw under `ulimit -v`, where ASan cannot reserve
+# its shadow memory (terabytes of address space); its inputs are fuzz seeds, replayed above.
+excluded='^Cli\.BadInputsAreRefusedBeforeMemoryIsSpent$'
 cd "$build"
-ctest --output-on-failure -j"$(nproc)" -L unit "$@"
-ctest --output-on-failure -j"$(nproc)" "$@" \
-  -R '^(Cli\.(BadInputsFailWithOneLine|AFailedModelRunLeavesNoWaveform)|KitCli\.SkeletonBadRegisterIsOneLine)$'
+status=0
+ctest --output-on-failure -j"$(nproc)" -L unit "$@" || status=1
+ctest --output-on-failure -j"$(nproc)" -L cli -E "$excluded" "$@" || status=1
+if grep -l -E "ERROR: (Address|Leak)Sanitizer|runtime error:" "$logs"/* 2>/dev/null; then
+  grep -h -A30 -E "ERROR: (Address|Leak)Sanitizer|runtime error:" "$logs"/* | head -200
+  status=1
+fi
+exit $status
