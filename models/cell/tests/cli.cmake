@@ -18,5 +18,22 @@ vrw_add_cli_test(CellCli.SpeFloatModeIsBitExact
 vrw_add_cli_test(CellCli.BadFloatModeIsOneLine
   COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --float-mode fast -q -o ${CMAKE_BINARY_DIR}/cell_cli_bad2.png
   PASS_REGEX "cell: --float-mode 'fast' is not ieee or spe")
+# Every parameter that is an option: a value out of range is one line naming the block and the
+# value on stderr and nothing else; tests/unit_params.cpp constructs each block with each bad value.
+vrw_add_cli_test(CellCli.ZeroSpesIsOneLine
+  COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 8x8 --spes 0 -q -o ${CMAKE_BINARY_DIR}/cell_cli_param.png
+  PASS_REGEX "^vrw: cell: SPEs 0 must be between 1 and 8\n$")
+vrw_add_cli_test(CellCli.NinePhysicalSpesIsOneLine
+  COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 8x8 --physical-spes 9 -q -o ${CMAKE_BINARY_DIR}/cell_cli_param.png
+  PASS_REGEX "^vrw: cell: physical SPEs 9 must be between 1 and 8\n$")
+vrw_add_cli_test(CellCli.ZeroCoreClockIsOneLine
+  COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 8x8 --core-mhz 0 -q -o ${CMAKE_BINARY_DIR}/cell_cli_param.png
+  PASS_REGEX "^vrw: cell: core clock MHz 0 must be between 100 and 10000\n$")
+vrw_add_cli_test(CellCli.MailboxCyclesOutOfRangeIsOneLine
+  COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 8x8 --mailbox-cycles 1000001 -q -o ${CMAKE_BINARY_DIR}/cell_cli_param.png
+  PASS_REGEX "^vrw: cell\\.software: PPE mailbox status cycles 1000001 must be between 0 and 1000000\n$")
+vrw_add_cli_test(CellCli.PpeOpsOutOfRangeIsOneLine
+  COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 8x8 --ppe-ops-per-instruction 101 -q -o ${CMAKE_BINARY_DIR}/cell_cli_param.png
+  PASS_REGEX "^vrw: cell\\.PPE: instructions per operation 101 must be between 1 and 100\n$")
 # The save file opens in the real GTKWave and shows every signal it names.
 vrw_add_gtkwave_test(CellCli.WaveformOpensInGtkwave cell ARGS cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 32x32)

@@ -11,7 +11,21 @@ void VirimParams::validate(const std::string& who) const {
   check_range(who, "traced DSP", trace_dsp, 0, dsp.dsps - 1);
   check_range(who, "voxel bits", voxel_bits, 4, 16);
   check_range(who, "weight fraction bits", weight_frac_bits, 1, 8);
+  // Also checked by the pin-level blocks that use them; here too, so the TLM model (which has no
+  // interpolator or Sobel block) refuses the same values.
+  check_range(who, "weight bits", weight_bits, 4, 16);
+  check_range(who, "density bits", density_bits, 8, 16);
+  check_range(who, "gradient bits", grad_bits, 6, density_bits);
+  check_range(who, "traced bank", trace_bank, 0, 7);
 }
+
+namespace {
+// The clock is made before the body runs: validate first (a clock of 0 MHz is an infinite period).
+sc_core::sc_time validated_period(const VirimParams& p, const std::string& who) {
+  p.validate(who);
+  return sc_core::sc_time(1e6 / p.clock_mhz, sc_core::SC_PS);
+}
+}  // namespace
 
 nlohmann::json VirimParams::to_json() const {
   return {{"clock_mhz", clock_mhz},
@@ -33,13 +47,12 @@ nlohmann::json VirimParams::to_json() const {
 Virim::Virim(sc_core::sc_module_name name, const VirimParams& p)
     : sc_module(name),
       p_(p),
-      clk_("clk", sc_core::sc_time(1e6 / p.clock_mhz, sc_core::SC_PS)),
+      clk_("clk", validated_period(p, this->name())),
       bus_valid_("bus_valid"),
       bus_ready_("bus_ready"),
       dsp_valid_("dsp_valid"),
       dsp_ready_("dsp_ready"),
       dsp_data_("dsp_data") {
-  p_.validate(this->name());
   p_.master.clock_mhz = p.clock_mhz;
   ag_ = std::make_unique<AddressGenerator>("address_generator");
   mem_ = std::make_unique<NeighbourMemory>("memory", p.memory, p.trace_bank);

@@ -26,5 +26,31 @@ vrw_add_cli_test(VogueCli.BusWithSixtyFourUnitsIsRejected
 vrw_add_cli_test(VogueCli.ZeroLinkBandwidthIsRejected
   COMMAND vrw vogue gen:ml:16 --units 8 --link-mbps 0 -q -o ${CMAKE_BINARY_DIR}/vogue_cli_bad5.png
   PASS_REGEX "vogue: link bandwidth 0.000000 MB/s must be > 0")
+# Every unit parameter that is an option: a value out of range is one line naming the block and
+# the value on stderr and nothing else; tests/unit_params.cpp constructs each block with each bad value.
+vrw_add_cli_test(VogueCli.BankCycleOutOfRangeIsOneLine
+  COMMAND vrw vogue gen:ml:16 --size 8x8 --bank-cycle 0 -q -o ${CMAKE_BINARY_DIR}/vogue_cli_param.png
+  PASS_REGEX "^vrw: vogue\\.VoluMem: bank cycle 0 must be between 1 and 64\n$")
+vrw_add_cli_test(VogueCli.ZeroCapacityIsOneLine
+  COMMAND vrw vogue gen:ml:16 --size 8x8 --capacity 0 -q -o ${CMAKE_BINARY_DIR}/vogue_cli_param.png
+  PASS_REGEX "^vrw: vogue\\.VoluMem: capacity 0 bytes must be positive\n$")
+vrw_add_cli_test(VogueCli.FiveColossusUnitsIsOneLine
+  COMMAND vrw vogue gen:ml:16 --size 8x8 --colossus-units 5 -q -o ${CMAKE_BINARY_DIR}/vogue_cli_param.png
+  PASS_REGEX "^vrw: vogue: COLOSSUS units 5 must be between 1 and 4\n$")
+vrw_add_cli_test(VogueCli.RexWindowsOutOfRangeIsOneLine
+  COMMAND vrw vogue gen:ml:16 --size 8x8 --rex-windows 65 -q -o ${CMAKE_BINARY_DIR}/vogue_cli_param.png
+  PASS_REGEX "^vrw: vogue: REX window FIFO depth 65 must be between 1 and 64\n$")
+vrw_add_cli_test(VogueCli.StencilCornersOutOfRangeIsOneLine
+  COMMAND vrw vogue gen:ml:16 --size 8x8 --stencil-corners 9 -q -o ${CMAKE_BINARY_DIR}/vogue_cli_param.png
+  PASS_REGEX "^vrw: vogue: stencil corners per clock 9 must be between 1 and 8\n$")
+vrw_add_cli_test(VogueCli.ZeroClockIsOneLine
+  COMMAND vrw vogue gen:ml:16 --size 8x8 --clock-mhz 0 --link-mbps 100 -q -o ${CMAKE_BINARY_DIR}/vogue_cli_param.png
+  PASS_REGEX "^vrw: vogue: clock MHz 0 must be between 0\\.001 and 100000\n$")
+vrw_add_cli_test(VogueCli.TracedBankOutOfRangeIsOneLine
+  COMMAND vrw vogue gen:ml:16 --size 8x8 --trace-bank 8 -q -o ${CMAKE_BINARY_DIR}/vogue_cli_param.png
+  PASS_REGEX "^vrw: vogue: traced bank 8 must be between 0 and 7\n$")
+vrw_add_cli_test(VogueCli.NegativeLinkLatencyIsOneLine
+  COMMAND vrw vogue gen:ml:16 --size 8x8 --units 8 --link-latency -1 -q -o ${CMAKE_BINARY_DIR}/vogue_cli_param.png
+  PASS_REGEX "^vrw: vogue: link latency -1\\.000000 ns must be >= 0\n$")
 # The save file opens in the real GTKWave and shows every signal it names.
 vrw_add_gtkwave_test(VogueCli.WaveformOpensInGtkwave vogue ARGS vogue gen:ml:16 --size 16x16 --azimuth 30 --elevation 20)
