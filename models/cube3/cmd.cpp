@@ -28,7 +28,7 @@ struct Cube3Cmd {
   Cube3Options opt;
   std::string mapping = "skewed", model = "rtl", fetch = "cfb", shading = "phong";
   bool table3 = false;
-  int table3_width = -1;
+  int table3_width = -1, abc_samples = 6;
 
   HybridParams params(const Volume& vol) const {
     RenderOptions r = ro;
@@ -37,6 +37,7 @@ struct Cube3Cmd {
     p.render = r.build(vol);
     p.render.bit_accurate = true;  // the model is the bit-accurate datapath
     p.shading_model = hybrid_shading_from_string(shading);
+    p.abc_samples = abc_samples;
     if (!ro.bits.empty()) apply_hybrid_bits(p.fixed, ro.bits);
     p.validate();
     return p;
@@ -183,6 +184,10 @@ void register_cube3(CLI::App& root, std::vector<Command>& out) {
   app->add_option("--shading-model", cmd->shading,
                   "phong or gouraud (the golden hybrid's Gouraud: light at the slice-plane samples, interpolated "
                   "along the ray; with Cube-3's one sample per slice it gives Phong's integers)")
+      ->capture_default_str();
+  app->add_option("--abc-samples", cmd->abc_samples,
+                  "ABC gradient estimator (Table 4): 6 (central differences), 10 (slice-plane Sobel) or 12 (edge "
+                  "stencil) samples from the neighbouring rays; reference/hybrid/abc.h defines them")
       ->capture_default_str();
   app->add_option("--fetch", cmd->fetch,
                   "Fetch region: cfb (every beam of the n^3 CFB crosses the Fast Bus each frame, as in the paper's "

@@ -36,6 +36,38 @@
 //   Gm  = Gr - ((DU(a)*Gu' + DW(b)*Gw' + 2^(F-1)) >> F)
 // then (Gu', Gw', Gm) take the same width shift, clamp and axis scale.
 // Float: gu' = gu/(1 + kappa*k/S), gw' likewise, gm = gr - du(a)*gu' - dw(b)*gw'.
+//
+// The 10- and 12-sample estimators (Table 4: "ABC gradient estimation using 10
+// or 12 samples from neighboring rays"). The paper cites [22] for them, which
+// is not available here, so they are defined here, over the same A, B, C
+// planes and the same reach (rays B apart, planes B apart, samples S apart).
+// Write s(d, e, r) for the sample of plane b + d*B, ray a + e*B, sample
+// k + r*S (d, e, r in {-1, 0, 1}); the 6-sample estimator above is
+//   Gu = s(0,1,0) - s(0,-1,0),  Gw = s(1,0,0) - s(-1,0,0),  Gr = s(0,0,1) - s(0,0,-1).
+// With the differences Du(d, r) = s(d,1,r) - s(d,-1,r), Dw(e, r) = s(1,e,r) - s(-1,e,r),
+// Dr(d, e) = s(d,e,1) - s(d,e,-1):
+//   10 samples: the six face neighbours and the four in-slice diagonals s(+-1, +-1, 0)
+//     (the rays left and right in planes A and C). Gu and Gw are smoothed across
+//     the other cross-ray axis with weights (1, 2, 1) (a Sobel operator in the
+//     slice plane, where the ABC buffers have all neighbours); Gr stays central:
+//       Gu = (2*Du(0,0) + Du(-1,0) + Du(1,0) + 2) >> 2
+//       Gw = (2*Dw(0,0) + Dw(-1,0) + Dw(1,0) + 2) >> 2      Gr = Dr(0,0)
+//   12 samples: the twelve edge midpoints of the 3x3x3 neighbourhood (two
+//     offsets non-zero), no face neighbour: every component is the mean of four
+//     parallel differences around its axis, so all three are smoothed alike:
+//       Gu = (Du(-1,0) + Du(1,0) + Du(0,-1) + Du(0,1) + 2) >> 2
+//       Gw = (Dw(-1,0) + Dw(1,0) + Dw(0,-1) + Dw(0,1) + 2) >> 2
+//       Gr = (Dr(-1,0) + Dr(1,0) + Dr(0,-1) + Dr(0,1) + 2) >> 2
+// (">> 2" rounds the mean; every component stays in the 6-sample estimator's
+// "2x-derivative" units, so the width shift, clamp, axis scale, shear removal
+// and perspective rescale that follow are unchanged; float: the same means, no
+// rounding.) Why these: both use only samples the ABC buffers already hold (no
+// extra voxel access, the point of the ABC scheme), both are symmetric, and
+// they are the two standard ways to average central differences over a 3x3x3
+// cell: the slice-plane Sobel (the samples across rays are where the ABC
+// scheme's sampling is densest) and the edge stencil. Their measured quality
+// against the image-order caster is in tests/hybrid (test_hybrid_abc.cpp) and
+// the Cube-3 README.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -62,13 +94,15 @@ struct AbcBuffers {
 
 struct AbcFixedConsts {
   int B = 1, S = 1, F = 16;
+  int samples = 6;  // estimator: 6, 10 or 12 samples
   int64_t DU = 0, DW = 0;
   int gshift = 0;
   int64_t gmax = 0;
   int64_t ax[3] = {1 << 14, 1 << 14, 1 << 14};  // u, w, m
   std::vector<int64_t> rs;                      // perspective: RS[k], k = 0..K-1 (empty for parallel views)
 };
-AbcFixedConsts abc_fixed_consts(const HybridGeometry& g, const Volume& vol, int voxel_bits, int grad_bits);
+AbcFixedConsts abc_fixed_consts(const HybridGeometry& g, const Volume& vol, int voxel_bits, int grad_bits,
+                                int samples = 6);
 
 // Gradient of plane ray index ia, sample k of the current scanline (traversal
 // frame, world-scaled).
@@ -80,11 +114,16 @@ void abc_gradient_fixed_ray(const AbcBuffers<int32_t>& abc, const AbcFixedConsts
 // Float gradient: normalised value per reference length, traversal frame.
 struct AbcFloatConsts {
   int B = 1, S = 1;
+  int samples = 6;
   double du = 0, dw = 0;
   double ax[3] = {1, 1, 1};
   std::vector<double> inv_spread;  // perspective: 1/(1 + kappa*k/S) (empty for parallel views)
 };
-AbcFloatConsts abc_float_consts(const HybridGeometry& g, const Volume& vol);
+AbcFloatConsts abc_float_consts(const HybridGeometry& g, const Volume& vol, int samples = 6);
+// The raw differences (Gu, Gw, Gr) of the chosen estimator before any rescale or
+// shear removal, "2x-derivative" units (fixed) or derivative units (float).
+void abc_raw_fixed(const AbcBuffers<int32_t>& abc, int samples, int B, int S, int ia, int k, int64_t d[3]);
+void abc_raw_float(const AbcBuffers<float>& abc, int samples, int B, int S, int ia, int k, double d[3]);
 void abc_gradient_float(const AbcBuffers<float>& abc, const AbcFloatConsts& c, int ia, int k, double g[3]);
 void abc_gradient_float_ray(const AbcBuffers<float>& abc, const AbcFloatConsts& c, int ia, int k, double du, double dw,
                             double g[3]);

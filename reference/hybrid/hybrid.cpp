@@ -72,7 +72,7 @@ struct FixedPath {
         sh(f.vol, f.p, f.g, f.cam),
         rpc(f.p.render.projection, f.p.fixed.accum_bits, f.p.fixed.depth_frac_bits, f.p.render.ert_threshold,
             xray_scale(f)),
-        ac(abc_fixed_consts(f.g, f.vol, f.p.fixed.voxel_bits, f.p.fixed.grad_bits)),
+        ac(abc_fixed_consts(f.g, f.vol, f.p.fixed.voxel_bits, f.p.fixed.grad_bits, f.p.abc_samples)),
         ws(trilin_ray_weights(f.g.S, f.p.fixed.weight_bits)) {
     const int gb = sh.cfg.lut_grad_bits, nv = 1 << sh.cfg.lut_value_bits;
     vi_live.assign(size_t(nv), 0);
@@ -215,7 +215,7 @@ struct FloatPath {
   explicit FloatPath(const Frame& f)
       : fr(f),
         sh(f.vol, f.p, f.g, f.cam),
-        ac(abc_float_consts(f.g, f.vol)),
+        ac(abc_float_consts(f.g, f.vol, f.p.abc_samples)),
         xs(f.p.render.xray_gain * f.g.sample_length / f.cam.diagonal()),
         xs_ref(f.p.render.xray_gain * std::min({f.vol.spacing[0], f.vol.spacing[1], f.vol.spacing[2]}) /
                f.cam.diagonal()) {}

@@ -56,6 +56,8 @@ void HybridParams::validate() const {
     throw param_error("hybrid caster: Cube-3 has one parallel light (give at most one --light)");
   if (render.depth_cue != 0) throw param_error("hybrid caster: depth cueing is not part of Cube-3's pipeline");
   if (slice_samples < 1 || slice_samples > 64) throw param_error("slice samples must be in [1, 64]");
+  if (abc_samples != 6 && abc_samples != 10 && abc_samples != 12)
+    throw param_error("hybrid ABC gradient: " + std::to_string(abc_samples) + " samples; use 6, 10 or 12");
   if (ray_oversample < 1 || ray_oversample > 16 || (ray_oversample & (ray_oversample - 1)) != 0)
     throw param_error("ray oversampling must be 1, 2, 4, 8 or 16");
   fixed.validate();
@@ -70,6 +72,7 @@ nlohmann::json HybridParams::to_json() const {
   j.erase("fixed");
   j.erase("depth_cue");
   j["slice_samples"] = slice_samples;
+  j["abc_samples"] = abc_samples;
   j["ray_oversample"] = ray_oversample;
   j["shading_model"] = to_string(shading_model);
   j["rpc_order"] = rpc_order == RpcOrder::kTree ? "tree" : "sequential";

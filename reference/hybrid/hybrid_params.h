@@ -65,6 +65,8 @@ struct HybridParams {
   int ray_oversample = 1;
   HybridShading shading_model = HybridShading::kPhong;
   RpcOrder rpc_order = RpcOrder::kTree;
+  // ABC gradient estimator: 6 (central differences), 10 or 12 samples (Table 4; abc.h defines them).
+  int abc_samples = 6;
   HybridFixedConfig fixed;
   bool count_voxel_fetches = false;  // keep a per-voxel fetch counter (tests; costs a byte per voxel)
   void validate() const;             // throws param_error

@@ -26,6 +26,9 @@ ABCBuffer::ABCBuffer(sc_core::sc_module_name name, const AbcParams& p) : Clocked
 }
 
 void ABCBuffer::configure(const AbcFrame& f) {
+  if (f.samples != 6 && f.samples != 10 && f.samples != 12)
+    throw param_error(std::string(name()) + ": gradient estimator of " + std::to_string(f.samples) +
+                      " samples; the ABC stage has 6, 10 or 12");
   if (f.rays < 3 || f.rays > p_.max_rays)
     throw param_error(std::string(name()) + ": " + std::to_string(f.rays) +
                       " rays per plane do not fit the ABC buffers (max " + std::to_string(p_.max_rays) + ")");
@@ -45,11 +48,15 @@ void ABCBuffer::tick() {
     std::copy(s.v.begin(), s.v.end(), store_.begin() + (((p % 3 + 3) % 3) * p_.max_rays + ia) * n);
     const int b = p - 1, r = ia - 1;
     if (b > f_.first_plane && r >= 1) {
-      const uint16_t* left = ray(b, r - 1);
       const uint16_t* mid = ray(b, r);
-      const uint16_t* right = ray(b, r + 1);
-      const uint16_t* above = ray(b - 1, r);
-      const uint16_t* below = ray(p, r);
+      // s(d, e, k): plane b+d, ray r+e, sample k (0 beyond the ray's ends).
+      const uint16_t* nb[3][3];
+      for (int d = -1; d <= 1; ++d)
+        for (int e = -1; e <= 1; ++e) nb[d + 1][e + 1] = ray(b + d, r + e);
+      auto s = [&](int d, int e, int k) -> int64_t { return k < 0 || k >= n ? 0 : nb[d + 1][e + 1][k]; };
+      auto Du = [&](int d, int k) { return s(d, 1, k) - s(d, -1, k); };
+      auto Dw = [&](int e, int k) { return s(1, e, k) - s(-1, e, k); };
+      auto Dr = [&](int d, int e, int k) { return s(d, e, k + 1) - s(d, e, k - 1); };
       const int F = p_.pos_frac_bits, gshift = p_.voxel_bits + 2 - p_.grad_bits;
       const int64_t gmax = (int64_t(1) << (p_.grad_bits - 1)) - 1, half = int64_t(1) << (F - 1);
       auto fin = [&](int64_t G, int a) {
@@ -57,9 +64,18 @@ void ABCBuffer::tick() {
         return int32_t((x * f_.ax[size_t(a)] + 8192) >> 14);
       };
       for (int k = 0; k < n; ++k) {
-        const int64_t gu = int64_t(right[k]) - left[k];
-        const int64_t gw = int64_t(below[k]) - above[k];
-        const int64_t gr = int64_t(k + 1 < n ? mid[k + 1] : 0) - (k > 0 ? mid[k - 1] : 0);
+        int64_t gu, gw, gr;
+        if (f_.samples == 10) {
+          gu = (2 * Du(0, k) + Du(-1, k) + Du(1, k) + 2) >> 2;
+          gw = (2 * Dw(0, k) + Dw(-1, k) + Dw(1, k) + 2) >> 2;
+          gr = Dr(0, 0, k);
+        } else if (f_.samples == 12) {
+          gu = (Du(-1, k) + Du(1, k) + Du(0, k - 1) + Du(0, k + 1) + 2) >> 2;
+          gw = (Dw(-1, k) + Dw(1, k) + Dw(0, k - 1) + Dw(0, k + 1) + 2) >> 2;
+          gr = (Dr(-1, 0, k) + Dr(1, 0, k) + Dr(0, -1, k) + Dr(0, 1, k) + 2) >> 2;
+        } else {
+          gu = Du(0, k), gw = Dw(0, k), gr = Dr(0, 0, k);
+        }
         const int64_t gm = gr - ((f_.DU * gu + f_.DW * gw + half) >> F);
         smp_[size_t(k)] = mid[k];
         gu_[size_t(k)] = fin(gu, 0);

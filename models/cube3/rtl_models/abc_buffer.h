@@ -16,6 +16,14 @@
 //   Gu = s[p][ia+1][k] - s[p][ia-1][k]     Gw = s[p+1][ia][k] - s[p-1][ia][k]
 //   Gr = s[p][ia][k+1] - s[p][ia][k-1]     Gm = Gr - ((DU*Gu + DW*Gw + 2^(F-1)) >> F)
 //   g = clamp(G >> (V + 2 - grad_bits), +-(2^(grad_bits-1) - 1)); g = (g*AX + 2^13) >> 14.
+// The 10- and 12-sample estimators of Table 4 (the golden's definition, reference/hybrid/abc.h),
+// with s(d, e, r) = plane p+d, ray ia+e, sample k+r and Du(d,r) = s(d,1,r) - s(d,-1,r),
+// Dw(e,r) = s(1,e,r) - s(-1,e,r), Dr(d,e) = s(d,e,1) - s(d,e,-1), replace (Gu, Gw, Gr):
+//   10: Gu = (2Du(0,0) + Du(-1,0) + Du(1,0) + 2) >> 2, Gw = (2Dw(0,0) + Dw(-1,0) + Dw(1,0) + 2) >> 2, Gr = Dr(0,0)
+//   12: each the rounded mean of its four edge differences, e.g. Gu = (Du(-1,0) + Du(1,0) + Du(0,-1) + Du(0,1) + 2) >>
+//   2
+// All neighbours are in the three planes when the output ray is computed (its diagonal
+// neighbour in plane p+1 is the ray arriving in that clock), so no estimator adds a cycle.
 #pragma once
 #include <array>
 #include <string>
@@ -40,6 +48,7 @@ struct AbcFrame {
   int first_plane = 0;  // the border plane above the first pixel row
   int64_t DU = 0, DW = 0;
   std::array<int64_t, 3> ax{1 << 14, 1 << 14, 1 << 14};  // ref_length/spacing of u, w, m (14-bit fraction)
+  int samples = 6;                                       // gradient estimator: 6, 10 or 12 samples
 };
 
 class ABCBuffer : public ClockedBlock {

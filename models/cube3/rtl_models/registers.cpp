@@ -59,6 +59,8 @@ RegisterLayout<Cube3Frame> register_layout(int n, const Cube3Widths& wd) {
   l.field(
       "abc.DU", [](auto& f) -> auto& { return f.abc.DU; });
   l.field(
+      "abc.samples", [](auto& f) -> auto& { return f.abc.samples; }, 6, 12);
+  l.field(
       "abc.DW", [](auto& f) -> auto& { return f.abc.DW; });
   l.array(
       "abc.ax", 3, [](auto& f) -> auto& { return f.abc.ax; });

@@ -81,6 +81,7 @@ Cube3Setup make_cube3_setup(const Volume& vol, const HybridParams& p, int n, Fet
   f.abc.rays = R;
   f.abc.first_plane = f.seq.first_prp;
   f.abc.DU = g.DU, f.abc.DW = g.DW;
+  f.abc.samples = p.abc_samples;
   for (int a = 0; a < 3; ++a) f.abc.ax[size_t(a)] = ac.ax[a];
   ShaderFrame& sf = f.shader;
   sf.tau = sh.tau, sf.opaque = sh.opaque, sf.rgb = sh.rgb, sf.ks = sh.ks, sf.spec_pow = sh.spec_pow;

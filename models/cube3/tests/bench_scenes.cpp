@@ -221,3 +221,16 @@ TEST(Cube3Bench, GouraudShadingIsBitExactWithTheGoldensGouraud) {
   phong.shading_model = HybridShading::kPhong;
   EXPECT_EQ(render_hybrid(vol, p).base_fixed.rgba, render_hybrid(vol, phong).base_fixed.rgba);
 }
+
+// The 10- and 12-sample ABC gradient estimators of Table 4 (reference/hybrid/abc.h), bit-exact.
+TEST(Cube3Bench, TenSampleAbcGradientMarschnerLobbFlippedView) {
+  HybridParams p = scene(-100, -50, Projection::kComposite);
+  p.abc_samples = 10;
+  expect_bit_exact(make_marschner_lobb(32), p);
+}
+
+TEST(Cube3Bench, TwelveSampleAbcGradientNeghip) {
+  HybridParams p = scene(35, 25, Projection::kComposite, "ramp", 64);
+  p.abc_samples = 12;
+  expect_bit_exact(halve(neghip()), p);
+}

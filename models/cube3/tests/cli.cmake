@@ -21,3 +21,6 @@ set_tests_properties(Cube3Cli.HelpListsOnlyTheModelsOptions PROPERTIES
 # A fetch region other than cfb or data is one line naming it, exit code 2.
 vrw_add_cli_test(Cube3Cli.UnknownFetchRegionIsRejected COMMAND vrw cube3 gen:ml:16 --fetch beams -q -o ${CMAKE_BINARY_DIR}/cube3_cli_bad.png
   PASS_REGEX "^vrw: cube3: fetch region must be cfb or data, not 'beams'\n$")
+# An ABC estimator other than 6, 10 or 12 samples is one line, exit code 2.
+vrw_add_cli_test(Cube3Cli.UnknownAbcEstimatorIsRejected COMMAND vrw cube3 gen:ml:16 --abc-samples 8 -q -o ${CMAKE_BINARY_DIR}/cube3_cli_bad.png
+  PASS_REGEX "^vrw: hybrid ABC gradient: 8 samples; use 6, 10 or 12\\n$")
