@@ -1,8 +1,9 @@
 // vrw sweep SPEC: expands a spec (app/sweep.h) and runs each point as a `vrw` child process
 // (this binary, /proc/self/exe) in <out>/points/<id>/, resumably; gathers results.csv and
 // results.jsonl; draws the spec's plots with scripts/plot.py. Executors: local (a worker pool of
-// child processes) and GNU parallel (a joblist of `vrw sweep SPEC --only ID` lines). Slurm is not
-// implemented.
+// child processes), GNU parallel (a joblist of `vrw sweep SPEC --only ID` lines) and Slurm (a job
+// array whose task i runs `vrw sweep SPEC --only <line i of slurm/points.txt>`). The cluster
+// executors need a filesystem shared by every node (the output folder and this binary).
 #include "app/sweep.h"
 
 #include <fcntl.h>
@@ -251,9 +252,10 @@ namespace {
 
 struct Options {
   std::string spec, out, executor = "local", only, sshlogin;
+  std::vector<std::string> sbatch;  // extra sbatch arguments, passed through
   int jobs = 0;
   size_t max_points = 1000;
-  bool yes = false, force = false, quiet = false, collect = false, dry_run = false, no_plots = false;
+  bool yes = false, force = false, quiet = false, collect = false, dry_run = false, no_plots = false, wait = false;
 };
 
 std::string self_exe() {
@@ -346,6 +348,8 @@ class Sweep {
   void record(const Point& p, int exit_code, double wall) const;
   int run_local(const std::vector<const Point*>& todo);
   int run_parallel(const std::vector<const Point*>& todo);
+  int run_slurm(const std::vector<const Point*>& todo);
+  std::string only_command(const std::string& id) const;
   void gather(size_t* failed) const;
   void plot() const;
 
@@ -360,7 +364,7 @@ class Sweep {
 };
 
 void Sweep::validate_command() {
-  if (spec_.command == "sweep" || spec_.command == "report")
+  if (spec_.command == "sweep" || spec_.command == "report" || spec_.command == "plot")
     throw param_error("sweep spec: command \"" + spec_.command + "\" cannot be swept");
   CLI::App* sub = nullptr;
   for (CLI::App* s : root_.get_subcommands([](CLI::App*) { return true; }))
@@ -475,13 +479,17 @@ int Sweep::run_local(const std::vector<const Point*>& todo) {
   return int(failed);
 }
 
+// One point as a shell command line: the joblist's lines and the Slurm task's command.
+std::string Sweep::only_command(const std::string& id) const {
+  return shell_quote(exe_) + " sweep " + shell_quote(fs::absolute(o_.spec).string()) + " --out " +
+         shell_quote(out_.string()) + " --only " + id + (o_.force ? " --force" : "") + " -q";
+}
+
 int Sweep::run_parallel(const std::vector<const Point*>& todo) {
   const fs::path list = out_ / "joblist.txt";
   std::string text;
   for (const Point* p : todo) {
-    std::string line = shell_quote(exe_) + " sweep " + shell_quote(fs::absolute(o_.spec).string()) + " --out " +
-                       shell_quote(out_.string()) + " --only " + p->id + (o_.force ? " --force" : "") + " -q";
-    text += line + "\n";
+    text += only_command(p->id) + "\n";
   }
   write_atomic(list, text);
   if (!on_path("parallel")) {
@@ -499,6 +507,57 @@ int Sweep::run_parallel(const std::vector<const Point*>& todo) {
   int st = 0;
   if (pid < 0 || waitpid(pid, &st, 0) != pid) throw Error(kExitInternal, "sweep: could not run GNU parallel");
   return 0;
+}
+
+// Slurm: slurm/points.txt (the ids to run, one a line), slurm/sweep.sbatch (a job array of as many
+// tasks, --jobs of them at once), submitted with `sbatch --parsable [--wait]`. Each task runs
+// its point through `--only`, so a task's result is the local executor's. Returns -1 when the
+// results are not in yet (no sbatch here, or submitted without --wait).
+int Sweep::run_slurm(const std::vector<const Point*>& todo) {
+  const fs::path dir = out_ / "slurm";
+  fs::create_directories(dir);
+  std::string ids;
+  for (const Point* p : todo) ids += p->id + "\n";
+  write_atomic(dir / "points.txt", ids);
+  std::string array = "0-" + std::to_string(todo.size() - 1);
+  if (o_.jobs > 0) array += "%" + std::to_string(o_.jobs);
+  const std::string cmd = only_command("\"$id\"");  // ids go in unquoted: the shell expands "$id"
+  std::string script = "#!/bin/sh\n# vrw sweep " + o_.spec + ": one array task per line of points.txt\n";
+  script += "#SBATCH --job-name=vrw-sweep\n#SBATCH --array=" + array + "\n";
+  script += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
+  script += "#SBATCH --output=" + (dir / "task_%A_%a.out").string() + "\n";
+  script += "#SBATCH --error=" + (dir / "task_%A_%a.err").string() + "\n";
+  script += "id=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " + shell_quote((dir / "points.txt").string()) + ")\n";
+  script += "[ -n \"$id\" ] || { echo \"vrw sweep: no point for array task $SLURM_ARRAY_TASK_ID\" >&2; exit 2; }\n";
+  script += "exec " + cmd + "\n";
+  const fs::path batch = dir / "sweep.sbatch";
+  write_atomic(batch, script);
+  fs::permissions(batch, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
+  const std::string collect = exe_ + " sweep " + o_.spec + " --out " + out_.string() + " --collect";
+  if (!on_path("sbatch")) {
+    if (!o_.quiet)
+      std::printf("sweep: sbatch is not installed; wrote %s (%zu tasks). Submit it with\n  sbatch %s && %s\n",
+                  batch.c_str(), todo.size(), batch.c_str(), collect.c_str());
+    return -1;
+  }
+  std::vector<std::string> argv{"sbatch", "--parsable"};
+  if (o_.wait) argv.push_back("--wait");
+  argv.insert(argv.end(), o_.sbatch.begin(), o_.sbatch.end());
+  argv.push_back(batch.string());
+  const pid_t pid = spawn(argv, (dir / "sbatch.out").string(), (dir / "sbatch.err").string(), true);
+  int st = 0;
+  if (pid < 0 || waitpid(pid, &st, 0) != pid) throw Error(kExitInternal, "sweep: could not run sbatch");
+  std::string job = slurp(dir / "sbatch.out");
+  job = job.substr(0, job.find_first_of(";\n"));
+  if (job.empty() || job.find_first_not_of("0123456789") != std::string::npos)
+    throw Error(kExitInternal, "sweep: sbatch refused the job array: " + last_line(dir / "sbatch.err"));
+  write_atomic(dir / "job_id", job + "\n");
+  // With --wait, sbatch's exit code is the array's worst task: a failed point, recorded as such.
+  if (o_.wait) return 0;
+  if (!o_.quiet)
+    std::printf("sweep: submitted Slurm job %s (%zu tasks); when done: %s\n", job.c_str(), todo.size(),
+                collect.c_str());
+  return -1;
 }
 
 std::string csv_cell(const ojson& v) {
@@ -546,21 +605,29 @@ std::string plot_script() {
   return std::string(VRW_SOURCE_DIR) + "/scripts/plot.py";
 }
 
-void Sweep::plot() const {
-  if (spec_.plots.empty() || o_.no_plots) return;
-  write_atomic(out_ / "plots.json", ojson{{"plots", spec_.plots}, {"paper", spec_.paper}}.dump(2) + "\n");
+// Runs scripts/plot.py on a sweep folder's results.csv and plots.json; returns "" or its error line.
+std::string run_plot_script(const fs::path& dir, const fs::path& plots_json) {
   // Debian's python3 (python3-matplotlib) before whatever python3 is first on PATH.
   const char* py = std::getenv("VRW_PYTHON");
   const std::string python = py ? py : access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
-  const std::vector<std::string> argv{python, plot_script(), (out_ / "results.csv").string(),
-                                      (out_ / "plots.json").string(), (out_ / "plots").string()};
-  const pid_t pid = spawn(argv, (out_ / "plot.out").string(), (out_ / "plot.err").string(), true);
+  const std::vector<std::string> argv{python, plot_script(), (dir / "results.csv").string(), plots_json.string(),
+                                      (dir / "plots").string()};
+  const pid_t pid = spawn(argv, (dir / "plot.out").string(), (dir / "plot.err").string(), true);
   int st = 0;
-  if (pid < 0 || waitpid(pid, &st, 0) != pid || exit_code_of(st) != 0) {
-    // Plots are an extra: the results stand without them.
-    std::fprintf(stderr, "vrw sweep: plots not drawn (%s)\n",
-                 pid < 0 ? "python3 not found" : last_line(out_ / "plot.err").c_str());
+  if (pid < 0 || waitpid(pid, &st, 0) != pid) return "python3 not found";
+  if (exit_code_of(st) != 0) {
+    const std::string l = last_line(dir / "plot.err");
+    return l.empty() ? "plot.py exited with " + std::to_string(exit_code_of(st)) : l;
   }
+  return "";
+}
+
+void Sweep::plot() const {
+  if (spec_.plots.empty() || o_.no_plots) return;
+  write_atomic(out_ / "plots.json", ojson{{"plots", spec_.plots}, {"paper", spec_.paper}}.dump(2) + "\n");
+  const std::string err = run_plot_script(out_, out_ / "plots.json");
+  // Plots are an extra: the results stand without them.
+  if (!err.empty()) std::fprintf(stderr, "vrw sweep: plots not drawn (%s)\n", err.c_str());
 }
 
 int Sweep::run() {
@@ -577,8 +644,12 @@ int Sweep::run() {
   }
   spec_ = Spec::parse(spec_json_);
   validate_command();
-  if (o_.executor != "local" && o_.executor != "parallel")
-    throw param_error("sweep: --executor " + o_.executor + " is not supported (local, parallel)");
+  if (o_.executor != "local" && o_.executor != "parallel" && o_.executor != "slurm")
+    throw param_error("sweep: --executor " + o_.executor + " is not supported (local, parallel, slurm)");
+  if (o_.executor != "slurm" && (o_.wait || !o_.sbatch.empty()))
+    throw param_error("sweep: --wait and --sbatch go with --executor slurm");
+  if (o_.executor != "parallel" && !o_.sshlogin.empty())
+    throw param_error("sweep: --sshlogin goes with --executor parallel");
   points_ = spec_.expand();
   if (points_.size() > o_.max_points && !o_.yes)
     throw param_error("sweep: " + std::to_string(points_.size()) + " points exceed --max-points " +
@@ -628,6 +699,8 @@ int Sweep::run() {
   bool waiting = false;
   if (o_.executor == "parallel" && !todo.empty())
     waiting = run_parallel(todo) < 0;
+  else if (o_.executor == "slurm" && !todo.empty())
+    waiting = run_slurm(todo) < 0;
   else
     run_local(todo);
   size_t failed = 0;
@@ -649,8 +722,13 @@ void register_sweep(CLI::App& root, std::vector<cli::Command>& out) {
   s->add_option("spec", o->spec, "The sweep spec (JSON)")->required();
   s->add_option("--out", o->out, "Output folder (default: sweep_<spec name>)");
   s->add_option("-j,--jobs", o->jobs, "Points run at once (default: the number of cores)");
-  s->add_option("--executor", o->executor, "local (child processes) or parallel (a GNU parallel joblist)")
+  s->add_option("--executor", o->executor,
+                "local (child processes), parallel (a GNU parallel joblist) or slurm (an sbatch job array)")
       ->capture_default_str();
+  s->add_flag("--wait", o->wait, "With --executor slurm: wait for the job array, then gather (else --collect later)");
+  s->add_option("--sbatch", o->sbatch,
+                "With --executor slurm: an extra sbatch argument, e.g. --sbatch=--partition=debug")
+      ->allow_extra_args(false);
   s->add_option("--sshlogin", o->sshlogin, "With --executor parallel: passed to GNU parallel (shared filesystem)");
   s->add_option("--max-points", o->max_points, "Refuse larger sweeps without --yes")->capture_default_str();
   s->add_flag("--yes", o->yes, "Run more than --max-points points");
@@ -663,11 +741,89 @@ void register_sweep(CLI::App& root, std::vector<cli::Command>& out) {
   out.push_back({s, [o, &root] { return Sweep(*o, root).run(); }});
 }
 
+// vrw plot DIR: the spec's plots again, or one plot of any results column against one axis (line)
+// or two (heat map). The spec's paper points go on a line plot of the same x and y as a spec plot.
+struct PlotOptions {
+  std::string dir, type = "line", x, y, z, series, name, title;
+  bool logx = false, logy = false;
+};
+
+int run_plot(const PlotOptions& o) {
+  const fs::path dir = fs::absolute(o.dir);
+  if (!fs::exists(dir / "results.csv") || !fs::exists(dir / "sweep.json"))
+    throw param_error("plot: " + o.dir + " is not a sweep folder (no results.csv and sweep.json)");
+  ojson spec;
+  try {
+    spec = ojson::parse(slurp(dir / "sweep.json")).at("spec");
+  } catch (const std::exception&) {
+    throw input_error((dir / "sweep.json").string(), "not a sweep.json written by vrw sweep");
+  }
+  ojson plots = spec.value("plots", ojson::array()), paper = spec.value("paper", ojson());
+  if (!o.x.empty() || !o.y.empty()) {
+    if (o.type != "line" && o.type != "heatmap") throw param_error("plot: --type " + o.type + " (line, heatmap)");
+    if (o.x.empty() || o.y.empty()) throw param_error("plot: give both -x and -y");
+    if (o.type == "heatmap" && o.z.empty()) throw param_error("plot: a heat map needs -z (the coloured column)");
+    if (o.type == "line" && !o.z.empty()) throw param_error("plot: -z goes with --type heatmap");
+    std::string header = slurp(dir / "results.csv");
+    header = header.substr(0, header.find('\n'));
+    std::set<std::string> cols;
+    std::stringstream hs(header);
+    for (std::string c; std::getline(hs, c, ',');) cols.insert(c);
+    for (const std::string* c : {&o.x, &o.y, &o.z, &o.series})
+      if (!c->empty() && !cols.count(*c))
+        throw param_error("plot: column \"" + *c + "\" is not in " + (dir / "results.csv").string() + " (" + header +
+                          ")");
+    ojson p = {{"type", o.type}, {"x", o.x}, {"y", o.y}};
+    if (!o.z.empty()) p["z"] = o.z;
+    if (!o.series.empty()) p["series"] = o.series;
+    if (o.logx) p["logx"] = true;
+    if (o.logy) p["logy"] = true;
+    if (!o.title.empty()) p["title"] = o.title;
+    p["name"] = o.name.empty() ? (o.type == "line" ? o.y + "_vs_" + o.x : o.z + "_over_" + o.x + "_" + o.y) : o.name;
+    bool has_paper = false;
+    for (const auto& sp : plots)
+      if (sp.value("type", "line") == "line" && sp.value("x", "") == o.x && sp.value("y", "") == o.y) {
+        has_paper = true;
+        for (const char* k : {"paper", "paper_label", "paper_x", "paper_x_label", "ratio", "where"})
+          if (sp.contains(k)) p[k] = sp[k];
+      }
+    if (!has_paper || o.type != "line") paper = ojson();
+    plots = ojson::array({p});
+  } else if (plots.empty()) {
+    throw param_error("plot: the spec of " + o.dir + " has no plots; name one with -x and -y");
+  }
+  const fs::path pj = dir / "plot_request.json";
+  write_atomic(pj, ojson{{"plots", plots}, {"paper", paper}}.dump(2) + "\n");
+  const std::string err = run_plot_script(dir, pj);
+  if (!err.empty()) throw Error(kExitOutput, "plot: " + err);
+  for (const auto& p : plots) std::printf("wrote %s.png and .svg\n", (dir / "plots" / p.value("name", "plot")).c_str());
+  return kExitOk;
+}
+
+void register_plot(CLI::App& root, std::vector<cli::Command>& out) {
+  auto o = std::make_shared<PlotOptions>();
+  auto* s = root.add_subcommand(
+      "plot", "Draw PNG and SVG plots of a sweep folder's results (DIR/plots/): the spec's plots, or -x/-y one");
+  s->add_option("dir", o->dir, "The sweep's output folder")->required();
+  s->add_option("--type", o->type, "line or heatmap")->capture_default_str();
+  s->add_option("-x", o->x, "Column on the x axis (an axis, e.g. bus-mhz)");
+  s->add_option("-y", o->y, "Column on the y axis (a line plot's value, or a heat map's second axis)");
+  s->add_option("-z", o->z, "With --type heatmap: the coloured column");
+  s->add_option("--series", o->series, "Line plot: one line per value of this column");
+  s->add_option("--name", o->name, "File name without extension (default from the columns)");
+  s->add_option("--title", o->title, "Plot title");
+  s->add_flag("--logx", o->logx, "Logarithmic x axis (base 2)");
+  s->add_flag("--logy", o->logy, "Logarithmic y axis");
+  out.push_back({s, [o] { return run_plot(*o); }});
+}
+
 }  // namespace
 
 }  // namespace vrw::sweep
 
 namespace vrw::cli {
+using vrw::sweep::register_plot;
 using vrw::sweep::register_sweep;
 VRW_REGISTER_COMMANDS(5, register_sweep)
+VRW_REGISTER_COMMANDS(6, register_plot)
 }  // namespace vrw::cli

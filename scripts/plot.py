@@ -7,7 +7,11 @@ PLOTS_JSON is {"plots": [...], "paper": [[x, y], ...]} as `vrw sweep` writes it 
 Each plot writes OUT_DIR/<name>.png and OUT_DIR/<name>.svg:
   {"type": "line", "x": COL, "y": COL, "series": COL (optional: one line per value),
    "name": ..., "title": ..., "logx": bool, "logy": bool,
-   "paper": [[x, y], ...] (optional; else the top-level "paper" is used), "paper_label": ...}
+   "paper": [[x, y], ...] (optional; else the top-level "paper" is used), "paper_label": ...,
+   "paper_x": X, "paper_x_label": ... (a vertical line: a value the paper names, no y),
+   "where": {COL: VALUE, ...} (only rows with these values),
+   "ratio": {"of": COL, "base": {COL: VALUE, ...}, "invert": bool} (y is COL over the base row's
+            COL, per series; invert: base over row, e.g. a speed-up from frame times)}
   {"type": "heatmap", "x": COL, "y": COL, "z": COL, "name": ..., "title": ...}
 Columns are the results.csv headers: axis names without their leading dashes and the spec's
 fields. Rows whose status is not "ok" or whose value is empty are left out.
@@ -49,8 +53,28 @@ def save(fig, out_dir, name):
     plt.close(fig)
 
 
+def matches(r, where):
+    return all(label(r.get(k, "")) == label(v) for k, v in where.items())
+
+
+def with_ratio(rows, p):
+    """Adds column p["y"] = row[of] / base[of] (or inverted), the base row found in the same series."""
+    q = p["ratio"]
+    of, base, y, series = q["of"], q.get("base", {}), p["y"], p.get("series")
+    bases = {r.get(series, "") if series else "": num(r.get(of)) for r in rows if matches(r, base)}
+    out = []
+    for r in rows:
+        b, v = bases.get(r.get(series, "") if series else ""), num(r.get(of))
+        if isinstance(b, float) and isinstance(v, float) and b != 0 and v != 0:
+            out.append(dict(r, **{y: (b / v) if q.get("invert") else (v / b)}))
+    return out
+
+
 def line_plot(rows, p, paper, out_dir):
     x, y, series = p["x"], p["y"], p.get("series")
+    if "ratio" in p:
+        rows = with_ratio(rows, p)
+    rows = [r for r in rows if matches(r, p.get("where", {}))]
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     groups = {}
     for r in rows:
@@ -65,6 +89,9 @@ def line_plot(rows, p, paper, out_dir):
     if pp:
         ax.plot([a for a, _ in pp], [b for _, b in pp], linestyle="none", marker="x", markersize=9,
                 color="black", label=p.get("paper_label", "paper"))
+    if "paper_x" in p:
+        ax.axvline(p["paper_x"], color="black", linestyle="--", linewidth=1,
+                   label=p.get("paper_x_label", "paper"))
     if p.get("logx"):
         ax.set_xscale("log", base=2)
     if p.get("logy"):
@@ -116,7 +143,7 @@ def main(argv):
         for k in need:
             if k not in p:
                 sys.exit(f"plot.py: a {kind} plot needs \"{k}\"")
-            if columns and p[k] not in columns:
+            if columns and p[k] not in columns and not (k == "y" and "ratio" in p):
                 sys.exit(f"plot.py: plot column \"{p[k]}\" is not in {argv[1]}")
         if kind == "line":
             line_plot(rows, p, spec.get("paper"), argv[3])

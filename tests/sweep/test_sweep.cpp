@@ -291,10 +291,57 @@ TEST_F(Sweep, ParallelJoblistGivesTheLocalResults) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("4 points: 0 run"), std::string::npos) << r.out;
   EXPECT_EQ(slurp(par / "results.csv"), slurp(local / "results.csv"));
-  // Slurm is not implemented: refused like any bad option value.
-  r = vrw("sweep " + spec.string() + " --out " + (dir_ / "slurm").string() + " --executor slurm");
+}
+
+// --executor slurm against a stand-in sbatch on PATH that records its arguments and runs the
+// array's tasks one after the other (the real cluster: tests/sweep/cluster_slurm.sh, label
+// cluster). The batch script is a job array of the points not done, --jobs of them at once.
+TEST_F(Sweep, SlurmJobArrayGivesTheLocalResults) {
+  const fs::path spec = write_spec("s.json", render_spec());
+  const fs::path local = dir_ / "local", sl = dir_ / "slurm", bin = dir_ / "bin";
+  ASSERT_EQ(vrw("sweep " + spec.string() + " --out " + local.string() + " -q").code, 0);
+  fs::create_directories(bin);
+  std::ofstream(bin / "sbatch") << "#!/bin/sh\n"
+                                   "echo \"$@\" >> " +
+                                       (dir_ / "sbatch_args.txt").string() +
+                                       "\n"
+                                       "for s; do :; done\n"  // the last argument: the script
+                                       "n=$(sed -n 's/^#SBATCH --array=0-\\([0-9]*\\).*/\\1/p' \"$s\")\n"
+                                       "case \" $* \" in *' --wait '*) i=0; while [ $i -le $n ]; do\n"
+                                       "  SLURM_ARRAY_TASK_ID=$i sh \"$s\" || true; i=$((i + 1)); done;; esac\n"
+                                       "echo 4242\n";
+  fs::permissions(bin / "sbatch", fs::perms::owner_all);
+  const std::string path = "PATH=" + bin.string() + ":$PATH ";
+  // Without --wait: submitted, nothing gathered yet.
+  VrwRun r = vrw("sweep " + spec.string() + " --out " + sl.string() + " --executor slurm --jobs 3", path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("submitted Slurm job 4242 (4 tasks)"), std::string::npos) << r.out;
+  EXPECT_EQ(slurp(sl / "slurm" / "job_id"), "4242\n");
+  const std::string script = slurp(sl / "slurm" / "sweep.sbatch");
+  EXPECT_NE(script.find("#SBATCH --array=0-3%3\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("--only \"$id\""), std::string::npos) << script;
+  const std::string ids = slurp(sl / "slurm" / "points.txt");
+  for (const auto& p : dry_run(spec)) EXPECT_NE(ids.find(p["id"].get<std::string>() + "\n"), std::string::npos);
+  EXPECT_EQ(slurp(sl / "results.csv").find(",ok,"), std::string::npos);
+  // With --wait and an sbatch argument passed through: the tasks ran, the results are gathered.
+  r = vrw("sweep " + spec.string() + " --out " + sl.string() + " --executor slurm --wait --sbatch=--partition=x", path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(dir_ / "sbatch_args.txt").find("--parsable --wait --partition=x " + (sl / "slurm").string()),
+            std::string::npos)
+      << slurp(dir_ / "sbatch_args.txt");
+  EXPECT_EQ(slurp(sl / "results.csv"), slurp(local / "results.csv"));
+  // Done points are not resubmitted.
+  r = vrw("sweep " + spec.string() + " --out " + sl.string() + " --executor slurm", path);
+  EXPECT_NE(r.out.find("4 points: 0 run, 4 skipped"), std::string::npos) << r.out;
+  // sbatch refusing the job: one line with its error, nothing gathered as done.
+  std::ofstream(bin / "sbatch") << "#!/bin/sh\necho 'sbatch: error: invalid partition specified: x' >&2\nexit 1\n";
+  r = vrw("sweep " + spec.string() + " --out " + (dir_ / "s2").string() + " --executor slurm", path);
+  EXPECT_EQ(r.code, 5);
+  EXPECT_NE(r.err.find("sbatch refused the job array: sbatch: error: invalid partition"), std::string::npos) << r.err;
+  // Slurm options without the Slurm executor are refused.
+  r = vrw("sweep " + spec.string() + " --out " + (dir_ / "s3").string() + " --wait");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--executor slurm is not supported"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--wait and --sbatch go with --executor slurm"), std::string::npos) << r.err;
 }
 
 // The progress line appears on a terminal (util-linux's `script` gives the sweep one) and not
@@ -338,6 +385,45 @@ TEST_F(Sweep, PlotsAreValidPngAndSvg) {
   const VrwRun bad = vrw("sweep " + write_spec("b.json", spec).string() + " --out " + out.string());
   EXPECT_EQ(bad.code, 0);
   EXPECT_NE(bad.err.find("plots not drawn (plot.py: plot column \"fps\""), std::string::npos) << bad.err;
+}
+
+// vrw plot DIR -x -y [--series] and --type heatmap -z: any result column against one or two axes;
+// the spec's paper points go on a line plot with the spec plot's x and y.
+TEST_F(Sweep, PlotCommandDrawsAnyColumn) {
+  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib is not installed (scripts/install-deps.sh)";
+  json spec = render_spec();
+  spec["plots"] = {
+      {{"type", "line"}, {"x", "azimuth"}, {"y", "rays"}, {"name", "spec_plot"}, {"paper_label", "Table 9"}}};
+  spec["paper"] = {{0, 200}};
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(vrw("sweep " + write_spec("s.json", spec).string() + " --out " + out.string() + " --no-plots").code, 0);
+  EXPECT_FALSE(fs::exists(out / "plots" / "spec_plot.png"));
+  VrwRun r = vrw("plot " + out.string());  // the spec's plots
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "plots" / "spec_plot.svg"));
+  r = vrw("plot " + out.string() + " -x elevation -y samples --series azimuth --name mine");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = vrw("plot " + out.string() + " --type heatmap -x azimuth -y elevation -z rays");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = vrw("plot " + out.string() + " -x azimuth -y rays --name with_paper");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* name : {"spec_plot", "mine", "rays_over_azimuth_elevation", "with_paper"}) {
+    const std::string png = slurp(out / "plots" / (std::string(name) + ".png"));
+    ASSERT_GT(png.size(), 1000u) << name;
+    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << name;
+    EXPECT_NE(png.find("IEND"), std::string::npos) << name;
+    const std::string svg = slurp(out / "plots" / (std::string(name) + ".svg"));
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
+    EXPECT_NE(svg.find("</svg>"), std::string::npos) << name;
+  }
+  EXPECT_NE(slurp(out / "plots" / "with_paper.svg").find("Table 9"), std::string::npos);
+  EXPECT_EQ(slurp(out / "plots" / "mine.svg").find("Table 9"), std::string::npos);  // other axes: no paper
+  r = vrw("plot " + out.string() + " -x azimuth -y fps");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("column \"fps\" is not in"), std::string::npos) << r.err;
+  r = vrw("plot " + out.string() + " --type heatmap -x azimuth -y elevation");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("needs -z"), std::string::npos) << r.err;
 }
 
 TEST_F(Sweep, ReportImagesExist) {
