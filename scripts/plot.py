@@ -53,8 +53,13 @@ def save(fig, out_dir, name):
     plt.close(fig)
 
 
+def cell_text(v):
+    """A spec value as results.csv writes it (JSON booleans as true/false)."""
+    return ("true" if v else "false") if isinstance(v, bool) else label(v)
+
+
 def matches(r, where):
-    return all(label(r.get(k, "")) == label(v) for k, v in where.items())
+    return all(label(r.get(k, "")) == cell_text(v) for k, v in where.items())
 
 
 def with_ratio(rows, p):
@@ -84,7 +89,7 @@ def line_plot(rows, p, paper, out_dir):
     for g in sorted(groups, key=sort_key):
         pts = sorted(groups[g], key=lambda t: sort_key(t[0]))
         ax.plot([a for a, _ in pts], [b for _, b in pts], marker="o",
-                label=f"{series}={label(g)}" if series else y)
+                label=f"{series}={label(g)}" if series else f"simulated {y}")
     pp = p.get("paper", paper)
     if pp:
         ax.plot([a for a, _ in pp], [b for _, b in pp], linestyle="none", marker="x", markersize=9,
