@@ -34,8 +34,13 @@ bool ends_with(const std::string& s, const std::string& e) {
 
 class TokenStream {
  public:
-  explicit TokenStream(const std::string& path) : path_(path), f_(std::fopen(path.c_str(), "rb")), buf_(kChunk + 1) {
+  explicit TokenStream(const std::string& path) : path_(path), f_(std::fopen(path.c_str(), "rb")) {
     if (!f_) throw input_error(path, "cannot open file");
+    // A file smaller than a chunk gets a buffer of its size (+1 to see the end at once): a
+    // zeroed 1 MiB per small file was most of the fuzz target's time per input.
+    struct stat st;
+    if (fstat(fileno(f_), &st) == 0 && st.st_size >= 0 && size_t(st.st_size) < kChunk) cap_ = size_t(st.st_size) + 1;
+    buf_.resize(cap_ + 1);
   }
   ~TokenStream() {
     if (f_) std::fclose(f_);
@@ -62,7 +67,7 @@ class TokenStream {
       while (i < end_ && !std::isspace(static_cast<unsigned char>(buf_[i]))) ++i;
       if (i < end_ || eof_) break;
       // The token runs into the end of the buffer: keep it and read on.
-      if (pos_ == 0) throw input_error(path_, "line " + std::to_string(line_) + ": token too long");
+      if (pos_ == 0 && end_ == cap_) throw input_error(path_, "line " + std::to_string(line_) + ": token too long");
       std::memmove(buf_.data(), buf_.data() + pos_, end_ - pos_);
       i -= pos_;
       end_ -= pos_;
@@ -85,7 +90,7 @@ class TokenStream {
     return end_ > 0;
   }
   void fill() {
-    const size_t got = std::fread(buf_.data() + end_, 1, kChunk - end_, f_);
+    const size_t got = std::fread(buf_.data() + end_, 1, cap_ - end_, f_);
     if (got == 0) {
       if (std::ferror(f_)) throw input_error(path_, "read error");
       eof_ = true;
@@ -94,6 +99,7 @@ class TokenStream {
   }
   std::string path_;
   FILE* f_;
+  size_t cap_ = kChunk;  // bytes the buffer holds
   std::vector<char> buf_;
   size_t pos_ = 0, end_ = 0, line_ = 1;
   bool eof_ = false;
