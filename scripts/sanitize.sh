@@ -7,15 +7,18 @@
 #   - ctest -L cli: the real binary's tests of this build (tests/foundation/test_cli.cpp: the
 #     bad-input, exit-code and no-leftover-file tests; the passthrough model's CLI tests), but
 #     one, excluded by name below.
-# Scope, for CI's time budget (about 5 min on an idle 2-core machine without ccache: 533 s of CPU
-# to build, 70 s to test): the golden casters, the kit and its passthrough model. The four
-# architecture models are not built here: their -O3 SystemC blocks and tests would multiply the
-# build's CPU time several times over the budget (their bad-parameter tests run in the normal build). Leaks inside teem and zlib are suppressed one by one in scripts/lsan.supp.
+# Scope, for CI's time budget: the golden casters, the kit and its passthrough model. Measured
+# without ccache (CCACHE_DISABLE=1, clean build dir) on the shared machine: 533 s of CPU to build,
+# 68 s to test, so about 5 min of wall on 2 idle cores. The four architecture models are not
+# built here: their SystemC blocks (-O3 by the kit) and tests are as many files as all the rest,
+# so they would about double the step and leave scripts/test.sh at its 20-min limit with no
+# margin; their bad-parameter tests run in the normal build.
+# Leaks inside teem and zlib are suppressed one by one in scripts/lsan.supp.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${VRW_ASAN_BUILD:-build-asan}
-# clang (installed for the fuzz targets) at -O1 with line tables only: the cheapest build whose
-# reports still name file and line; -O3 and full debug info cost minutes of CI for nothing here.
+# clang (installed for the fuzz targets) at -O1 with line tables only, for compile time: reports
+# still name file and line.
 flags="-O1 -gline-tables-only -DNDEBUG"
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DVRW_SANITIZE=ON -DVRW_BENCHMARKS=OFF \
   -DVRW_MODELS=passthrough -DCMAKE_C_FLAGS_RELEASE="$flags" -DCMAKE_CXX_FLAGS_RELEASE="$flags" >/dev/null
