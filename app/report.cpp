@@ -1,14 +1,20 @@
 // vrw report DIR: one static HTML page (DIR/report.html, no network, relative links) for a sweep
 // folder written by `vrw sweep`: the spec, the results table, the plots (DIR/plots/), the paper's
-// points, and per point the images in its folder with its error line.
+// table beside the simulated one (plots/<name>.paper.json from scripts/plot.py), and per point the
+// model's image, the golden's (when the spec names a golden) and their difference image
+// (points/<id>/diff.png, written here), the stats as a table, the VCD with the model's GTKWave
+// save file (copied beside the report), the error line.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "app/registry.h"
 #include "reference/error.h"
+#include "reference/image.h"
 
 namespace vrw::report {
 namespace fs = std::filesystem;
@@ -65,6 +71,66 @@ std::vector<fs::path> files_with(const fs::path& dir, const std::vector<std::str
   return v;
 }
 
+// The stats as rows of JSON pointer and value: scalars, and short arrays of scalars in one cell.
+void flatten(const ojson& j, const std::string& at, std::vector<std::pair<std::string, std::string>>* rows) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) flatten(it.value(), at + "/" + it.key(), rows);
+  } else if (j.is_array()) {
+    bool scalars = j.size() <= 8;
+    for (const auto& e : j) scalars = scalars && !e.is_structured();
+    if (scalars) {
+      rows->emplace_back(at, esc(j.dump()));
+    } else if (j.size() <= 8) {
+      for (size_t i = 0; i < j.size(); ++i) flatten(j[i], at + "/" + std::to_string(i), rows);
+    } else {
+      rows->emplace_back(at, "(" + std::to_string(j.size()) + " entries)");
+    }
+  } else {
+    rows->emplace_back(at, cell(j));
+  }
+}
+
+// |model - golden| per RGB channel, stretched so the largest difference is white (a bit-exact
+// point is all black). Returns the caption, or "" when the images cannot be compared.
+std::string difference_image(const fs::path& model, const fs::path& golden, const fs::path& out) {
+  Image a, b;
+  try {
+    a = read_image(model.string());
+    b = read_image(golden.string());
+  } catch (const Error&) {
+    return "";
+  }
+  if (a.width != b.width || a.height != b.height)
+    return "sizes differ: " + std::to_string(a.width) + "x" + std::to_string(a.height) + " and " +
+           std::to_string(b.width) + "x" + std::to_string(b.height);
+  Image d(a.width, a.height);
+  float peak = 0;
+  long long differing = 0;
+  for (size_t i = 0; i < a.rgba.size(); i += 4) {
+    bool diff = false;
+    for (int c = 0; c < 3; ++c) {
+      // PNG values: compare the 8-bit codes, so the count is of pixels a viewer sees differ.
+      const float e = std::fabs(float(to_u8(a.rgba[i + c])) - float(to_u8(b.rgba[i + c]))) / 255.0f;
+      d.rgba[i + c] = e;
+      peak = std::max(peak, e);
+      diff = diff || e > 0;
+    }
+    d.rgba[i + 3] = 1;
+    differing += diff;
+  }
+  if (peak > 0)
+    for (size_t i = 0; i < d.rgba.size(); i += 4)
+      for (int c = 0; c < 3; ++c) d.rgba[i + c] /= peak;
+  write_image(d, out.string());
+  char b2[160];
+  if (differing == 0)
+    std::snprintf(b2, sizeof b2, "difference: none (bit-exact at 8 bits)");
+  else
+    std::snprintf(b2, sizeof b2, "difference: %lld of %lld pixels, largest %d/255 (stretched to white)", differing,
+                  (long long)a.width * a.height, int(std::lround(peak * 255)));
+  return b2;
+}
+
 int run_report(const std::string& dir_arg, std::string out) {
   const fs::path dir = fs::absolute(dir_arg);
   if (!fs::exists(dir / "results.jsonl") || !fs::exists(dir / "sweep.json"))
@@ -98,7 +164,9 @@ int run_report(const std::string& dir_arg, std::string out) {
       "td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}th{background:#eee}"
       "tr.failed td{background:#fdd}tr.mismatch td{background:#ffd}.pt{display:inline-block;margin:4px;"
       "vertical-align:top;border:1px solid #ccc;padding:4px}.pt img{image-rendering:pixelated;width:128px}"
-      ".plots img{max-width:45em;margin:4px}code{background:#f4f4f4}</style></head><body>\n";
+      ".plots img{max-width:45em;margin:4px}code{background:#f4f4f4}figure{display:inline-block;margin:2px}"
+      ".triple{display:flex;gap:4px}table.stats th{text-align:left;font-weight:normal}"
+      "table.paper caption{text-align:left;font-weight:bold}</style></head><body>\n";
   h += "<h1>vrw sweep: " + esc(dir.filename().string()) + "</h1>\n";
   h += "<p>vrw " + esc(spec.value("command", "")) + ": " + std::to_string(sweep["points"].size()) + " points, " +
        std::to_string(rows.size()) + " with results, " + std::to_string(failed) + " failed.</p>\n";
@@ -119,10 +187,42 @@ int run_report(const std::string& dir_arg, std::string out) {
       }
     h += "</div>\n";
   }
-  if (spec.contains("paper") && spec["paper"].is_array() && !spec["paper"].empty()) {
-    h += "<h2>Paper's points</h2>\n<table id=\"paper\"><tr><th>x</th><th>y</th></tr>\n";
-    for (const auto& pt : spec["paper"])
-      if (pt.is_array() && pt.size() >= 2) h += "<tr><td>" + cell(pt[0]) + "</td><td>" + cell(pt[1]) + "</td></tr>\n";
+  // The paper's tables beside the simulated values, as plot.py matched them on the plots' axes.
+  const auto tables = files_with(dir / "plots", {".json"});
+  bool heading = false;
+  for (const auto& t : tables) {
+    if (t.stem().extension() != ".paper") continue;
+    ojson pt;
+    try {
+      pt = ojson::parse(slurp(t));
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (!heading) h += "<h2>The paper against the simulation</h2>\n", heading = true;
+    const std::string name = t.stem().stem().string();
+    std::vector<std::string> sims;
+    if (!pt["rows"].empty())
+      for (auto it = pt["rows"][0]["simulated"].begin(); it != pt["rows"][0]["simulated"].end(); ++it)
+        sims.push_back(it.key());
+    h += "<table class=\"paper\" id=\"paper-" + esc(name) + "\"><caption>" + esc(pt.value("label", "paper")) + ": " +
+         esc(pt.value("y", "")) + " against " + esc(pt.value("x", "")) + "</caption><tr><th>" + esc(pt.value("x", "")) +
+         "</th><th>paper</th>";
+    for (const auto& c : sims) h += "<th>" + esc(c) + "</th><th>off</th>";
+    h += "</tr>\n";
+    for (const auto& r : pt["rows"]) {
+      h += "<tr><td>" + cell(r["x"]) + "</td><td>" + cell(r["paper"]) + "</td>";
+      for (const auto& c : sims) {
+        const ojson v = r["simulated"].value(c, ojson());
+        std::string off;
+        if (v.is_number() && r["paper"].is_number() && r["paper"].get<double>() != 0) {
+          char b[32];
+          std::snprintf(b, sizeof b, "%+.1f %%", (v.get<double>() / r["paper"].get<double>() - 1) * 100);
+          off = b;
+        }
+        h += "<td>" + cell(v) + "</td><td>" + off + "</td>";
+      }
+      h += "</tr>\n";
+    }
     h += "</table>\n";
   }
 
@@ -140,17 +240,66 @@ int run_report(const std::string& dir_arg, std::string out) {
     h += "<td style=\"text-align:left\">" + cell(r["error"]) + "</td></tr>\n";
   }
   h += "</table>\n<h2>Points</h2>\n";
+  // The model's GTKWave save file beside the report, for the points' VCDs.
+  std::string gtkw;
+  {
+    const fs::path src = fs::path(VRW_SOURCE_DIR) / "models" / spec.value("command", "") / "waveforms" /
+                         (spec.value("command", "") + ".gtkw");
+    std::error_code ec;
+    if (fs::exists(src) && fs::copy_file(src, base / src.filename(), fs::copy_options::overwrite_existing, ec))
+      gtkw = src.filename().string();
+    else if (fs::exists(base / src.filename()))
+      gtkw = src.filename().string();
+  }
+  auto figure = [&](const fs::path& img, const std::string& caption, const std::string& cls) {
+    return "<figure class=\"" + cls + "\"><img src=\"" + rel(img) + "\" alt=\"" + esc(caption) + "\"><figcaption>" +
+           esc(caption) + "</figcaption></figure>\n";
+  };
   for (const auto& r : rows) {
     const std::string id = r.value("id", "");
     const fs::path pd = dir / "points" / id;
     std::string label;
     for (const auto& p : params) label += esc(p) + "=" + cell(r["params"].value(p, ojson())) + " ";
     h += "<div class=\"pt\" id=\"p" + esc(id) + "\"><b>" + esc(id) + "</b><br>" + label + "<br>\n";
+    std::set<fs::path> shown;
+    const fs::path model = pd / "image.png";
+    if (r.contains("golden_image") && fs::exists(model)) {
+      const fs::path golden = dir / r["golden_image"].get<std::string>();
+      h += "<div class=\"triple\">";
+      h += figure(model, "model", "model");
+      shown.insert(model);
+      if (fs::exists(golden)) {
+        h += figure(golden, "golden (vrw " + spec["golden"].value("command", "") + ")", "golden");
+        const std::string caption = difference_image(model, golden, pd / "diff.png");
+        if (fs::exists(pd / "diff.png") && !caption.empty())
+          h += figure(pd / "diff.png", caption, "diff");
+        else if (!caption.empty())
+          h += "<p>" + esc(caption) + "</p>";
+        shown.insert(pd / "diff.png");
+      } else {
+        h += "<p class=\"missing\">golden image not rendered (" +
+             esc(fs::path(golden).replace_extension(".err").string()) + ")</p>";
+      }
+      h += "</div>\n";
+    }
     for (const auto& img : files_with(pd, {".png"}))
-      h += "<figure style=\"display:inline-block;margin:2px\"><img src=\"" + rel(img) + "\" alt=\"" +
-           esc(img.stem().string()) + "\"><figcaption>" + esc(img.stem().string()) + "</figcaption></figure>\n";
+      if (!shown.count(img)) h += figure(img, img.stem().string(), "other");
     for (const auto& f : files_with(pd, {".json", ".txt", ".vcd", ".fst", ".gtkw"}))
       h += "<a href=\"" + rel(f) + "\">" + esc(f.filename().string()) + "</a> ";
+    for (const auto& f : files_with(pd, {".vcd", ".fst"}))
+      if (!gtkw.empty())
+        h += "<br>waveform: <a href=\"" + esc(gtkw) + "\">" + esc(gtkw) + "</a> (<code>gtkwave " + rel(f) + " " +
+             esc(gtkw) + "</code>)";
+    if (fs::exists(pd / "stats.json")) {
+      std::vector<std::pair<std::string, std::string>> st;
+      try {
+        flatten(ojson::parse(slurp(pd / "stats.json")), "", &st);
+      } catch (const std::exception&) {
+      }
+      h += "<details><summary>stats (" + std::to_string(st.size()) + ")</summary><table class=\"stats\">";
+      for (const auto& [k, v] : st) h += "<tr><th>" + esc(k) + "</th><td>" + v + "</td></tr>";
+      h += "</table></details>\n";
+    }
     h += "</div>\n";
   }
   h += "</body></html>\n";

@@ -101,8 +101,8 @@ std::vector<ojson> parse_range(const std::string& option, const std::string& ran
 Spec Spec::parse(const ojson& j) {
   auto bad = [](const std::string& why) { return param_error("sweep spec: " + why); };
   if (!j.is_object()) throw bad("not a JSON object");
-  static const std::set<std::string> known = {"command", "args",  "options", "axes",       "zip",
-                                              "fields",  "plots", "paper",   "description"};
+  static const std::set<std::string> known = {"command", "args",  "options", "axes",        "zip",
+                                              "fields",  "plots", "paper",   "description", "golden"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!known.count(it.key())) throw bad("unknown key \"" + it.key() + "\"");
   Spec s;
@@ -114,8 +114,27 @@ Spec Spec::parse(const ojson& j) {
   }
   if (j.contains("options")) {
     if (!j["options"].is_object()) throw bad("\"options\" must be an object");
-    for (auto it = j["options"].begin(); it != j["options"].end(); ++it)
+    for (auto it = j["options"].begin(); it != j["options"].end(); ++it) {
+      if (option_name(it.key()) == "--vcd") {
+        if (!it.value().is_boolean()) throw bad("\"--vcd\" takes true (the sweep names each point's VCD)");
+        s.vcd = it.value().get<bool>();
+        continue;
+      }
       s.options.emplace_back(option_name(it.key()), it.value());
+    }
+  }
+  if (j.contains("golden")) {
+    const auto& g = j["golden"];
+    if (!g.is_object() || !g.contains("command") || !g["command"].is_string())
+      throw bad("\"golden\" must be an object with a \"command\" (e.g. {\"command\": \"hybrid\"})");
+    for (auto it = g.begin(); it != g.end(); ++it)
+      if (it.key() != "command" && it.key() != "options") throw bad("unknown key \"golden." + it.key() + "\"");
+    s.golden_command = g["command"].get<std::string>();
+    if (g.contains("options")) {
+      if (!g["options"].is_object()) throw bad("\"golden.options\" must be an object");
+      for (auto it = g["options"].begin(); it != g["options"].end(); ++it)
+        s.golden_options.emplace_back(option_name(it.key()), it.value());
+    }
   }
   if (!j.contains("axes") || !j["axes"].is_object() || j["axes"].empty())
     throw bad("\"axes\" must be an object with at least one axis");
@@ -345,6 +364,7 @@ class Sweep {
   void validate_command();
   fs::path point_dir(const Point& p) const { return out_ / "points" / p.id; }
   std::vector<std::string> child_argv(const Point& p) const;
+  std::vector<std::string> golden_args(const Point& p, fs::path* image) const;
   void record(const Point& p, int exit_code, double wall) const;
   int run_local(const std::vector<const Point*>& todo);
   int run_parallel(const std::vector<const Point*>& todo);
@@ -361,6 +381,7 @@ class Sweep {
   fs::path out_;
   std::string exe_;
   bool has_output_ = false, has_stats_ = false, has_quiet_ = false;
+  std::set<std::string> golden_accepts_;  // the spec's options and axes the golden command takes
 };
 
 void Sweep::validate_command() {
@@ -384,6 +405,48 @@ void Sweep::validate_command() {
   has_output_ = accepts("--output");
   has_stats_ = accepts("--stats");
   has_quiet_ = accepts("--quiet");
+  if (spec_.vcd && !accepts("--vcd"))
+    throw param_error("sweep spec: vrw " + spec_.command + " writes no VCD (\"--vcd\": true)");
+  if (spec_.golden_command.empty()) return;
+  CLI::App* g = nullptr;
+  for (CLI::App* s : root_.get_subcommands([](CLI::App*) { return true; }))
+    if (s->get_name() == spec_.golden_command) g = s;
+  if (!g || spec_.golden_command == "sweep" || spec_.golden_command == "report" || spec_.golden_command == "plot")
+    throw param_error("sweep spec: golden command \"" + spec_.golden_command + "\" is not a vrw caster");
+  if (!g->get_option_no_throw("--output"))
+    throw param_error("sweep spec: golden command " + spec_.golden_command + " writes no image");
+  for (const auto& opt : spec_.golden_options) {
+    if (owned.count(opt.first)) throw param_error("sweep spec: golden option " + opt.first + " is set by the sweep");
+    if (!g->get_option_no_throw(opt.first))
+      throw param_error("sweep spec: golden option " + opt.first + " is not an option of vrw " + spec_.golden_command);
+  }
+  golden_accepts_.clear();
+  for (const auto& o : spec_.options)
+    if (g->get_option_no_throw(o.first)) golden_accepts_.insert(o.first);
+  for (const auto& a : spec_.axes)
+    if (g->get_option_no_throw(a.option)) golden_accepts_.insert(a.option);
+}
+
+// The golden caster's arguments for a point (after the subcommand name, without outputs) and the
+// image they give, shared by every point with the same arguments (a bus width leaves it alone).
+std::vector<std::string> Sweep::golden_args(const Point& p, fs::path* image) const {
+  std::vector<std::string> a = spec_.args;
+  nlohmann::json canon = nlohmann::json::object();
+  auto add = [&](const std::string& opt, const ojson& v) {
+    auto x = option_args(opt, v);
+    a.insert(a.end(), x.begin(), x.end());
+    canon[opt] = v;
+  };
+  for (const auto& o : spec_.options)
+    if (golden_accepts_.count(o.first)) add(o.first, o.second);
+  for (const auto& ax : spec_.axes)
+    if (golden_accepts_.count(ax.option)) add(ax.option, p.params[ax.column]);
+  for (const auto& o : spec_.golden_options) add(o.first, o.second);
+  const nlohmann::json key = {{"command", spec_.golden_command}, {"args", spec_.args}, {"options", canon}};
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(key.dump())));
+  *image = out_ / "goldens" / (std::string(hex) + ".png");
+  return a;
 }
 
 std::vector<std::string> Sweep::child_argv(const Point& p) const {
@@ -393,6 +456,7 @@ std::vector<std::string> Sweep::child_argv(const Point& p) const {
   if (has_output_) a.insert(a.end(), {"-o", (d / "image.png").string()});
   if (has_stats_) a.insert(a.end(), {"--stats", (d / "stats.json").string()});
   if (has_quiet_) a.push_back("-q");
+  if (spec_.vcd) a.insert(a.end(), {"--vcd", (d / "trace.vcd").string()});
   return a;
 }
 
@@ -417,6 +481,11 @@ void Sweep::record(const Point& p, int exit_code, double wall) const {
   }
   r["fields"] = f;
   r["error"] = exit_code == 0 ? "" : last_line(d / "stderr.txt");
+  if (!spec_.golden_command.empty()) {
+    fs::path g;
+    golden_args(p, &g);
+    r["golden_image"] = fs::relative(g, out_).generic_string();
+  }
   r["wall_seconds"] = std::round(wall * 1000) / 1000;
   write_atomic(d / "result.json", r.dump() + "\n");
 }
@@ -425,9 +494,24 @@ int Sweep::run_local(const std::vector<const Point*>& todo) {
   unsigned jobs = o_.jobs > 0 ? unsigned(o_.jobs) : std::max(1u, std::thread::hardware_concurrency());
   const bool tty = !o_.quiet && isatty(2);
   struct Running {
-    const Point* p;
+    const Point* p;  // nullptr: a golden image
     Clock::time_point start;
   };
+  // The golden images these points need and do not have, each once; run after the points.
+  std::vector<std::vector<std::string>> goldens;
+  if (!spec_.golden_command.empty()) {
+    std::set<fs::path> seen;
+    for (const Point* p : todo) {
+      fs::path img;
+      std::vector<std::string> a = golden_args(*p, &img);
+      if ((!o_.force && fs::exists(img)) || !seen.insert(img).second) continue;
+      a.insert(a.begin(), {exe_, spec_.golden_command});
+      a.insert(a.end(), {"-o", img.string(), "--stats", fs::path(img).replace_extension(".json").string(), "-q"});
+      goldens.push_back(std::move(a));
+    }
+    if (!goldens.empty()) fs::create_directories(out_ / "goldens");
+  }
+  size_t next_golden = 0;
   std::map<pid_t, Running> running;
   size_t next = 0, done = 0, failed = 0;
   const auto t0 = Clock::now();
@@ -445,7 +529,13 @@ int Sweep::run_local(const std::vector<const Point*>& todo) {
                  running.size(), eta.c_str());
     std::fflush(stderr);
   };
-  while (next < todo.size() || !running.empty()) {
+  while (next < todo.size() || next_golden < goldens.size() || !running.empty()) {
+    while (next == todo.size() && next_golden < goldens.size() && running.size() < jobs) {
+      const auto& a = goldens[next_golden++];
+      const std::string log = fs::path(a[a.size() - 4]).replace_extension(".err").string();  // beside the image
+      const pid_t pid = spawn(a, "/dev/null", log, false);
+      if (pid >= 0) running[pid] = {nullptr, Clock::now()};
+    }
     while (next < todo.size() && running.size() < jobs) {
       const Point* p = todo[next++];
       const fs::path d = point_dir(*p);
@@ -466,6 +556,10 @@ int Sweep::run_local(const std::vector<const Point*>& todo) {
     const pid_t pid = waitpid(-1, &st, 0);
     auto it = running.find(pid);
     if (it == running.end()) continue;
+    if (!it->second.p) {  // a golden image: the report shows it, or says it is missing
+      running.erase(it);
+      continue;
+    }
     const int code = exit_code_of(st);
     record(*it->second.p, code, std::chrono::duration<double>(Clock::now() - it->second.start).count());
     ++done;

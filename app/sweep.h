@@ -9,7 +9,11 @@
 //    "axes": {"--bus-width": [8, 16, 32], "--clock-mhz": "50/150/50"},   lists or "from/to/step"
 //    "zip": [["--a", "--b"]],                      axes that vary together (default: all crossed)
 //    "fields": {"fps": "/frame/frame_rate_hz"},    JSON pointers into the stats (or a list)
-//    "plots": [...], "paper": [[x, y], ...]}       see scripts/plot.py
+//    "plots": [...], "paper": [[x, y], ...],       see scripts/plot.py
+//    "golden": {"command": "hybrid", "options": {"--bit-accurate": true}},   optional: the golden
+//        caster's image of each point, for the report's model / golden / difference triple; it
+//        gets the args, the base options and axis values it accepts, and its own options
+//    "options": {"--vcd": true}                    a VCD per point (points/<id>/trace.vcd)
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
@@ -40,6 +44,9 @@ struct Spec {
   std::vector<std::vector<std::string>> zip;                // groups of options
   std::vector<std::pair<std::string, std::string>> fields;  // column -> JSON pointer
   ojson plots = ojson::array(), paper;
+  std::string golden_command;  // "" when the spec has no golden
+  std::vector<std::pair<std::string, ojson>> golden_options;
+  bool vcd = false;  // "--vcd": true
 
   // Throws vrw::Error (exit 2) naming the bad key or value.
   static Spec parse(const ojson& j);

@@ -75,6 +75,19 @@ def with_ratio(rows, p):
     return out
 
 
+def write_paper_table(out_dir, p, pp, groups, series):
+    """<name>.paper.json: the paper's points beside the simulated values at the same x (vrw report)."""
+    sim = {g: {label(a): b for a, b in pts} for g, pts in groups.items()}
+    rows = []
+    for px, py in pp:
+        rows.append({"x": px, "paper": py,
+                     "simulated": {(f"{series}={label(g)}" if series else "simulated"): sim[g].get(label(px))
+                                   for g in sorted(sim, key=sort_key)}})
+    table = {"x": p["x"], "y": p["y"], "label": p.get("paper_label", "paper"), "rows": rows}
+    with open(os.path.join(out_dir, p.get("name", f"{p['y']}_vs_{p['x']}") + ".paper.json"), "w") as f:
+        json.dump(table, f, indent=1)
+
+
 def line_plot(rows, p, paper, out_dir):
     x, y, series = p["x"], p["y"], p.get("series")
     if "ratio" in p:
@@ -92,6 +105,7 @@ def line_plot(rows, p, paper, out_dir):
                 label=f"{series}={label(g)}" if series else f"simulated {y}")
     pp = p.get("paper", paper)
     if pp:
+        write_paper_table(out_dir, p, pp, groups, series)
         ax.plot([a for a, _ in pp], [b for _, b in pp], linestyle="none", marker="x", markersize=9,
                 color="black", label=p.get("paper_label", "paper"))
     if "paper_x" in p:

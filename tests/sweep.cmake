@@ -7,3 +7,9 @@ add_dependencies(test_sweep vrw)
 # root, else it is skipped (77). 14 s wall with the packages present.
 add_test(NAME Cluster.SlurmSweepEqualsLocal COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep/cluster_slurm.sh $<TARGET_FILE:vrw>)
 set_tests_properties(Cluster.SlurmSweepEqualsLocal PROPERTIES LABELS cluster TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# vrw report in headless chromium (Debian's chromium): no broken image, no console message, the
+# expected tables; the screenshot is kept in <build>/test-artefacts/. Skipped (77) without chromium.
+add_test(NAME Sweep.ReportInChromium COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep/browser_report.py
+                                      $<TARGET_FILE:vrw> ${CMAKE_BINARY_DIR}/test-artefacts)
+set_tests_properties(Sweep.ReportInChromium PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
