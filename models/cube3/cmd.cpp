@@ -26,9 +26,9 @@ struct Cube3Cmd {
   RenderOptions ro;
   ModelOutputOptions out;
   Cube3Options opt;
-  std::string mapping = "skewed", model = "rtl";
+  std::string mapping = "skewed", model = "rtl", fetch = "cfb", shading = "phong";
   bool table3 = false;
-  int table3_width = -1;
+  int table3_width = -1, abc_samples = 6;
 
   HybridParams params(const Volume& vol) const {
     RenderOptions r = ro;
@@ -36,6 +36,8 @@ struct Cube3Cmd {
     HybridParams p;
     p.render = r.build(vol);
     p.render.bit_accurate = true;  // the model is the bit-accurate datapath
+    p.shading_model = hybrid_shading_from_string(shading);
+    p.abc_samples = abc_samples;
     if (!ro.bits.empty()) apply_hybrid_bits(p.fixed, ro.bits);
     p.validate();
     return p;
@@ -67,6 +69,7 @@ struct Cube3Cmd {
     const Volume vol = vo.load();
     const HybridParams p = params(vol);
     opt.mapping = rtl::cube3::cfb_mapping_from_string(mapping);
+    opt.fetch = rtl::cube3::fetch_region_from_string(fetch);
     opt.vcd = out.vcd_stem();
     if (model == "tlm") {
       if (out.check) throw param_error("--check needs --model rtl (the TLM timing model computes no image)");
@@ -157,6 +160,17 @@ void register_cube3(CLI::App& root, std::vector<Command>& out) {
       "lut_grad, depth, tau, color, ks, normal, accum, warp, warp_weight).");
   cmd->vo.add(*app);
   cmd->ro.add(*app);
+  // The shared render options name every caster's features; the model takes only Cube-3's, so the
+  // rest are not offered (the hybrid's parameter checks would refuse them anyway).
+  for (const char* name :
+       {"--step", "--gradient", "--depth-cue", "--threads", "--bit-accurate", "--perspective", "--distance"})
+    app->remove_option(app->get_option(name));
+  app->get_option("--light")->description(
+      "The light (Cube-3 has one, parallel): direction x,y,z[,intensity] from the centre in the camera frame "
+      "(right, down, forward). Default -1,-1,-2");
+  app->get_option("--bits")->description(
+      "Hybrid datapath widths name=bits,... (voxel, pos, weight, grad, lut_value, lut_grad, depth, tau, color, ks, "
+      "normal, accum, warp, warp_weight)");
   cmd->out.add(*app, "cube3.png", "golden hybrid caster (base plane and final image)", "waveforms/cube3.gtkw");
   app->add_option("--n", cmd->opt.n, "CFB edge n (power of two, 4..512; default: the smallest that holds the volume)")
       ->check(CLI::Range(1, 512));
@@ -166,6 +180,19 @@ void register_cube3(CLI::App& root, std::vector<Command>& out) {
   app->add_option("--bus-mhz", cmd->opt.bus_mhz, "Fast Bus clock in MHz (default: Table 3's for this n: 8, 33 or 125)")
       ->check(CLI::Range(0.001, 100000.0));
   app->add_option("--mapping", cmd->mapping, "CFB mapping: skewed (k=(x+y+z) mod n) or naive (k=z)")
+      ->capture_default_str();
+  app->add_option("--shading-model", cmd->shading,
+                  "phong or gouraud (the golden hybrid's Gouraud: light at the slice-plane samples, interpolated "
+                  "along the ray; with Cube-3's one sample per slice it gives Phong's integers)")
+      ->capture_default_str();
+  app->add_option("--abc-samples", cmd->abc_samples,
+                  "ABC gradient estimator (Table 4): 6 (central differences), 10 (slice-plane Sobel) or 12 (edge "
+                  "stencil) samples from the neighbouring rays; reference/hybrid/abc.h defines them")
+      ->capture_default_str();
+  app->add_option("--fetch", cmd->fetch,
+                  "Fetch region: cfb (every beam of the n^3 CFB crosses the Fast Bus each frame, as in the paper's "
+                  "machine and Table 3) or data (only the beams of the data box the base plane's PRPs use); the image "
+                  "is the same, the frame time is not. The stats JSON names it (options.fetch_region)")
       ->capture_default_str();
   app->add_option("--ray-buffer-slots", cmd->opt.ray_buffer_slots, "PRP slots in the ray buffers")
       ->capture_default_str();

@@ -41,6 +41,8 @@ RegisterLayout<Cube3Frame> register_layout(int n, const Cube3Widths& wd) {
   l.field(
       "seq.col0", [](auto& f) -> auto& { return f.seq.col0; });
   l.field(
+      "seq.fetch", [](auto& f) -> auto& { return f.seq.fetch; }, 0, 1);
+  l.field(
       "rb.width", [](auto& f) -> auto& { return f.rb.width; });
   l.field(
       "rb.volume_rows", [](auto& f) -> auto& { return f.rb.volume_rows; });
@@ -56,6 +58,8 @@ RegisterLayout<Cube3Frame> register_layout(int n, const Cube3Widths& wd) {
       "b_min", [](auto& f) -> auto& { return f.b_min; });
   l.field(
       "abc.DU", [](auto& f) -> auto& { return f.abc.DU; });
+  l.field(
+      "abc.samples", [](auto& f) -> auto& { return f.abc.samples; }, 6, 12);
   l.field(
       "abc.DW", [](auto& f) -> auto& { return f.abc.DW; });
   l.array(

@@ -32,7 +32,7 @@ void check_cube3_params(const Volume& vol, const HybridParams& p, int n) {
     throw param_error("Cube-3 model: one sample per slice (slice samples = 1); the TRILINs are one per slice");
   if (p.ray_oversample != 1) throw param_error("Cube-3 model: one ray per base-plane pixel (ray oversampling = 1)");
   if (p.render.view.perspective) throw param_error("Cube-3 model: parallel projection only");
-  if (p.shading_model != HybridShading::kPhong) throw param_error("Cube-3 model: Phong shading at every sample");
+  // Gouraud is accepted: at one sample per slice it is the Phong datapath (rtl_models/shader.h).
   for (int a = 0; a < 3; ++a)
     if (vol.dims[size_t(a)] > n)
       throw param_error("Cube-3 model: volume " + std::to_string(vol.dims[0]) + "x" + std::to_string(vol.dims[1]) +
@@ -40,7 +40,7 @@ void check_cube3_params(const Volume& vol, const HybridParams& p, int n) {
                         "); use a larger n or crop/resample the volume");
 }
 
-Cube3Setup make_cube3_setup(const Volume& vol, const HybridParams& p, int n) {
+Cube3Setup make_cube3_setup(const Volume& vol, const HybridParams& p, int n, FetchRegion fetch) {
   check_cube3_params(vol, p, n);
   Cube3Setup s;
   s.n = n;
@@ -73,6 +73,7 @@ Cube3Setup make_cube3_setup(const Volume& vol, const HybridParams& p, int n) {
   f.seq.last_prp = g.b_max + 2;
   f.seq.col0 = g.a_min - 1;
   f.seq.dims = g.n;
+  f.seq.fetch = fetch;
   f.rb.first_prp = f.seq.first_prp, f.rb.last_prp = f.seq.last_prp;
   f.rb.width = R + 1;
   f.rb.tw = f.seq.tw;
@@ -80,6 +81,7 @@ Cube3Setup make_cube3_setup(const Volume& vol, const HybridParams& p, int n) {
   f.abc.rays = R;
   f.abc.first_plane = f.seq.first_prp;
   f.abc.DU = g.DU, f.abc.DW = g.DW;
+  f.abc.samples = p.abc_samples;
   for (int a = 0; a < 3; ++a) f.abc.ax[size_t(a)] = ac.ax[a];
   ShaderFrame& sf = f.shader;
   sf.tau = sh.tau, sf.opaque = sh.opaque, sf.rgb = sh.rgb, sf.ks = sh.ks, sf.spec_pow = sh.spec_pow;

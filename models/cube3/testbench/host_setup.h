@@ -11,7 +11,8 @@
 // image comes out of the model.
 //
 // Cube-3 proper: one sample per slice (slice_samples = 1), one ray per
-// base-plane pixel (ray_oversample = 1), parallel projection, Phong, and a
+// base-plane pixel (ray_oversample = 1), parallel projection, Phong or Gouraud
+// (the same datapath at one sample per slice, rtl_models/shader.h), and a
 // volume of at most n^3 voxels (smaller ones are zero-padded at the high end
 // of each axis, as the golden hybrid specifies). Anything else is a clear
 // param_error.
@@ -35,7 +36,9 @@ struct Cube3Setup {
 rtl::cube3::Cube3Widths widths_from(const HybridFixedConfig& c);
 // Checks the parameters are ones the Cube-3 machine implements; throws param_error.
 void check_cube3_params(const Volume& vol, const HybridParams& p, int n);
-Cube3Setup make_cube3_setup(const Volume& vol, const HybridParams& p, int n);
+// `fetch`: the fetch region (rtl_models/template_sequencer.h); the image does not depend on it.
+Cube3Setup make_cube3_setup(const Volume& vol, const HybridParams& p, int n,
+                            rtl::cube3::FetchRegion fetch = rtl::cube3::FetchRegion::kCfb);
 // The smallest power of two >= every dim (and >= 4): the CFB a volume needs.
 int cfb_size_for(const Volume& vol);
 

@@ -12,3 +12,15 @@ vrw_add_cli_test(Cube3Cli.ZeroBusWidthIsRejected COMMAND vrw cube3 gen:ml:16 --b
   PASS_REGEX "^vrw: --bus-width: Value 0 not in range 1 to 512 \\(see vrw --help\\)\n$")
 # The save file opens in the real GTKWave and shows every signal it names.
 vrw_add_gtkwave_test(Cube3Cli.WaveformOpensInGtkwave cube3 ARGS cube3 gen:ml:16 --azimuth 30 --elevation 20)
+# The help lists only what the model takes: not the image-order caster's gradient modes, step,
+# four lights, depth cueing or threads (the model refuses them), but the Cube-3 ones.
+vrw_add_cli_test(Cube3Cli.HelpListsOnlyTheModelsOptions COMMAND vrw cube3 --help
+  PASS_REGEX "--ert FLOAT.*--fetch TEXT=cfb")
+set_tests_properties(Cube3Cli.HelpListsOnlyTheModelsOptions PROPERTIES
+  FAIL_REGULAR_EXPRESSION "--gradient TEXT|--step |--depth-cue|--threads|--bit-accurate|up to 4")
+# A fetch region other than cfb or data is one line naming it, exit code 2.
+vrw_add_cli_test(Cube3Cli.UnknownFetchRegionIsRejected COMMAND vrw cube3 gen:ml:16 --fetch beams -q -o ${CMAKE_BINARY_DIR}/cube3_cli_bad.png
+  PASS_REGEX "^vrw: cube3: fetch region must be cfb or data, not 'beams'\n$")
+# An ABC estimator other than 6, 10 or 12 samples is one line, exit code 2.
+vrw_add_cli_test(Cube3Cli.UnknownAbcEstimatorIsRejected COMMAND vrw cube3 gen:ml:16 --abc-samples 8 -q -o ${CMAKE_BINARY_DIR}/cube3_cli_bad.png
+  PASS_REGEX "^vrw: hybrid ABC gradient: 8 samples; use 6, 10 or 12\\n$")
