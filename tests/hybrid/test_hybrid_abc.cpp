@@ -116,8 +116,8 @@ TEST(HybridAbc, QualityAgainstImageOrderOnRealData) {
 
 namespace vrw {
 TEST(HybridAbc, QualityAgainstImageOrderOnCtHead) {
-  // Seen from azimuth 340, elevation -30 (the face). From azimuth 160, elevation 30 (the back
-  // of the head) the 12-sample bit-accurate path loses 0.66 dB while the float one gains 0.26.
+  // Seen from azimuth 340, elevation -30. From the opposite side (azimuth 160, elevation 30)
+  // the 12-sample bit-accurate path loses 0.66 dB while the float one gains 0.26.
   measure("headsq", load_volume(std::string(VRW_DATA_DIR) + "/regular/headsq_64x64x93_int16le.nhdr"), "ct", 340, -30,
           30.0, 1.5);
 }
