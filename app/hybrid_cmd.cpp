@@ -49,7 +49,7 @@ struct HybridCmd {
   VolumeOptions vo;
   RenderOptions ro;
   std::string out = "hybrid.png", base, stats, exr, shading = "phong", rpc = "tree";
-  int slice_samples = 1, oversample = 1;
+  int slice_samples = 1, oversample = 1, repeat = 1;
   bool vs_float = false, vs_image_order = false, quiet = false;
 
   int run() const {
@@ -75,14 +75,26 @@ struct HybridCmd {
     check_writable(base_path);
     check_writable(stats_path);
     if (!exr.empty()) check_writable(exr);
-    const HybridResult res = render_hybrid(vol, p);
+    if (repeat < 1 || repeat > 1000) throw param_error("--repeat must be in [1, 1000]");
+    HybridResult res = render_hybrid(vol, p);
+    std::vector<double> times;
+    res.stats.render.seconds = repeat_median(
+        repeat, res.stats.render.seconds,
+        [&] {
+          HybridParams q = p;
+          q.render.progress = false;
+          return render_hybrid(vol, q).stats.render.seconds;
+        },
+        times);
     nlohmann::json j = {
         {"caster", "hybrid"},
         {"volume", {{"name", vol.name}, {"dims", vol.dims}, {"spacing", vol.spacing}, {"checksum", vol.checksum()}}},
         {"params", p.to_json()},
         {"stats", res.stats.to_json()},
         {"image", out},
-        {"base_image", base_path}};
+        {"base_image", base_path},
+        {"repeat", repeat},
+        {"seconds_all", times}};
     if (vs_float && p.render.bit_accurate) {
       HybridParams pf = p;
       pf.render.bit_accurate = false;
@@ -136,6 +148,7 @@ void register_hybrid(CLI::App& root, std::vector<Command>& out) {
   app->add_option("--base", cmd->base, "Base-plane image (default: <output>_base.png)");
   app->add_option("--stats", cmd->stats, "Stats JSON (default: <output>.json)");
   app->add_option("--exr", cmd->exr, "Also write the final float image as EXR");
+  app->add_option("--repeat", cmd->repeat, "Render N times and report the median time (benchmarking)");
   app->add_option("--slice-samples", cmd->slice_samples, "Samples per slice along the ray (1 = Cube-3)")
       ->capture_default_str();
   app->add_option("--ray-oversample", cmd->oversample, "Continuous rays per voxel per base-plane axis (1 = Cube-3)")

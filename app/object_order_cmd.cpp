@@ -59,14 +59,14 @@ struct State {
   double light_angle = 45;
   std::vector<double> intensity;
   bool light_right = false, vs_float = false, vs_image_order = false, quiet = false;
+  int repeat = 1;
   int weight_bits = 0, planes = 16;
   CLI::App* app = nullptr;
 };
 
 oo::ObjectOrderParams build(const State& s, const Volume& vol) {
   const RenderParams rp = s.ro.build(vol);
-  oo::ObjectOrderParams p =
-      object_order_params(rp, s.filter, s.shading, s.cube, s.zgrad, s.light_angle, s.light_right);
+  oo::ObjectOrderParams p = object_order_params(rp, s.filter, s.shading, s.cube, s.zgrad, s.light_angle, s.light_right);
   p.bit_accurate = rp.bit_accurate || !s.bits.empty() || s.weight_bits > 0;
   if (!s.intensity.empty()) {
     if (s.intensity.size() != 2) throw param_error("--light-intensity takes two values i0,i1");
@@ -117,14 +117,28 @@ int run(const State& s) {
   check_writable(stats_path);
   if (!s.exr.empty()) check_writable(s.exr);
   const std::vector<int> sweep = s.sweep.empty() ? std::vector<int>{} : parse_int_list(s.sweep, "--sweep-weight-bits");
+  if (s.repeat < 1 || s.repeat > 1000) throw param_error("--repeat must be in [1, 1000]");
   oo::ObjectOrderStats st;
   const Image img = oo::render_object_order(vol, p, &st);
+  std::vector<double> times;
+  st.render.seconds = repeat_median(
+      s.repeat, st.render.seconds,
+      [&] {
+        oo::ObjectOrderParams q = p;
+        q.progress = false;
+        oo::ObjectOrderStats again;
+        oo::render_object_order(vol, q, &again);
+        return again.render.seconds;
+      },
+      times);
   json j = {
       {"caster", "object-order"},
       {"volume", {{"name", vol.name}, {"dims", vol.dims}, {"spacing", vol.spacing}, {"checksum", vol.checksum()}}},
       {"params", p.to_json()},
       {"stats", st.to_json()},
-      {"image", s.out}};
+      {"image", s.out},
+      {"repeat", s.repeat},
+      {"seconds_all", times}};
   std::unique_ptr<Image> ref;
   auto float_ref = [&]() -> const Image& {
     if (!ref) {
@@ -228,6 +242,7 @@ void register_object_order(CLI::App& root, std::vector<Command>& out) {
                   "Weight fraction bits to sweep, e.g. 4,5,6,8: PSNR of each vs float");
   app->add_flag("--vs-image-order", s->vs_image_order, "Also render the image-order caster unshaded and report PSNR");
   app->add_flag("-q,--quiet", s->quiet, "No progress or summary");
+  app->add_option("--repeat", s->repeat, "Render N times and report the median time (benchmarking)");
   out.push_back({app, [s]() { return run(*s); }});
 }
 

@@ -1,5 +1,7 @@
 #include "app/options.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <sstream>
 
@@ -93,6 +95,14 @@ ViewParams ViewOptions::build() const {
   }
   v.validate();
   return v;
+}
+
+double repeat_median(int repeat, double first, const std::function<double()>& frame, std::vector<double>& all) {
+  if (repeat < 1 || repeat > 1000) throw param_error("--repeat must be in [1, 1000]");
+  all = {first};
+  for (int r = 1; r < repeat; ++r) all.push_back(frame());
+  std::sort(all.begin(), all.end());
+  return all[all.size() / 2];
 }
 
 void RenderOptions::add(CLI::App& app) {

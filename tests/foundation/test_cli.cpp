@@ -114,12 +114,26 @@ TEST(Cli, BadInputsFailWithOneLine) {
   expect_failure("render gen:ml:16 --bits weight=40", 2, "weight_bits", out);
   expect_failure("render gen:ml:16 --size 0x10", 2, "image size", out);
   expect_failure("render gen:ml:16 --view-up 0,1", 2, "--view-up", out);
+  expect_failure("hybrid gen:ml:16 --repeat 0", 2, "--repeat", out);
+  expect_failure("object-order gen:ml:16 --repeat 1001", 2, "--repeat", out);
   expect_failure("render gen:ml:16 --view-up 0,0,0", 2, "view-up", out);
   const CliRun r = run("render gen:ml:16 -q -o /nonexistent-dir/out.png");
   EXPECT_EQ(r.code, 4);
   EXPECT_NE(r.err.find("/nonexistent-dir/out.png"), std::string::npos) << r.err;
   EXPECT_EQ(run("nosuchcommand").code, 2);
   EXPECT_EQ(run("info " + kData + "missing.nhdr").code, 3);
+}
+
+// --repeat on every caster: N frames, the median in the stats and all N beside it.
+TEST(Cli, RepeatReportsEveryFrame) {
+  for (const char* caster : {"render", "hybrid", "object-order"}) {
+    const std::string png = tmp(std::string("repeat_") + caster + ".png");
+    ASSERT_EQ(run(std::string(caster) + " gen:ml:16 --size 16x16 --repeat 3 -q -o " + png).code, 0) << caster;
+    std::ifstream f(tmp(std::string("repeat_") + caster + ".json"));
+    const auto j = nlohmann::json::parse(f);
+    ASSERT_EQ(j["seconds_all"].size(), 3u) << caster;
+    EXPECT_EQ(j["stats"]["seconds"], j["seconds_all"][1]) << caster;  // the median
+  }
 }
 
 TEST(Cli, HelpAndInfo) {
