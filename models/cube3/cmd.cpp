@@ -155,15 +155,16 @@ void register_cube3(CLI::App& root, std::vector<Command>& out) {
       "and warped on the host. Prints the frame time and rate at the bus clock and the block that bounds it. The "
       "CFB holds n^3 voxels: a volume whose dims are not n^3 is zero-padded at the high end of each axis (n "
       "defaults to the smallest power of two that holds it); a volume larger than --n is rejected. Parallel "
-      "projection, one sample per slice. --table3 prints the paper's Table 3 from simulated cycles. The model is "
+      "or perspective projection (--perspective, --distance: per-ray templates, spread-corrected gradients, "
+      "per-ray shading, projective warp on the host), one sample per slice. --table3 prints the paper's Table 3 from "
+      "simulated cycles. The model is "
       "the bit-accurate hybrid datapath; --bits takes the hybrid widths (voxel, pos, weight, grad, lut_value, "
       "lut_grad, depth, tau, color, ks, normal, accum, warp, warp_weight).");
   cmd->vo.add(*app);
   cmd->ro.add(*app);
   // The shared render options name every caster's features; the model takes only Cube-3's, so the
   // rest are not offered (the hybrid's parameter checks would refuse them anyway).
-  for (const char* name :
-       {"--step", "--gradient", "--depth-cue", "--threads", "--bit-accurate", "--perspective", "--distance"})
+  for (const char* name : {"--step", "--gradient", "--depth-cue", "--threads", "--bit-accurate"})
     app->remove_option(app->get_option(name));
   app->get_option("--light")->description(
       "The light (Cube-3 has one, parallel): direction x,y,z[,intensity] from the centre in the camera frame "

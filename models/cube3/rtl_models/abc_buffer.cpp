@@ -29,6 +29,8 @@ void ABCBuffer::configure(const AbcFrame& f) {
   if (f.samples != 6 && f.samples != 10 && f.samples != 12)
     throw param_error(std::string(name()) + ": gradient estimator of " + std::to_string(f.samples) +
                       " samples; the ABC stage has 6, 10 or 12");
+  if (f.perspective && int(f.rs.size()) != p_.n)
+    throw param_error(std::string(name()) + ": the reciprocal-spread table needs n entries");
   if (f.rays < 3 || f.rays > p_.max_rays)
     throw param_error(std::string(name()) + ": " + std::to_string(f.rays) +
                       " rays per plane do not fit the ABC buffers (max " + std::to_string(p_.max_rays) + ")");
@@ -63,6 +65,9 @@ void ABCBuffer::tick() {
         const int64_t x = std::min(gmax, std::max(-gmax, G >> gshift));
         return int32_t((x * f_.ax[size_t(a)] + 8192) >> 14);
       };
+      const int64_t a = int64_t(f_.col0) + r;
+      const int64_t DUr = f_.perspective ? f_.DU0 + ((a * f_.KAP) >> 16) : f_.DU;
+      const int64_t DWr = f_.perspective ? f_.DW0 + ((int64_t(b) * f_.KAP) >> 16) : f_.DW;
       for (int k = 0; k < n; ++k) {
         int64_t gu, gw, gr;
         if (f_.samples == 10) {
@@ -76,7 +81,11 @@ void ABCBuffer::tick() {
         } else {
           gu = Du(0, k), gw = Dw(0, k), gr = Dr(0, 0, k);
         }
-        const int64_t gm = gr - ((f_.DU * gu + f_.DW * gw + half) >> F);
+        if (f_.perspective) {
+          gu = (gu * f_.rs[size_t(k)] + 8192) >> 14;
+          gw = (gw * f_.rs[size_t(k)] + 8192) >> 14;
+        }
+        const int64_t gm = gr - ((DUr * gu + DWr * gw + half) >> F);
         smp_[size_t(k)] = mid[k];
         gu_[size_t(k)] = fin(gu, 0);
         gw_[size_t(k)] = fin(gw, 1);

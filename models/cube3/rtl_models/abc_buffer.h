@@ -22,6 +22,10 @@
 //   10: Gu = (2Du(0,0) + Du(-1,0) + Du(1,0) + 2) >> 2, Gw = (2Dw(0,0) + Dw(-1,0) + Dw(1,0) + 2) >> 2, Gr = Dr(0,0)
 //   12: each the rounded mean of its four edge differences, e.g. Gu = (Du(-1,0) + Du(1,0) + Du(0,-1) + Du(0,1) + 2) >>
 //   2
+// Perspective (the golden's abc.h): each ray's own slopes DU(a) = DU0 + ((a*KAP) >> 16), DW(b)
+// likewise, and the host's reciprocal-spread table RS[k] (14-bit fraction) rescales the cross-ray
+// differences before the shear removal: Gu' = (Gu*RS[k] + 2^13) >> 14, Gw' likewise,
+// Gm = Gr - ((DU(a)*Gu' + DW(b)*Gw' + 2^(F-1)) >> F).
 // All neighbours are in the three planes when the output ray is computed (its diagonal
 // neighbour in plane p+1 is the ray arriving in that clock), so no estimator adds a cycle.
 #pragma once
@@ -49,6 +53,10 @@ struct AbcFrame {
   int64_t DU = 0, DW = 0;
   std::array<int64_t, 3> ax{1 << 14, 1 << 14, 1 << 14};  // ref_length/spacing of u, w, m (14-bit fraction)
   int samples = 6;                                       // gradient estimator: 6, 10 or 12 samples
+  bool perspective = false;
+  int col0 = 0;  // continuous ray a of ray index 0
+  int64_t DU0 = 0, DW0 = 0, KAP = 0;
+  std::vector<int64_t> rs;  // perspective: RS[k], n entries
 };
 
 class ABCBuffer : public ClockedBlock {

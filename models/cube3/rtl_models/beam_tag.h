@@ -21,9 +21,10 @@ struct BeamTag {
   // A beam of the whole-CFB sweep that no PRP of the frame uses (fetch region cfb): it crosses the
   // Fast Bus without a ray-buffer slot (no credit needed) and the ray buffers drop it.
   bool discard = false;
+  int wrow = 0;  // the beam's row w in traversal coordinates (perspective: the ray buffers look rows up by it)
   bool operator==(const BeamTag& o) const {
     return prp == o.prp && row == o.row && shift == o.shift && reverse == o.reverse && last == o.last &&
-           discard == o.discard;
+           discard == o.discard && wrow == o.wrow;
   }
 };
 inline std::ostream& operator<<(std::ostream& os, const BeamTag& t) {
@@ -37,6 +38,7 @@ inline void sc_trace(sc_core::sc_trace_file* tf, const BeamTag& t, const std::st
   sc_core::sc_trace(tf, t.reverse, name + ".reverse");
   sc_core::sc_trace(tf, t.last, name + ".last");
   sc_core::sc_trace(tf, t.discard, name + ".discard");
+  sc_core::sc_trace(tf, t.wrow, name + ".wrow");
 }
 
 // A beam with its tag, as the CFB's output register and the Fast Bus latches hold it.

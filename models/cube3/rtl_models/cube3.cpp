@@ -60,9 +60,11 @@ Cube3::Cube3(sc_core::sc_module_name name, const Cube3Params& p)
   rb_->bus_count(bus_count_), rb_->wr_limit(wr_limit_);
   rb_->rd_valid(rd_valid_), rb_->rd_plane(rd_plane_), rb_->rd_col(rd_col_), rb_->rd_top(rd_top_);
   rb_->rd_bottom(rd_bottom_), rb_->rd_done(rd_done_);
+  rb_->rd_top2(rd_top2_), rb_->rd_bottom2(rd_bottom2_), rb_->rd_fu(rd_fu_), rb_->rd_fw(rd_fw_);
   trilin_->clk(clk), trilin_->rst(rst_);
   trilin_->in_valid(rd_valid_), trilin_->in_plane(rd_plane_), trilin_->in_col(rd_col_);
   trilin_->in_top(rd_top_), trilin_->in_bottom(rd_bottom_);
+  trilin_->in_top2(rd_top2_), trilin_->in_bottom2(rd_bottom2_), trilin_->in_fu(rd_fu_), trilin_->in_fw(rd_fw_);
   trilin_->out_valid(s_valid_), trilin_->out_plane(s_plane_), trilin_->out_ray(s_ray_), trilin_->out_sample(s_sample_);
   abc_->clk(clk), abc_->rst(rst_);
   abc_->in_valid(s_valid_), abc_->in_plane(s_plane_), abc_->in_ray(s_ray_), abc_->in_sample(s_sample_);
@@ -72,8 +74,10 @@ Cube3::Cube3(sc_core::sc_module_name name, const Cube3Params& p)
   shader_->in_valid(g_valid_), shader_->in_plane(g_plane_), shader_->in_ray(g_ray_), shader_->in_sample(g_sample_);
   shader_->in_gu(g_gu_), shader_->in_gw(g_gw_), shader_->in_gm(g_gm_);
   shader_->out_valid(l_valid_), shader_->out_plane(l_plane_), shader_->out_ray(l_ray_), shader_->out_leaf(l_leaf_);
+  shader_->out_len(l_len_);
   rpc_->clk(clk), rpc_->rst(rst_);
   rpc_->in_valid(l_valid_), rpc_->in_plane(l_plane_), rpc_->in_ray(l_ray_), rpc_->in_leaf(l_leaf_);
+  rpc_->in_len(l_len_);
   rpc_->px_valid(px_valid_), rpc_->px_plane(px_plane_), rpc_->px_ray(px_ray_), rpc_->px_rgba(px_rgba_);
 
   SC_METHOD(control);
@@ -94,6 +98,15 @@ void Cube3::request_start() {
   if (busy()) throw param_error("Cube-3: start while a frame is running");
   // Decode now, so a bad register file is reported to the host at once.
   frame_ = decode_registers(regs_.words(), p_.n, p_.widths);
+  if (frame_.seq.perspective) {
+    // The ray buffers' beam count per scanline: what the sequencer's sweep will send (its
+    // non-discarded beams), counted as a scanline counter would.
+    frame_.rb.expected.assign(size_t(frame_.seq.last_prp - frame_.seq.first_prp + 1), 0);
+    BeamSweep sw(frame_.seq, p_.n);
+    SweepBeam b;
+    while (sw.next(b))
+      if (!b.discard) ++frame_.rb.expected[size_t(b.prp - frame_.seq.first_prp)];
+  }
   rb_->configure(frame_.rb);
   seq_->configure(frame_.seq);
   trilin_->configure(frame_.trilin);

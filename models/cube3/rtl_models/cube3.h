@@ -126,6 +126,8 @@ class Cube3 : public sc_core::sc_module {
   sc_core::sc_signal<bool> rd_valid_{"rd_valid"}, rd_done_{"rd_done"};
   sc_core::sc_signal<int> rd_plane_{"rd_plane"}, rd_col_{"rd_col"};
   sc_core::sc_signal<LaneVec<uint16_t>> rd_top_{"rd_top"}, rd_bottom_{"rd_bottom"};
+  sc_core::sc_signal<LaneVec<uint16_t>> rd_top2_{"rd_top2"}, rd_bottom2_{"rd_bottom2"};  // perspective
+  sc_core::sc_signal<LaneVec<int32_t>> rd_fu_{"rd_fu"}, rd_fw_{"rd_fw"};
   // TRILIN -> ABC
   sc_core::sc_signal<bool> s_valid_{"s_valid"};
   sc_core::sc_signal<int> s_plane_{"s_plane"}, s_ray_{"s_ray"};
@@ -139,6 +141,7 @@ class Cube3 : public sc_core::sc_module {
   sc_core::sc_signal<bool> l_valid_{"l_valid"};
   sc_core::sc_signal<int> l_plane_{"l_plane"}, l_ray_{"l_ray"};
   sc_core::sc_signal<LaneVec<Leaf>> l_leaf_{"l_leaf"};
+  sc_core::sc_signal<int64_t> l_len_{"l_len"};
   // RPC -> base-plane memory
   sc_core::sc_signal<bool> px_valid_{"px_valid"};
   sc_core::sc_signal<int> px_plane_{"px_plane"}, px_ray_{"px_ray"};

@@ -15,6 +15,9 @@ constexpr int kCfbAcceptEdge = kFirstRequestEdge + 1;
 constexpr int kCfbOutputEntries = 2;
 constexpr int kBusLatchEntries = 2;
 constexpr int kBeamsInFlight = kCfbOutputEntries + kBusLatchEntries;
+// The ray buffers see the start pulse at edge 1: no column is read before it (a perspective
+// frame's first scanline may have no beam to wait for).
+constexpr int kReaderFirstEdge = 1;
 // The reader takes a PRP pair in R columns plus one cycle to switch pairs; a slot is granted to
 // the bus again one cycle after the reader freed it.
 constexpr int kReaderPairOverhead = 1;

@@ -1,6 +1,7 @@
 #include "models/cube3/rtl_models/ray_buffer.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace vrw::rtl::cube3 {
 
@@ -24,9 +25,17 @@ RayBuffers::RayBuffers(sc_core::sc_module_name name, const RayBufferParams& p) :
     s.mod.assign(size_t(p_.n), std::vector<uint16_t>(size_t(depth), 0));
     s.row_valid.reset(new bool[size_t(p_.n)]());
   }
-  top_ = bottom_ = LaneVec<uint16_t>(size_t(p_.n));
+  top_ = bottom_ = top2_ = bottom2_ = LaneVec<uint16_t>(size_t(p_.n));
+  fu_ = fw_ = LaneVec<int32_t>(size_t(p_.n));
   rd_top.initialize(top_);
   rd_bottom.initialize(bottom_);
+  rd_top2.initialize(top2_);
+  rd_bottom2.initialize(bottom2_);
+  rd_fu.initialize(fu_);
+  rd_fw.initialize(fw_);
+  prow_.assign(size_t(p_.n) * 4 * size_t(p_.n), 0);
+  ptag_.assign(size_t(p_.n) * 4, 0);
+  pcnt_.assign(size_t(p_.n), 0);
   touched_.assign(size_t(p_.n), 0);
   on_clock(&RayBuffers::tick);
 }
@@ -37,13 +46,17 @@ void RayBuffers::configure(const RayBufferFrame& f) {
                       " does not fit the ray buffer (max " + std::to_string(p_.max_width) + ")");
   if (int(f.tw.size()) != p_.n) throw param_error(std::string(name()) + ": template must have n entries");
   if (f.last_prp <= f.first_prp) throw param_error(std::string(name()) + ": a frame needs at least two PRPs");
+  if (f.perspective && int(f.expected.size()) != f.last_prp - f.first_prp + 1)
+    throw param_error(std::string(name()) + ": perspective frame needs the beam count of every scanline");
   frame_ = f;
   expected_.clear();
-  for (int j = f.first_prp; j <= f.last_prp; ++j) expected_.push_back(f.expected_beams(j));
+  for (int j = f.first_prp; j <= f.last_prp; ++j)
+    expected_.push_back(f.perspective ? f.expected[size_t(j - f.first_prp)] : f.expected_beams(j));
 }
 
 bool RayBuffers::complete(int prp) {
   const int e = expected_[size_t(prp - frame_.first_prp)];
+  if (frame_.perspective) return pbeams_[size_t(prp - frame_.first_prp)] == e;
   if (e == 0) return true;  // no row of this PRP is inside the volume: it reads as zeros
   const Slot& s = slot_of(prp);
   return s.prp == prp && s.beams == e;
@@ -79,6 +92,55 @@ void RayBuffers::write_word() {
   if (pos0 + cnt >= n) ++s.beams;
 }
 
+void RayBuffers::write_word_perspective() {
+  const BeamTag tag = bus_tag.read();
+  const auto& data = bus_data.read();
+  const int pos0 = bus_pos.read(), cnt = bus_count.read(), n = p_.n;
+  if (tag.prp < frame_.first_prp || tag.prp > limit_ || tag.row < 0 || tag.row >= n)
+    throw Error(kExitInternal,
+                std::string(name()) + ": bus word for scanline " + std::to_string(tag.prp) + " outside the credit");
+  const size_t t = size_t(tag.row);
+  if (pos0 == 0) {  // a new beam takes the slice's next row register
+    pq_ = pcnt_[t]++ & 3;
+    ptag_[t * 4 + size_t(pq_)] = tag.wrow;
+  }
+  uint16_t* row = &prow_[(t * 4 + size_t(pq_)) * size_t(n)];
+  for (int l = 0; l < cnt; ++l) {
+    const int p = pos0 + l;
+    const int u = tag.reverse ? frame_.volume_cols - 1 - p : p;
+    if (u >= 0 && u < frame_.volume_cols) row[u] = data[size_t(l)];
+  }
+  ++stats_.words_written;
+  stats_.voxels_written += uint64_t(cnt);
+  if (pos0 + cnt >= n) ++pbeams_[size_t(tag.prp - frame_.first_prp)];
+}
+
+const uint16_t* RayBuffers::prow(int t, int64_t r) const {
+  for (size_t q = 0; q < 4; ++q)
+    if (ptag_[size_t(t) * 4 + q] == r) return &prow_[(size_t(t) * 4 + q) * size_t(p_.n)];
+  return nullptr;
+}
+
+void RayBuffers::read_perspective(int plane, int col) {
+  const int n = p_.n, F = frame_.F, ws = F - frame_.W;
+  const int64_t one = int64_t(1) << F, mask = one - 1;
+  const int64_t a = int64_t(frame_.col0) + col - 1, b = plane;  // column 0 is the reader's bubble
+  const int64_t DUa = frame_.DU0 + ((a * frame_.KAP) >> 16), DWb = frame_.DW0 + ((b * frame_.KAP) >> 16);
+  auto at = [&](const uint16_t* row, int64_t i) -> uint16_t {
+    return row && i >= 0 && i < frame_.volume_cols ? row[i] : uint16_t(0);
+  };
+  for (int t = 0; t < n; ++t) {
+    const int64_t U = a * one + int64_t(t) * DUa, Wp = b * one + int64_t(t) * DWb;
+    const int64_t i = U >> F, r = Wp >> F;
+    const uint16_t* top = r >= 0 && r < frame_.volume_rows ? prow(t, r) : nullptr;
+    const uint16_t* bot = r + 1 >= 0 && r + 1 < frame_.volume_rows ? prow(t, r + 1) : nullptr;
+    const size_t l = size_t(t);
+    top_[l] = at(top, i), top2_[l] = at(top, i + 1);
+    bottom_[l] = at(bot, i), bottom2_[l] = at(bot, i + 1);
+    fu_[l] = int32_t((U & mask) >> ws), fw_[l] = int32_t((Wp & mask) >> ws);
+  }
+}
+
 void RayBuffers::read_column(const Slot& s, int col, LaneVec<uint16_t>& out) {
   const int n = p_.n;
   std::fill(touched_.begin(), touched_.end(), 0);
@@ -104,7 +166,10 @@ void RayBuffers::tick() {
     running_ = true;
     rd_prp_ = frame_.first_prp;
     rd_c_ = 0;
-    limit_ = frame_.first_prp + p_.slots - 1;
+    limit_ = frame_.first_prp + (frame_.perspective ? 1 : p_.slots - 1);
+    std::fill(ptag_.begin(), ptag_.end(), std::numeric_limits<int64_t>::min());
+    std::fill(pcnt_.begin(), pcnt_.end(), 0);
+    pbeams_.assign(expected_.size(), 0);
     for (auto& s : slots_) {
       s.prp = -(1 << 30);
       s.beams = 0;
@@ -117,14 +182,25 @@ void RayBuffers::tick() {
       ++stats_.words_discarded;
       stats_.voxels_discarded += uint64_t(bus_count.read());
     } else if (running_) {
-      write_word();
+      if (frame_.perspective)
+        write_word_perspective();
+      else
+        write_word();
     }
   }
   bool out = false;
   if (running_ && rd_prp_ < frame_.last_prp) {
-    if (complete(rd_prp_) && complete(rd_prp_ + 1)) {
-      read_column(slot_of(rd_prp_), rd_c_, top_);
-      read_column(slot_of(rd_prp_ + 1), rd_c_, bottom_);
+    if (frame_.perspective ? complete(rd_prp_) : complete(rd_prp_) && complete(rd_prp_ + 1)) {
+      if (frame_.perspective) {
+        read_perspective(rd_prp_, rd_c_);
+        rd_top2.write(top2_);
+        rd_bottom2.write(bottom2_);
+        rd_fu.write(fu_);
+        rd_fw.write(fw_);
+      } else {
+        read_column(slot_of(rd_prp_), rd_c_, top_);
+        read_column(slot_of(rd_prp_ + 1), rd_c_, bottom_);
+      }
       rd_top.write(top_);
       rd_bottom.write(bottom_);
       rd_plane.write(rd_prp_);

@@ -19,6 +19,21 @@
 // column of both is read per clock and de-skewed (rotation by c mod n) into
 // ray order: rd_top = discrete ray of PRP p, rd_bottom = of PRP p+1. After its
 // last column, slot p is freed and the write credit (wr_limit) advances.
+//
+// Perspective (reference/hybrid/templates.h): each ray has its own slopes, so
+// ray a's column in slice t, i = (a*2^F + t*DU(a)) >> F, differs from lane to
+// lane and the column-aligned skewed read does not apply; and scanline b's
+// rows r(b, t) = (b*2^F + t*DW(b)) >> F and r + 1 may skip a row below the
+// scanline above. Choice (the paper is silent): per slice a ring of four row
+// registers of n voxels, allocated in arrival order and looked up by row
+// (four hold a scanline's two rows and the next scanline's up to two new
+// ones); each lane reads its own two rows at its own two columns, so there is
+// no module sharing between lanes and no conflict to count. The reader takes
+// scanline p (one per pair slot of the parallel reader, same R + 1 clocks per
+// scanline, column 0 a bubble) once its own beams have arrived (its top row
+// may be the scanline above's bottom), and delivers per lane the 2x2 voxels
+// (rd_top, rd_top2 = row r at columns i, i+1; rd_bottom, rd_bottom2 = row r + 1)
+// and the W-bit fractions rd_fu, rd_fw. The credit is one scanline ahead.
 #pragma once
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -48,6 +63,11 @@ struct RayBufferFrame {
   int volume_cols = 0;              // n_u: voxels of a beam that are data (the rest is CFB padding)
   int slices = 0;                   // n_m: slices that are data
   int expected_beams(int prp) const;
+  // Perspective (see the head of this file).
+  bool perspective = false;
+  int col0 = 0, F = 16, W = 8;
+  int64_t DU0 = 0, DW0 = 0, KAP = 0;
+  std::vector<int> expected;  // data beams of scanline first_prp + i (from the fetch sweep)
 };
 
 struct RayBufferStats {
@@ -72,6 +92,9 @@ class RayBuffers : public ClockedBlock {
   sc_core::sc_out<bool> rd_valid{"rd_valid"};
   sc_core::sc_out<int> rd_plane{"rd_plane"}, rd_col{"rd_col"};
   sc_core::sc_out<LaneVec<uint16_t>> rd_top{"rd_top"}, rd_bottom{"rd_bottom"};
+  // Perspective: the voxels at the lane's column i + 1 and the lane's fractions.
+  sc_core::sc_out<LaneVec<uint16_t>> rd_top2{"rd_top2"}, rd_bottom2{"rd_bottom2"};
+  sc_core::sc_out<LaneVec<int32_t>> rd_fu{"rd_fu"}, rd_fw{"rd_fw"};
   sc_core::sc_out<bool> rd_done{"rd_done"};  // every pair of the frame has been read
 
   RayBuffers(sc_core::sc_module_name name, const RayBufferParams& p);
@@ -93,6 +116,9 @@ class RayBuffers : public ClockedBlock {
   void tick();
   void write_word();
   void read_column(const Slot& s, int col, LaneVec<uint16_t>& out);
+  void write_word_perspective();
+  void read_perspective(int plane, int col);
+  const uint16_t* prow(int t, int64_t r) const;  // perspective: slice t's row r, nullptr if not held
   Slot& slot_of(int prp) { return slots_[size_t(((prp - frame_.first_prp) % p_.slots + p_.slots) % p_.slots)]; }
   bool complete(int prp);
 
@@ -105,6 +131,13 @@ class RayBuffers : public ClockedBlock {
   LaneVec<uint16_t> top_, bottom_;
   std::vector<int> expected_;  // beams per PRP of the frame
   std::vector<int> touched_;   // per-cycle module use (conflict counting)
+  // Perspective storage: per slice four rows of n voxels, their row tags, the allocation counter.
+  std::vector<uint16_t> prow_;
+  std::vector<int64_t> ptag_;
+  std::vector<int> pcnt_, pbeams_;
+  int pq_ = 0;  // slot of the beam on the bus
+  LaneVec<uint16_t> top2_, bottom2_;
+  LaneVec<int32_t> fu_, fw_;
 };
 
 }  // namespace vrw::rtl::cube3

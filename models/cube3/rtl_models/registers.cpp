@@ -42,6 +42,22 @@ RegisterLayout<Cube3Frame> register_layout(int n, const Cube3Widths& wd) {
       "seq.col0", [](auto& f) -> auto& { return f.seq.col0; });
   l.field(
       "seq.fetch", [](auto& f) -> auto& { return f.seq.fetch; }, 0, 1);
+  // Perspective: the flag, the slopes of ray 0 and the spread (templates.h), the host's
+  // reciprocal-spread table, spacings and weighted-sum scale.
+  l.field(
+      "persp", [](auto& f) -> auto& { return f.seq.perspective; });
+  l.field(
+      "persp.DU0", [](auto& f) -> auto& { return f.abc.DU0; });
+  l.field(
+      "persp.DW0", [](auto& f) -> auto& { return f.abc.DW0; });
+  l.field(
+      "persp.KAP", [](auto& f) -> auto& { return f.abc.KAP; }, 0, INT64_MAX);
+  l.array(
+      "persp.rs", N, [](auto& f) -> auto& { return f.abc.rs; });
+  l.array(
+      "persp.sp", 3, [](auto& f) -> auto& { return f.shader.sp; });
+  l.field(
+      "persp.xray_scale_ref", [](auto& f) -> auto& { return f.rpc.xray_scale_ref; });
   l.field(
       "rb.width", [](auto& f) -> auto& { return f.rb.width; });
   l.field(
@@ -147,6 +163,13 @@ Cube3Frame decode_registers(const std::vector<uint32_t>& words, int n, const Cub
   f.rb.slices = s.nm;
   f.seq.dims = {s.nu, s.nw, s.nm};
   f.seq.col0 = s.col0;
+  // Perspective copies.
+  const bool persp = f.seq.perspective;
+  f.seq.F = wd.pos_frac_bits, f.seq.DW0 = f.abc.DW0, f.seq.KAP = f.abc.KAP;
+  f.rb.perspective = f.trilin.perspective = f.abc.perspective = s.perspective = f.rpc.perspective = persp;
+  f.rb.col0 = f.abc.col0 = s.col0, f.rb.F = wd.pos_frac_bits, f.rb.W = wd.weight_bits;
+  f.rb.DU0 = s.DU0 = f.abc.DU0, f.rb.DW0 = s.DW0 = f.abc.DW0, f.rb.KAP = s.KAP = f.abc.KAP;
+  if (!persp) f.abc.rs.clear();
   if (f.base_width != f.abc.rays - 2 || f.base_height != f.seq.last_prp - f.seq.first_prp - 2 ||
       f.rb.width != f.abc.rays + 1 || f.b_min != f.abc.first_plane + 1 || f.abc.first_plane != f.seq.first_prp)
     throw param_error("Cube-3 registers: inconsistent base-plane geometry");

@@ -120,7 +120,7 @@ void RPC::tick() {
         if (found) px[0] = px[1] = px[2] = r.s[0][1], px[3] = one;
         break;
       case RpcScheme::kWeightedSum: {
-        const unsigned __int128 x = ((unsigned __int128)uint64_t(r.s[0][1]) * f_.xray_scale) >> 32;
+        const unsigned __int128 x = ((unsigned __int128)uint64_t(r.s[0][1]) * r.xs) >> 32;
         px[0] = px[1] = px[2] = int64_t(std::min<unsigned __int128>((unsigned __int128)one, x));
         px[3] = one;
         break;
@@ -160,6 +160,7 @@ void RPC::tick() {
     r.plane = in_plane.read();
     r.ray = in_ray.read();
     r.terminated = false;
+    r.xs = f_.perspective ? (f_.xray_scale_ref * uint64_t(in_len.read()) + (uint64_t(1) << 15)) >> 16 : f_.xray_scale;
     const int N = p_.n;
     const bool comp = f_.scheme == RpcScheme::kComposite;
     for (int k = 0; k < N; ++k) {

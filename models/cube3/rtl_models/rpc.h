@@ -52,6 +52,10 @@ struct RpcFrame {
   RpcScheme scheme = RpcScheme::kComposite;
   int64_t ert = 0;          // AB bits
   uint64_t xray_scale = 0;  // XS, 32-bit fraction
+  // Perspective: the weighted sum's scale per ray, XS = (XSREF*LEN + 2^15) >> 16 (the golden's
+  // hybrid.h), from the LEN the shader sends with the ray.
+  bool perspective = false;
+  uint64_t xray_scale_ref = 0;  // XSREF, 32-bit fraction, per reference length
 };
 
 struct RpcStats {
@@ -64,6 +68,7 @@ class RPC : public ClockedBlock {
   sc_core::sc_in<bool> in_valid{"in_valid"};
   sc_core::sc_in<int> in_plane{"in_plane"}, in_ray{"in_ray"};
   sc_core::sc_in<LaneVec<Leaf>> in_leaf{"in_leaf"};
+  sc_core::sc_in<int64_t> in_len{"in_len"};  // the ray's LEN (perspective weighted sum)
   sc_core::sc_out<bool> px_valid{"px_valid"};
   sc_core::sc_out<int> px_plane{"px_plane"}, px_ray{"px_ray"};
   sc_core::sc_out<LaneVec<int32_t>> px_rgba{"px_rgba"};
@@ -86,6 +91,7 @@ class RPC : public ClockedBlock {
     std::vector<int64_t> d, o, s[4];
     std::vector<uint8_t> f;
     bool terminated = false;
+    uint64_t xs = 0;  // the ray's weighted-sum scale
   };
   void tick();
   void stage(Ray& r, int st);

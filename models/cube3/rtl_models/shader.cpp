@@ -56,6 +56,48 @@ void Shader::configure(const ShaderFrame& f) {
   f_ = f;
 }
 
+namespace {
+uint64_t isqrt128(unsigned __int128 x) {  // floor(sqrt(x)), exact (bit by bit)
+  unsigned __int128 r = 0, bit = (unsigned __int128)1 << 126;
+  while (bit > x) bit >>= 2;
+  for (; bit != 0; bit >>= 2) {
+    if (x >= r + bit) {
+      x -= r + bit;
+      r = (r >> 1) + bit;
+    } else {
+      r >>= 1;
+    }
+  }
+  return uint64_t(r);
+}
+uint64_t isqrt64(uint64_t x) {
+  uint64_t m = uint64_t(std::sqrt(double(x)));
+  while (m > 0 && m * m > x) --m;
+  while ((m + 1) * (m + 1) <= x) ++m;
+  return m;
+}
+}  // namespace
+
+void Shader::ray_setup(int64_t DUr, int64_t DWr, int64_t& len, std::array<int64_t, 3>& V,
+                       std::array<int64_t, 3>& H) const {
+  const int NB = p_.normal_bits, F = p_.pos_frac_bits;
+  const int64_t D[3] = {DUr * f_.sp[0], DWr * f_.sp[1], (int64_t(1) << F) * f_.sp[2]};
+  unsigned __int128 d2 = 0;
+  for (int64_t x : D) d2 += (unsigned __int128)((__int128)x * x);
+  const int64_t mag = int64_t(isqrt128(d2));
+  const int64_t den = int64_t(1) << (F + 12);  // S = 1
+  len = int64_t(((__int128)mag * 65536 + den / 2) / den);
+  int64_t hs[3];
+  uint64_t h2 = 0;
+  for (int q = 0; q < 3; ++q) {
+    V[size_t(q)] = -int64_t(((__int128)D[q] * ((__int128)1 << NB)) / mag);
+    hs[q] = f_.L[size_t(q)] + V[size_t(q)];
+    h2 += uint64_t(hs[q] * hs[q]);
+  }
+  const int64_t hm = int64_t(isqrt64(h2));
+  for (int q = 0; q < 3; ++q) H[size_t(q)] = hm == 0 ? 0 : hs[q] * (int64_t(1) << NB) / hm;
+}
+
 void Shader::tick() {
   if (rst.read()) {
     out_valid.write(false);
@@ -73,10 +115,16 @@ void Shader::tick() {
     const int64_t a = int64_t(f_.col0) + ia;
     const int64_t umax = int64_t(f_.nu - 1) << F, wmax = int64_t(f_.nw - 1) << F;
     const int64_t one_f = int64_t(1) << F;
+    int64_t DUr = f_.DU, DWr = f_.DW, len = f_.len;
+    std::array<int64_t, 3> V = f_.V, H = f_.H;
+    if (f_.perspective) {
+      DUr = f_.DU0 + ((a * f_.KAP) >> 16), DWr = f_.DW0 + ((int64_t(b) * f_.KAP) >> 16);
+      ray_setup(DUr, DWr, len, V, H);
+    }
     for (int t = 0; t < p_.n; ++t) {
       Leaf& lf = out_[size_t(t)];
       // a and b can be negative (rays left of and above the volume): multiply, do not shift.
-      const int64_t U = a * one_f + int64_t(t) * f_.DU, Wp = int64_t(b) * one_f + int64_t(t) * f_.DW;
+      const int64_t U = a * one_f + int64_t(t) * DUr, Wp = int64_t(b) * one_f + int64_t(t) * DWr;
       lf.valid = t < f_.nm && U >= 0 && U <= umax && Wp >= 0 && Wp <= wmax;
       const int64_t s = S[size_t(t)];
       lf.value = uint16_t(s);
@@ -88,7 +136,7 @@ void Shader::tick() {
       const size_t vi = size_t(s >> (p_.voxel_bits - p_.lut_value_bits));
       const uint64_t gi = std::min<uint64_t>(uint64_t((1 << gb) - 1), (mag * uint64_t(f_.grad_index_scale)) >> 24);
       const size_t li = (vi << gb) | size_t(gi);
-      lf.tau = int32_t(std::min(psat_, (int64_t(f_.tau[li]) * f_.len + (int64_t(1) << 15)) >> 16));
+      lf.tau = int32_t(std::min(psat_, (int64_t(f_.tau[li]) * len + (int64_t(1) << 15)) >> 16));
       lf.opaque = f_.opaque[li] != 0;
       // Light.
       int64_t diff = 0, spec = 0;
@@ -99,13 +147,13 @@ void Shader::tick() {
       } else {
         int64_t nrm[3];
         for (int q = 0; q < 3; ++q) nrm[q] = -(g[q] * one_n) / int64_t(mag);
-        if (nrm[0] * f_.V[0] + nrm[1] * f_.V[1] + nrm[2] * f_.V[2] < 0)
+        if (nrm[0] * V[0] + nrm[1] * V[1] + nrm[2] * V[2] < 0)
           for (auto& x : nrm) x = -x;
-        auto dot = [&](const std::array<int64_t, 3>& v) {
+        auto dot = [&](const std::array<int64_t, 3>& v) {  // L, or the ray's H
           return std::min(one_n, std::max<int64_t>(0, (nrm[0] * v[0] + nrm[1] * v[1] + nrm[2] * v[2]) >> NB));
         };
         diff = (f_.intensity * dot(f_.L)) >> NB;
-        spec = (f_.intensity * int64_t(f_.spec_pow[size_t((dot(f_.H) * 1023 + (one_n >> 1)) >> NB)])) >> NB;
+        spec = (f_.intensity * int64_t(f_.spec_pow[size_t((dot(H) * 1023 + (one_n >> 1)) >> NB)])) >> NB;
       }
       const int64_t fl = diff < 0 ? one_n : f_.ka + ((f_.kd * diff) >> NB);
       const int64_t k = int64_t(f_.ks[vi]) << (AB - p_.ks_bits);
@@ -119,6 +167,7 @@ void Shader::tick() {
     out_leaf.write(out_);
     out_plane.write(b);
     out_ray.write(ia);
+    out_len.write(len);
     valid = true;
   }
   out_valid.write(valid);

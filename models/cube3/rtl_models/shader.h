@@ -22,6 +22,12 @@
 //   c = min(2^AB, ((rgb << (AB-CB))*f >> NB) + ((ks << (AB-KB))*spec >> NB))
 // Inside the data box: the continuous ray's position in slice t,
 // (a*2^F + t*DU, b*2^F + t*DW), lies in [0, (n_u-1)*2^F] x [0, (n_w-1)*2^F].
+// Perspective (the golden's shader.h): per ray (one per clock) its slopes DU(a), DW(b) replace
+// DU, DW in that test, and a ray setup gives its LEN, V and H:
+//   D = (DU(a)*SP_u, DW(b)*SP_w, 2^F*SP_m); MAG = floor(sqrt(D.D)) (exact, 128-bit);
+//   LEN = (MAG*2^16 + 2^(F+11)) / 2^(F+12); V_i = -(D_i*2^NB)/MAG; Hs = L + V; H_i = Hs_i*2^NB/floor(|Hs|)
+// tau uses the ray's LEN; the flip and the light use its V and H. LEN goes to the RPC (out_len)
+// for the weighted sum's per-ray scale.
 #pragma once
 #include <array>
 #include <string>
@@ -69,6 +75,9 @@ struct ShaderFrame {
   int64_t DU = 0, DW = 0;
   int nu = 0, nw = 0, nm = 0;  // data extent; lanes t >= nm are CFB padding (masked)
   bool shading = true;         // false: f = 2^NB, spec = 0 (classified colour only)
+  bool perspective = false;
+  int64_t DU0 = 0, DW0 = 0, KAP = 0;
+  std::array<int64_t, 3> sp{4096, 4096, 4096};  // spacing/ref per traversal axis, 12-bit fraction
 };
 
 class Shader : public ClockedBlock {
@@ -80,6 +89,7 @@ class Shader : public ClockedBlock {
   sc_core::sc_out<bool> out_valid{"out_valid"};
   sc_core::sc_out<int> out_plane{"out_plane"}, out_ray{"out_ray"};
   sc_core::sc_out<LaneVec<Leaf>> out_leaf{"out_leaf"};
+  sc_core::sc_out<int64_t> out_len{"out_len"};  // the ray's LEN (16-bit fraction)
 
   Shader(sc_core::sc_module_name name, const ShaderParams& p);
   void configure(const ShaderFrame& f);  // checks the LUT sizes
@@ -87,6 +97,7 @@ class Shader : public ClockedBlock {
 
  private:
   void tick();
+  void ray_setup(int64_t DUr, int64_t DWr, int64_t& len, std::array<int64_t, 3>& V, std::array<int64_t, 3>& H) const;
   ShaderParams p_;
   ShaderFrame f_;
   int64_t psat_ = 0;

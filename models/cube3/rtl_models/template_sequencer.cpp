@@ -24,9 +24,20 @@ BeamSweep::BeamSweep(const SequencerFrame& f, int n) : f_(&f), n_(n) {
     j0_ = std::min(f.first_prp, w0_ - tw(t1_)), j1_ = std::max(f.last_prp, w1_ - tw(t0_));
   }
   j_ = j0_, t_ = t0_ - 1;
+  if (f.perspective) j_ = f.first_prp, t_ = 0, ph_ = -1;
+}
+
+void BeamSweep::request(SweepBeam& b) const {
+  int c[3];
+  c[f_->vol_axis[1]] = f_->flip[1] ? f_->dims[1] - 1 - b.w : b.w;
+  c[f_->vol_axis[2]] = f_->flip[2] ? f_->dims[2] - 1 - b.t : b.t;
+  b.axis = f_->vol_axis[0];
+  b.c0 = c[b.axis == 0 ? 1 : 0];
+  b.c1 = c[b.axis == 2 ? 1 : 2];
 }
 
 bool BeamSweep::next(SweepBeam& b) {
+  if (f_->perspective) return next_perspective(b);
   for (;;) {
     if (++t_ > t1_) {
       t_ = t0_;
@@ -36,14 +47,42 @@ bool BeamSweep::next(SweepBeam& b) {
     if (w < w0_ || w > w1_) continue;
     b.prp = j_, b.t = t_, b.w = w;
     b.discard = !is_data(j_, t_, w);
-    int c[3];
-    c[f_->vol_axis[1]] = f_->flip[1] ? f_->dims[1] - 1 - w : w;
-    c[f_->vol_axis[2]] = f_->flip[2] ? f_->dims[2] - 1 - t_ : t_;
-    b.axis = f_->vol_axis[0];
-    b.c0 = c[b.axis == 0 ? 1 : 0];
-    b.c1 = c[b.axis == 2 ? 1 : 2];
+    request(b);
     return true;
   }
+}
+
+bool BeamSweep::next_perspective(SweepBeam& b) {
+  const int n = n_;
+  const int tlo = f_->flip[2] ? f_->dims[2] - n : 0, wlo = f_->flip[1] ? f_->dims[1] - n : 0;
+  if (fetched_.empty()) fetched_.assign(size_t(n) * size_t(n), 0);
+  while (!tail_) {
+    if (++ph_ > 1) {
+      ph_ = 0;
+      if (++t_ >= f_->dims[2]) {
+        t_ = 0;
+        if (++j_ >= f_->last_prp) {
+          tail_ = true;
+          break;
+        }
+      }
+    }
+    const int64_t r = f_->row_of(j_, t_), w = r + ph_;
+    if (ph_ == 0 && j_ > f_->first_prp && r <= f_->row_of(j_ - 1, t_) + 1) continue;  // held: the row above's bottom
+    if (w < 0 || w >= f_->dims[1]) continue;
+    b.prp = j_, b.t = t_, b.w = int(w), b.discard = false;
+    fetched_[size_t(w - wlo) * size_t(n) + size_t(t_ - tlo)] = 1;
+    request(b);
+    return true;
+  }
+  if (f_->fetch == FetchRegion::kData) return false;
+  while (++tail_i_ < n * n) {
+    if (fetched_[size_t(tail_i_)]) continue;
+    b.prp = f_->last_prp, b.w = wlo + tail_i_ / n, b.t = tlo + tail_i_ % n, b.discard = true;
+    request(b);
+    return true;
+  }
+  return false;
 }
 
 uint64_t BeamSweep::count() const {
@@ -77,11 +116,12 @@ void TemplateSequencer::drive() {
   BeamTag tag;
   tag.prp = beam_.prp;
   tag.row = beam_.t;
-  tag.shift = beam_.discard ? 0 : -f_.tu[size_t(beam_.t)] - f_.col0;
+  tag.shift = beam_.discard || f_.perspective ? 0 : -f_.tu[size_t(beam_.t)] - f_.col0;
+  tag.wrow = beam_.w;
   tag.reverse = f_.flip[0];
   tag.discard = beam_.discard;
   // Last data beam of its PRP: no later slice of this PRP is inside the volume.
-  tag.last = !beam_.discard;
+  tag.last = !beam_.discard && !f_.perspective;
   for (int t = beam_.t + 1; tag.last && t < n_; ++t)
     if (sweep_->is_data(beam_.prp, t, beam_.prp + f_.tw[size_t(t)])) tag.last = false;
   req_tag.write(tag);

@@ -41,6 +41,13 @@ struct SequencerFrame {
   int col0 = 0;                      // continuous/discrete ray index of ray-buffer column 0
   std::array<int, 3> dims{0, 0, 0};  // the data's extent along u, w, m (<= n; the rest of the CFB is zero padding)
   FetchRegion fetch = FetchRegion::kCfb;
+  // Perspective (reference/hybrid/templates.h, B = S = 1): scanline j's rows in slice t are
+  // r(j, t) = (j*2^F + t*DW(j)) >> F and r + 1, with its own slope DW(j) = DW0 + ((j*KAP) >> 16).
+  bool perspective = false;
+  int F = 16;
+  int64_t DW0 = 0, KAP = 0;
+  int64_t ray_DW(int64_t j) const { return DW0 + ((j * KAP) >> 16); }
+  int64_t row_of(int64_t j, int t) const { return (j * (int64_t(1) << F) + int64_t(t) * ray_DW(j)) >> F; }
 };
 
 // The order in which a frame's beams are fetched, shared by the pin-level sequencer and the TLM
@@ -50,6 +57,11 @@ struct SequencerFrame {
 // coordinates spans w in [w_lo, w_lo + n), t in [t_lo, t_lo + n) (w_lo = n_w - n when w is
 // flipped, else 0; the same for t), and j runs over every PRP that holds one of its beams, so each
 // CFB beam is fetched exactly once; beams outside kData's set are `discard`.
+// Perspective: scanline by scanline (j in [first_prp, last_prp), the planes the reader takes),
+// slice by slice, the top row r(j, t) unless the scanline above already holds it (its bottom row
+// r(j-1, t) + 1) and the bottom row r + 1, rows inside the data only: each beam at most once, as
+// the golden's BeamBuffer fetches them (rows the spread skips are not fetched). kCfb then sends
+// every CFB beam not yet fetched as a discard, slice by slice, at the end of the frame.
 struct SweepBeam {
   int prp = 0, t = 0, w = 0;
   bool discard = false;
@@ -67,9 +79,15 @@ class BeamSweep {
   int tw(int t) const { return t < 0 ? 0 : f_->tw[size_t(t)]; }
 
  private:
+  bool next_perspective(SweepBeam& b);
+  void request(SweepBeam& b) const;  // the CFB coordinates of b's (w, t)
   const SequencerFrame* f_;
   int n_, j0_ = 0, j1_ = 0, t0_ = 0, t1_ = 0, w0_ = 0, w1_ = 0;
   int j_ = 0, t_ = 0;
+  int ph_ = -1;                   // perspective: 0 top row, 1 bottom row
+  bool tail_ = false;             // perspective, kCfb: the discards after the data beams
+  int tail_i_ = -1;               // CFB beam index (w - w_lo)*n + (t - t_lo) of the tail
+  std::vector<uint8_t> fetched_;  // perspective, kCfb: CFB beams already fetched
 };
 
 class TemplateSequencer : public ClockedBlock {

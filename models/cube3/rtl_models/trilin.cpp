@@ -39,7 +39,29 @@ void TRILIN::tick() {
     const auto& top = in_top.read();
     const auto& bot = in_bottom.read();
     const int plane = in_plane.read(), col = in_col.read();
-    if (col > 0 && have_prev_ && prev_plane_ == plane) {
+    if (f_.perspective && col > 0) {
+      const auto& top2 = in_top2.read();
+      const auto& bot2 = in_bottom2.read();
+      const auto& FU = in_fu.read();
+      const auto& FW = in_fw.read();
+      const int W = p_.weight_bits, vs = 16 - p_.voxel_bits;
+      const int64_t half = int64_t(1) << (W - 1);
+      auto lerp = [&](int64_t a, int64_t b, int64_t w) { return a + (((b - a) * w + half) >> W); };
+      for (int t = 0; t < p_.n; ++t) {
+        const size_t l = size_t(t);
+        const int64_t v00 = top[l] >> vs, v10 = top2[l] >> vs, v01 = bot[l] >> vs, v11 = bot2[l] >> vs;
+        out_[l] = uint16_t(lerp(lerp(v00, v10, FU[l]), lerp(v01, v11, FU[l]), FW[l]));
+      }
+      const size_t l = size_t(lane_);
+      l_v00_ = uint16_t(top[l] >> vs), l_v10_ = uint16_t(top2[l] >> vs);
+      l_v01_ = uint16_t(bot[l] >> vs), l_v11_ = uint16_t(bot2[l] >> vs);
+      l_fu_ = FU[l], l_fw_ = FW[l], l_out_ = out_[l];
+      out_sample.write(out_);
+      out_plane.write(plane);
+      out_ray.write(col - 1);
+      samples_ += uint64_t(p_.n);
+      valid = true;
+    } else if (!f_.perspective && col > 0 && have_prev_ && prev_plane_ == plane) {
       const int W = p_.weight_bits, vs = 16 - p_.voxel_bits;
       const int64_t half = int64_t(1) << (W - 1);
       auto lerp = [&](int64_t a, int64_t b, int64_t w) { return a + (((b - a) * w + half) >> W); };

@@ -15,6 +15,10 @@
 //   sample[t] = lerp(lerp(v00, v10, fu), lerp(v01, v11, fu), fw)
 // exactly the golden hybrid's bit-accurate TRILIN (reference/hybrid/trilin.h)
 // at one sample per slice (S = 1). Samples stay V-bit unsigned.
+// Perspective: every ray has its own slopes (reference/hybrid/trilin.h with
+// DU(a), DW(b)); the ray buffers deliver each lane's 2x2 voxels (in_top, in_top2,
+// in_bottom, in_bottom2) and its fractions (in_fu, in_fw) for ray col - 1, and
+// the lerps are the same.
 #pragma once
 #include <string>
 #include <systemc>
@@ -35,6 +39,7 @@ struct TrilinParams {
 
 struct TrilinFrame {
   std::vector<int> fu, fw;  // per lane (slice): W-bit template fractions
+  bool perspective = false;
 };
 
 class TRILIN : public ClockedBlock {
@@ -42,6 +47,8 @@ class TRILIN : public ClockedBlock {
   sc_core::sc_in<bool> in_valid{"in_valid"};
   sc_core::sc_in<int> in_plane{"in_plane"}, in_col{"in_col"};
   sc_core::sc_in<LaneVec<uint16_t>> in_top{"in_top"}, in_bottom{"in_bottom"};
+  sc_core::sc_in<LaneVec<uint16_t>> in_top2{"in_top2"}, in_bottom2{"in_bottom2"};  // perspective
+  sc_core::sc_in<LaneVec<int32_t>> in_fu{"in_fu"}, in_fw{"in_fw"};                 // perspective
   sc_core::sc_out<bool> out_valid{"out_valid"};
   sc_core::sc_out<int> out_plane{"out_plane"}, out_ray{"out_ray"};
   sc_core::sc_out<LaneVec<uint16_t>> out_sample{"out_sample"};

@@ -119,8 +119,10 @@ Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Opti
   r.sim_cycles_per_second = r.wall_seconds > 0 ? double(r.stats.frame_cycles) / r.wall_seconds : 0;
   const auto& g = r.setup.geometry;
   const ViewParams& v = p.render.view;
-  r.image = host_warp(r.base, host->base_width, host->base_height, g.warp, v.width, v.height, p.fixed.warp_frac_bits,
-                      p.fixed.warp_weight_bits);
+  r.image = g.perspective ? host_warp_projective(r.base, host->base_width, host->base_height, g.warp_h, v.width,
+                                                 v.height, p.fixed.warp_frac_bits, p.fixed.warp_weight_bits)
+                          : host_warp(r.base, host->base_width, host->base_height, g.warp, v.width, v.height,
+                                      p.fixed.warp_frac_bits, p.fixed.warp_weight_bits);
   r.base_image = pixels_to_image(r.base, host->base_width, host->base_height, p.render.projection, p.fixed);
   r.final_image = pixels_to_image(r.image, v.width, v.height, p.render.projection, p.fixed);
 

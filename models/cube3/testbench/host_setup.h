@@ -11,7 +11,7 @@
 // image comes out of the model.
 //
 // Cube-3 proper: one sample per slice (slice_samples = 1), one ray per
-// base-plane pixel (ray_oversample = 1), parallel projection, Phong or Gouraud
+// base-plane pixel (ray_oversample = 1), parallel or perspective projection, Phong or Gouraud
 // (the same datapath at one sample per slice, rtl_models/shader.h), and a
 // volume of at most n^3 voxels (smaller ones are zero-padded at the high end
 // of each axis, as the golden hybrid specifies). Anything else is a clear
@@ -47,6 +47,9 @@ int cfb_size_for(const Volume& vol);
 // computed here on the host side.
 std::vector<int64_t> host_warp(const std::vector<int64_t>& base, int bw, int bh, const double warp[2][3], int width,
                                int height, int frac_bits, int weight_bits);
+// Perspective: the projective integer warp of reference/hybrid/warp.h (the geometry's warp_h).
+std::vector<int64_t> host_warp_projective(const std::vector<int64_t>& base, int bw, int bh, const double h[3][3],
+                                          int width, int height, int frac_bits, int weight_bits);
 // Integer pixels -> float image (MIP: V-bit values; otherwise accum_bits).
 Image pixels_to_image(const std::vector<int64_t>& px, int w, int h, Projection proj, const HybridFixedConfig& cfg);
 

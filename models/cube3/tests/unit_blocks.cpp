@@ -237,6 +237,10 @@ TEST(Cube3RayBuffers, SkewedStorageConflictFreeBothWays) {
   rb.clk(clk), rb.rst(rst), rb.start(start), rb.bus_valid(bv), rb.bus_data(data), rb.bus_tag(tag), rb.bus_pos(pos);
   rb.bus_count(cnt), rb.wr_limit(limit), rb.rd_valid(rv), rb.rd_plane(plane), rb.rd_col(col), rb.rd_top(top);
   rb.rd_bottom(bot), rb.rd_done(done);
+  // The perspective read ports (unused by this parallel frame).
+  sc_signal<LaneVec<uint16_t>> top2("top2"), bot2("bot2");
+  sc_signal<LaneVec<int32_t>> pfu("pfu"), pfw("pfw");
+  rb.rd_top2(top2), rb.rd_bottom2(bot2), rb.rd_fu(pfu), rb.rd_fw(pfw);
   // The bus side: 4 PRPs x n beams, 4 voxels per word, respecting the credit.
   int prp = 0, row = 0, p0 = 0;
   uint64_t cyc = 0;
@@ -301,6 +305,9 @@ TEST(Cube3Trilin, MatchesGoldenInterpolation) {
   sc_signal<LaneVec<uint16_t>> it("it", LaneVec<uint16_t>(static_cast<size_t>(n))),
       ib("ib", LaneVec<uint16_t>(static_cast<size_t>(n))), os("os");
   tri.clk(clk), tri.rst(rst), tri.in_valid(iv), tri.in_plane(ip), tri.in_col(ic), tri.in_top(it), tri.in_bottom(ib);
+  sc_signal<LaneVec<uint16_t>> it2("it2"), ib2("ib2");  // perspective inputs, unused here
+  sc_signal<LaneVec<int32_t>> ifu("ifu"), ifw("ifw");
+  tri.in_top2(it2), tri.in_bottom2(ib2), tri.in_fu(ifu), tri.in_fw(ifw);
   tri.out_valid(ov), tri.out_plane(op), tri.out_ray(orr), tri.out_sample(os);
   int c = 0;
   std::vector<std::pair<int, std::vector<uint16_t>>> out;
@@ -357,6 +364,8 @@ void rpc_vs_sequential(RpcScheme scheme, vrw::Projection proj) {
   sc_signal<LaneVec<Leaf>> il("il", LaneVec<Leaf>(static_cast<size_t>(n)));
   sc_signal<LaneVec<int32_t>> px("px");
   rpc.clk(clk), rpc.rst(rst), rpc.in_valid(iv), rpc.in_plane(ip), rpc.in_ray(ir), rpc.in_leaf(il);
+  sc_signal<int64_t> ilen("ilen");  // perspective LEN, unused here
+  rpc.in_len(ilen);
   rpc.px_valid(ov), rpc.px_plane(op), rpc.px_ray(orr), rpc.px_rgba(px);
   int next = 0;
   uint64_t cyc = 0, first_in = 0, first_out = 0, last_out = 0;

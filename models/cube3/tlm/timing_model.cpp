@@ -61,14 +61,26 @@ void Cube3Timing::run() {
   vrw::tlmc::CycleStamp stamp;
   btx.set_extension(&stamp);
   // Cycle bookkeeping (edge numbers after the start edge 0), as in the pin-level blocks.
-  int64_t cfb_next = lat::kCfbAcceptEdge, bus_free = 0, reader_free = 0;
+  int64_t cfb_next = lat::kCfbAcceptEdge, bus_free = 0, reader_free = lat::kReaderFirstEdge;
   std::vector<int64_t> recent(lat::kBeamsInFlight, 0);  // bus start edges of the beams in flight
   uint64_t beam_no = 0;
   // Completes PRPs up to j: the reader takes the pair (i-1, i) in R + 1 columns, one per clock.
+  // Perspective: scanline i alone (its own beams; its top row may be the scanline above's), in
+  // the same R + 1 clocks, with the credit one scanline ahead (two "slots").
+  const bool persp = f_.seq.perspective;
+  const int slots = persp ? 2 : S;
   int done_prp = first;  // PRPs [first, done_prp) have their load time
   auto complete_up_to = [&](int j) {
-    for (; done_prp <= std::min(j, last); ++done_prp) {
+    for (; done_prp <= std::min(j, persp ? last - 1 : last); ++done_prp) {
       const size_t ji = size_t(done_prp - first);
+      if (persp) {
+        const int64_t avail = loaded[ji];
+        const int64_t rstart = std::max(reader_free, avail);
+        stats_.reader_wait_cycles += uint64_t(std::max<int64_t>(0, avail - reader_free));
+        freed[ji] = rstart + R;
+        reader_free = rstart + R + lat::kReaderPairOverhead;
+        continue;
+      }
       if (done_prp == first) continue;
       const int64_t avail = std::max(loaded[ji - 1], loaded[ji]);
       const int64_t rstart = std::max(reader_free, avail);
@@ -86,7 +98,7 @@ void Cube3Timing::run() {
     if (j != cur) complete_up_to(j - 1), cur = j;
     const bool data = !sb.discard;
     const size_t ji = size_t(j - first);
-    const int64_t credit = !data || j <= first + S - 1 ? 0 : freed[size_t(j - S - first)] + lat::kCreditLatency;
+    const int64_t credit = !data || j <= first + slots - 1 ? 0 : freed[size_t(j - slots - first)] + lat::kCreditLatency;
     {
       tx.set_command(tlm::TLM_READ_COMMAND);
       tx.set_address(kCfbBeams + 2ull * n * ((uint64_t(sb.axis) * n + sb.c0) * n + sb.c1));
@@ -125,7 +137,9 @@ void Cube3Timing::run() {
       stats_.bus_busy_cycles += stamp.end - stamp.start;
       stats_.bus_voxels += uint64_t(n);
       ++stats_.beams;
-      if (data) {
+      if (data && persp) {
+        loaded[ji] = bus_free;  // the beam lands in its slice's row registers
+      } else if (data) {
         auto& slot = slots_[size_t(((j - first) % S + S) % S)];
         const int shift = -f_.seq.tu[size_t(t)] - f_.seq.col0;
         for (int p = 0; p < n; ++p) {
@@ -144,7 +158,7 @@ void Cube3Timing::run() {
       }
     }
   }
-  complete_up_to(last);
+  complete_up_to(persp ? last - 1 : last);
   // The last pixel, or the last beam of the sweep if it crosses the bus later (its last word
   // reaches the ray buffers one edge before bus_free, the edge its PRP could be read).
   const int64_t end_edge = std::max(reader_free - lat::kReaderPairOverhead + lat::frame_tail(L), bus_free - 1);
