@@ -366,7 +366,8 @@ class Sweep {
   std::vector<std::string> child_argv(const Point& p) const;
   std::vector<std::string> golden_args(const Point& p, fs::path* image) const;
   void record(const Point& p, int exit_code, double wall) const;
-  int run_local(const std::vector<const Point*>& todo);
+  // golden_for: the points whose golden image should exist (a resumed sweep may lack some).
+  int run_local(const std::vector<const Point*>& todo, const std::vector<const Point*>& golden_for);
   int run_parallel(const std::vector<const Point*>& todo);
   int run_slurm(const std::vector<const Point*>& todo);
   std::string only_command(const std::string& id) const;
@@ -490,7 +491,7 @@ void Sweep::record(const Point& p, int exit_code, double wall) const {
   write_atomic(d / "result.json", r.dump() + "\n");
 }
 
-int Sweep::run_local(const std::vector<const Point*>& todo) {
+int Sweep::run_local(const std::vector<const Point*>& todo, const std::vector<const Point*>& golden_for) {
   unsigned jobs = o_.jobs > 0 ? unsigned(o_.jobs) : std::max(1u, std::thread::hardware_concurrency());
   const bool tty = !o_.quiet && isatty(2);
   struct Running {
@@ -501,7 +502,7 @@ int Sweep::run_local(const std::vector<const Point*>& todo) {
   std::vector<std::vector<std::string>> goldens;
   if (!spec_.golden_command.empty()) {
     std::set<fs::path> seen;
-    for (const Point* p : todo) {
+    for (const Point* p : golden_for) {
       fs::path img;
       std::vector<std::string> a = golden_args(*p, &img);
       if ((!o_.force && fs::exists(img)) || !seen.insert(img).second) continue;
@@ -681,6 +682,11 @@ void Sweep::gather(size_t* failed) const {
       continue;
     }
     if (j.value("exit_code", -1) != 0) ++*failed;
+    if (!spec_.golden_command.empty()) {  // also for results recorded before the spec named a golden
+      fs::path g;
+      golden_args(p, &g);
+      j["golden_image"] = fs::relative(g, out_).generic_string();
+    }
     jsonl += j.dump() + "\n";
     csv += csv_cell(j["id"]);
     for (const auto& a : spec_.axes) csv += "," + csv_cell(j["params"][a.column]);
@@ -771,7 +777,7 @@ int Sweep::run() {
     for (const auto& p : points_)
       if (p.id == o_.only) {
         if (!o_.force && fs::exists(point_dir(p) / "result.json")) return kExitOk;
-        return run_local({&p}) == 0 ? kExitOk : kExitMismatch;
+        return run_local({&p}, {&p}) == 0 ? kExitOk : kExitMismatch;
       }
     throw param_error("sweep: --only " + o_.only + " is not a point of " + o_.spec);
   }
@@ -795,8 +801,11 @@ int Sweep::run() {
     waiting = run_parallel(todo) < 0;
   else if (o_.executor == "slurm" && !todo.empty())
     waiting = run_slurm(todo) < 0;
-  else
-    run_local(todo);
+  else if (!o_.collect) {
+    std::vector<const Point*> all;
+    for (const auto& p : points_) all.push_back(&p);
+    run_local(todo, all);
+  }
   size_t failed = 0;
   gather(&failed);
   if (!waiting) plot();
