@@ -426,6 +426,49 @@ TEST_F(Sweep, PlotCommandDrawsAnyColumn) {
   EXPECT_NE(r.err.find("needs -z"), std::string::npos) << r.err;
 }
 
+// "golden": the golden caster renders each distinct set of the options it accepts once (the bus
+// width is Cube-3's alone, so two points share one golden); the report puts model, golden and
+// difference side by side. Bad golden specs are refused before anything runs.
+TEST_F(Sweep, GoldenImagesAreSharedAndCompared) {
+  json spec = {{"command", "cube3"},
+               {"args", json::array({"gen:ml:16"})},
+               {"options", {{"--size", "16x16"}, {"--check", true}}},
+               {"axes", {{"--bus-width", {4, 8}}, {"--azimuth", {0, 30}}}},
+               {"golden", {{"command", "hybrid"}, {"options", {{"--bit-accurate", true}}}}}};
+  const fs::path out = dir_ / "out";
+  VrwRun r = vrw("sweep " + write_spec("s.json", spec).string() + " --out " + out.string() + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  size_t goldens = 0;
+  for (const auto& e : fs::directory_iterator(out / "goldens"))
+    goldens += e.path().extension() == ".png" && e.path().stem().string().find('_') == std::string::npos;
+  EXPECT_EQ(goldens, 2u);  // one per azimuth
+  std::stringstream rows(slurp(out / "results.jsonl"));
+  std::set<std::string> used;
+  for (std::string line; std::getline(rows, line);) used.insert(json::parse(line)["golden_image"].get<std::string>());
+  EXPECT_EQ(used.size(), 2u);
+  ASSERT_EQ(vrw("report " + out.string()).code, 0);
+  const std::string html = slurp(out / "report.html");
+  const std::regex triple("<div class=\"triple\">");
+  EXPECT_EQ(std::distance(std::sregex_iterator(html.begin(), html.end(), triple), std::sregex_iterator()), 4);
+  // Cube-3 is bit-exact against the bit-accurate hybrid: every difference image is empty.
+  EXPECT_EQ(html.find("pixels, largest"), std::string::npos);
+  EXPECT_NE(html.find("difference: none"), std::string::npos);
+  for (const auto& e : fs::directory_iterator(out / "points")) EXPECT_TRUE(fs::exists(e.path() / "diff.png"));
+  // Bad goldens: one line, exit 2.
+  for (const auto& [golden, msg] : std::vector<std::pair<json, std::string>>{
+           {{{"command", "nosuch"}}, "golden command \"nosuch\" is not a vrw caster"},
+           {{{"command", "hybrid"}, {"options", {{"--bus-width", 4}}}}, "golden option --bus-width is not an option"},
+           {{{"command", "hybrid"}, {"options", {{"-o", "x.png"}}}}, "golden option -o is set by the sweep"},
+           {{{"options", json::object()}}, "\"golden\" must be an object with a \"command\""}}) {
+    json bad = spec;
+    bad["golden"] = golden;
+    r = vrw("sweep " + write_spec("b.json", bad).string() + " --out " + (dir_ / "bad").string());
+    EXPECT_EQ(r.code, 2) << golden.dump();
+    EXPECT_NE(r.err.find(msg), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "bad" / "points")) << golden.dump();
+  }
+}
+
 TEST_F(Sweep, ReportImagesExist) {
   json spec = render_spec();
   spec["axes"] = {{"--azimuth", {0, 30}}, {"--step", {0.5, -1}}};  // one failing point per azimuth
