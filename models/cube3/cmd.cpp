@@ -2,9 +2,12 @@
 // timing model), check it against the golden hybrid caster, print Table 3 from simulated
 // cycles; vrw cube3-speed: the simulation-speed table. This file only maps flags onto the
 // model's configuration; output, stats, summary and child processes are the kit's (app/).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "app/hybrid_bits.h"
 #include "app/model_cli.h"
@@ -26,7 +29,7 @@ struct Cube3Cmd {
   RenderOptions ro;
   ModelOutputOptions out;
   Cube3Options opt;
-  std::string mapping = "skewed", model = "rtl", fetch = "cfb", shading = "phong";
+  std::string mapping = "skewed", model = "rtl", fetch = "cfb", shading = "phong", frames;
   bool table3 = false;
   int table3_width = -1, abc_samples = 6;
 
@@ -64,8 +67,64 @@ struct Cube3Cmd {
     return ok ? kExitOk : kExitMismatch;
   }
 
+  // 4D: --frames a,b,c (volume specs) or a folder of .nrrd/.nhdr files (in name order).
+  std::vector<Volume> load_frames() const {
+    std::vector<std::string> specs;
+    std::error_code ec;
+    if (std::filesystem::is_directory(frames, ec)) {
+      for (const auto& e : std::filesystem::directory_iterator(frames)) {
+        const std::string x = e.path().extension().string();
+        if (x == ".nrrd" || x == ".nhdr") specs.push_back(e.path().string());
+      }
+      std::sort(specs.begin(), specs.end());
+      if (specs.empty()) throw param_error("--frames: no .nrrd or .nhdr file in '" + frames + "'");
+    } else {
+      std::stringstream ss(frames);
+      for (std::string s; std::getline(ss, s, ',');)
+        if (!s.empty()) specs.push_back(s);
+    }
+    std::vector<Volume> vols;
+    for (const auto& s : specs) {
+      VolumeOptions o = vo;
+      o.spec = s;
+      vols.push_back(o.load());
+    }
+    return vols;
+  }
+
+  int run_sequence() {
+    if (model != "rtl") throw param_error("--frames needs --model rtl (the 4D frames are rendered and checked)");
+    const std::vector<Volume> vols = load_frames();
+    const HybridParams p = params(vols.front());
+    opt.mapping = rtl::cube3::cfb_mapping_from_string(mapping);
+    opt.fetch = rtl::cube3::fetch_region_from_string(fetch);
+    opt.vcd = out.vcd_stem();
+    std::vector<std::string> roles{"image", "base"};
+    for (size_t k = 1; k < vols.size(); ++k)
+      roles.push_back("f" + std::to_string(k)), roles.push_back("f" + std::to_string(k) + "_base");
+    out.check_writable_outputs(roles);
+    Cube3SequenceResult s = run_cube3_rtl_sequence(vols, p, opt);
+    nlohmann::json names = nlohmann::json::array();
+    for (const auto& v : vols) names.push_back(v.name);
+    s.run.volume = {{"frames", names}, {"dims", vols.front().dims}};
+    if (out.check) {
+      bench::GoldenCheck all;
+      for (size_t k = 0; k < vols.size(); ++k) {
+        bench::GoldenCheck c = check_against_golden(vols[k], p, s.frames[k]);
+        all.golden = c.golden;
+        for (auto& im : c.images) {
+          im.name = "frame " + std::to_string(k) + " " + im.name;
+          all.images.push_back(im);
+        }
+      }
+      s.run.golden = all;
+    }
+    return finish(s.run, out);
+  }
+
   int run() {
     if (table3) return run_table3();
+    if (!frames.empty()) return run_sequence();
     const Volume vol = vo.load();
     const HybridParams p = params(vol);
     opt.mapping = rtl::cube3::cfb_mapping_from_string(mapping);
@@ -190,6 +249,11 @@ void register_cube3(CLI::App& root, std::vector<Command>& out) {
                   "ABC gradient estimator (Table 4): 6 (central differences), 10 (slice-plane Sobel) or 12 (edge "
                   "stencil) samples from the neighbouring rays; reference/hybrid/abc.h defines them")
       ->capture_default_str();
+  app->add_option("--frames", cmd->frames,
+                  "4D: render a sequence of volumes of one size (comma-separated volume specs, or a folder of "
+                  ".nrrd/.nhdr files in name order) through one machine; each is streamed into the CFB over the host "
+                  "link between frames. The stats give each frame's host-link load time against its frame time "
+                  "(details.sequence) and which bounds the 4D rate; the frames' images are <stem>_f<k>.png");
   app->add_option("--fetch", cmd->fetch,
                   "Fetch region: cfb (every beam of the n^3 CFB crosses the Fast Bus each frame, as in the paper's "
                   "machine and Table 3) or data (only the beams of the data box the base plane's PRPs use); the image "

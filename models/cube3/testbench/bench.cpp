@@ -66,11 +66,28 @@ std::string fetch_note(const Cube3Options& o, uint64_t beams, uint64_t discarded
 }
 }  // namespace
 
-Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Options opt) {
+namespace {
+// The pin-level bench over a sequence of volumes of one size (one: a single frame). Frame 0's
+// result is returned; the later frames' go to `later`.
+Cube3RtlResult run_rtl(const std::vector<const Volume*>& vols, const HybridParams& p, Cube3Options opt,
+                       std::vector<Cube3RtlResult>* later) {
+  const Volume& vol = *vols.front();
   opt.resolve(vol);
+  for (const Volume* v : vols)
+    if (v->dims != vol.dims)
+      throw param_error("Cube-3 4D: every volume of the sequence must have the first one's dims (" +
+                        std::to_string(vol.dims[0]) + "x" + std::to_string(vol.dims[1]) + "x" +
+                        std::to_string(vol.dims[2]) + "); '" + v->name + "' has " + std::to_string(v->dims[0]) + "x" +
+                        std::to_string(v->dims[1]) + "x" + std::to_string(v->dims[2]));
   Cube3RtlResult r;
   r.options = opt;
   r.setup = make_cube3_setup(vol, p, opt.n, opt.fetch);
+  std::vector<Cube3Host::Frame> frames{{&vol, encode_registers(r.setup.frame, opt.n, r.setup.widths)}};
+  std::vector<Cube3Setup> setups{r.setup};
+  for (size_t k = 1; k < vols.size(); ++k) {
+    setups.push_back(make_cube3_setup(*vols[k], p, opt.n, opt.fetch));
+    frames.push_back({vols[k], encode_registers(setups.back().frame, opt.n, setups.back().widths)});
+  }
   vrw::sc::Simulation sim("Cube-3 RTL bench", {opt.vcd});
   Cube3Params cp;
   cp.n = opt.n, cp.bus_width = opt.bus_width, cp.bus_mhz = opt.bus_mhz, cp.mapping = opt.mapping;
@@ -78,9 +95,7 @@ Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Opti
   cp.trace_module = opt.trace_module, cp.trace_lane = opt.trace_lane;
   auto machine = std::make_unique<Cube3>("cube3", cp);
   auto hif = std::make_unique<tlmc::cube3::HostInterface>("host_if", *machine, opt.host);
-  auto host =
-      std::make_unique<Cube3Host>("host", hif->address_map(), vol, opt.n,
-                                  encode_registers(r.setup.frame, opt.n, r.setup.widths), machine->done_event());
+  auto host = std::make_unique<Cube3Host>("host", hif->address_map(), std::move(frames), opt.n, machine->done_event());
   host->socket.bind(hif->socket);
   // The loosely-timed model of the same frame, elaborated beside the pin-level one (one elaboration).
   std::unique_ptr<tlmc::cube3::CfbTarget> tcfb;
@@ -102,8 +117,12 @@ Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Opti
   sim.run();
   r.vcd_path = sim.vcd_path();
   if (!host->finished) throw Error(kExitInternal, "Cube-3 bench: the simulation ended before the frame was read back");
-  r.stats = machine->stats();
-  if (host->frame_cycles != r.stats.frame_cycles) throw Error(kExitInternal, "Cube-3 bench: cycle register mismatch");
+  r.stats = machine->stats();  // a sequence: the block counts are totals, frame_cycles the last frame's
+  if (host->readback.back().frame_cycles != r.stats.frame_cycles)
+    throw Error(kExitInternal, "Cube-3 bench: cycle register mismatch");
+  r.stats.frame_cycles = host->frame_cycles;
+  r.stats.frame_seconds = double(r.stats.frame_cycles) / (opt.bus_mhz * 1e6);
+  r.stats.frame_rate_hz = 1.0 / r.stats.frame_seconds;
   r.host = hif->stats();
   if (tmodel) {
     if (!tmodel->done()) throw Error(kExitInternal, "Cube-3 bench: the TLM timing model did not finish");
@@ -158,7 +177,85 @@ Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Opti
   m.simulation.cycles_per_wall_second = r.sim_cycles_per_second;
   m.images = {{"image", r.final_image}, {"base", r.base_image}};
   m.vcd = r.vcd_path;
+  // The later frames of a sequence: read back, warped on the host like the first.
+  for (size_t k = 1; later && k < vols.size(); ++k) {
+    const Cube3Host::Readback& rb = host->readback[k];
+    Cube3RtlResult f;
+    f.options = opt;
+    f.setup = setups[k];
+    f.base = rb.base;
+    f.stats.frame_cycles = rb.frame_cycles;
+    f.stats.frame_seconds = double(rb.frame_cycles) / (opt.bus_mhz * 1e6);
+    f.stats.frame_rate_hz = 1.0 / f.stats.frame_seconds;
+    f.load_seconds_modelled = (rb.load_end - rb.load_start).to_seconds();
+    const auto& gk = f.setup.geometry;
+    f.image = gk.perspective ? host_warp_projective(f.base, rb.base_width, rb.base_height, gk.warp_h, v.width, v.height,
+                                                    p.fixed.warp_frac_bits, p.fixed.warp_weight_bits)
+                             : host_warp(f.base, rb.base_width, rb.base_height, gk.warp, v.width, v.height,
+                                         p.fixed.warp_frac_bits, p.fixed.warp_weight_bits);
+    f.base_image = pixels_to_image(f.base, rb.base_width, rb.base_height, p.render.projection, p.fixed);
+    f.final_image = pixels_to_image(f.image, v.width, v.height, p.render.projection, p.fixed);
+    later->push_back(std::move(f));
+  }
   return r;
+}
+}  // namespace
+
+Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Options opt) {
+  return run_rtl({&vol}, p, std::move(opt), nullptr);
+}
+
+Cube3SequenceResult run_cube3_rtl_sequence(const std::vector<Volume>& vols, const HybridParams& p, Cube3Options opt) {
+  if (vols.empty()) throw param_error("Cube-3 4D: the sequence has no volume");
+  std::vector<const Volume*> ptrs;
+  for (const Volume& v : vols) ptrs.push_back(&v);
+  Cube3SequenceResult s;
+  std::vector<Cube3RtlResult> later;
+  s.frames.push_back(run_rtl(ptrs, p, std::move(opt), &later));
+  for (auto& f : later) s.frames.push_back(std::move(f));
+  ModelRun& m = s.run;
+  m = s.frames.front().run;
+  m.model = "cube3-rtl-4d";
+  // Host-link time per volume against frame time: which one bounds the 4D rate. The host
+  // reloads the CFB between frames (one CFB: no loading while a frame reads it).
+  nlohmann::json seq = nlohmann::json::array();
+  double load = 0, frame = 0;
+  for (size_t k = 0; k < s.frames.size(); ++k) {
+    const Cube3RtlResult& f = s.frames[k];
+    seq.push_back({{"volume", vols[k].name},
+                   {"frame_cycles", f.stats.frame_cycles},
+                   {"frame_seconds", f.stats.frame_seconds},
+                   {"host_load_seconds", f.load_seconds_modelled}});
+    load += f.load_seconds_modelled, frame += f.stats.frame_seconds;
+    if (k > 0) {
+      m.images.push_back({"f" + std::to_string(k), f.final_image});
+      m.images.push_back({"f" + std::to_string(k) + "_base", f.base_image});
+    }
+  }
+  // The blocks' counts are totals over the sequence: their shares are of all frames' cycles.
+  uint64_t cycles = 0;
+  for (const auto& f : s.frames) cycles += f.stats.frame_cycles;
+  const auto busy = [&](const char* block, const char* field) { return m.blocks[block][field].get<uint64_t>(); };
+  m.bottleneck =
+      bottleneck(cycles, busy("fast_bus", "busy_cycles"), busy("cfb", "busy_cycles"), busy("rpc", "cycles_active")) +
+      fetch_note(s.frames.front().options, busy("fast_bus", "beams"),
+                 busy("ray_buffers", "words_discarded") /
+                     uint64_t(ceil_div(s.frames.front().options.n, s.frames.front().options.bus_width)));
+  m.blocks["fast_bus"]["utilisation"] = double(busy("fast_bus", "busy_cycles")) / double(cycles);
+  load /= double(s.frames.size()), frame /= double(s.frames.size());
+  s.host_load_seconds = load, s.frame_seconds = frame, s.rate_hz = 1.0 / (load + frame);
+  m.details["sequence"] = {{"frames", seq},
+                           {"mean_host_load_seconds", load},
+                           {"mean_frame_seconds", frame},
+                           {"rate_hz", s.rate_hz},
+                           {"bound_by", load > frame ? "host link" : "machine"}};
+  char line[240];
+  std::snprintf(line, sizeof line,
+                "; 4D, %zu volumes: host link %.3f ms per volume, frame %.3f ms: the %s bounds the 4D rate "
+                "(%.2f volumes/s = 1/(load + frame))",
+                s.frames.size(), load * 1e3, frame * 1e3, load > frame ? "host link" : "machine", s.rate_hz);
+  m.bottleneck += line;
+  return s;
 }
 
 namespace {

@@ -59,6 +59,17 @@ struct Cube3RtlResult {
 };
 Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Options opt);
 
+// 4D: a sequence of volumes of one size through one machine: each streamed into the CFB over
+// the host link between frames (host.h), rendered and read back. frames[k] is frame k's result
+// (blocks' counts in frames[0].run are totals); the run's details.sequence gives each frame's
+// host-link load time against its frame time and which one bounds the 4D rate.
+struct Cube3SequenceResult {
+  std::vector<Cube3RtlResult> frames;
+  double host_load_seconds = 0, frame_seconds = 0, rate_hz = 0;  // means per volume; 1/(load + frame)
+  ModelRun run;
+};
+Cube3SequenceResult run_cube3_rtl_sequence(const std::vector<Volume>& vols, const HybridParams& p, Cube3Options opt);
+
 struct Cube3TlmResult {
   Cube3Options options;
   tlmc::cube3::TimingStats stats;
