@@ -10,9 +10,13 @@
 # Scope, for CI's time budget: the golden casters, the kit and its passthrough model. Measured
 # without ccache (CCACHE_DISABLE=1, clean build dir) on the shared machine: 533 s of CPU to build,
 # 68 s to test, so about 5 min of wall on 2 idle cores. The four architecture models are not
-# built here: their SystemC blocks (-O3 by the kit) and tests are as many files as all the rest,
-# so they would about double the step and leave scripts/test.sh at its 20-min limit with no
-# margin; their bad-parameter tests run in the normal build.
+# built here: their libraries alone took 591 s more CPU the same way (the step about doubled,
+# leaving scripts/test.sh at its 20-min limit with no margin). Their unit tests were run under
+# this build by hand: VOGUE, VIRIM, Cell and Cube-3 clean but for four CellMfc tests, whose SPU
+# thread throws on purpose: ASan then reports a stack-buffer-overflow inside SystemC's own
+# exception handler, a false report (Debian's SystemC runs SC_THREADs on QuickThreads stacks that
+# ASan cannot follow: its "ignoring requested __asan_handle_no_return" warning, google/sanitizers
+# issue 189), so model tests that throw inside a thread cannot run here.
 # Leaks inside teem and zlib are suppressed one by one in scripts/lsan.supp.
 set -euo pipefail
 cd "$(dirname "$0")/.."
