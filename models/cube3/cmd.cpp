@@ -29,7 +29,7 @@ struct Cube3Cmd {
   RenderOptions ro;
   ModelOutputOptions out;
   Cube3Options opt;
-  std::string mapping = "skewed", model = "rtl", fetch = "cfb", shading = "phong", frames;
+  std::string mapping = "skewed", model = "rtl", fetch = "cfb", shading = "phong", frames, fast_bus = "lt";
   bool table3 = false;
   int table3_width = -1, abc_samples = 6;
 
@@ -130,6 +130,8 @@ struct Cube3Cmd {
     opt.mapping = rtl::cube3::cfb_mapping_from_string(mapping);
     opt.fetch = rtl::cube3::fetch_region_from_string(fetch);
     opt.vcd = out.vcd_stem();
+    if (fast_bus != "lt" && fast_bus != "at") throw param_error("--fast-bus must be lt or at, not '" + fast_bus + "'");
+    opt.fast_bus_at = fast_bus == "at";
     if (model == "tlm") {
       if (out.check) throw param_error("--check needs --model rtl (the TLM timing model computes no image)");
       out.check_writable_outputs({});
@@ -254,6 +256,11 @@ void register_cube3(CLI::App& root, std::vector<Command>& out) {
                   ".nrrd/.nhdr files in name order) through one machine; each is streamed into the CFB over the host "
                   "link between frames. The stats give each frame's host-link load time against its frame time "
                   "(details.sequence) and which bounds the 4D rate; the frames' images are <stem>_f<k>.png");
+  app->add_option("--fast-bus", cmd->fast_bus,
+                  "The TLM model's Fast Bus: lt (loosely timed, b_transport with cycle stamps: fast, for tables and "
+                  "sweeps) or at (approximately timed: BEGIN_REQ/END_REQ/BEGIN_RESP in simulated time; the same "
+                  "cycles, slower); with --model rtl it is the TLM twin's (--check runs none)")
+      ->capture_default_str();
   app->add_option("--fetch", cmd->fetch,
                   "Fetch region: cfb (every beam of the n^3 CFB crosses the Fast Bus each frame, as in the paper's "
                   "machine and Table 3) or data (only the beams of the data box the base plane's PRPs use); the image "

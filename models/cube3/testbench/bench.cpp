@@ -38,6 +38,7 @@ json Cube3Options::to_json() const {
           {"cfb_mapping", to_string(mapping)},
           {"ray_buffer_slots", ray_buffer_slots},
           {"fetch_region", to_string(fetch)},
+          {"tlm_fast_bus", fast_bus_at ? "approximately timed" : "loosely timed"},
           {"host_link_mhz", host.clock_mhz},
           {"host_link_bytes_per_cycle", host.bytes_per_cycle}};
 }
@@ -106,6 +107,7 @@ Cube3RtlResult run_rtl(const std::vector<const Volume*>& vols, const HybridParam
     tlmc::cube3::TimingParams tp;
     tp.n = opt.n, tp.bus_width = opt.bus_width, tp.bus_mhz = opt.bus_mhz, tp.mapping = opt.mapping;
     tp.ray_buffer_slots = opt.ray_buffer_slots;
+    tp.fast_bus_at = opt.fast_bus_at;
     tmodel = std::make_unique<tlmc::cube3::Cube3Timing>("tlm_cube3", tp);
     tmodel->cfb.bind(tcfb->socket);
     tlmc::cube3::TimingFrame tf;
@@ -278,6 +280,7 @@ Cube3TlmResult run_cube3_tlm(const Volume& vol, const HybridParams& p, Cube3Opti
   tlmc::cube3::TimingParams tp;
   tp.n = opt.n, tp.bus_width = opt.bus_width, tp.bus_mhz = opt.bus_mhz, tp.mapping = opt.mapping;
   tp.ray_buffer_slots = opt.ray_buffer_slots;
+  tp.fast_bus_at = opt.fast_bus_at;
   tlmc::cube3::Cube3Timing model("cube3_tlm", tp);
   model.cfb.bind(cfb.socket);
   model.configure(timing_frame(s));
@@ -307,7 +310,7 @@ Cube3TlmResult run_cube3_tlm(const Volume& vol, const HybridParams& p, Cube3Opti
   m.options = opt.to_json();
   m.frame.set(r.stats.frame_cycles, opt.bus_mhz);
   m.blocks["cfb"] = {{"beams", cfb.beams}, {"conflicts", cfb.conflicts}, {"conflict_cycles", cfb.conflict_cycles}};
-  const auto bus = model.fast_bus().total();
+  const auto bus = model.bus_stats();
   m.blocks["fast_bus"] = {{"grants", bus.grants},
                           {"busy_cycles", bus.busy_cycles},
                           {"wait_cycles", bus.wait_cycles},

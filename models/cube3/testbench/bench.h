@@ -32,7 +32,8 @@ struct Cube3Options {
   int ray_buffer_slots = 3;
   // Whole CFB (the paper's frame: n^2 beams) or only the data's beams; the image is the same.
   rtl::cube3::FetchRegion fetch = rtl::cube3::FetchRegion::kCfb;
-  std::string vcd;  // VCD path without .vcd; empty = none
+  bool fast_bus_at = false;  // the TLM timing model's Fast Bus: loosely (false) or approximately timed
+  std::string vcd;           // VCD path without .vcd; empty = none
   int trace_module = 0, trace_lane = 0;
   tlmc::cube3::HostLinkParams host;
   bool with_timing_model = false;  // RTL bench: also run the TLM timing model on the same frame, side by side

@@ -69,3 +69,33 @@ TEST(Cube3Tlm, DataFetchMovesOnlyTheDataBeams) {
   EXPECT_EQ(r.timing.discarded_beams, 0u);
   EXPECT_LT(r.stats.frame_cycles, 16u * 32u * 32u / 2);
 }
+
+// The approximately-timed Fast Bus (tlm/fast_bus_at.h): its phases give the RTL's cycles too, on a
+// bus-bound frame, a credit-bound one (a beam per cycle) and a perspective one.
+namespace {
+void at_vs_rtl(const Volume& vol, const vrw::HybridParams& p, Cube3Options o) {
+  o.with_timing_model = true;
+  o.fast_bus_at = true;
+  const Cube3RtlResult r = run_cube3_rtl(vol, p, o);
+  ASSERT_TRUE(r.have_timing);
+  EXPECT_EQ(r.timing.frame_cycles, r.stats.frame_cycles);
+  EXPECT_EQ(r.timing.bus_busy_cycles, r.stats.bus_busy_cycles);
+  EXPECT_EQ(r.timing.credit_stall_cycles > 0, r.stats.bus_credit_stalls > 0);
+  EXPECT_EQ(r.run.options["tlm_fast_bus"], "approximately timed");
+}
+}  // namespace
+
+TEST(Cube3TlmAt, PhasesGiveTheRtlCyclesBusBound) { at_vs_rtl(make_marschner_lobb(32), view(150, -35), {}); }
+
+TEST(Cube3TlmAt, PhasesGiveTheRtlCyclesCreditBound) {
+  Cube3Options o;
+  o.bus_width = 32;
+  at_vs_rtl(make_marschner_lobb(32), view(40, 30), o);
+}
+
+TEST(Cube3TlmAt, PhasesGiveTheRtlCyclesInPerspective) {
+  vrw::HybridParams p = view(62, 15);
+  p.render.view.perspective = true;
+  p.render.view.distance = 0.9;
+  at_vs_rtl(make_marschner_lobb(32), p, {});
+}

@@ -23,8 +23,11 @@ vrw_add_cli_test(Cube3Cli.UnknownFetchRegionIsRejected COMMAND vrw cube3 gen:ml:
   PASS_REGEX "^vrw: cube3: fetch region must be cfb or data, not 'beams'\n$")
 # An ABC estimator other than 6, 10 or 12 samples is one line, exit code 2.
 vrw_add_cli_test(Cube3Cli.UnknownAbcEstimatorIsRejected COMMAND vrw cube3 gen:ml:16 --abc-samples 8 -q -o ${CMAKE_BINARY_DIR}/cube3_cli_bad.png
-  PASS_REGEX "^vrw: hybrid ABC gradient: 8 samples; use 6, 10 or 12\\n$")
+  PASS_REGEX "^vrw: hybrid ABC gradient: 8 samples; use 6, 10 or 12\n$")
 # 4D: a series of volumes through one machine, every frame checked; the summary says what bounds the rate.
 vrw_add_cli_test(Cube3Cli.FourDSeriesIsBitExact
   COMMAND vrw cube3 --frames gen:sphere:16:4,gen:sphere:16:6,gen:ml:16 --check -o ${CMAKE_BINARY_DIR}/cube3_cli_4d.png
   PASS_REGEX "4D, 3 volumes: host link [0-9.]+ ms per volume, frame [0-9.]+ ms.*bit-exact")
+# The TLM model's Fast Bus is lt or at; anything else is one line, exit code 2.
+vrw_add_cli_test(Cube3Cli.UnknownFastBusModelIsRejected COMMAND vrw cube3 gen:ml:16 --model tlm --fast-bus ft -q -o ${CMAKE_BINARY_DIR}/cube3_cli_bad.png
+  PASS_REGEX "^vrw: --fast-bus must be lt or at, not 'ft'\n$")

@@ -30,8 +30,13 @@ vrw::tlmc::ResourceParams bus_params(const TimingParams& p, const std::string& w
 }  // namespace
 
 Cube3Timing::Cube3Timing(sc_core::sc_module_name name, const TimingParams& p)
-    : sc_module(name), p_(p), fast_bus_("FastBus", bus_params(p, std::string(name))) {
+    : sc_module(name),
+      p_(p),
+      fast_bus_("FastBus", bus_params(p, std::string(name))),
+      fast_bus_at_("FastBusAt", FastBusAtParams{p.n, p.bus_width, p.bus_mhz}) {
   bus_.bind(fast_bus_.socket);
+  bus_at_.bind(fast_bus_at_.socket);
+  bus_at_.register_nb_transport_bw(this, &Cube3Timing::nb_transport_bw);
   slots_.assign(size_t(p_.ray_buffer_slots), std::vector<uint16_t>(size_t(p_.n) * size_t(2 * p_.n + 3), 0));
   SC_THREAD(run);
 }
@@ -42,6 +47,18 @@ void Cube3Timing::configure(const TimingFrame& f) {
   if (f.rays < 3 || f.rays + 1 > 2 * p_.n + 3) throw param_error(std::string(name()) + ": base plane does not fit");
   f_ = f;
   configured_ = true;
+}
+
+tlm::tlm_sync_enum Cube3Timing::nb_transport_bw(tlm::tlm_generic_payload&, tlm::tlm_phase& ph, sc_core::sc_time&) {
+  if (ph == tlm::END_REQ) {
+    end_req_.notify(sc_core::SC_ZERO_TIME);
+    return tlm::TLM_ACCEPTED;
+  }
+  if (ph == tlm::BEGIN_RESP) {
+    begin_resp_.notify(sc_core::SC_ZERO_TIME);
+    return tlm::TLM_COMPLETED;  // no END_RESP phase needed
+  }
+  throw Error(kExitInternal, std::string(name()) + ": unexpected phase from the Fast Bus");
 }
 
 void Cube3Timing::run() {
@@ -118,7 +135,8 @@ void Cube3Timing::run() {
       // Fast Bus transfer into the PRP's ray-buffer slot: the beam is ready when the CFB has
       // read it and its PRP has a slot (credit); the bus target grants it when the bus is free.
       const int64_t ready = std::max(acc_done + 1, credit);
-      const int64_t unstalled = std::max<int64_t>(acc_done + 1, int64_t(fast_bus_.bank(0).free_at()));
+      const int64_t unstalled = std::max<int64_t>(
+          acc_done + 1, int64_t(p_.fast_bus_at ? fast_bus_at_.free_at() : fast_bus_.bank(0).free_at()));
       stamp.ready = uint64_t(ready);
       btx.set_command(tlm::TLM_WRITE_COMMAND);
       btx.set_address(0);
@@ -126,8 +144,22 @@ void Cube3Timing::run() {
       btx.set_data_length(unsigned(2 * n));
       btx.set_streaming_width(unsigned(2 * n));
       btx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-      sc_core::sc_time bd = sc_core::SC_ZERO_TIME;
-      bus_->b_transport(btx, bd);
+      if (p_.fast_bus_at) {
+        // BEGIN_REQ when the beam is ready; the grant (END_REQ) and the last word (BEGIN_RESP)
+        // come back in simulated time.
+        const sc_core::sc_time now = sc_core::sc_time_stamp(), at = T * double(ready);
+        sc_core::sc_time d = at > now ? at - now : sc_core::SC_ZERO_TIME;
+        tlm::tlm_phase ph = tlm::BEGIN_REQ;
+        bus_at_->nb_transport_fw(btx, ph, d);
+        wait(end_req_);
+        stamp.start = uint64_t(std::llround(sc_core::sc_time_stamp() / T));
+        wait(begin_resp_);
+        stamp.end = uint64_t(std::llround(sc_core::sc_time_stamp() / T));
+        ++stats_.syncs;
+      } else {
+        sc_core::sc_time bd = sc_core::SC_ZERO_TIME;
+        bus_->b_transport(btx, bd);
+      }
       if (btx.is_response_error()) throw Error(kExitInternal, std::string(name()) + ": Fast Bus transfer failed");
       const int64_t start = int64_t(stamp.start);
       stats_.credit_stall_cycles += uint64_t(std::max<int64_t>(0, start - unstalled));
@@ -151,6 +183,7 @@ void Cube3Timing::run() {
       } else {
         ++stats_.discarded_beams;
       }
+      if (p_.fast_bus_at) continue;  // the phases kept simulated time
       qk.set(T * double(bus_free) - sc_core::sc_time_stamp());
       if (qk.need_sync()) {
         qk.sync();
@@ -163,8 +196,13 @@ void Cube3Timing::run() {
   // reaches the ray buffers one edge before bus_free, the edge its PRP could be read).
   const int64_t end_edge = std::max(reader_free - lat::kReaderPairOverhead + lat::frame_tail(L), bus_free - 1);
   stats_.frame_cycles = uint64_t(end_edge + 1);
-  qk.set(T * double(stats_.frame_cycles) - sc_core::sc_time_stamp());
-  qk.sync();
+  if (p_.fast_bus_at) {
+    if (T * double(stats_.frame_cycles) > sc_core::sc_time_stamp())
+      wait(T * double(stats_.frame_cycles) - sc_core::sc_time_stamp());
+  } else {
+    qk.set(T * double(stats_.frame_cycles) - sc_core::sc_time_stamp());
+    qk.sync();
+  }
   stats_.frame_seconds = double(stats_.frame_cycles) / (p_.bus_mhz * 1e6);
   stats_.frame_rate_hz = 1.0 / stats_.frame_seconds;
   stats_.bus_utilisation = double(stats_.bus_busy_cycles) / double(stats_.frame_cycles);

@@ -30,6 +30,7 @@
 
 #include "models/cube3/rtl_models/cfb.h"
 #include "models/cube3/rtl_models/template_sequencer.h"
+#include "models/cube3/tlm/fast_bus_at.h"
 #include "tlm/common/resource.h"
 
 namespace vrw::tlmc::cube3 {
@@ -40,6 +41,10 @@ struct TimingParams {
   double bus_mhz = 8;
   rtl::cube3::CfbMapping mapping = rtl::cube3::CfbMapping::kSkewed;
   int ray_buffer_slots = 3;
+  // The Fast Bus model: false = loosely timed (a ResourceTarget, b_transport with cycle stamps,
+  // the fast default); true = approximately timed (fast_bus_at.h: the four phases in simulated
+  // time, one wait per phase; the same cycles).
+  bool fast_bus_at = false;
   void validate(const std::string& who) const;
 };
 
@@ -66,6 +71,9 @@ class Cube3Timing : public sc_core::sc_module {
   const TimingStats& stats() const { return stats_; }
   const TimingParams& params() const { return p_; }
   const vrw::tlmc::ResourceTarget& fast_bus() const { return fast_bus_; }
+  const FastBusAt& fast_bus_at() const { return fast_bus_at_; }
+  // The Fast Bus statistics of whichever model ran.
+  vrw::tlmc::ResourceStats bus_stats() const { return p_.fast_bus_at ? fast_bus_at_.stats() : fast_bus_.total(); }
 
  private:
   void run();
@@ -76,6 +84,11 @@ class Cube3Timing : public sc_core::sc_module {
   std::vector<std::vector<uint16_t>> slots_;  // ray-buffer slots (the beams' destination)
   tlm_utils::simple_initiator_socket<Cube3Timing> bus_{"bus"};
   vrw::tlmc::ResourceTarget fast_bus_;  // the contention point every beam crosses
+  // Approximately timed: the same bus with phases.
+  tlm::tlm_sync_enum nb_transport_bw(tlm::tlm_generic_payload& tx, tlm::tlm_phase& ph, sc_core::sc_time& d);
+  tlm_utils::simple_initiator_socket<Cube3Timing> bus_at_{"bus_at"};
+  FastBusAt fast_bus_at_;
+  sc_core::sc_event end_req_, begin_resp_;
 };
 
 }  // namespace vrw::tlmc::cube3
