@@ -268,7 +268,8 @@ void register_cube3(CLI::App& root, std::vector<Command>& out) {
       ->capture_default_str();
   app->add_option("--ray-buffer-slots", cmd->opt.ray_buffer_slots, "PRP slots in the ray buffers")
       ->capture_default_str();
-  app->add_option("--model", cmd->model, "rtl (pin level, image + timing) or tlm (loosely timed, timing only)")
+  app->add_option("--model", cmd->model,
+                  "rtl (pin level, image + timing) or tlm (transaction level, timing only; its Fast Bus: --fast-bus)")
       ->capture_default_str();
   app->add_option("--trace-module", cmd->opt.trace_module, "CFB memory module traced in the VCD")
       ->capture_default_str();
