@@ -6,7 +6,7 @@
 #     and the fuzz targets' replay of their seeds and findings (tests/fuzz/);
 #   - ctest -L cli: the real binary's tests of this build (tests/foundation/test_cli.cpp: the
 #     bad-input, exit-code and no-leftover-file tests; the passthrough model's CLI tests), but
-#     one, excluded by name below.
+#     two, excluded by name below.
 # Scope, for CI's time budget: the golden casters, the kit and its passthrough model. Measured
 # without ccache (CCACHE_DISABLE=1, clean build dir) on the shared machine: 533 s of CPU to build,
 # 68 s to test, so about 5 min of wall on 2 idle cores. The four architecture models are not
@@ -38,9 +38,10 @@ rm -rf "$logs" && mkdir -p "$logs"
 export ASAN_OPTIONS=halt_on_error=1:log_path=$logs/asan
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:log_path=$logs/ubsan
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
-# Cli.BadInputsAreRefusedBeforeMemoryIsSpent runs vrw under `ulimit -v`, where ASan cannot reserve
-# its shadow memory (terabytes of address space); its inputs are fuzz seeds, replayed above.
-excluded='^Cli\.BadInputsAreRefusedBeforeMemoryIsSpent$'
+# Excluded by name: Cli.BadInputsAreRefusedBeforeMemoryIsSpent runs vrw under `ulimit -v`, where
+# ASan cannot reserve its shadow memory (terabytes of address space); its inputs are fuzz seeds,
+# replayed above. Sweep.ReportInChromium sweeps the Cube-3 model, which this build leaves out.
+excluded='^(Cli\.BadInputsAreRefusedBeforeMemoryIsSpent|Sweep\.ReportInChromium)$'
 cd "$build"
 status=0
 ctest --output-on-failure -j"$(nproc)" -L unit "$@" || status=1
