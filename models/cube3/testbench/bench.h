@@ -32,7 +32,8 @@ struct Cube3Options {
   int ray_buffer_slots = 3;
   // Whole CFB (the paper's frame: n^2 beams) or only the data's beams; the image is the same.
   rtl::cube3::FetchRegion fetch = rtl::cube3::FetchRegion::kCfb;
-  std::string vcd;  // VCD path without .vcd; empty = none
+  bool fast_bus_at = false;  // the TLM timing model's Fast Bus: loosely (false) or approximately timed
+  std::string vcd;           // VCD path without .vcd; empty = none
   int trace_module = 0, trace_lane = 0;
   tlmc::cube3::HostLinkParams host;
   bool with_timing_model = false;  // RTL bench: also run the TLM timing model on the same frame, side by side
@@ -58,6 +59,17 @@ struct Cube3RtlResult {
   ModelRun run;                     // the kit's result: images, timing, per-block stats
 };
 Cube3RtlResult run_cube3_rtl(const Volume& vol, const HybridParams& p, Cube3Options opt);
+
+// 4D: a sequence of volumes of one size through one machine: each streamed into the CFB over
+// the host link between frames (host.h), rendered and read back. frames[k] is frame k's result
+// (blocks' counts in frames[0].run are totals); the run's details.sequence gives each frame's
+// host-link load time against its frame time and which one bounds the 4D rate.
+struct Cube3SequenceResult {
+  std::vector<Cube3RtlResult> frames;
+  double host_load_seconds = 0, frame_seconds = 0, rate_hz = 0;  // means per volume; 1/(load + frame)
+  ModelRun run;
+};
+Cube3SequenceResult run_cube3_rtl_sequence(const std::vector<Volume>& vols, const HybridParams& p, Cube3Options opt);
 
 struct Cube3TlmResult {
   Cube3Options options;
