@@ -49,7 +49,7 @@ struct HybridCmd {
   VolumeOptions vo;
   RenderOptions ro;
   std::string out = "hybrid.png", base, stats, exr, shading = "phong", rpc = "tree";
-  int slice_samples = 1, oversample = 1, repeat = 1;
+  int slice_samples = 1, oversample = 1, repeat = 1, abc_samples = 6;
   bool vs_float = false, vs_image_order = false, quiet = false;
 
   int run() const {
@@ -65,6 +65,7 @@ struct HybridCmd {
     }
     p.slice_samples = slice_samples;
     p.ray_oversample = oversample;
+    p.abc_samples = abc_samples;
     p.shading_model = hybrid_shading_from_string(shading);
     if (rpc != "tree" && rpc != "sequential") throw param_error("--rpc must be tree or sequential");
     p.rpc_order = rpc == "tree" ? RpcOrder::kTree : RpcOrder::kSequential;
@@ -149,6 +150,10 @@ void register_hybrid(CLI::App& root, std::vector<Command>& out) {
   app->add_option("--stats", cmd->stats, "Stats JSON (default: <output>.json)");
   app->add_option("--exr", cmd->exr, "Also write the final float image as EXR");
   app->add_option("--repeat", cmd->repeat, "Render N times and report the median time (benchmarking)");
+  app->add_option("--abc-samples", cmd->abc_samples,
+                  "ABC gradient estimator (Table 4): 6 (central differences), 10 (slice-plane Sobel) or 12 (edge "
+                  "stencil) samples from the neighbouring rays; reference/hybrid/abc.h defines them")
+      ->capture_default_str();
   app->add_option("--slice-samples", cmd->slice_samples, "Samples per slice along the ray (1 = Cube-3)")
       ->capture_default_str();
   app->add_option("--ray-oversample", cmd->oversample, "Continuous rays per voxel per base-plane axis (1 = Cube-3)")

@@ -7,7 +7,9 @@ pkgs=(cmake g++ make pkg-config zlib1g-dev libsystemc-dev libgtest-dev libgmock-
       clang libclang-rt-14-dev  # clang and its runtimes: the fuzz targets (scripts/fuzz.sh, libFuzzer)
       gtkwave xvfb xauth  # gtkwave: the waveform tests open every save file in the real viewer
       python3-matplotlib  # scripts/plot.py: the sweep plots (vrw sweep, tests/sweep)
-      python3-vtk9)  # tests/foundation/vtk_views.py: our camera against VTK's; bench/ side-by-side scripts
+      python3-vtk9  # tests/foundation/vtk_views.py: our camera against VTK's; bench/ side-by-side scripts
+      chromium  # tests/sweep/browser_report.py: the sweep report in a real headless browser
+      slurm-wlm munge parallel)  # tests/sweep/cluster_slurm.sh: vrw sweep on a one-node Slurm cluster
 missing=()
 for p in "${pkgs[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -115,6 +115,7 @@ TEST(Cli, BadInputsFailWithOneLine) {
   expect_failure("render gen:ml:16 --size 0x10", 2, "image size", out);
   expect_failure("render gen:ml:16 --view-up 0,1", 2, "--view-up", out);
   expect_failure("hybrid gen:ml:16 --repeat 0", 2, "--repeat", out);
+  expect_failure("hybrid gen:ml:16 --abc-samples 8", 2, "ABC gradient", out);
   expect_failure("object-order gen:ml:16 --repeat 1001", 2, "--repeat", out);
   expect_failure("render gen:ml:16 --view-up 0,0,0", 2, "view-up", out);
   const CliRun r = run("render gen:ml:16 -q -o /nonexistent-dir/out.png");
