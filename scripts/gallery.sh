@@ -44,5 +44,10 @@ for e in "${entries[@]}"; do
   shown=${cmd//$data/..\/shared\/data}
   echo "| ![$name]($name.png) | $what | \`vrw $shown\` |" >> "$tmp/README.md"
 done
+# One study's plot: a sweep of the Cube-3 model (vrw sweep, studies/), Table 3's point overlaid.
+echo "gallery: study_cube3_bus_clock" >&2
+build/vrw sweep studies/cube3_bus_clock.json --out "$tmp/study" --jobs "$(nproc)" -q
+cp "$tmp/study/plots/frame_rate.png" "$out/study_cube3_bus_clock.png"
+echo "| ![study_cube3_bus_clock](study_cube3_bus_clock.png) | a study: Cube-3 (TLM) frame rate against bus clock and width, Table 3's 128^3 point overlaid | \`vrw sweep studies/cube3_bus_clock.json --out st\` |" >> "$tmp/README.md"
 mv "$tmp/README.md" "$out/README.md"
 echo "wrote $out/ ($(ls "$out"/*.png | wc -l) images)" >&2
