@@ -6,9 +6,9 @@
 # frame, as vrw does), raw with a min-max octree, and a pre-classified volume; vrw runs on one
 # thread and on both. Rounds are interleaved (vrw, VolPack, vrw, ...) so machine noise hits both;
 # each figure is the minimum over rounds of the best of 3 frames. The PSNR between vrw's and
-# VolPack's images is printed beside the timing (about 22-24 dB on bonsai: the same picture -
-# normalised cross-correlation 0.96-0.98 - with VolPack's bilinear slice resampling and 8-bit
-# compositing against vrw's; a wrong view or TF gives below 15 dB).
+# VolPack's images is printed beside the timing (33 dB on bonsai at 512x512, 22-24 dB at 128x128:
+# the same picture - normalised cross-correlation 0.96-0.98 - with VolPack's bilinear slice
+# resampling and 8-bit compositing against vrw's; a wrong view or TF gives below 15 dB).
 # Usage: bench/compare_volpack.sh [ROUNDS]     (needs libvolpack1-dev and a C compiler)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
