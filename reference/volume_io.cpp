@@ -133,9 +133,10 @@ int64_t check_nrrd_header(const std::string& path) {
         if (field == "datafile") {
           std::string value = line.substr(colon + 1);
           value.erase(0, value.find_first_not_of(" \t"));
-          if (value.rfind("LIST", 0) == 0 || value.find('%') != std::string::npos)
+          // SKIPLIST too: teem's reader leaks its list of names when a SKIPLIST header fails (fuzz).
+          if (value.rfind("LIST", 0) == 0 || value.rfind("SKIPLIST", 0) == 0 || value.find('%') != std::string::npos)
             throw input_error(path, "bad NRRD header: data file '" + value.substr(0, 40) +
-                                        "': vrw reads one data file (no LIST or file-name pattern)");
+                                        "': vrw reads one data file (no LIST, SKIPLIST or file-name pattern)");
         }
         if (field == "dimension") have_dim = true;
         if (field == "space" || field == "spacedimension") have_space = true;
