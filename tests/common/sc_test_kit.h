@@ -16,6 +16,7 @@
 #include <systemc>
 #include <vector>
 
+#include "reference/error.h"
 #include "testbench/common/sc_support.h"
 
 namespace vrw::test {
@@ -26,6 +27,31 @@ class ScTest : public testing::Test {
     vrw::sc::install_report_handler();
     vrw::sc::claim_elaboration(testing::UnitTest::GetInstance()->current_test_info()->name());
   }
+};
+
+// Parameter refusal: `make` constructs a block with one bad parameter; it must throw a one-line
+// usage error (exit code 2) containing `needle` ("<block>: <parameter> <value>").
+inline void expect_refused(const std::function<void()>& make, const std::string& needle) {
+  try {
+    make();
+    ADD_FAILURE() << "accepted: " << needle;
+  } catch (const vrw::Error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(e.code(), vrw::kExitUsage) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    EXPECT_NE(m.find(needle), std::string::npos) << "'" << m << "' lacks '" << needle << "'";
+  }
+}
+
+// A fixture for refusal tests: expect_refused, and a fresh module name per construction
+// (SystemC refuses a name twice).
+class ParamRefusal : public ScTest {
+ protected:
+  void refused(const std::function<void()>& make, const std::string& needle) { expect_refused(make, needle); }
+  std::string name(const std::string& base) { return base + std::to_string(n_++); }
+
+ private:
+  int n_ = 0;
 };
 
 struct Clocked : sc_core::sc_module {

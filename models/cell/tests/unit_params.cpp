@@ -96,15 +96,7 @@ TEST(CellParamRefusal, EveryParameterOutOfRangeIsOneLineAtConstruction) {
     CellParams p;
     c.set(p);
     const std::string name = "cell" + std::to_string(n++);
-    try {
-      CellMachine m(name.c_str(), p);
-      ADD_FAILURE() << "accepted: " << c.needle;
-    } catch (const Error& e) {
-      const std::string m = e.what();
-      EXPECT_EQ(e.code(), kExitUsage) << m;
-      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
-      EXPECT_NE(m.find(c.needle), std::string::npos) << "'" << m << "' lacks '" << c.needle << "'";
-    }
+    vrw::test::expect_refused([&] { CellMachine m(name.c_str(), p); }, c.needle);
   }
   // The defaults (the PS3) are accepted.
   EXPECT_NO_THROW(CellMachine("cell_ps3", CellParams{}));

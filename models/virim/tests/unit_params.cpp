@@ -24,26 +24,7 @@
 using namespace vrw;
 using namespace vrw::rtl::virim;
 
-class VirimParamRefusal : public vrw::test::ScTest {
- protected:
-  // `make` must throw a one-line usage error containing `needle` ("<block>: <parameter> <value>").
-  void refused(const std::function<void()>& make, const std::string& needle) {
-    try {
-      make();
-      ADD_FAILURE() << "accepted: " << needle;
-    } catch (const Error& e) {
-      const std::string m = e.what();
-      EXPECT_EQ(e.code(), kExitUsage) << m;
-      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
-      EXPECT_NE(m.find(needle), std::string::npos) << "'" << m << "' lacks '" << needle << "'";
-    }
-  }
-  // A unique module name per construction (SystemC refuses a name twice).
-  std::string name(const std::string& base) { return base + std::to_string(n_++); }
-
- private:
-  int n_ = 0;
-};
+class VirimParamRefusal : public vrw::test::ParamRefusal {};
 
 namespace {
 // The module-level parameters with the block each one belongs to (relative to the module).

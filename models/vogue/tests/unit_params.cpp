@@ -23,27 +23,7 @@ using vrw::tlmc::vogue::Interconnect;
 using vrw::tlmc::vogue::MultiUnitModel;
 using vrw::tlmc::vogue::MultiUnitParams;
 
-class VogueParamRefusal : public vrw::test::ScTest {
- protected:
-  // `make` constructs a block; it must throw a one-line usage error containing `needle`
-  // ("<block>: <parameter> <value>").
-  void refused(const std::function<void()>& make, const std::string& needle) {
-    try {
-      make();
-      ADD_FAILURE() << "accepted: " << needle;
-    } catch (const Error& e) {
-      const std::string m = e.what();
-      EXPECT_EQ(e.code(), kExitUsage) << m;
-      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
-      EXPECT_NE(m.find(needle), std::string::npos) << "'" << m << "' lacks '" << needle << "'";
-    }
-  }
-  // A unique module name per construction (SystemC refuses a name twice).
-  std::string name(const std::string& base) { return base + std::to_string(n_++); }
-
- private:
-  int n_ = 0;
-};
+class VogueParamRefusal : public vrw::test::ParamRefusal {};
 
 TEST_F(VogueParamRefusal, AsqRexLutsColossusComet) {
   auto asq = [&](std::function<void(AsqParams&)> f, const std::string& needle) {
