@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/model_cli.h"
 #include "app/options.h"
@@ -27,8 +28,8 @@ struct CellCmd {
   double ert = 0.99, unit_length = 0;
   int spes = 6, physical = 8, table_size = 256;
   double core_mhz = 3200;
-  int mbox_cycles = -1;
-  double ppe_ops = 0;
+  std::optional<int> mbox_cycles;  // unset: the machine's defaults
+  std::optional<double> ppe_ops;
   bool ppe_only = false, table2 = false, table3 = false, no_dma_lists = false;
   ModelOutputOptions out;
 
@@ -64,8 +65,8 @@ struct CellCmd {
     o.machine.spes = spes;
     o.machine.physical_spes = physical;
     o.machine.core_mhz = core_mhz;
-    if (mbox_cycles >= 0) o.machine.sw.ppe_mbox_status_cycles = o.machine.sw.ppe_mbox_write_cycles = mbox_cycles;
-    if (ppe_ops > 0) o.machine.ppe.ops_per_instruction = ppe_ops;
+    if (mbox_cycles) o.machine.sw.ppe_mbox_status_cycles = o.machine.sw.ppe_mbox_write_cycles = *mbox_cycles;
+    if (ppe_ops) o.machine.ppe.ops_per_instruction = *ppe_ops;  // the machine's validate refuses a bad one
     o.ppe_only = ppe_only;
     o.machine.sw.dma_lists = !no_dma_lists;
     o.machine.spu.float_mode = cellbe::parse_float_mode(float_mode);

@@ -14,6 +14,7 @@
 #include "models/vogue/testbench/multi_bench.h"
 #include "models/vogue/testbench/table2.h"
 #include "reference/error.h"
+#include "rtl_models/common/params.h"
 #include "testbench/common/sc_support.h"
 
 namespace vrw::cli {
@@ -39,6 +40,8 @@ struct VogueCmd {
   // --units 8 / 64: the multi-unit TLM model (tlm/multi_unit.h). Defaults: the bus for 8 units,
   // the ring network for 64; a bus link of 4 bytes and a ring link of 1 byte per unit clock.
   tlmc::vogue::MultiUnitParams multi_params() const {
+    // The unit clock first: the default link bandwidth is derived from it.
+    rtl::check_range<double>("vogue", "clock MHz", opt.clock_mhz, 1e-3, 1e5);
     tlmc::vogue::MultiUnitParams mp;
     mp.units = units;
     mp.interconnect = interconnect.empty()
@@ -52,6 +55,9 @@ struct VogueCmd {
   }
 
   int run_table2() const {
+    for (int u : table2_units)
+      if (u != 1 && u != 8 && u != 64)
+        throw param_error("vogue: --table2-units " + std::to_string(u) + " must be 1, 8 or 64 (Table 2's rows)");
     double clock = table2_clock;
     const auto rows = bench::vogue::run_table2(paper_table2(), clock, table2_units);
     std::printf("%s", format_table2(rows, clock).c_str());
@@ -170,7 +176,8 @@ void register_vogue(CLI::App& root, std::vector<Command>& cmds) {
          "Table 2 rows to simulate by unit count (1, 8, 64; default 1,8: the 64-unit 512^3 row takes about 10 minutes)")
       ->delimiter(',')
       ->capture_default_str();
-  app->add_option("--table2-clock", cmd->table2_clock, "Table 2 at this unit clock in MHz (default: derived)");
+  app->add_option("--table2-clock", cmd->table2_clock, "Table 2 at this unit clock in MHz (default: derived)")
+      ->check(CLI::Range(0.001, 100000.0));
   cmd->out.add(*app, "vogue.png", "golden image-order caster's bit-accurate path", "waveforms/vogue.gtkw");
   cmds.push_back({app, [cmd] { return cmd->run(); }});
 }

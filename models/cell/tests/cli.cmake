@@ -37,3 +37,10 @@ vrw_add_cli_test(CellCli.PpeOpsOutOfRangeIsOneLine
   PASS_REGEX "^vrw: cell\\.PPE: instructions per operation 101 must be between 1 and 100\n$")
 # The save file opens in the real GTKWave and shows every signal it names.
 vrw_add_gtkwave_test(CellCli.WaveformOpensInGtkwave cell ARGS cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 32x32)
+# A negative value is refused, not replaced by the default.
+vrw_add_cli_test(CellCli.NegativeMailboxCyclesAreRefused
+  COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 8x8 --mailbox-cycles -2 -q -o ${CMAKE_BINARY_DIR}/cell_cli_param.png
+  PASS_REGEX "^vrw: cell\\.software: PPE mailbox status cycles -2 must be between 0 and 1000000\n$")
+vrw_add_cli_test(CellCli.NegativePpeOpsAreRefused
+  COMMAND vrw cell ${VRW_DATA_DIR}/tetra/tetraMesh.vtk --size 8x8 --ppe-ops-per-instruction -1 -q -o ${CMAKE_BINARY_DIR}/cell_cli_param.png
+  PASS_REGEX "^vrw: cell\\.PPE: instructions per operation -1 must be between 1 and 100\n$")

@@ -54,3 +54,13 @@ vrw_add_cli_test(VogueCli.NegativeLinkLatencyIsOneLine
   PASS_REGEX "^vrw: vogue: link latency -1\\.000000 ns must be >= 0\n$")
 # The save file opens in the real GTKWave and shows every signal it names.
 vrw_add_gtkwave_test(VogueCli.WaveformOpensInGtkwave vogue ARGS vogue gen:ml:16 --size 16x16 --azimuth 30 --elevation 20)
+# The clock is named, not the link bandwidth derived from it; Table 2's options are checked too.
+vrw_add_cli_test(VogueCli.ZeroClockIsNamedBeforeTheLinkDerivedFromIt
+  COMMAND vrw vogue gen:ml:16 --size 8x8 --clock-mhz 0 -q -o ${CMAKE_BINARY_DIR}/vogue_cli_param.png
+  PASS_REGEX "^vrw: vogue: clock MHz 0 must be between 0\\.001 and 100000\n$")
+vrw_add_cli_test(VogueCli.Table2UnitsNotARowAreRefused
+  COMMAND vrw vogue --table2 --table2-units 1,16
+  PASS_REGEX "^vrw: vogue: --table2-units 16 must be 1, 8 or 64 \\(Table 2's rows\\)\n$")
+vrw_add_cli_test(VogueCli.Table2ClockNotPositiveIsRefused
+  COMMAND vrw vogue --table2 --table2-clock -5
+  PASS_REGEX "^vrw: --table2-clock: Value -5 not in range")
