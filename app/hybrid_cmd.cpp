@@ -76,7 +76,7 @@ struct HybridCmd {
     check_writable(base_path);
     check_writable(stats_path);
     if (!exr.empty()) check_writable(exr);
-    if (repeat < 1 || repeat > 1000) throw param_error("--repeat must be in [1, 1000]");
+    check_repeat(repeat);
     HybridResult res = render_hybrid(vol, p);
     std::vector<double> times;
     res.stats.render.seconds = repeat_median(

@@ -117,7 +117,7 @@ int run(const State& s) {
   check_writable(stats_path);
   if (!s.exr.empty()) check_writable(s.exr);
   const std::vector<int> sweep = s.sweep.empty() ? std::vector<int>{} : parse_int_list(s.sweep, "--sweep-weight-bits");
-  if (s.repeat < 1 || s.repeat > 1000) throw param_error("--repeat must be in [1, 1000]");
+  check_repeat(s.repeat);
   oo::ObjectOrderStats st;
   const Image img = oo::render_object_order(vol, p, &st);
   std::vector<double> times;

@@ -97,8 +97,12 @@ ViewParams ViewOptions::build() const {
   return v;
 }
 
-double repeat_median(int repeat, double first, const std::function<double()>& frame, std::vector<double>& all) {
+void check_repeat(int repeat) {
   if (repeat < 1 || repeat > 1000) throw param_error("--repeat must be in [1, 1000]");
+}
+
+double repeat_median(int repeat, double first, const std::function<double()>& frame, std::vector<double>& all) {
+  check_repeat(repeat);
   all = {first};
   for (int r = 1; r < repeat; ++r) all.push_back(frame());
   std::sort(all.begin(), all.end());

@@ -61,9 +61,11 @@ struct RenderOptions : ViewOptions {
 // the volume's default ("auto" for files: derived from the histogram).
 TransferFunction transfer_function_for(const Volume& vol, const std::string& tf);
 
-// --repeat N for benchmarks: `frame` renders once more and returns its seconds; it runs N-1
-// more times after the first frame (`first` seconds). Returns the median of the N and fills
-// `all` with them, sorted. Refuses N outside [1, 1000].
+// --repeat N for benchmarks. check_repeat refuses N outside [1, 1000] (before any frame);
+// repeat_median: `frame` renders once more and returns its seconds; it runs N-1 more times
+// after the first frame (`first` seconds). Returns the median of the N and fills `all` with
+// them, sorted.
+void check_repeat(int repeat);
 double repeat_median(int repeat, double first, const std::function<double()>& frame, std::vector<double>& all);
 
 // The path without its extension ("out/a.png" -> "out/a"): where a command's other outputs go.

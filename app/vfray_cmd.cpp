@@ -40,7 +40,7 @@ double psnr_json(double p) { return std::isfinite(p) ? p : 999.0; }
 
 int run(const VfrayOptions& o) {
   const size_t rss0 = vfray::peak_rss_bytes();
-  if (o.repeat < 1 || o.repeat > 1000) throw param_error("--repeat must be in [1, 1000]");
+  check_repeat(o.repeat);
   vfray::ReadOptions ro;
   ro.scalar = o.scalar;
   ro.mesh.unit_length = o.unit_length;

@@ -38,7 +38,7 @@ double psnr_json(double p) { return std::isfinite(p) ? p : 999.0; }  // JSON has
 
 int cmd_render(const cli::VolumeOptions& vo, const cli::RenderOptions& ro, const std::string& out,
                const std::string& exr, std::string stats_path, bool vs_float, bool quiet, int repeat) {
-  if (repeat < 1 || repeat > 1000) throw param_error("--repeat must be in [1, 1000]");
+  cli::check_repeat(repeat);
   const Volume vol = vo.load();
   RenderParams p = ro.build(vol);
   p.progress = !quiet;
@@ -50,15 +50,16 @@ int cmd_render(const cli::VolumeOptions& vo, const cli::RenderOptions& ro, const
   VolumeAccel accel;  // kept across --repeat frames, as an interactive viewer would
   Image img = render_image_order(vol, p, &st, &accel);
   // Repeat-and-median timing for benchmarks: the image is the same each time.
-  std::vector<double> times{st.seconds};
-  for (int r = 1; r < repeat; ++r) {
-    p.progress = false;
-    RenderStats again;
-    img = render_image_order(vol, p, &again, &accel);
-    times.push_back(again.seconds);
-  }
-  std::sort(times.begin(), times.end());
-  st.seconds = times[times.size() / 2];
+  std::vector<double> times;
+  p.progress = false;
+  st.seconds = cli::repeat_median(
+      repeat, st.seconds,
+      [&] {
+        RenderStats again;
+        img = render_image_order(vol, p, &again, &accel);
+        return again.seconds;
+      },
+      times);
   json j = {{"caster", "image-order"},
             {"volume", volume_json(vol)},
             {"params", p.to_json()},
