@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "models/cube3/testbench/bench.h"
+#include "models/cube3/tests/perspective_scenes.h"  // regular_volume, halved
 #include "reference/generators.h"
 #include "reference/volume_io.h"
 #include "testbench/common/vcd_check.h"
@@ -81,20 +82,17 @@ TEST(Cube3Bench, MarschnerLobb64CompositeOblique) {
 }
 
 namespace {
-Volume neghip() { return load_volume(std::string(VRW_DATA_DIR) + "/regular/neghip_64x64x64_uint8.nhdr", {}, {}); }
-// Resampled by 2x2x2 averaging (a real dataset at a smaller n).
-Volume halve(const Volume& v) {
-  Volume h = v;
-  h.dims = {v.dims[0] / 2, v.dims[1] / 2, v.dims[2] / 2};
-  h.data.assign(h.voxel_count(), 0);
-  for (int z = 0; z < h.dims[2]; ++z)
-    for (int y = 0; y < h.dims[1]; ++y)
-      for (int x = 0; x < h.dims[0]; ++x) {
-        uint32_t s = 0;
-        for (int d = 0; d < 8; ++d) s += v.at(2 * x + (d & 1), 2 * y + ((d >> 1) & 1), 2 * z + (d >> 2));
-        h.data[h.index(x, y, z)] = uint16_t((s + 4) / 8);
-      }
-  return h;
+Volume neghip() { return regular_volume("neghip_64x64x64_uint8.nhdr"); }
+// headsq (64x64x93) cropped to 64x48x40: a non-cubic volume for a 64^3 CFB (padding at the high end).
+Volume headsq_crop() {
+  const Volume full = regular_volume("headsq_64x64x93_int16le.nhdr");
+  Volume v = full;
+  v.dims = {64, 48, 40};
+  v.data.assign(v.voxel_count(), 0);
+  for (int z = 0; z < 40; ++z)
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 64; ++x) v.data[v.index(x, y, z)] = full.at(x, y, z + 30);
+  return v;
 }
 }  // namespace
 
@@ -103,24 +101,18 @@ TEST(Cube3Bench, RealDatasetNeghip64Composite) {
 }
 
 TEST(Cube3Bench, RealDatasetNeghipResampledTo32Shaded) {
-  expect_bit_exact(halve(neghip()), scene(-30, 40, Projection::kComposite, "ramp"));
+  expect_bit_exact(halved(neghip()), scene(-30, 40, Projection::kComposite, "ramp"));
 }
 
 TEST(Cube3Bench, RealDatasetNeghip16Unshaded) {
   HybridParams p = scene(10, -20, Projection::kComposite, "ramp");
   p.render.shading = false;
-  expect_bit_exact(halve(halve(neghip())), p);
+  expect_bit_exact(halved(halved(neghip())), p);
 }
 
 TEST(Cube3Bench, NonCubicVolumeIsZeroPaddedInTheCfb) {
   // headsq is 64x64x93: crop to 64x48x40 and render in a 64^3 CFB (padding at the high end).
-  const Volume full = load_volume(std::string(VRW_DATA_DIR) + "/regular/headsq_64x64x93_int16le.nhdr", {}, {});
-  Volume v = full;
-  v.dims = {64, 48, 40};
-  v.data.assign(v.voxel_count(), 0);
-  for (int z = 0; z < 40; ++z)
-    for (int y = 0; y < 48; ++y)
-      for (int x = 0; x < 64; ++x) v.data[v.index(x, y, z)] = full.at(x, y, z + 30);
+  const Volume v = headsq_crop();
   Cube3Options o;
   o.n = 64;
   expect_bit_exact(v, scene(160, 30, Projection::kComposite, "ct", 64), o);
@@ -193,13 +185,7 @@ TEST(Cube3Bench, VcdHoldsEverySignalOfTheGtkwaveSaveFile) {
 TEST(Cube3Bench, DataFetchRegionGivesTheSameImageInFewerCycles) {
   // The padded headsq crop of NonCubicVolumeIsZeroPaddedInTheCfb (whole-CFB fetch, the default)
   // with --fetch data: bit-exact too, fewer beams than the CFB's n^2.
-  const Volume full = load_volume(std::string(VRW_DATA_DIR) + "/regular/headsq_64x64x93_int16le.nhdr", {}, {});
-  Volume v = full;
-  v.dims = {64, 48, 40};
-  v.data.assign(v.voxel_count(), 0);
-  for (int z = 0; z < 40; ++z)
-    for (int y = 0; y < 48; ++y)
-      for (int x = 0; x < 64; ++x) v.data[v.index(x, y, z)] = full.at(x, y, z + 30);
+  const Volume v = headsq_crop();
   Cube3Options o;
   o.n = 64;
   o.fetch = vrw::rtl::cube3::FetchRegion::kData;
@@ -213,7 +199,7 @@ TEST(Cube3Bench, DataFetchRegionGivesTheSameImageInFewerCycles) {
 TEST(Cube3Bench, GouraudShadingIsBitExactWithTheGoldensGouraud) {
   // The golden's Gouraud lights the slice-plane samples and interpolates between slices; with
   // one sample per slice (Cube-3's TRILINs) that is every sample, so it equals its Phong.
-  const Volume vol = halve(neghip());
+  const Volume vol = halved(neghip());
   HybridParams p = scene(-30, 40, Projection::kComposite, "ramp");
   p.shading_model = HybridShading::kGouraud;
   expect_bit_exact(vol, p);
@@ -232,5 +218,5 @@ TEST(Cube3Bench, TenSampleAbcGradientMarschnerLobbFlippedView) {
 TEST(Cube3Bench, TwelveSampleAbcGradientNeghip) {
   HybridParams p = scene(35, 25, Projection::kComposite, "ramp", 64);
   p.abc_samples = 12;
-  expect_bit_exact(halve(neghip()), p);
+  expect_bit_exact(halved(neghip()), p);
 }
