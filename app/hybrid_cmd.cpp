@@ -77,14 +77,15 @@ struct HybridCmd {
     check_writable(stats_path);
     if (!exr.empty()) check_writable(exr);
     check_repeat(repeat);
-    HybridResult res = render_hybrid(vol, p);
+    VolumeAccel accel;  // the block ranges for space leaping, kept across --repeat frames
+    HybridResult res = render_hybrid(vol, p, &accel);
     std::vector<double> times;
     res.stats.render.seconds = repeat_median(
         repeat, res.stats.render.seconds,
         [&] {
           HybridParams q = p;
           q.render.progress = false;
-          return render_hybrid(vol, q).stats.render.seconds;
+          return render_hybrid(vol, q, &accel).stats.render.seconds;
         },
         times);
     nlohmann::json j = {

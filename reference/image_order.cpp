@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "reference/block_range.h"
 #include "reference/error.h"
 #include "reference/parallel.h"
 
@@ -66,7 +67,7 @@ constexpr int kGradTable = 1024;
 struct FloatTables {
   std::vector<float> opacity, r, g, b, ks, grad_opacity;
   std::vector<float> opacity_corrected;  // 1-(1-a)^(step/ref) per entry, when the gradient factor is constant
-  std::vector<int> nonzero_prefix;       // prefix count of opacity entries > 0, for space leaping
+  OpacityRanges ranges;                  // which opacity values are exactly 0, for space leaping
   explicit FloatTables(const TransferFunction& tf) {
     auto fill = [](std::vector<float>& t, int n, const PiecewiseLinear& f) {
       t.resize(size_t(n) + 2);
@@ -80,9 +81,7 @@ struct FloatTables {
     fill(ks, kTable, tf.specular);
     fill(grad_opacity, kGradTable, tf.gradient_opacity);
     opacity_corrected.resize(opacity.size());
-    nonzero_prefix.assign(size_t(kTable) + 3, 0);
-    for (int i = 0; i <= kTable + 1; ++i)
-      nonzero_prefix[size_t(i) + 1] = nonzero_prefix[size_t(i)] + (opacity[size_t(i)] > 0);
+    ranges = OpacityRanges(opacity, kTable);
   }
   void correct_for_step(float e) {
     for (size_t i = 0; i < opacity.size(); ++i)
@@ -94,11 +93,7 @@ struct FloatTables {
     const float f = x - float(i);
     return t[size_t(i)] + (t[size_t(i) + 1] - t[size_t(i)]) * f;
   }
-  // True when the TF opacity is zero for every value in [lo, hi] (normalised).
-  bool transparent(float lo, float hi) const {
-    const int a = std::max(0, int(lo * kTable) - 1), b = std::min(kTable + 1, int(hi * kTable) + 2);
-    return nonzero_prefix[size_t(b) + 1] - nonzero_prefix[size_t(a)] == 0;
-  }
+  bool transparent(float lo, float hi) const { return ranges.transparent(lo, hi); }
 };
 
 // Coarse min/max over blocks of cells, for exact empty-space leaping: a
@@ -107,68 +102,15 @@ struct FloatTables {
 // cells, and 16^3 cells (empty when all its 4^3 children are), so large empty
 // regions cost a few jumps per ray.
 struct BlockRange {
-  static constexpr int kShift = 2, kShift1 = 4;
+  static constexpr int kShift = kBlockShift, kShift1 = 4;
   int bx = 0, by = 0, bz = 0, cx = 0, cy = 0, cz = 0;
   std::vector<uint8_t> empty, empty1;
-  // Per-block value range of the volume (TF independent, cacheable).
-  static void min_max(const Volume& vol, int threads, std::vector<uint16_t>& blo, std::vector<uint16_t>& bhi) {
-    const int nx = vol.dims[0], ny = vol.dims[1], nz = vol.dims[2], B = 1 << kShift;
-    const int bx = ((nx - 1) >> kShift) + 1, by = ((ny - 1) >> kShift) + 1, bz = ((nz - 1) >> kShift) + 1;
-    // A cell (i..i+1) belongs to block i>>kShift, so block a spans voxels
-    // [4a, 4a+4]. Separable: rows, then planes, then blocks; threads over z.
-    std::vector<uint16_t> rlo(size_t(nz) * ny * bx), rhi(rlo.size());
-    parallel_tiles(nz, 1, 4, threads, [&](int, int z0, int, int z1, int) {
-      for (int k = z0; k < z1; ++k)
-        for (int j = 0; j < ny; ++j) {
-          const uint16_t* row = &vol.data[vol.index(0, j, k)];
-          const size_t o = (size_t(k) * ny + j) * bx;
-          for (int a = 0; a < bx; ++a) {
-            uint16_t l = 65535, h = 0;
-            for (int i = a * B, e = std::min(nx - 1, a * B + B); i <= e; ++i) {
-              l = row[i] < l ? row[i] : l;
-              h = row[i] > h ? row[i] : h;
-            }
-            rlo[o + a] = l;
-            rhi[o + a] = h;
-          }
-        }
-    });
-    std::vector<uint16_t> plo(size_t(nz) * by * bx), phi(plo.size());
-    parallel_tiles(nz, 1, 4, threads, [&](int, int z0, int, int z1, int) {
-      for (int k = z0; k < z1; ++k)
-        for (int b = 0; b < by; ++b)
-          for (int a = 0; a < bx; ++a) {
-            uint16_t l = 65535, h = 0;
-            for (int j = b * B, e = std::min(ny - 1, b * B + B); j <= e; ++j) {
-              const size_t r = (size_t(k) * ny + j) * bx + a;
-              l = std::min(l, rlo[r]);
-              h = std::max(h, rhi[r]);
-            }
-            plo[(size_t(k) * by + b) * bx + a] = l;
-            phi[(size_t(k) * by + b) * bx + a] = h;
-          }
-    });
-    blo.assign(size_t(bx) * by * bz, 0);
-    bhi.assign(blo.size(), 0);
-    for (int c = 0; c < bz; ++c)
-      for (int b = 0; b < by; ++b)
-        for (int a = 0; a < bx; ++a) {
-          uint16_t l = 65535, h = 0;
-          for (int k = c * B, e = std::min(nz - 1, c * B + B); k <= e; ++k) {
-            const size_t r = (size_t(k) * by + b) * bx + a;
-            l = std::min(l, plo[r]);
-            h = std::max(h, phi[r]);
-          }
-          blo[(size_t(c) * by + b) * bx + a] = l;
-          bhi[(size_t(c) * by + b) * bx + a] = h;
-        }
-  }
   // Emptiness for this frame's transfer function, at both levels.
   BlockRange(const Volume& vol, const FloatTables& t, const std::vector<uint16_t>& blo,
              const std::vector<uint16_t>& bhi) {
-    bx = ((vol.dims[0] - 1) >> kShift) + 1;
-    by = ((vol.dims[1] - 1) >> kShift) + 1;
-    bz = ((vol.dims[2] - 1) >> kShift) + 1;
+    bx = block_count(vol.dims[0]);
+    by = block_count(vol.dims[1]);
+    bz = block_count(vol.dims[2]);
     empty.resize(blo.size());
     for (size_t b = 0; b < blo.size(); ++b) empty[b] = t.transparent(blo[b] / 65535.0f, bhi[b] / 65535.0f);
     const int R = 1 << (kShift1 - kShift);
@@ -555,7 +497,7 @@ void VolumeAccel::build(const Volume& vol, int threads) {
   volume = &vol;
   voxels = vol.data.size();
   data_ptr = vol.data.data();
-  BlockRange::min_max(vol, threads, block_lo, block_hi);
+  block_min_max(vol, threads, block_lo, block_hi);
   if (!narrow_to_u8(vol, threads, u8)) u8.clear();
 }
 

@@ -76,12 +76,26 @@
 
 namespace vrw {
 
+// Padded row length of a plane: n elements rounded up to an odd number of
+// 64-byte lines (of 4-byte elements), so that elements one row apart, which
+// are written or read together, do not all fall into a few cache sets as they
+// do with a power-of-two row (n = 256).
+inline int abc_plane_stride(int n) {
+  const int lines = (n + 15) / 16;
+  return 16 * (lines % 2 ? lines : lines + 1);
+}
+
+// A plane holds sample k of ray ia at ia*ray_stride + k*sample_stride: ray-major
+// (sample_stride 1) for the bit-accurate path, slice-major (ray_stride 1) for
+// the float path, whose TRILIN writes a slice's samples of all rays together.
 template <typename T>
 struct AbcBuffers {
   std::vector<std::vector<T>> planes;  // ring of 2B+1 planes: scanlines b-B .. b+B
   int B = 1, R = 0, K = 0, head = 0;   // planes[head] holds scanline b-B
-  void init(int b_, int r, int k) {
+  int ray_stride = 0, sample_stride = 1;
+  void init(int b_, int r, int k, int rs = 0, int ks = 1) {
     B = b_, R = r, K = k, head = 0;
+    ray_stride = rs > 0 ? rs : k, sample_stride = ks;
     planes.assign(size_t(2 * B + 1), {});
   }
   // The plane that receives scanline b+B after advance().
@@ -89,7 +103,9 @@ struct AbcBuffers {
   void advance() { head = (head + 1) % (2 * B + 1); }  // drop scanline b-B
   // Plane of scanline b + d, d in [-B, B].
   const std::vector<T>& plane(int d) const { return planes[size_t((head + B + d) % (2 * B + 1))]; }
-  T at(int d, int ia, int k) const { return k < 0 || k >= K ? T(0) : plane(d)[size_t(ia) * K + k]; }
+  T at(int d, int ia, int k) const {
+    return k < 0 || k >= K ? T(0) : plane(d)[size_t(ia) * ray_stride + size_t(k) * sample_stride];
+  }
 };
 
 struct AbcFixedConsts {

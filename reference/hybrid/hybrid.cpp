@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "reference/error.h"
 #include "reference/hybrid/abc.h"
+#include "reference/hybrid/leap.h"
 #include "reference/hybrid/prp.h"
 #include "reference/hybrid/rpc.h"
 #include "reference/hybrid/shader.h"
@@ -29,7 +31,7 @@ Image hybrid_fixed_to_image(const BaseImageFixed& px, Projection proj, const Hyb
 namespace {
 
 struct Band {
-  long long rays = 0, samples = 0, ert = 0, trilin = 0;
+  long long rays = 0, samples = 0, skipped = 0, ert = 0, trilin = 0;
 };
 
 // Data-box mask of ray (a, b), exact in integers: position*S*2^F of sample k.
@@ -105,7 +107,7 @@ struct FixedPath {
     const int R = g.plane_rays(), K = g.K, S = g.S, W = sh.cfg.weight_bits, V = sh.cfg.voxel_bits;
     AbcBuffers<int32_t> abc;
     const int Bd = g.border();
-    abc.init(Bd, R, K);
+    abc.init(Bd, R, K, abc_plane_stride(K), 1);
     std::vector<int32_t> tmp;
     // Scanline yy (base-image row) is counted by the band that a sequential
     // pass would fetch it in: its own rows, plus the borders of the first/last band.
@@ -135,7 +137,7 @@ struct FixedPath {
       const int64_t DWb = g.ray_DW(b);
       for (int a = g.a_min; a <= g.a_max; ++a) {
         const int ia = a - g.a_min + Bd;
-        const int32_t* s = &abc.plane(0)[size_t(ia) * K];
+        const int32_t* s = &abc.plane(0)[size_t(ia) * abc.ray_stride];
         const int64_t DUa = g.ray_DU(a);  // DU, DW for parallel views
         MaskFixed mk{a * unit, b * unit, DUa, DWb, int64_t(g.n[0] - 1) * S << g.F, int64_t(g.n[1] - 1) * S << g.F};
         if (persp) {
@@ -212,20 +214,22 @@ struct FloatPath {
   HybridShaderFloat sh;
   AbcFloatConsts ac;
   double xs, xs_ref;
-  explicit FloatPath(const Frame& f)
+  const HybridLeap* leap;  // exact empty-space leaping (leap.h), or none
+  FloatPath(const Frame& f, const HybridLeap* lp)
       : fr(f),
         sh(f.vol, f.p, f.g, f.cam),
         ac(abc_float_consts(f.g, f.vol, f.p.abc_samples)),
         xs(f.p.render.xray_gain * f.g.sample_length / f.cam.diagonal()),
         xs_ref(f.p.render.xray_gain * std::min({f.vol.spacing[0], f.vol.spacing[1], f.vol.spacing[2]}) /
-               f.cam.diagonal()) {}
+               f.cam.diagonal()),
+        leap(lp) {}
 
   void band(int y0, int y1, BeamBuffer& buf, Image& base, Band& st) const {
     const HybridGeometry& g = fr.g;
     const int R = g.plane_rays(), K = g.K, S = g.S;
     AbcBuffers<float> abc;
     const int Bd = g.border();
-    abc.init(Bd, R, K);
+    abc.init(Bd, R, K, 1, abc_plane_stride(R));  // slice-major (trilin.h)
     std::vector<float> tmp;
     // Scanline yy (base-image row) is counted by the band that a sequential
     // pass would fetch it in: its own rows, plus the borders of the first/last band.
@@ -233,11 +237,10 @@ struct FloatPath {
     auto plane = [&](int yy, std::vector<float>& dst) {
       const bool count = (yy >= y0 && yy < y1) || (yy < y0 && y0 == 0) || (yy >= y1 && y1 == Hh);
       const int b = g.b_min + yy;
-      trilin_plane_float(g, buf, b, count, tmp, dst);
+      trilin_plane_float(g, buf, b, count, tmp, dst, leap);
       if (count) st.trilin += int64_t(R) * K;
     };
     for (int d = -Bd; d < Bd; ++d) plane(y0 + d, abc.planes[size_t(Bd + d)]);
-    std::vector<RpcLeafFloat> leaves(static_cast<size_t>(K));
     std::vector<double> lf(size_t(g.n[2])), ls(size_t(g.n[2]));
     const bool gouraud = fr.p.shading_model == HybridShading::kGouraud && S > 1;
     const bool shading = fr.p.render.shading;
@@ -250,7 +253,9 @@ struct FloatPath {
       const double dwb = g.ray_dw(b);
       for (int a = g.a_min; a <= g.a_max; ++a) {
         const int ia = a - g.a_min + Bd;
-        const float* s = &abc.plane(0)[size_t(ia) * K];
+        const float* s0 = &abc.plane(0)[size_t(ia)];  // sample k at s0[k * ks]
+        const size_t ks = size_t(abc.sample_stride);
+        auto s = [&](int k) { return s0[size_t(k) * ks]; };
         const double dua = g.ray_du(a);  // du, dw for parallel views
         double xs_ray = xs;
         if (persp) {
@@ -280,24 +285,20 @@ struct FloatPath {
         };
         if (gouraud && fr.needs_shade)
           for (int t = 0; t < g.n[2]; ++t) light_at(t * S, lf[size_t(t)], ls[size_t(t)]);
-        int valid = 0;
-        for (int k = 0; k < K; ++k) {
-          RpcLeafFloat& L = leaves[size_t(k)];
-          L = RpcLeafFloat{};
-          const double u = double(a) / g.B + dua * k / S, w = double(b) / g.B + dwb * k / S;
-          L.valid = u >= 0 && u <= umax && w >= 0 && w <= wmax;
-          if (!L.valid) continue;
-          ++valid;
-          L.value = s[k];
-          if (!fr.needs_shade || sh.lookup(sh.opacity, HybridShaderFloat::kTable, s[k]) <= 0) continue;
+        // Classification (and, with colour, shading) of a valid live sample k.
+        auto classify = [&](int k, RpcLeafFloat& L, bool colour) {
+          L.value = s(k);
+          const float v = L.value;
+          if (!fr.needs_shade || v < sh.zero_below || sh.lookup(sh.opacity, HybridShaderFloat::kTable, v) <= 0) return;
           double gr[3];
           gradient(k, gr);
           const double mag = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
-          const double a_raw = sh.raw_alpha(s[k], mag);
-          if (a_raw <= 0) continue;
+          const double a_raw = sh.raw_alpha(s(k), mag);
+          if (a_raw <= 0) return;
           L.opaque = a_raw >= sh.opaque_threshold;
-          if (!fr.composite && !L.opaque) continue;
+          if (!fr.composite && !L.opaque) return;
           L.alpha = float(persp ? HybridShaderFloat::step_alpha(a_raw, ray.alpha_exp) : sh.step_alpha(a_raw));
+          if (!colour) return;
           double f, sp;
           if (gouraud) {
             const int t = k / S;
@@ -309,12 +310,74 @@ struct FloatPath {
           } else {
             f = 1, sp = 0;
           }
-          sh.colour(s[k], f, sp, L.c);
+          sh.colour(s(k), f, sp, L.c);
+        };
+        auto inside = [&](int k) {
+          const double u = double(a) / g.B + dua * k / S, w = double(b) / g.B + dwb * k / S;
+          return u >= 0 && u <= umax && w >= 0 && w <= wmax;
+        };
+        // Front to back, one leaf at a time (rpc.h): the leaves after an early
+        // termination are not classified, but for the one that tells whether
+        // the cut removed anything.
+        // The samples inside the data box are one run k0 .. k1-1: u and w grow
+        // with k (du, dw >= 0; rounding is monotone too), so the run's ends are
+        // found by bisection on the same test.
+        auto first_from = [&](int lo, int hi, bool want) {  // first k in [lo, hi) with inside(k) == want, or hi
+          while (lo < hi) {
+            const int mid = lo + (hi - lo) / 2;
+            if (inside(mid) == want)
+              hi = mid;
+            else
+              lo = mid + 1;
+          }
+          return lo;
+        };
+        int k0 = 0;
+        if (!inside(0)) {
+          // Before the box, u or w is below 0; once both reach it the rest is a
+          // run up to where one passes its maximum. Find where both are >= 0.
+          auto lower_ok = [&](int k) {
+            const double u = double(a) / g.B + dua * k / S, w = double(b) / g.B + dwb * k / S;
+            return u >= 0 && w >= 0;
+          };
+          int lo = 0, hi = K;
+          while (lo < hi) {
+            const int mid = lo + (hi - lo) / 2;
+            if (lower_ok(mid))
+              hi = mid;
+            else
+              lo = mid + 1;
+          }
+          k0 = lo;
         }
-        const RpcFloatPixel px =
-            rpc_sequential_float(fr.p.render.projection, leaves.data(), K, float(fr.p.render.ert_threshold), xs_ray);
+        const int k1 = k0 < K && inside(k0) ? first_from(k0, K, false) : k0;
+        RpcFloatAccum acc(fr.p.render.projection, float(fr.p.render.ert_threshold), xs_ray);
+        const int valid = k1 - k0;
+        int dead = 0, k = k0;
+        bool cut = false;
+        for (; k < k1 && !acc.stop; ++k) {
+          if (s(k) < 0) {  // dead (leap.h): transparent
+            ++dead;
+            continue;
+          }
+          RpcLeafFloat L;
+          L.valid = true;
+          classify(k, L, true);
+          acc.add(L);
+        }
+        for (; k < k1; ++k) {
+          if (s(k) < 0) {
+            ++dead;
+          } else if (acc.ert_stop && !cut) {
+            RpcLeafFloat L;
+            classify(k, L, false);
+            cut = L.alpha > 0;
+          }
+        }
+        const RpcFloatPixel px = acc.finish(cut);
         if (valid) ++st.rays;
-        st.samples += valid;
+        st.samples += valid - dead;
+        st.skipped += dead;
         st.ert += px.terminated;
         float* o = base.px(a - g.a_min, y);
         for (int q = 0; q < 4; ++q) o[q] = px.rgba[q];
@@ -326,7 +389,7 @@ struct FloatPath {
 
 }  // namespace
 
-HybridResult render_hybrid(const Volume& vol, const HybridParams& p) {
+HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel* cache) {
   p.validate();
   const auto start = std::chrono::steady_clock::now();
   const Frame fr(vol, p);
@@ -361,7 +424,23 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p) {
     res.base_fixed.rgba.assign(size_t(Wd) * H * 4, 0);
     run(path, res.base_fixed);
   } else {
-    const FloatPath path(fr);
+    // Leaping (leap.h) never changes the image; where its argument does not hold it is off.
+    const Projection pr = p.render.projection;
+    std::optional<HybridLeap> leap;
+    if (p.render.space_leaping && !g.perspective && !(p.shading_model == HybridShading::kGouraud && g.S > 1) &&
+        (pr == Projection::kComposite || pr == Projection::kFirstOpaque || pr == Projection::kLastOpaque)) {
+      VolumeAccel local;
+      VolumeAccel* accel = cache ? cache : &local;
+      if (!accel->matches(vol)) {
+        if (cache)
+          cache->build(vol, threads);
+        else
+          block_min_max(vol, threads, local.block_lo, local.block_hi);
+      }
+      const HybridShaderFloat sh(vol, p, g, fr.cam);
+      leap.emplace(vol, g, accel->block_lo, accel->block_hi, OpacityRanges(sh.opacity, HybridShaderFloat::kTable));
+    }
+    const FloatPath path(fr, leap ? &*leap : nullptr);
     res.base = Image(Wd, H);
     run(path, res.base);
   }
@@ -383,6 +462,7 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p) {
   for (size_t t = 0; t < per.size(); ++t) {
     st.render.rays += per[t].rays;
     st.render.samples += per[t].samples;
+    st.render.skipped += per[t].skipped;
     st.render.early_terminated += per[t].ert;
     st.trilin_samples += per[t].trilin;
     st.beams_fetched += beams[t];

@@ -44,6 +44,7 @@
 #include "reference/hybrid/templates.h"
 #include "reference/hybrid/warp.h"
 #include "reference/image.h"
+#include "reference/image_order.h"
 #include "reference/volume.h"
 
 namespace vrw {
@@ -57,7 +58,10 @@ struct HybridResult {
   std::vector<uint8_t> voxel_fetches;  // with count_voxel_fetches: fetches per voxel (volume layout)
 };
 
-HybridResult render_hybrid(const Volume& vol, const HybridParams& p);
+// cache: the volume's block ranges for empty-space leaping (float path), kept
+// across frames of one volume as for the image-order caster; rebuilt when it
+// does not match vol.
+HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel* cache = nullptr);
 
 // Integer pixels -> float image (as the final conversion of the bit-accurate path).
 Image hybrid_fixed_to_image(const BaseImageFixed& px, Projection proj, const HybridFixedConfig& cfg);

@@ -181,11 +181,10 @@ RpcPixel rpc_sequential_fixed(const RpcFixed& r, const RpcLeaf* leaves, int coun
   return px;
 }
 
-namespace {
-RpcFloatPixel finish_float(Projection p, float C[3], float A, bool found, double xsum, double xs) {
+RpcFloatPixel RpcFloatAccum::finish(bool terminated) const {
   RpcFloatPixel px;
   if (p == Projection::kWeightedSum) {
-    const float x = float(std::min(1.0, xsum * xs));
+    const float x = float(std::min(1.0, xsum * xray_scale));
     px.rgba[0] = px.rgba[1] = px.rgba[2] = x;
     px.rgba[3] = 1;
   } else if (p == Projection::kComposite) {
@@ -195,40 +194,22 @@ RpcFloatPixel finish_float(Projection p, float C[3], float A, bool found, double
     for (int q = 0; q < 3; ++q) px.rgba[q] = C[q];
     px.rgba[3] = 1;
   }
+  px.terminated = terminated;
   return px;
 }
-}  // namespace
 
 RpcFloatPixel rpc_sequential_float(Projection p, const RpcLeafFloat* leaves, int count, float ert, double xs) {
-  float C[3] = {0, 0, 0}, A = 0;
-  bool found = false, cut = false;
-  double xsum = 0;
+  RpcFloatAccum acc(p, ert, xs);
+  bool cut = false;
   for (int k = 0; k < count; ++k) {
-    const RpcLeafFloat& lf = leaves[k];
-    if (!lf.valid) continue;
-    if (p == Projection::kComposite) {
-      if (lf.alpha <= 0) continue;
-      const float w = (1.0f - A) * lf.alpha;
-      for (int q = 0; q < 3; ++q) C[q] += w * lf.c[q];
-      A += w;
-      if (A >= ert) {
-        for (int j = k + 1; j < count && !cut; ++j) cut = leaves[j].valid && leaves[j].alpha > 0;
-        break;
-      }
-    } else if (p == Projection::kMip) {
-      C[0] = C[1] = C[2] = std::max(C[0], lf.value);
-      found = true;
-    } else if (p == Projection::kWeightedSum) {
-      xsum += lf.value;
-    } else if (lf.opaque) {
-      for (int q = 0; q < 3; ++q) C[q] = lf.c[q];
-      found = true;
-      if (p == Projection::kFirstOpaque) break;
+    if (!leaves[k].valid) continue;
+    acc.add(leaves[k]);
+    if (acc.stop) {
+      for (int j = k + 1; j < count && acc.ert_stop && !cut; ++j) cut = leaves[j].valid && leaves[j].alpha > 0;
+      break;
     }
   }
-  RpcFloatPixel px = finish_float(p, C, A, found, xsum, xs);
-  px.terminated = cut;
-  return px;
+  return acc.finish(cut);
 }
 
 RpcFloatPixel rpc_tree_float(Projection p, const RpcLeafFloat* leaves, int count, double xs) {
@@ -278,9 +259,12 @@ RpcFloatPixel rpc_tree_float(Projection p, const RpcLeafFloat* leaves, int count
     o.found = a.found || b.found;
   }
   const Node& root = nd[1];
-  float C[3] = {float(root.c[0]), float(root.c[1]), float(root.c[2])};
-  if (p == Projection::kMip) C[1] = C[2] = C[0];
-  return finish_float(p, C, float(1 - root.t), root.found, root.c[0], xs);
+  RpcFloatAccum acc(p, 1.0f, xs);
+  for (int q = 0; q < 3; ++q) acc.C[q] = float(root.c[p == Projection::kMip ? 0 : q]);
+  acc.A = float(1 - root.t);
+  acc.found = root.found;
+  acc.xsum = root.c[0];
+  return acc.finish(false);
 }
 
 }  // namespace vrw

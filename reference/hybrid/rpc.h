@@ -42,6 +42,7 @@
 // (a*c, 1-a); sequential front to back with early termination is the float
 // caster's path, the tree is exercised by the tests (|tree - seq| bound there).
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -96,6 +97,42 @@ struct RpcFloatPixel {
   float rgba[4] = {0, 0, 0, 0};
   bool terminated = false;
 };
+// Sequential front-to-back evaluation one valid leaf at a time (what
+// rpc_sequential_float does over an array), so a caster can stop producing
+// leaves once `stop`: no later leaf can change the pixel (early ray
+// termination, first opaque found). After an ERT stop the pixel counts as
+// terminated when a later valid leaf has alpha > 0 (the caller looks).
+struct RpcFloatAccum {
+  Projection p;
+  float ert;
+  double xray_scale;
+  float C[3] = {0, 0, 0}, A = 0;
+  bool found = false, stop = false, ert_stop = false;
+  double xsum = 0;
+  RpcFloatAccum(Projection proj, float ert_threshold, double xs) : p(proj), ert(ert_threshold), xray_scale(xs) {}
+  void add(const RpcLeafFloat& lf);
+  RpcFloatPixel finish(bool terminated) const;
+};
+
+inline void RpcFloatAccum::add(const RpcLeafFloat& lf) {
+  if (p == Projection::kComposite) {
+    if (lf.alpha <= 0) return;
+    const float w = (1.0f - A) * lf.alpha;
+    for (int q = 0; q < 3; ++q) C[q] += w * lf.c[q];
+    A += w;
+    if (A >= ert) stop = ert_stop = true;
+  } else if (p == Projection::kMip) {
+    C[0] = C[1] = C[2] = std::max(C[0], lf.value);
+    found = true;
+  } else if (p == Projection::kWeightedSum) {
+    xsum += lf.value;
+  } else if (lf.opaque) {
+    for (int q = 0; q < 3; ++q) C[q] = lf.c[q];
+    found = true;
+    if (p == Projection::kFirstOpaque) stop = true;
+  }
+}
+
 // xray_scale: the weighted-sum factor (gain * sample length / diagonal).
 RpcFloatPixel rpc_sequential_float(Projection p, const RpcLeafFloat* leaves, int count, float ert, double xray_scale);
 RpcFloatPixel rpc_tree_float(Projection p, const RpcLeafFloat* leaves, int count, double xray_scale);

@@ -160,6 +160,10 @@ HybridShaderFloat::HybridShaderFloat(const Volume& vol, const HybridParams& hp, 
   fill(b, kTable, p.tf.color[2]);
   fill(ks, kTable, p.tf.specular);
   fill(grad_opacity, kTable, p.tf.gradient_opacity);
+  // lookup(s) mixes entries i = int(s*kTable) and i+1: both are 0 below entry j-1, j the first non-zero one.
+  int j = 0;
+  while (j <= kTable + 1 && opacity[size_t(j)] <= 0) ++j;
+  zero_below = j >= 1 ? float(j - 1) / kTable : 0.0f;
   const double ref = std::min({vol.spacing[0], vol.spacing[1], vol.spacing[2]});
   alpha_exp = geo.sample_length / ref;
   gradient_max = p.tf.gradient_max;

@@ -78,6 +78,7 @@ uint64_t hybrid_isqrt128(unsigned __int128 x);  // floor(sqrt(x)), exact
 struct HybridShaderFloat {
   static constexpr int kTable = 4096;
   std::vector<float> opacity, r, g, b, ks, grad_opacity;
+  float zero_below = 0;  // every value below it looks up an opacity of exactly 0
   double alpha_exp = 1;  // sample length / reference length
   double gradient_max = 0.5, opaque_threshold = 0.5;
   double ka = 0, kd = 0, spec_power = 1, intensity = 1;

@@ -1,6 +1,10 @@
 #include "reference/hybrid/trilin.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include "reference/hybrid/abc.h"
+#include "reference/hybrid/leap.h"
 
 namespace vrw {
 
@@ -25,8 +29,9 @@ void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
   const int64_t ray_unit = int64_t(1) << (F - log2i(g.B));  // 2^F / B
   const int64_t mask = (int64_t(1) << F) - 1;
   const int vshift = 16 - V, wshift = F - W;
-  slice_tmp.resize(size_t(R) * nm);
-  plane.resize(size_t(R) * K);
+  const int ps = abc_plane_stride(K), ss = abc_plane_stride(nm);
+  slice_tmp.resize(size_t(R) * ss);
+  plane.resize(size_t(R) * ps);
   const int64_t DWb = g.ray_DW(b);  // DW for parallel views
   for (int t = 0; t < nm; ++t) {
     const int64_t Wp = int64_t(b) * ray_unit + int64_t(t) * DWb;
@@ -40,13 +45,13 @@ void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
       const int64_t c = U >> F, fu = (U & mask) >> wshift;
       const int64_t v00 = beam_at(top, nu, c) >> vshift, v10 = beam_at(top, nu, c + 1) >> vshift;
       const int64_t v01 = beam_at(bot, nu, c) >> vshift, v11 = beam_at(bot, nu, c + 1) >> vshift;
-      slice_tmp[size_t(ia) * nm + t] =
+      slice_tmp[size_t(ia) * ss + t] =
           int32_t(trilin_lerp(trilin_lerp(v00, v10, fu, W), trilin_lerp(v01, v11, fu, W), fw, W));
     }
   }
   for (int ia = 0; ia < R; ++ia) {
-    const int32_t* sl = &slice_tmp[size_t(ia) * nm];
-    int32_t* out = &plane[size_t(ia) * K];
+    const int32_t* sl = &slice_tmp[size_t(ia) * ss];
+    int32_t* out = &plane[size_t(ia) * ps];
     for (int t = 0; t < nm; ++t) {
       out[size_t(t) * S] = sl[t];
       if (t + 1 < nm)
@@ -56,13 +61,28 @@ void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
 }
 
 void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool count, std::vector<float>& slice_tmp,
-                        std::vector<float>& plane) {
+                        std::vector<float>& plane, const HybridLeap* leap) {
   const int nu = g.n[0], nm = g.n[2], R = g.plane_rays(), K = g.K, S = g.S;
   const double inv_b = 1.0 / g.B;
-  slice_tmp.resize(size_t(R) * nm);
-  plane.resize(size_t(R) * K);
+  // Slice-major: sample k of ray ia at plane[k*rs + ia]. S = 1: every sample
+  // is a slice sample, written straight into the plane.
+  const int rs = abc_plane_stride(R);
+  float* const slices =
+      S == 1 ? (plane.resize(size_t(K) * rs), plane.data()) : (slice_tmp.resize(size_t(nm) * rs), slice_tmp.data());
+  // Dead slice samples (leap.h), per (slice, ray); with S > 1 a slice sample is
+  // still interpolated when the one before it on the ray is live (the samples
+  // between them lerp the two).
+  std::vector<uint8_t> dead;
+  if (leap && S > 1) dead.assign(size_t(nm) * rs, 0);
   constexpr float kInv = 1.0f / 65535.0f;
   const double dwb = g.ray_dw(b);  // dw for parallel views
+  const int a0 = g.a_min - g.border();
+  auto column = [&](int ia, int t, double& up, double& cf) {
+    const int a = a0 + ia;
+    up = a * inv_b + g.ray_du(a) * t;
+    cf = std::floor(up);
+    return int64_t(cf);
+  };
   for (int t = 0; t < nm; ++t) {
     const double wp = b * inv_b + dwb * t;
     const double rf = std::floor(wp);
@@ -70,25 +90,89 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
     const float fw = float(wp - rf);
     const uint16_t *top, *bot;
     buf.rows(t, r, count, top, bot);
-    for (int ia = 0; ia < R; ++ia) {
-      const int a = g.a_min - g.border() + ia;
-      const double up = a * inv_b + g.ray_du(a) * t;
-      const double cf = std::floor(up);
-      const int64_t c = int64_t(cf);
+    float* const out = slices + size_t(t) * rs;
+    uint8_t* const drow = dead.empty() ? nullptr : &dead[size_t(t) * rs];
+    const uint8_t* const dprev = drow && t > 0 ? drow - rs : nullptr;
+    // Outside the volume every voxel reads 0, and so does the interpolation.
+    if (r + 1 < 0 || r >= g.n[1]) {
+      std::fill(out, out + R, 0.0f);
+      continue;
+    }
+    auto interpolate = [&](int ia, double up, double cf, int64_t c) {
       const float fu = float(up - cf);
       const float v00 = float(beam_at(top, nu, c)), v10 = float(beam_at(top, nu, c + 1));
       const float v01 = float(beam_at(bot, nu, c)), v11 = float(beam_at(bot, nu, c + 1));
       const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
-      slice_tmp[size_t(ia) * nm + t] = (x0 + (x1 - x0) * fw) * kInv;
+      out[ia] = (x0 + (x1 - x0) * fw) * kInv;
+    };
+    // Rays whose columns c, c+1 both lie outside [0, n_u) read 0. The column
+    // grows with the ray (parallel views: rounding is monotone), so those rays
+    // are a prefix and a suffix, found by bisection; perspective rays are
+    // tested one by one.
+    int lo = 0, hi = R;
+    if (!g.perspective) {
+      double up, cf;
+      auto first = [&](int64_t cmin) {  // first ray with column >= cmin
+        int l = 0, h = R;
+        while (l < h) {
+          const int m = l + (h - l) / 2;
+          if (column(m, t, up, cf) >= cmin)
+            h = m;
+          else
+            l = m + 1;
+        }
+        return l;
+      };
+      lo = first(-1);
+      hi = first(nu);
+      std::fill(out, out + lo, 0.0f);
+      std::fill(out + hi, out + R, 0.0f);
+    }
+    const int32_t lrow = leap ? leap->row(t, r) : HybridLeap::kNever;
+    for (int ia = lo; ia < hi; ++ia) {
+      double up, cf;
+      const int64_t c = column(ia, t, up, cf);
+      if (c < -1 || c >= nu) {
+        out[ia] = 0.0f;
+        continue;
+      }
+      if (lrow == HybridLeap::kNever || !leap->dead(lrow, c)) {
+        interpolate(ia, up, cf, c);
+        continue;
+      }
+      // Every ray up to the end of the run of dead columns is dead too
+      // (parallel views: one slope, u grows by 1/B per ray); the last B of them
+      // are left to the test above, a margin against rounding of u.
+      int64_t end = leap->run_end(c);
+      while (end + 1 < nu && leap->dead(lrow, end + 1)) end = leap->run_end(end + 1);  // the next blocks
+      const int last = std::max(ia, std::min(hi - 1, ia + int(end - c) * g.B - 1));
+      if (!drow) {
+        std::fill(out + ia, out + last + 1, kDeadSample);
+      } else {
+        for (int j = ia; j <= last; ++j) {
+          drow[j] = 1;
+          if (!dprev || dprev[j]) {
+            out[j] = kDeadSample;
+          } else {  // the samples between the live slice sample before it and this one need it
+            double uj, cj;
+            const int64_t c2 = column(j, t, uj, cj);
+            interpolate(j, uj, cj, c2);
+          }
+        }
+      }
+      ia = last;
     }
   }
-  for (int ia = 0; ia < R; ++ia) {
-    const float* sl = &slice_tmp[size_t(ia) * nm];
-    float* out = &plane[size_t(ia) * K];
-    for (int t = 0; t < nm; ++t) {
-      out[size_t(t) * S] = sl[t];
-      if (t + 1 < nm)
-        for (int s = 1; s < S; ++s) out[size_t(t) * S + s] = sl[t] + (sl[t + 1] - sl[t]) * (float(s) / float(S));
+  if (S == 1) return;
+  plane.resize(size_t(K) * rs);
+  for (int t = 0; t < nm; ++t) {
+    const float* sl = &slice_tmp[size_t(t) * rs];
+    const uint8_t* drow = dead.empty() ? nullptr : &dead[size_t(t) * rs];
+    for (int s = 0; s < (t + 1 < nm ? S : 1); ++s) {
+      float* out = &plane[(size_t(t) * S + s) * rs];
+      const float x = float(s) / float(S);
+      for (int ia = 0; ia < R; ++ia)
+        out[ia] = drow && drow[ia] ? kDeadSample : s == 0 ? sl[ia] : sl[ia] + (sl[ia + rs] - sl[ia]) * x;
     }
   }
 }

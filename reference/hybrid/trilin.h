@@ -12,7 +12,7 @@
 //
 // One call computes a whole scanline plane of samples: rays a_min-B ..
 // a_max+B (the border rays feed the ABC gradients of their neighbours), K
-// samples each, plane[(a - a_min + B) * K + k].
+// samples each, plane[(a - a_min + B) * abc_plane_stride(K) + k] (abc.h).
 //
 // Bit-accurate stage (widths V = voxel_bits, W = weight_bits, F = pos_frac_bits):
 //   U = a*2^F/B + t*DU,  i = U >> F,  fu = (U mod 2^F) >> (F - W)   (same for w, row r)
@@ -41,8 +41,11 @@ std::vector<int64_t> trilin_ray_weights(int S, int W);
 // Bit-accurate scanline plane for scanline b (V-bit samples).
 void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool count, int voxel_bits, int weight_bits,
                         const std::vector<int64_t>& ws, std::vector<int32_t>& slice_tmp, std::vector<int32_t>& plane);
-// Float scanline plane (values normalised to [0, 1]).
+// Float scanline plane (values normalised to [0, 1]). With leap, the samples it
+// calls dead (leap.h) are not interpolated and read kDeadSample.
+class HybridLeap;
+constexpr float kDeadSample = -1.0f;
 void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool count, std::vector<float>& slice_tmp,
-                        std::vector<float>& plane);
+                        std::vector<float>& plane, const HybridLeap* leap = nullptr);
 
 }  // namespace vrw

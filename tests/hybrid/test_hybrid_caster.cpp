@@ -2,7 +2,8 @@
 // convergence to the golden image-order caster on Marschner-Lobb and a real
 // dataset, views along and off the axes (the 45-degree base-plane changes),
 // every projection scheme, Phong and Gouraud, non-cubic and anisotropic
-// volumes, and clear errors for what the caster does not do.
+// volumes, exact empty-space leaping, and clear errors for what the caster
+// does not do.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -173,6 +174,62 @@ TEST(HybridCaster, StatsDescribeTheCube3Frame) {
   EXPECT_EQ(s.rpc_pixels, 32 * 32);
   EXPECT_EQ(s.voxels_fetched, 32 * 32 * 32);
   EXPECT_EQ(s.render.samples, 32LL * 32 * 32);
+}
+
+TEST(HybridCaster, SpaceLeapingNeverChangesTheImage) {
+  // leap.h: a dead sample is transparent and no shaded sample reads it, so the
+  // float image is the same bit for bit with and without leaping, on views
+  // that flip and permute the traversal axes, for every scheme it applies to,
+  // with slice samples and ray oversampling (the reach of a sample's
+  // neighbours), the 6- and 12-sample ABC estimators, and a TF whose zero
+  // window is in the middle of the range.
+  const Volume ml = make_marschner_lobb(40);
+  const Volume head = load_volume(std::string(VRW_DATA_DIR) + "/regular/headsq_64x64x93_int16le.nhdr");
+  struct Case {
+    const Volume* v;
+    const char* tf;
+    double az, el;
+    Projection pr;
+    int S, B, abc;
+  };
+  const Case cases[] = {
+      {&neghip(), "ramp", 30, 20, Projection::kComposite, 1, 1, 6},
+      {&neghip(), "ramp", 200, -45, Projection::kComposite, 2, 1, 12},
+      {&neghip(), "ramp", 135, 60, Projection::kFirstOpaque, 1, 2, 6},
+      {&neghip(), "ramp", 300, 10, Projection::kLastOpaque, 3, 2, 6},
+      {&neghip(), "ramp", 90, 0, Projection::kComposite, 2, 2, 10},
+      {&ml, "ml", 33, 21, Projection::kComposite, 1, 1, 6},
+      {&ml, "ml", 250, -30, Projection::kComposite, 4, 1, 12},
+      {&head, "ct", 20, 70, Projection::kComposite, 2, 1, 6},
+  };
+  for (const Case& c : cases) {
+    HybridParams p = params(c.tf, c.az, c.el, 96);
+    p.render.projection = c.pr;
+    p.slice_samples = c.S;
+    p.ray_oversample = c.B;
+    p.abc_samples = c.abc;
+    if (c.v == &head)  // int16 through the full-range window: air is 0.5; transparent up to ~500
+      p.render.tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.508, 0.0}, {0.53, 0.6}, {1.0, 0.6}}, "head opacity");
+    const std::string what = std::string(c.tf) + " az " + std::to_string(c.az) + " S " + std::to_string(c.S);
+    VolumeAccel cache;
+    const HybridResult a = render_hybrid(*c.v, p, &cache), a2 = render_hybrid(*c.v, p, &cache);
+    p.render.space_leaping = false;
+    const HybridResult b = render_hybrid(*c.v, p);
+    EXPECT_EQ(a.image.rgba, b.image.rgba) << what;
+    EXPECT_EQ(a.base.rgba, b.base.rgba) << what;
+    EXPECT_EQ(a2.image.rgba, b.image.rgba) << what << " (cached block ranges)";
+    EXPECT_GT(a.stats.render.skipped, 0) << what;  // the leap did skip something
+    EXPECT_EQ(b.stats.render.skipped, 0) << what;
+    EXPECT_EQ(a.stats.render.samples + a.stats.render.skipped, b.stats.render.samples) << what;
+    EXPECT_EQ(a.stats.render.early_terminated, b.stats.render.early_terminated) << what;
+  }
+  // A zero-opacity window in the middle of the range (neither end transparent).
+  HybridParams p = params("ramp", 30, 20, 96);
+  p.render.tf.opacity =
+      PiecewiseLinear({{0.0, 0.2}, {0.3, 0.2}, {0.31, 0.0}, {0.6, 0.0}, {0.61, 0.8}, {1.0, 0.8}}, "opacity");
+  const HybridResult a = render_hybrid(neghip(), p);
+  p.render.space_leaping = false;
+  EXPECT_EQ(a.image.rgba, render_hybrid(neghip(), p).image.rgba);
 }
 
 TEST(HybridCaster, RejectsWhatCube3DoesNot) {
