@@ -98,11 +98,13 @@ struct AbcBuffers {
     ray_stride = rs > 0 ? rs : k, sample_stride = ks;
     planes.assign(size_t(2 * B + 1), {});
   }
+  // Ring slot of the plane of scanline b + d, d in [-B, B] (side data kept per plane uses the same slots).
+  size_t slot(int d) const { return size_t((head + B + d) % (2 * B + 1)); }
   // The plane that receives scanline b+B after advance().
-  std::vector<T>& incoming() { return planes[size_t((head + 2 * B) % (2 * B + 1))]; }
+  std::vector<T>& incoming() { return planes[slot(B)]; }
   void advance() { head = (head + 1) % (2 * B + 1); }  // drop scanline b-B
   // Plane of scanline b + d, d in [-B, B].
-  const std::vector<T>& plane(int d) const { return planes[size_t((head + B + d) % (2 * B + 1))]; }
+  const std::vector<T>& plane(int d) const { return planes[slot(d)]; }
   T at(int d, int ia, int k) const {
     return k < 0 || k >= K ? T(0) : plane(d)[size_t(ia) * ray_stride + size_t(k) * sample_stride];
   }

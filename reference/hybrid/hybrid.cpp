@@ -230,6 +230,8 @@ struct FloatPath {
     AbcBuffers<float> abc;
     const int Bd = g.border();
     abc.init(Bd, R, K, 1, abc_plane_stride(R));  // slice-major (trilin.h)
+    std::vector<std::vector<uint64_t>> live(abc.planes.size());  // per plane slot: live slice samples (trilin.h)
+    const int W = (g.n[2] + 63) / 64;
     std::vector<float> tmp;
     // Scanline yy (base-image row) is counted by the band that a sequential
     // pass would fetch it in: its own rows, plus the borders of the first/last band.
@@ -237,7 +239,7 @@ struct FloatPath {
     auto plane = [&](int yy, std::vector<float>& dst) {
       const bool count = (yy >= y0 && yy < y1) || (yy < y0 && y0 == 0) || (yy >= y1 && y1 == Hh);
       const int b = g.b_min + yy;
-      trilin_plane_float(g, buf, b, count, tmp, dst, leap);
+      trilin_plane_float(g, buf, b, count, tmp, dst, leap, leap ? &live[size_t(&dst - abc.planes.data())] : nullptr);
       if (count) st.trilin += int64_t(R) * K;
     };
     for (int d = -Bd; d < Bd; ++d) plane(y0 + d, abc.planes[size_t(Bd + d)]);
@@ -316,64 +318,56 @@ struct FloatPath {
           const double u = double(a) / g.B + dua * k / S, w = double(b) / g.B + dwb * k / S;
           return u >= 0 && u <= umax && w >= 0 && w <= wmax;
         };
-        // Front to back, one leaf at a time (rpc.h): the leaves after an early
-        // termination are not classified, but for the one that tells whether
-        // the cut removed anything.
         // The samples inside the data box are one run k0 .. k1-1: u and w grow
-        // with k (du, dw >= 0; rounding is monotone too), so the run's ends are
-        // found by bisection on the same test.
-        auto first_from = [&](int lo, int hi, bool want) {  // first k in [lo, hi) with inside(k) == want, or hi
+        // with k (du, dw >= 0; rounding is monotone too), so its ends are found
+        // by bisection: k0 where both u and w reach 0, k1 where one passes its maximum.
+        auto bisect = [](int lo, int hi, auto&& pred) {  // first k in [lo, hi) with pred(k), or hi
           while (lo < hi) {
             const int mid = lo + (hi - lo) / 2;
-            if (inside(mid) == want)
+            if (pred(mid))
               hi = mid;
             else
               lo = mid + 1;
           }
           return lo;
         };
-        int k0 = 0;
-        if (!inside(0)) {
-          // Before the box, u or w is below 0; once both reach it the rest is a
-          // run up to where one passes its maximum. Find where both are >= 0.
-          auto lower_ok = [&](int k) {
-            const double u = double(a) / g.B + dua * k / S, w = double(b) / g.B + dwb * k / S;
-            return u >= 0 && w >= 0;
-          };
-          int lo = 0, hi = K;
-          while (lo < hi) {
-            const int mid = lo + (hi - lo) / 2;
-            if (lower_ok(mid))
-              hi = mid;
-            else
-              lo = mid + 1;
+        const int k0 = bisect(0, K, [&](int k) {
+          return double(a) / g.B + dua * k / S >= 0 && double(b) / g.B + dwb * k / S >= 0;
+        });
+        const int k1 = k0 < K && inside(k0) ? bisect(k0, K, [&](int k) { return !inside(k); }) : k0;
+        // Live samples only (leap.h): the first at or after k.
+        const uint64_t* lv = leap ? &live[abc.slot(0)][size_t(ia) * W] : nullptr;
+        auto next_live = [&](int k) {
+          if (!lv) return k;
+          for (int t = k / S; t < g.n[2]; t = (t | 63) + 1) {
+            const uint64_t bits = lv[t >> 6] >> (t & 63);
+            if (bits) return std::max(k, (t + __builtin_ctzll(bits)) * S);
           }
-          k0 = lo;
-        }
-        const int k1 = k0 < K && inside(k0) ? first_from(k0, K, false) : k0;
+          return k1;
+        };
+        // Front to back, one leaf at a time (rpc.h): the leaves after an early
+        // termination are not classified, but for the one that tells whether
+        // the cut removed anything.
         RpcFloatAccum acc(fr.p.render.projection, float(fr.p.render.ert_threshold), xs_ray);
         const int valid = k1 - k0;
-        int dead = 0, k = k0;
+        int taken = 0, k = next_live(k0);
         bool cut = false;
-        for (; k < k1 && !acc.stop; ++k) {
-          if (s(k) < 0) {  // dead (leap.h): transparent
-            ++dead;
-            continue;
-          }
+        for (; k < k1 && !acc.stop; k = next_live(k + 1)) {
+          ++taken;
           RpcLeafFloat L;
           L.valid = true;
           classify(k, L, true);
           acc.add(L);
         }
-        for (; k < k1; ++k) {
-          if (s(k) < 0) {
-            ++dead;
-          } else if (acc.ert_stop && !cut) {
+        for (; k < k1; k = next_live(k + 1)) {
+          ++taken;
+          if (acc.ert_stop && !cut) {
             RpcLeafFloat L;
             classify(k, L, false);
             cut = L.alpha > 0;
           }
         }
+        const int dead = valid - taken;
         const RpcFloatPixel px = acc.finish(cut);
         if (valid) ++st.rays;
         st.samples += valid - dead;

@@ -61,7 +61,7 @@ void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
 }
 
 void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool count, std::vector<float>& slice_tmp,
-                        std::vector<float>& plane, const HybridLeap* leap) {
+                        std::vector<float>& plane, const HybridLeap* leap, std::vector<uint64_t>* live) {
   const int nu = g.n[0], nm = g.n[2], R = g.plane_rays(), K = g.K, S = g.S;
   const double inv_b = 1.0 / g.B;
   // Slice-major: sample k of ray ia at plane[k*rs + ia]. S = 1: every sample
@@ -69,11 +69,12 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
   const int rs = abc_plane_stride(R);
   float* const slices =
       S == 1 ? (plane.resize(size_t(K) * rs), plane.data()) : (slice_tmp.resize(size_t(nm) * rs), slice_tmp.data());
-  // Dead slice samples (leap.h), per (slice, ray); with S > 1 a slice sample is
-  // still interpolated when the one before it on the ray is live (the samples
-  // between them lerp the two).
-  std::vector<uint8_t> dead;
-  if (leap && S > 1) dead.assign(size_t(nm) * rs, 0);
+  // Live slice samples (leap.h), a bit per (ray, slice); with S > 1 a dead
+  // slice sample is still interpolated when the one before it on the ray is
+  // live (the samples between them lerp the two).
+  const int W = (nm + 63) / 64;
+  uint64_t* const lv = leap ? (live->assign(size_t(R) * W, ~uint64_t(0)), live->data()) : nullptr;
+  auto is_live = [&](int ia, int t) { return (lv[size_t(ia) * W + size_t(t >> 6)] >> (t & 63)) & 1; };
   constexpr float kInv = 1.0f / 65535.0f;
   const double dwb = g.ray_dw(b);  // dw for parallel views
   const int a0 = g.a_min - g.border();
@@ -91,8 +92,6 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
     const uint16_t *top, *bot;
     buf.rows(t, r, count, top, bot);
     float* const out = slices + size_t(t) * rs;
-    uint8_t* const drow = dead.empty() ? nullptr : &dead[size_t(t) * rs];
-    const uint8_t* const dprev = drow && t > 0 ? drow - rs : nullptr;
     // Outside the volume every voxel reads 0, and so does the interpolation.
     if (r + 1 < 0 || r >= g.n[1]) {
       std::fill(out, out + R, 0.0f);
@@ -146,18 +145,13 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
       int64_t end = leap->run_end(c);
       while (end + 1 < nu && leap->dead(lrow, end + 1)) end = leap->run_end(end + 1);  // the next blocks
       const int last = std::max(ia, std::min(hi - 1, ia + int(end - c) * g.B - 1));
-      if (!drow) {
-        std::fill(out + ia, out + last + 1, kDeadSample);
-      } else {
-        for (int j = ia; j <= last; ++j) {
-          drow[j] = 1;
-          if (!dprev || dprev[j]) {
-            out[j] = kDeadSample;
-          } else {  // the samples between the live slice sample before it and this one need it
-            double uj, cj;
-            const int64_t c2 = column(j, t, uj, cj);
-            interpolate(j, uj, cj, c2);
-          }
+      const uint64_t bit = ~(uint64_t(1) << (t & 63));
+      for (int j = ia; j <= last; ++j) {
+        lv[size_t(j) * W + size_t(t >> 6)] &= bit;
+        if (S > 1 && t > 0 && is_live(j, t - 1)) {  // the samples between it and this one need it
+          double uj, cj;
+          const int64_t c2 = column(j, t, uj, cj);
+          interpolate(j, uj, cj, c2);
         }
       }
       ia = last;
@@ -167,12 +161,11 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
   plane.resize(size_t(K) * rs);
   for (int t = 0; t < nm; ++t) {
     const float* sl = &slice_tmp[size_t(t) * rs];
-    const uint8_t* drow = dead.empty() ? nullptr : &dead[size_t(t) * rs];
     for (int s = 0; s < (t + 1 < nm ? S : 1); ++s) {
       float* out = &plane[(size_t(t) * S + s) * rs];
       const float x = float(s) / float(S);
       for (int ia = 0; ia < R; ++ia)
-        out[ia] = drow && drow[ia] ? kDeadSample : s == 0 ? sl[ia] : sl[ia] + (sl[ia + rs] - sl[ia]) * x;
+        if (!lv || is_live(ia, t)) out[ia] = s == 0 ? sl[ia] : sl[ia] + (sl[ia + rs] - sl[ia]) * x;
     }
   }
 }

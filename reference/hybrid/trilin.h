@@ -41,11 +41,14 @@ std::vector<int64_t> trilin_ray_weights(int S, int W);
 // Bit-accurate scanline plane for scanline b (V-bit samples).
 void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool count, int voxel_bits, int weight_bits,
                         const std::vector<int64_t>& ws, std::vector<int32_t>& slice_tmp, std::vector<int32_t>& plane);
-// Float scanline plane (values normalised to [0, 1]). With leap, the samples it
-// calls dead (leap.h) are not interpolated and read kDeadSample.
+// Float scanline plane (values normalised to [0, 1]), slice-major (abc.h). With
+// leap, the slice samples it calls dead (leap.h) are not interpolated: their
+// values are left as they were (nothing reads them), and live[ia*W + t/64] bit
+// t%64 (W = ceil(n_m/64)) says which slice samples t of ray ia are live (the
+// samples t*S .. t*S+S-1).
 class HybridLeap;
-constexpr float kDeadSample = -1.0f;
 void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool count, std::vector<float>& slice_tmp,
-                        std::vector<float>& plane, const HybridLeap* leap = nullptr);
+                        std::vector<float>& plane, const HybridLeap* leap = nullptr,
+                        std::vector<uint64_t>* live = nullptr);
 
 }  // namespace vrw
