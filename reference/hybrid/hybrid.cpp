@@ -224,154 +224,240 @@ struct FloatPath {
                f.cam.diagonal()),
         leap(lp) {}
 
+  // One scanline's rays in lockstep, sample row by sample row (k), as the
+  // slice-major planes and live bits are laid out: each ray keeps its own
+  // front-to-back accumulator (RpcFloatAccum, the order rpc_sequential_float
+  // composites in), and per row a word of 64 rays says which are in their data
+  // box, live (leap.h) and not yet stopped.
+  struct RayState {
+    RpcFloatAccum acc;
+    int k0 = 0, k1 = 0;  // the samples inside the data box
+    double du = 0;
+    HybridShaderFloat::Ray ray;     // perspective
+    double lf[2] = {}, ls[2] = {};  // Gouraud: light at slice samples t, t+1
+    bool cut = false;
+  };
+
   void band(int y0, int y1, BeamBuffer& buf, Image& base, Band& st) const {
     const HybridGeometry& g = fr.g;
-    const int R = g.plane_rays(), K = g.K, S = g.S;
+    const int R = g.plane_rays(), K = g.K, S = g.S, nm = g.n[2];
     AbcBuffers<float> abc;
     const int Bd = g.border();
-    abc.init(Bd, R, K, 1, abc_plane_stride(R));  // slice-major (trilin.h)
+    abc.init(Bd, R, K, 1, abc_plane_stride(R));                  // slice-major (trilin.h)
     std::vector<std::vector<uint64_t>> live(abc.planes.size());  // per plane slot: live slice samples (trilin.h)
-    const int W = (g.n[2] + 63) / 64;
+    const int Wr = (R + 63) / 64;
+    const std::vector<uint64_t> all_live(size_t(Wr), ~uint64_t(0));
     std::vector<float> tmp;
     // Scanline yy (base-image row) is counted by the band that a sequential
     // pass would fetch it in: its own rows, plus the borders of the first/last band.
     const int Hh = g.height();
-    auto plane = [&](int yy, std::vector<float>& dst) {
+    auto plane = [&](int yy, std::vector<float>& dst, int t0 = 0, int t1 = -1) {
       const bool count = (yy >= y0 && yy < y1) || (yy < y0 && y0 == 0) || (yy >= y1 && y1 == Hh);
       const int b = g.b_min + yy;
-      trilin_plane_float(g, buf, b, count, tmp, dst, leap, leap ? &live[size_t(&dst - abc.planes.data())] : nullptr);
-      if (count) st.trilin += int64_t(R) * K;
+      trilin_plane_float(g, buf, b, count, tmp, dst, leap, leap ? &live[size_t(&dst - abc.planes.data())] : nullptr, t0,
+                         t1);
+      if (count && t0 == 0) st.trilin += int64_t(R) * K;
     };
     for (int d = -Bd; d < Bd; ++d) plane(y0 + d, abc.planes[size_t(Bd + d)]);
-    std::vector<double> lf(size_t(g.n[2])), ls(size_t(g.n[2]));
     const bool gouraud = fr.p.shading_model == HybridShading::kGouraud && S > 1;
     const bool shading = fr.p.render.shading;
     const double umax = g.n[0] - 1, wmax = g.n[1] - 1;
     const bool persp = g.perspective;
-    HybridShaderFloat::Ray ray;
+    const Projection proj = fr.p.render.projection;
+    const float ert = float(fr.p.render.ert_threshold);
+    const size_t nR = size_t(R), nK = size_t(K) + 2, nW = size_t(Wr);
+    std::vector<RayState> rays(nR);
+    std::vector<int> start_head(nK), start_list(nR), end_head(nK), end_list(nR);
+    std::vector<uint64_t> inrange(nW), active(nW), pending(nW);
     for (int y = y0; y < y1; ++y) {
       const int b = g.b_min + y;
-      plane(y + Bd, abc.incoming());
       const double dwb = g.ray_dw(b);
+      const std::vector<float>& pl = abc.plane(0);
+      const size_t ks = size_t(abc.sample_stride);
+      auto gradient = [&](const RayState& r, int ia, int k, double gr[3]) {
+        if (persp)
+          abc_gradient_float_ray(abc, ac, ia, k, r.du, dwb, gr);
+        else
+          abc_gradient_float(abc, ac, ia, k, gr);
+      };
+      auto shade = [&](const RayState& r, const double gr[3], double mag, double& f, double& sp) {
+        if (persp)
+          sh.light(gr, mag, r.ray.V, r.ray.H, f, sp);
+        else
+          sh.light(gr, mag, f, sp);
+      };
+      auto light_at = [&](const RayState& r, int ia, int k, double& f, double& sp) {
+        if (!shading) {
+          f = 1, sp = 0;
+          return;
+        }
+        double gr[3];
+        gradient(r, ia, k, gr);
+        shade(r, gr, std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]), f, sp);
+      };
+      // Classification (and, with colour, shading) of live sample k of ray ia.
+      auto classify = [&](const RayState& r, int ia, int k, RpcLeafFloat& L, bool colour) {
+        const float v = pl[size_t(k) * ks + size_t(ia)];
+        L.value = v;
+        if (!fr.needs_shade || v < sh.zero_below || sh.lookup(sh.opacity, HybridShaderFloat::kTable, v) <= 0) return;
+        double gr[3];
+        gradient(r, ia, k, gr);
+        const double mag = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
+        const double a_raw = sh.raw_alpha(v, mag);
+        if (a_raw <= 0) return;
+        L.opaque = a_raw >= sh.opaque_threshold;
+        if (!fr.composite && !L.opaque) return;
+        L.alpha = float(persp ? HybridShaderFloat::step_alpha(a_raw, r.ray.alpha_exp) : sh.step_alpha(a_raw));
+        if (!colour) return;
+        double f, sp;
+        if (gouraud) {
+          const double x = double(k % S) / S;
+          f = x == 0 ? r.lf[0] : r.lf[0] + (r.lf[1] - r.lf[0]) * x;
+          sp = x == 0 ? r.ls[0] : r.ls[0] + (r.ls[1] - r.ls[0]) * x;
+        } else if (shading) {
+          shade(r, gr, mag, f, sp);
+        } else {
+          f = 1, sp = 0;
+        }
+        sh.colour(v, f, sp, L.c);
+      };
+      // Per ray: the data-box run k0 .. k1-1. u and w grow with k (du, dw >= 0;
+      // rounding is monotone too), so its ends are found by bisection: k0 where
+      // both u and w reach 0, k1 where one passes its maximum.
+      auto bisect = [](int lo, int hi, auto&& pred) {  // first k in [lo, hi) with pred(k), or hi
+        while (lo < hi) {
+          const int mid = lo + (hi - lo) / 2;
+          if (pred(mid))
+            hi = mid;
+          else
+            lo = mid + 1;
+        }
+        return lo;
+      };
+      std::fill(start_head.begin(), start_head.end(), 0);
+      std::fill(end_head.begin(), end_head.end(), 0);
       for (int a = g.a_min; a <= g.a_max; ++a) {
         const int ia = a - g.a_min + Bd;
-        const float* s0 = &abc.plane(0)[size_t(ia)];  // sample k at s0[k * ks]
-        const size_t ks = size_t(abc.sample_stride);
-        auto s = [&](int k) { return s0[size_t(k) * ks]; };
-        const double dua = g.ray_du(a);  // du, dw for parallel views
+        RayState& r = rays[size_t(ia)];
+        r = RayState{};
+        r.du = g.ray_du(a);  // du, dw for parallel views
         double xs_ray = xs;
         if (persp) {
-          sh.ray_setup(dua, dwb, ray);
-          xs_ray = xs_ref * ray.alpha_exp;
+          sh.ray_setup(r.du, dwb, r.ray);
+          xs_ray = xs_ref * r.ray.alpha_exp;
         }
-        auto gradient = [&](int k, double gr[3]) {
-          if (persp)
-            abc_gradient_float_ray(abc, ac, ia, k, dua, dwb, gr);
-          else
-            abc_gradient_float(abc, ac, ia, k, gr);
-        };
-        auto shade = [&](const double gr[3], double mag, double& f, double& sp) {
-          if (persp)
-            sh.light(gr, mag, ray.V, ray.H, f, sp);
-          else
-            sh.light(gr, mag, f, sp);
-        };
-        auto light_at = [&](int k, double& f, double& sp) {
-          if (!shading) {
-            f = 1, sp = 0;
-            return;
-          }
-          double gr[3];
-          gradient(k, gr);
-          shade(gr, std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]), f, sp);
-        };
-        if (gouraud && fr.needs_shade)
-          for (int t = 0; t < g.n[2]; ++t) light_at(t * S, lf[size_t(t)], ls[size_t(t)]);
-        // Classification (and, with colour, shading) of a valid live sample k.
-        auto classify = [&](int k, RpcLeafFloat& L, bool colour) {
-          L.value = s(k);
-          const float v = L.value;
-          if (!fr.needs_shade || v < sh.zero_below || sh.lookup(sh.opacity, HybridShaderFloat::kTable, v) <= 0) return;
-          double gr[3];
-          gradient(k, gr);
-          const double mag = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
-          const double a_raw = sh.raw_alpha(s(k), mag);
-          if (a_raw <= 0) return;
-          L.opaque = a_raw >= sh.opaque_threshold;
-          if (!fr.composite && !L.opaque) return;
-          L.alpha = float(persp ? HybridShaderFloat::step_alpha(a_raw, ray.alpha_exp) : sh.step_alpha(a_raw));
-          if (!colour) return;
-          double f, sp;
-          if (gouraud) {
-            const int t = k / S;
-            const double x = double(k % S) / S;
-            f = x == 0 ? lf[size_t(t)] : lf[size_t(t)] + (lf[size_t(t) + 1] - lf[size_t(t)]) * x;
-            sp = x == 0 ? ls[size_t(t)] : ls[size_t(t)] + (ls[size_t(t) + 1] - ls[size_t(t)]) * x;
-          } else if (shading) {
-            shade(gr, mag, f, sp);
-          } else {
-            f = 1, sp = 0;
-          }
-          sh.colour(s(k), f, sp, L.c);
-        };
+        r.acc = RpcFloatAccum(proj, ert, xs_ray);
         auto inside = [&](int k) {
-          const double u = double(a) / g.B + dua * k / S, w = double(b) / g.B + dwb * k / S;
+          const double u = double(a) / g.B + r.du * k / S, w = double(b) / g.B + dwb * k / S;
           return u >= 0 && u <= umax && w >= 0 && w <= wmax;
         };
-        // The samples inside the data box are one run k0 .. k1-1: u and w grow
-        // with k (du, dw >= 0; rounding is monotone too), so its ends are found
-        // by bisection: k0 where both u and w reach 0, k1 where one passes its maximum.
-        auto bisect = [](int lo, int hi, auto&& pred) {  // first k in [lo, hi) with pred(k), or hi
-          while (lo < hi) {
-            const int mid = lo + (hi - lo) / 2;
-            if (pred(mid))
-              hi = mid;
-            else
-              lo = mid + 1;
-          }
-          return lo;
-        };
-        const int k0 = bisect(0, K, [&](int k) {
-          return double(a) / g.B + dua * k / S >= 0 && double(b) / g.B + dwb * k / S >= 0;
-        });
-        const int k1 = k0 < K && inside(k0) ? bisect(k0, K, [&](int k) { return !inside(k); }) : k0;
-        // Live samples only (leap.h): the first at or after k.
-        const uint64_t* lv = leap ? &live[abc.slot(0)][size_t(ia) * W] : nullptr;
-        auto next_live = [&](int k) {
-          if (!lv) return k;
-          for (int t = k / S; t < g.n[2]; t = (t | 63) + 1) {
-            const uint64_t bits = lv[t >> 6] >> (t & 63);
-            if (bits) return std::max(k, (t + __builtin_ctzll(bits)) * S);
-          }
-          return k1;
-        };
-        // Front to back, one leaf at a time (rpc.h): the leaves after an early
-        // termination are not classified, but for the one that tells whether
-        // the cut removed anything.
-        RpcFloatAccum acc(fr.p.render.projection, float(fr.p.render.ert_threshold), xs_ray);
-        const int valid = k1 - k0;
-        int taken = 0, k = next_live(k0);
-        bool cut = false;
-        for (; k < k1 && !acc.stop; k = next_live(k + 1)) {
-          ++taken;
-          RpcLeafFloat L;
-          L.valid = true;
-          classify(k, L, true);
-          acc.add(L);
+        r.k0 = bisect(0, K,
+                      [&](int k) { return double(a) / g.B + r.du * k / S >= 0 && double(b) / g.B + dwb * k / S >= 0; });
+        r.k1 = r.k0 < K && inside(r.k0) ? bisect(r.k0, K, [&](int k) { return !inside(k); }) : r.k0;
+        if (r.k1 > r.k0) {
+          ++st.rays;
+          ++start_head[size_t(r.k0) + 1];
+          ++end_head[size_t(r.k1) + 1];
         }
-        for (; k < k1; k = next_live(k + 1)) {
-          ++taken;
-          if (acc.ert_stop && !cut) {
-            RpcLeafFloat L;
-            classify(k, L, false);
-            cut = L.alpha > 0;
+      }
+      // Rays by the row they enter and leave their data box at (counting sort).
+      for (int k = 0; k <= K; ++k) start_head[size_t(k) + 1] += start_head[size_t(k)];
+      for (int k = 0; k <= K; ++k) end_head[size_t(k) + 1] += end_head[size_t(k)];
+      {
+        std::vector<int> sp(start_head.begin(), start_head.end() - 1), ep(end_head.begin(), end_head.end() - 1);
+        for (int ia = Bd; ia < Bd + g.width(); ++ia) {
+          const RayState& r = rays[size_t(ia)];
+          if (r.k1 <= r.k0) continue;
+          start_list[size_t(sp[size_t(r.k0)]++)] = ia;
+          end_list[size_t(ep[size_t(r.k1)]++)] = ia;
+        }
+      }
+      std::fill(inrange.begin(), inrange.end(), 0);
+      std::fill(active.begin(), active.end(), 0);
+      std::fill(pending.begin(), pending.end(), 0);
+      auto set = [](std::vector<uint64_t>& m, int ia) { m[size_t(ia >> 6)] |= uint64_t(1) << (ia & 63); };
+      auto clear = [](std::vector<uint64_t>& m, int ia) { m[size_t(ia >> 6)] &= ~(uint64_t(1) << (ia & 63)); };
+      const std::vector<uint64_t>* lv = leap ? &live[abc.slot(0)] : nullptr;
+      long long taken = 0, dead = 0;
+      auto row = [&](int k) {
+        for (int e = end_head[size_t(k)]; e < end_head[size_t(k) + 1]; ++e) {
+          clear(inrange, end_list[size_t(e)]);
+          clear(active, end_list[size_t(e)]);
+          clear(pending, end_list[size_t(e)]);
+        }
+        const int t = k / S;
+        for (int e = start_head[size_t(k)]; e < start_head[size_t(k) + 1]; ++e) {
+          const int ia = start_list[size_t(e)];
+          set(inrange, ia);
+          set(active, ia);
+          RayState& r = rays[size_t(ia)];
+          if (gouraud && fr.needs_shade) light_at(r, ia, t * S, r.lf[1], r.ls[1]);  // shifted into lf[0] below
+        }
+        // Gouraud: each ray holds the light at its slice samples t and t+1; at a
+        // slice boundary every ray moves on, a ray entering mid-slice starts there.
+        auto advance_light = [&](int ia) {
+          RayState& r = rays[size_t(ia)];
+          r.lf[0] = r.lf[1], r.ls[0] = r.ls[1];
+          if (t + 1 < nm) light_at(r, ia, (t + 1) * S, r.lf[1], r.ls[1]);
+        };
+        if (gouraud && fr.needs_shade) {
+          if (k % S == 0) {
+            for (int w = 0; w < Wr; ++w)
+              for (uint64_t m = inrange[size_t(w)]; m; m &= m - 1) advance_light(w * 64 + __builtin_ctzll(m));
+          } else {
+            for (int e = start_head[size_t(k)]; e < start_head[size_t(k) + 1]; ++e)
+              advance_light(start_list[size_t(e)]);
           }
         }
-        const int dead = valid - taken;
-        const RpcFloatPixel px = acc.finish(cut);
-        if (valid) ++st.rays;
-        st.samples += valid - dead;
-        st.skipped += dead;
+        const uint64_t* L = lv ? &(*lv)[size_t(t) * Wr] : all_live.data();
+        for (int w = 0; w < Wr; ++w) {
+          const uint64_t in = inrange[size_t(w)];
+          if (!in) continue;
+          const uint64_t lin = in & L[w];
+          taken += __builtin_popcountll(lin);
+          dead += __builtin_popcountll(in & ~L[w]);
+          // Rays stopped by ERT at an earlier row: did the cut remove anything?
+          for (uint64_t m = lin & pending[size_t(w)]; m; m &= m - 1) {
+            const int ia = w * 64 + __builtin_ctzll(m);
+            RayState& r = rays[size_t(ia)];
+            RpcLeafFloat lf;
+            classify(r, ia, k, lf, false);
+            if (lf.alpha > 0) {
+              r.cut = true;
+              clear(pending, ia);
+            }
+          }
+          for (uint64_t m = lin & active[size_t(w)]; m; m &= m - 1) {
+            const int ia = w * 64 + __builtin_ctzll(m);
+            RayState& r = rays[size_t(ia)];
+            RpcLeafFloat lf;
+            lf.valid = true;
+            classify(r, ia, k, lf, true);
+            r.acc.add(lf);
+            if (r.acc.stop) {
+              clear(active, ia);
+              if (r.acc.ert_stop) set(pending, ia);
+            }
+          }
+        }
+      };
+      // The incoming plane (scanline b+B) in chunks of slices, and the rows of
+      // this scanline whose neighbours in it (k+S; Gouraud's next slice sample
+      // k+2S) are ready, so both stay in cache.
+      constexpr int kChunk = 16;
+      const int ahead = (gouraud ? 2 : 1) * S;
+      int k_next = 0;
+      for (int t0 = 0; t0 < nm; t0 += kChunk) {
+        const int t1 = std::min(nm, t0 + kChunk);
+        plane(y + Bd, abc.incoming(), t0, t1);
+        for (const int k_end = t1 == nm ? K : std::max(0, trilin_rows_ready(g, t1) - ahead); k_next < k_end; ++k_next)
+          row(k_next);
+      }
+      st.samples += taken;
+      st.skipped += dead;
+      for (int a = g.a_min; a <= g.a_max; ++a) {
+        const RayState& r = rays[size_t(a - g.a_min + Bd)];
+        const RpcFloatPixel px = r.acc.finish(r.cut);
         st.ert += px.terminated;
         float* o = base.px(a - g.a_min, y);
         for (int q = 0; q < 4; ++q) o[q] = px.rgba[q];

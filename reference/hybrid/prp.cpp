@@ -20,7 +20,13 @@ const uint16_t* BeamBuffer::fetch(int t, int r, int slot, bool count) {
   uint16_t* dst = &store_[(size_t(t) * 2 + slot) * size_t(nu_)];
   const int64_t base = g_.origin + int64_t(r) * g_.stride[1] + int64_t(t) * g_.stride[2];
   const uint16_t* src = vol_.data.data();
-  for (int u = 0; u < nu_; ++u) dst[u] = src[base + int64_t(u) * g_.stride[0]];
+  const int64_t su = g_.stride[0];
+  if (su == 1)  // a row of the volume, forward or (flipped u) backward: contiguous copies
+    std::copy(src + base, src + base + nu_, dst);
+  else if (su == -1)
+    std::reverse_copy(src + base - (nu_ - 1), src + base + 1, dst);
+  else
+    for (int u = 0; u < nu_; ++u) dst[u] = src[base + int64_t(u) * su];
   if (count) {
     ++beams_fetched;
     voxels_fetched += nu_;

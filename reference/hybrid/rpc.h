@@ -103,12 +103,13 @@ struct RpcFloatPixel {
 // termination, first opaque found). After an ERT stop the pixel counts as
 // terminated when a later valid leaf has alpha > 0 (the caller looks).
 struct RpcFloatAccum {
-  Projection p;
-  float ert;
-  double xray_scale;
+  Projection p = Projection::kComposite;
+  float ert = 1;
+  double xray_scale = 0;
   float C[3] = {0, 0, 0}, A = 0;
   bool found = false, stop = false, ert_stop = false;
   double xsum = 0;
+  RpcFloatAccum() = default;
   RpcFloatAccum(Projection proj, float ert_threshold, double xs) : p(proj), ert(ert_threshold), xray_scale(xs) {}
   void add(const RpcLeafFloat& lf);
   RpcFloatPixel finish(bool terminated) const;

@@ -60,21 +60,40 @@ void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
   }
 }
 
+int trilin_rows_ready(const HybridGeometry& g, int t_end) {
+  return t_end >= g.n[2] ? g.K : g.S == 1 ? t_end : (t_end - 1) * g.S;
+}
+
 void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool count, std::vector<float>& slice_tmp,
-                        std::vector<float>& plane, const HybridLeap* leap, std::vector<uint64_t>* live) {
+                        std::vector<float>& plane, const HybridLeap* leap, std::vector<uint64_t>* live, int t_begin,
+                        int t_end) {
+  if (t_end < 0) t_end = g.n[2];
   const int nu = g.n[0], nm = g.n[2], R = g.plane_rays(), K = g.K, S = g.S;
   const double inv_b = 1.0 / g.B;
   // Slice-major: sample k of ray ia at plane[k*rs + ia]. S = 1: every sample
   // is a slice sample, written straight into the plane.
   const int rs = abc_plane_stride(R);
-  float* const slices =
-      S == 1 ? (plane.resize(size_t(K) * rs), plane.data()) : (slice_tmp.resize(size_t(nm) * rs), slice_tmp.data());
+  if (t_begin == 0) {
+    plane.resize(size_t(K) * rs);
+    if (S > 1) slice_tmp.resize(size_t(nm) * rs);
+  }
+  float* const slices = S == 1 ? plane.data() : slice_tmp.data();
   // Live slice samples (leap.h), a bit per (ray, slice); with S > 1 a dead
   // slice sample is still interpolated when the one before it on the ray is
   // live (the samples between them lerp the two).
-  const int W = (nm + 63) / 64;
-  uint64_t* const lv = leap ? (live->assign(size_t(R) * W, ~uint64_t(0)), live->data()) : nullptr;
-  auto is_live = [&](int ia, int t) { return (lv[size_t(ia) * W + size_t(t >> 6)] >> (t & 63)) & 1; };
+  const int W = (R + 63) / 64;
+  if (leap && t_begin == 0) live->assign(size_t(nm) * W, ~uint64_t(0));
+  uint64_t* const lv = leap ? live->data() : nullptr;
+  auto is_live = [&](int ia, int t) { return (lv[size_t(t) * W + size_t(ia >> 6)] >> (ia & 63)) & 1; };
+  auto clear_live = [&](int t, int i0, int i1) {  // rays i0 .. i1 of slice t
+    uint64_t* row = lv + size_t(t) * W;
+    for (int i = i0; i <= i1;) {
+      const int b0 = i & 63, n = std::min(64 - b0, i1 - i + 1);
+      const uint64_t bits = n == 64 ? ~uint64_t(0) : ((uint64_t(1) << n) - 1) << b0;
+      row[i >> 6] &= ~bits;
+      i += n;
+    }
+  };
   constexpr float kInv = 1.0f / 65535.0f;
   const double dwb = g.ray_dw(b);  // dw for parallel views
   const int a0 = g.a_min - g.border();
@@ -84,7 +103,7 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
     cf = std::floor(up);
     return int64_t(cf);
   };
-  for (int t = 0; t < nm; ++t) {
+  for (int t = t_begin; t < t_end; ++t) {
     const double wp = b * inv_b + dwb * t;
     const double rf = std::floor(wp);
     const int r = int(rf);
@@ -145,21 +164,20 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
       int64_t end = leap->run_end(c);
       while (end + 1 < nu && leap->dead(lrow, end + 1)) end = leap->run_end(end + 1);  // the next blocks
       const int last = std::max(ia, std::min(hi - 1, ia + int(end - c) * g.B - 1));
-      const uint64_t bit = ~(uint64_t(1) << (t & 63));
-      for (int j = ia; j <= last; ++j) {
-        lv[size_t(j) * W + size_t(t >> 6)] &= bit;
-        if (S > 1 && t > 0 && is_live(j, t - 1)) {  // the samples between it and this one need it
-          double uj, cj;
-          const int64_t c2 = column(j, t, uj, cj);
-          interpolate(j, uj, cj, c2);
-        }
-      }
+      if (S > 1 && t > 0)
+        for (int j = ia; j <= last; ++j)
+          if (is_live(j, t - 1)) {  // the samples between it and this one need it
+            double uj, cj;
+            const int64_t c2 = column(j, t, uj, cj);
+            interpolate(j, uj, cj, c2);
+          }
+      clear_live(t, ia, last);
       ia = last;
     }
   }
   if (S == 1) return;
-  plane.resize(size_t(K) * rs);
-  for (int t = 0; t < nm; ++t) {
+  // Slice t's samples lerp toward slice t+1: expand those whose next slice is here.
+  for (int t = t_begin > 0 ? t_begin - 1 : 0; t < (t_end == nm ? nm : t_end - 1); ++t) {
     const float* sl = &slice_tmp[size_t(t) * rs];
     for (int s = 0; s < (t + 1 < nm ? S : 1); ++s) {
       float* out = &plane[(size_t(t) * S + s) * rs];

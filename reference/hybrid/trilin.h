@@ -43,12 +43,17 @@ void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
                         const std::vector<int64_t>& ws, std::vector<int32_t>& slice_tmp, std::vector<int32_t>& plane);
 // Float scanline plane (values normalised to [0, 1]), slice-major (abc.h). With
 // leap, the slice samples it calls dead (leap.h) are not interpolated: their
-// values are left as they were (nothing reads them), and live[ia*W + t/64] bit
-// t%64 (W = ceil(n_m/64)) says which slice samples t of ray ia are live (the
-// samples t*S .. t*S+S-1).
+// values are left as they were (nothing reads them), and live[t*W + ia/64] bit
+// ia%64 (W = ceil(rays/64), slice-major like the plane) says which slice
+// samples t of ray ia are live (the samples t*S .. t*S+S-1).
 class HybridLeap;
+// Slices t_begin .. t_end-1 only (t_end -1: to the last), so a caller can work on
+// the rows already made while the plane is still in cache: calls must follow
+// each other in order from t_begin 0 (which sizes the plane), and
+// trilin_rows_ready(g, t_end) sample rows are complete after the call up to t_end.
 void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool count, std::vector<float>& slice_tmp,
                         std::vector<float>& plane, const HybridLeap* leap = nullptr,
-                        std::vector<uint64_t>* live = nullptr);
+                        std::vector<uint64_t>* live = nullptr, int t_begin = 0, int t_end = -1);
+int trilin_rows_ready(const HybridGeometry& g, int t_end);
 
 }  // namespace vrw
