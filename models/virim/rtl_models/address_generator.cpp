@@ -14,7 +14,7 @@ void AddressConfig::validate(const std::string& who) const {
 }
 
 AddressGenerator::AddressGenerator(sc_core::sc_module_name name) : ClockedBlock(name) {
-  on_clock(&AddressGenerator::tick);
+  if (!ClockGroup::adopt([this] { tick(); })) on_clock(&AddressGenerator::tick);
 }
 
 void AddressGenerator::configure(const AddressConfig& c) {
@@ -46,7 +46,7 @@ void AddressGenerator::tick() {
     q_.clear();
   } else {
     ++st_.cycles;
-    if (out_valid.read() && out_ready.read()) q_.pop();
+    if (valid_ && out_ready.read()) q_.pop();
     if (start.read() && !running_) {
       // Load the position registers from the ray memory.
       pos_.resize(rays_.size() * 3);
@@ -75,9 +75,8 @@ void AddressGenerator::tick() {
       ++st_.idle_cycles;
     }
   }
-  out_valid.write(!q_.empty());
-  if (!q_.empty()) out_data.write(q_.front());
-  cur_u.write(u_), cur_v.write(r_), cur_k.write(k_);
+  drive(out_valid, valid_, !q_.empty());
+  if (!q_.empty()) drive(out_data, data_, q_.front());
 }
 
 void AddressGenerator::trace(vrw::sc::VcdTrace& tf) const {
@@ -86,9 +85,9 @@ void AddressGenerator::trace(vrw::sc::VcdTrace& tf) const {
   tf.trace(out_valid, n + ".out_valid");
   tf.trace(out_ready, n + ".out_ready");
   tf.trace(out_data, n + ".out_data");
-  tf.trace(cur_u, n + ".u");
-  tf.trace(cur_v, n + ".row");
-  tf.trace(cur_k, n + ".k");
+  tf.trace(u_, n + ".u");
+  tf.trace(r_, n + ".row");
+  tf.trace(k_, n + ".k");
 }
 
 }  // namespace vrw::rtl::virim

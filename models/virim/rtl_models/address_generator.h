@@ -19,6 +19,7 @@
 #include <systemc>
 #include <vector>
 
+#include "models/virim/rtl_models/clock_group.h"
 #include "models/virim/rtl_models/types.h"
 #include "rtl_models/common/clocked.h"
 #include "rtl_models/common/output_queue.h"
@@ -54,7 +55,6 @@ class AddressGenerator : public ClockedBlock {
   sc_core::sc_out<bool> out_valid{"out_valid"};
   sc_core::sc_in<bool> out_ready{"out_ready"};
   sc_core::sc_out<Location> out_data{"out_data"};
-  sc_core::sc_signal<int> cur_u{"cur_u"}, cur_v{"cur_v"}, cur_k{"cur_k"};  // traced counters
 
   explicit AddressGenerator(sc_core::sc_module_name name);
   // Host side: the ray memory, (W+2) x rows entries, ray (u, r) at r*(W+2) + (u+1).
@@ -72,8 +72,10 @@ class AddressGenerator : public ClockedBlock {
   std::vector<RayRegisters> rays_;
   std::vector<int64_t> pos_;  // 3 per ray: the position registers
   bool running_ = false;
-  int u_ = 0, r_ = 0, k_ = 0;
+  int u_ = 0, r_ = 0, k_ = 0;  // the counters (traced as registers: nothing outside reads them)
   OutputQueue<Location, 2> q_;
+  bool valid_ = false;  // what out_valid and out_data hold
+  Location data_;
   AddressGeneratorStats st_;
 };
 

@@ -11,7 +11,7 @@ Bus::Bus(sc_core::sc_module_name name, const BusParams& p)
   p_.validate(this->name());
   out_valid.init(size_t(p.dsps));
   out_ready.init(size_t(p.dsps));
-  on_clock(&Bus::tick);
+  if (!ClockGroup::adopt([this] { tick(); })) on_clock(&Bus::tick);
 }
 
 void Bus::configure(int width, int planes) {
@@ -27,17 +27,18 @@ void Bus::tick() {
     ++st_.cycles;
     if (!q_.empty()) {
       const int d = q_.front().dsp;
-      if (out_valid[size_t(d)].read() && out_ready[size_t(d)].read()) {
+      const bool valid = d == target_;  // out_valid[d] as written at the previous edge
+      if (valid && out_ready[size_t(d)].read()) {
         q_.pop();
         ++st_.transfers;
         st_.bytes += kWordBytes;
-      } else if (out_valid[size_t(d)].read()) {
+      } else if (valid) {
         ++st_.full_stall_cycles;
       }
     } else {
       ++st_.idle_cycles;
     }
-    if (in_valid.read() && in_ready.read()) {
+    if (ready_ && in_valid.read()) {
       Slot s{in_data.read(), pl_ % p_.dsps};
       if (++u_ == W_) {
         u_ = 0;
@@ -48,10 +49,13 @@ void Bus::tick() {
     }
   }
   const int d = q_.empty() ? -1 : q_.front().dsp;
-  for (int i = 0; i < p_.dsps; ++i) out_valid[size_t(i)].write(i == d);
-  if (d >= 0) out_data.write(q_.front().w);
-  target.write(d);
-  in_ready.write(!q_.full());
+  if (d != target_) {  // one valid line per FIFO: only the two that change are written
+    if (target_ >= 0) out_valid[size_t(target_)].write(false);
+    if (d >= 0) out_valid[size_t(d)].write(true);
+    target_ = d;
+  }
+  if (d >= 0) drive(out_data, data_, q_.front().w);
+  drive(in_ready, ready_, !q_.full());
 }
 
 BusStats Bus::stats() const {
@@ -65,7 +69,7 @@ void Bus::trace(vrw::sc::VcdTrace& tf) const {
   tf.trace(in_valid, n + ".in_valid");
   tf.trace(in_ready, n + ".in_ready");
   tf.trace(out_data, n + ".data");
-  tf.trace(target, n + ".target");
+  tf.trace(target_, n + ".target");
 }
 
 }  // namespace vrw::rtl::virim

@@ -11,6 +11,7 @@
 #include <systemc>
 #include <vector>
 
+#include "models/virim/rtl_models/clock_group.h"
 #include "models/virim/rtl_models/types.h"
 #include "rtl_models/common/clocked.h"
 #include "rtl_models/common/output_queue.h"
@@ -38,7 +39,6 @@ class Bus : public ClockedBlock {
   sc_core::sc_vector<sc_core::sc_out<bool>> out_valid;
   sc_core::sc_vector<sc_core::sc_in<bool>> out_ready;
   sc_core::sc_out<BusWord> out_data{"out_data"};
-  sc_core::sc_signal<int> target{"target"};  // the DSP the word on the bus is for (-1: none)
 
   Bus(sc_core::sc_module_name name, const BusParams& p);
   void configure(int width, int planes);
@@ -57,6 +57,11 @@ class Bus : public ClockedBlock {
   int W_ = 1, P_ = 1, u_ = 0, pl_ = 0;
   uint64_t drop_every_ = 0, accepted_ = 0;
   OutputQueue<Slot, 2> q_;
+  // What the outputs hold: the one valid line that is high (-1: none; also the traced register
+  // `target`, the DSP the word on the bus is for), in_ready and the data lines.
+  int target_ = -1;
+  bool ready_ = false;
+  BusWord data_;
   BusStats st_;
 };
 

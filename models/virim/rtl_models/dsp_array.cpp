@@ -17,7 +17,7 @@ DspArray::DspArray(sc_core::sc_module_name name, const DspArrayParams& p)
   in_data.init(size_t(p.dsps));
   in_ready.init(size_t(p.dsps));
   dsp_.resize(size_t(p.dsps));
-  on_clock(&DspArray::tick);
+  if (!ClockGroup::adopt([this] { tick(); })) on_clock(&DspArray::tick);
 }
 
 void DspArray::configure(int width, int slices, int planes) {
@@ -31,7 +31,10 @@ void DspArray::configure(int width, int slices, int planes) {
   const int64_t one = int64_t(1) << prog_.accum_bits;
   for (int i = 0; i < p_.dsps; ++i) {
     Dsp& d = dsp_[size_t(i)];
+    const bool ready = d.ready;  // the in_ready line keeps its value into the frame
     d = Dsp{};
+    d.ready = ready;
+    d.valid_pin = pin(in_valid[size_t(i)]);
     for (int pl = i; pl < P_; pl += p_.dsps) d.planes.push_back(pl);
     d.state.resize(d.planes.size());
     for (auto& s : d.state) s.reset(W_, one);
@@ -75,7 +78,7 @@ void DspArray::tick() {
     ++cycle_;
     for (int i = 0; i < p_.dsps; ++i) {
       Dsp& d = dsp_[size_t(i)];
-      const bool took = in_valid[size_t(i)].read() && in_ready[size_t(i)].read();
+      const bool took = d.ready && *d.valid_pin;
       if (took) receive(d, in_data[size_t(i)].read());
       if (cycle_ < d.busy_until)
         ++d.st.busy_cycles;
@@ -89,13 +92,13 @@ void DspArray::tick() {
     all = false;
   }
   for (int i = 0; i < p_.dsps; ++i) {
-    const Dsp& d = dsp_[size_t(i)];
+    Dsp& d = dsp_[size_t(i)];
     // Ready for the next edge: idle by then and expecting words.
-    in_ready[size_t(i)].write(running_ && !d.finished && cycle_ + 1 >= d.busy_until);
+    drive(in_ready[size_t(i)], d.ready, running_ && !d.finished && cycle_ + 1 >= d.busy_until);
   }
-  busy0.write(running_ && cycle_ < dsp_[0].busy_until);
+  busy0_ = running_ && cycle_ < dsp_[0].busy_until;
   if (all) running_ = false;
-  done.write(all || (done.read() && !running_));
+  drive(done, done_, all || (done_ && !running_));
 }
 
 DspArrayStats DspArray::stats() const {
@@ -115,7 +118,7 @@ DspArrayStats DspArray::stats() const {
 void DspArray::trace(vrw::sc::VcdTrace& tf) const {
   const std::string n = name();
   tf.trace(done, n + ".done");
-  tf.trace(busy0, n + ".dsp0.busy");
+  tf.trace(busy0_, n + ".dsp0.busy");
 }
 
 }  // namespace vrw::rtl::virim

@@ -17,6 +17,7 @@
 #include <systemc>
 #include <vector>
 
+#include "models/virim/rtl_models/clock_group.h"
 #include "models/virim/rtl_models/dsp_program.h"
 #include "models/virim/rtl_models/types.h"
 #include "rtl_models/common/clocked.h"
@@ -59,7 +60,6 @@ class DspArray : public ClockedBlock {
   sc_core::sc_vector<sc_core::sc_in<BusWord>> in_data;
   sc_core::sc_vector<sc_core::sc_out<bool>> in_ready;
   sc_core::sc_out<bool> done{"done"};
-  sc_core::sc_signal<bool> busy0{"busy0"};  // DSP 0 computing (traced)
 
   DspArray(sc_core::sc_module_name name, const DspArrayParams& p);
   // Host side: the program (tables) every DSP runs; the frame's width, slices and planes.
@@ -78,6 +78,8 @@ class DspArray : public ClockedBlock {
     int k = -1, pi = 0, u = 0;  // next word: slice k (from -1), plane index, column
     uint64_t busy_until = 0;
     bool finished = false;
+    bool ready = false;               // what in_ready holds
+    const bool* valid_pin = nullptr;  // pin(in_valid)
     DspStats st;
   };
   void tick();
@@ -90,6 +92,7 @@ class DspArray : public ClockedBlock {
   std::vector<int64_t> pixels_;
   uint64_t cycle_ = 0;
   bool running_ = false;
+  bool done_ = false, busy0_ = false;  // what done holds; DSP 0 computing (a traced register)
 };
 
 }  // namespace vrw::rtl::virim

@@ -14,7 +14,7 @@ void MasterCpuParams::validate(const std::string& who) const {
 MasterCpu::MasterCpu(sc_core::sc_module_name name, const MasterCpuParams& p, const DspArray& dsps)
     : ClockedBlock(name), p_(p), dsps_(dsps) {
   p_.validate(this->name());
-  on_clock(&MasterCpu::tick);
+  if (!ClockGroup::adopt([this] { tick(); })) on_clock(&MasterCpu::tick);
 }
 
 uint64_t MasterCpu::transfer_cycles(uint64_t bytes, const MasterCpuParams& p) {
@@ -47,10 +47,10 @@ void MasterCpu::tick() {
       if (remaining_ > 0) --remaining_;
       if (remaining_ == 0) sending_ = false, d = true;
     } else {
-      d = !armed_ && done.read();
+      d = !armed_ && done_;
     }
   }
-  done.write(d);
+  drive(done, done_, d);
 }
 
 }  // namespace vrw::rtl::virim

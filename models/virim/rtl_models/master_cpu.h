@@ -10,6 +10,7 @@
 #include <systemc>
 #include <vector>
 
+#include "models/virim/rtl_models/clock_group.h"
 #include "models/virim/rtl_models/dsp_array.h"
 #include "rtl_models/common/clocked.h"
 #include "testbench/common/sc_support.h"
@@ -46,7 +47,7 @@ class MasterCpu : public ClockedBlock {
   MasterCpuParams p_;
   const DspArray& dsps_;
   int W_ = 1, P_ = 1;
-  bool armed_ = false, sending_ = false;
+  bool armed_ = false, sending_ = false, done_ = false;  // done_: what done holds
   uint64_t remaining_ = 0;
   std::vector<int64_t> image_;
   MasterCpuStats st_;

@@ -6,7 +6,7 @@ namespace vrw::rtl::virim {
 
 NeighbourMemory::NeighbourMemory(sc_core::sc_module_name name, const NeighbourMemoryParams& p, int trace_bank)
     : ClockedBlock(name), trace_bank_(trace_bank), core_(this->name(), p, trace_bank) {
-  on_clock(&NeighbourMemory::tick);
+  if (!ClockGroup::adopt([this] { tick(); })) on_clock(&NeighbourMemory::tick);
 }
 
 void NeighbourMemory::tick() {
@@ -17,22 +17,22 @@ void NeighbourMemory::tick() {
   } else {
     ++cycle_;
     ++cycles_;
-    if (out_valid.read() && out_ready.read()) q_.pop();
+    if (valid_ && out_ready.read()) q_.pop();
     if (pending_ && cycle_ >= done_cycle_ && !q_.full()) q_.push(pending_cell_), pending_ = false;
-    if (in_valid.read() && in_ready.read()) {
+    if (ready_ && in_valid.read()) {
       const unsigned cost = core_.access(in_data.read(), pending_cell_);
       event = core_.traced_event();
       pending_ = true;
       done_cycle_ = cycle_ + cost;
     }
   }
-  out_valid.write(!q_.empty());
-  if (!q_.empty()) out_data.write(q_.front());
+  drive(out_valid, valid_, !q_.empty());
+  if (!q_.empty()) drive(out_data, data_, q_.front());
   // Ready for the next edge: the pending read completes by then and the output register has room.
-  in_ready.write((!pending_ || done_cycle_ <= cycle_ + 1) && q_.size() < 2);
-  bank_page.write(core_.open_row(trace_bank_));
-  bank_hit.write(event == 1);
-  bank_miss.write(event == 2);
+  drive(in_ready, ready_, (!pending_ || done_cycle_ <= cycle_ + 1) && q_.size() < 2);
+  bank_page_ = core_.open_row(trace_bank_);
+  bank_hit_ = event == 1;
+  bank_miss_ = event == 2;
 }
 
 NeighbourMemoryStats NeighbourMemory::stats() const {
@@ -49,9 +49,9 @@ void NeighbourMemory::trace(vrw::sc::VcdTrace& tf) const {
   tf.trace(in_data, n + ".in_data");
   tf.trace(out_valid, n + ".out_valid");
   tf.trace(out_ready, n + ".out_ready");
-  tf.trace(bank_page, n + ".bank" + std::to_string(trace_bank_) + ".open_page");
-  tf.trace(bank_hit, n + ".bank" + std::to_string(trace_bank_) + ".page_hit");
-  tf.trace(bank_miss, n + ".bank" + std::to_string(trace_bank_) + ".page_miss");
+  tf.trace(bank_page_, n + ".bank" + std::to_string(trace_bank_) + ".open_page");
+  tf.trace(bank_hit_, n + ".bank" + std::to_string(trace_bank_) + ".page_hit");
+  tf.trace(bank_miss_, n + ".bank" + std::to_string(trace_bank_) + ".page_miss");
 }
 
 }  // namespace vrw::rtl::virim

@@ -9,6 +9,7 @@
 #include <systemc>
 #include <vector>
 
+#include "models/virim/rtl_models/clock_group.h"
 #include "models/virim/rtl_models/dram_banks.h"
 #include "models/virim/rtl_models/types.h"
 #include "rtl_models/common/clocked.h"
@@ -25,9 +26,6 @@ class NeighbourMemory : public ClockedBlock {
   sc_core::sc_out<bool> out_valid{"out_valid"};
   sc_core::sc_in<bool> out_ready{"out_ready"};
   sc_core::sc_out<Cell> out_data{"out_data"};
-  // Traced state of bank `trace_bank`: its open page, and a pulse per page hit / miss.
-  sc_core::sc_signal<int> bank_page{"bank_page"};
-  sc_core::sc_signal<bool> bank_hit{"bank_hit"}, bank_miss{"bank_miss"};
 
   NeighbourMemory(sc_core::sc_module_name name, const NeighbourMemoryParams& p, int trace_bank = 0);
   // Host side (the core's): the volume dims and voxel access.
@@ -52,6 +50,11 @@ class NeighbourMemory : public ClockedBlock {
   uint64_t cycle_ = 0, done_cycle_ = 0, cycles_ = 0;
   Cell pending_cell_;
   OutputQueue<Cell, 2> q_;
+  bool valid_ = false, ready_ = false;  // what out_valid, in_ready and out_data hold
+  Cell data_;
+  // Traced registers of bank `trace_bank`: its open page, and a pulse per page hit / miss.
+  int bank_page_ = 0;
+  bool bank_hit_ = false, bank_miss_ = false;
 };
 
 }  // namespace vrw::rtl::virim

@@ -7,6 +7,7 @@
 #include <string>
 #include <systemc>
 
+#include "models/virim/rtl_models/clock_group.h"
 #include "rtl_models/common/clocked.h"
 #include "rtl_models/common/output_queue.h"
 #include "testbench/common/sc_support.h"
@@ -37,7 +38,9 @@ class PipeStage : public ClockedBlock {
   }
 
  protected:
-  explicit PipeStage(sc_core::sc_module_name name) : ClockedBlock(name) { on_clock(&PipeStage::tick); }
+  explicit PipeStage(sc_core::sc_module_name name) : ClockedBlock(name) {
+    if (!ClockGroup::adopt([this] { tick(); })) on_clock(&PipeStage::tick);
+  }
   // The block's function: returns false when the input produces no output.
   virtual bool process(const In& in, Out& out) = 0;
   virtual void reset_state() {}
@@ -49,21 +52,24 @@ class PipeStage : public ClockedBlock {
       reset_state();
     } else {
       ++st_.cycles;
-      if (out_valid.read() && out_ready.read())
+      // valid_ and ready_ are what out_valid and in_ready hold at this edge.
+      if (valid_ && out_ready.read())
         q_.pop();
       else if (!q_.empty())
         ++st_.output_stall_cycles;
-      if (in_valid.read() && in_ready.read()) {
+      if (ready_ && in_valid.read()) {
         ++st_.items_in;
         Out o{};
         if (process(in_data.read(), o)) q_.push(o), ++st_.items_out;
       }
     }
-    out_valid.write(!q_.empty());
-    if (!q_.empty()) out_data.write(q_.front());
-    in_ready.write(!q_.full());
+    drive(out_valid, valid_, !q_.empty());
+    if (!q_.empty()) drive(out_data, data_, q_.front());
+    drive(in_ready, ready_, !q_.full());
   }
   OutputQueue<Out, 2> q_;
+  bool valid_ = false, ready_ = false;  // what out_valid, in_ready and out_data hold
+  Out data_{};
   StageStats st_;
 };
 

@@ -54,6 +54,7 @@ Virim::Virim(sc_core::sc_module_name name, const VirimParams& p)
       dsp_ready_("dsp_ready"),
       dsp_data_("dsp_data") {
   p_.master.clock_mhz = p.clock_mhz;
+  ClockGroup::Collect one_process(blocks_);  // the blocks below join control()'s process
   ag_ = std::make_unique<AddressGenerator>("address_generator");
   mem_ = std::make_unique<NeighbourMemory>("memory", p.memory, p.trace_bank);
   lut_ = std::make_unique<DensityLut>("density_lut", p.voxel_bits);
@@ -87,17 +88,18 @@ Virim::Virim(sc_core::sc_module_name name, const VirimParams& p)
   bus_->out_data(bus_data_);
   const size_t n = size_t(p.dsp.dsps);
   bus_valid_.init(n), bus_ready_.init(n), dsp_valid_.init(n), dsp_ready_.init(n), dsp_data_.init(n);
-  SyncFifoParams fp;
+  DspFifosParams fp;
+  fp.fifos = p.dsp.dsps;
   fp.depth = p.fifo_depth;
+  fifos_ = std::make_unique<DspFifos>("fifos", fp);
+  clock(*fifos_);
+  fifos_->in_data(bus_data_);
   for (size_t d = 0; d < n; ++d) {
-    auto f = std::make_unique<SyncFifo<BusWord>>(("fifo_" + std::to_string(d)).c_str(), fp);
-    f->clk(clk_), f->rst(rst_);
     bus_->out_valid[d](bus_valid_[d]);
     bus_->out_ready[d](bus_ready_[d]);
-    f->in_valid(bus_valid_[d]), f->in_ready(bus_ready_[d]), f->in_data(bus_data_);
-    f->out_valid(dsp_valid_[d]), f->out_ready(dsp_ready_[d]), f->out_data(dsp_data_[d]);
+    fifos_->in_valid[d](bus_valid_[d]), fifos_->in_ready[d](bus_ready_[d]);
+    fifos_->out_valid[d](dsp_valid_[d]), fifos_->out_ready[d](dsp_ready_[d]), fifos_->out_data[d](dsp_data_[d]);
     dsps_->in_valid[d](dsp_valid_[d]), dsps_->in_ready[d](dsp_ready_[d]), dsps_->in_data[d](dsp_data_[d]);
-    fifos_.push_back(std::move(f));
   }
   dsps_->done(dsp_done_);
   master_->dsp_done(dsp_done_);
@@ -151,19 +153,19 @@ void Virim::request_start() {
 }
 
 void Virim::control() {
+  // The machine's own edge first: it reads registers of the blocks (the FIFOs' occupancy) as
+  // written at the previous edge, before the blocks' ticks below write this edge's.
   ++cycle_;
-  start_.write(false);
   bool started = false;
   if (start_requested_) {
     started = true;
     start_requested_ = false;
     running_ = true;
     start_cycle_ = cycle_;
-    start_.write(true);
     sampler_.reset(p_.dsp.dsps);
   } else if (running_ && cycle_ - start_cycle_ == sampler_.next_edge() + 1) {
     // The FIFOs' occupancy registers as written at edge next_edge() of the frame.
-    sampler_.sample([this](size_t d) { return fifos_[d]->occupancy.read(); });
+    sampler_.sample([this](size_t d) { return fifos_->occupancy(d); });
   }
   if (running_ && !started && done_.read()) {
     running_ = false;
@@ -171,12 +173,14 @@ void Virim::control() {
     frame_cycles_ = cycle_ - start_cycle_;
     done_ev_.notify(sc_core::SC_ZERO_TIME);
   }
+  drive(start_, start_reg_, started);
+  blocks_.tick();
 }
 
 std::vector<FifoStats> Virim::fifo_stats() const {
   std::vector<FifoStats> v;
-  for (const auto& f : fifos_) {
-    const auto& s = f->stats();
+  for (size_t d = 0; d < fifos_->fifos(); ++d) {
+    const auto& s = fifos_->stats(d);
     v.push_back({s.pushes, s.pops, s.full_cycles, s.empty_cycles, s.max_occupancy});
   }
   return v;
@@ -212,7 +216,7 @@ void Virim::trace(vrw::sc::VcdTrace& tf) const {
   ip_->trace(tf);
   sobel_->trace(tf);
   bus_->trace(tf);
-  fifos_[size_t(p_.trace_dsp)]->trace(tf);
+  fifos_->trace(tf, size_t(p_.trace_dsp), n + ".fifo_" + std::to_string(p_.trace_dsp));
   dsps_->trace(tf);
 }
 

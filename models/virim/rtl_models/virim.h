@@ -14,8 +14,10 @@
 
 #include "models/virim/rtl_models/address_generator.h"
 #include "models/virim/rtl_models/bus.h"
+#include "models/virim/rtl_models/clock_group.h"
 #include "models/virim/rtl_models/density_lut.h"
 #include "models/virim/rtl_models/dsp_array.h"
+#include "models/virim/rtl_models/dsp_fifos.h"
 #include "models/virim/rtl_models/fifo_series.h"
 #include "models/virim/rtl_models/host_side.h"
 #include "models/virim/rtl_models/interpolator.h"
@@ -25,7 +27,6 @@
 #include "models/virim/rtl_models/sobel.h"
 #include "models/virim/rtl_models/weight_memory.h"
 #include "rtl_models/common/handshake.h"
-#include "rtl_models/common/sync_fifo.h"
 
 namespace vrw::rtl::virim {
 
@@ -99,6 +100,7 @@ class Virim : public sc_core::sc_module, public ModuleHostSide {
   void control();
   VirimParams p_;
   sc_core::sc_clock clk_;
+  ClockGroup blocks_;  // every block's tick, run by control() at each rising edge
   sc_core::sc_signal<bool> rst_{"rst"}, start_{"start"}, dsp_done_{"dsp_done"}, done_{"done"};
   Handshake<Location> ag_mem_{"ag_mem"};
   Handshake<Cell> mem_lut_{"mem_lut"}, lut_wm_{"lut_wm"};
@@ -115,13 +117,13 @@ class Virim : public sc_core::sc_module, public ModuleHostSide {
   std::unique_ptr<Interpolator> ip_;
   std::unique_ptr<Sobel> sobel_;
   std::unique_ptr<Bus> bus_;
-  std::vector<std::unique_ptr<SyncFifo<BusWord>>> fifos_;
+  std::unique_ptr<DspFifos> fifos_;
   std::unique_ptr<DspArray> dsps_;
   std::unique_ptr<MasterCpu> master_;
   std::vector<uint32_t> regs_;
   int lut_bits_ = 12, slices_ = 1;
   VirimFrame frame_;
-  bool start_requested_ = false, running_ = false, frame_done_ = false;
+  bool start_requested_ = false, running_ = false, frame_done_ = false, start_reg_ = false;
   uint64_t cycle_ = 0, start_cycle_ = 0, frame_cycles_ = 0;
   sc_core::sc_event done_ev_;
   FifoSampler sampler_;

@@ -12,7 +12,19 @@ WeightMemory::WeightMemory(sc_core::sc_module_name name, int b) : PipeStage(name
 bool WeightMemory::process(const Cell& in, Weighted& out) {
   ++count_;
   const uint32_t a = fault_every_ && count_ % fault_every_ == 0 ? in.waddr ^ 1u : in.waddr;
-  fetch(mem_, in, a, out);
+  if (stale_) {
+    words_.resize(mem_.words());
+    for (size_t w = 0; w < words_.size(); ++w)
+      for (size_t n = 0; n < 8; ++n) words_[w][n] = mem_.at(n, w);
+    stale_ = false;
+  }
+  if (a >= words_.size()) {
+    fetch(mem_, in, a, out);  // refuses the address with the memory's own line
+    return true;
+  }
+  out.d = in.v;
+  out.zero = in.zero;
+  out.w = words_[a];
   return true;
 }
 

@@ -3,7 +3,9 @@
 // filter (tri-linear, a local sinc, ...). 2^(3b) entries each, b = weight_frac_bits.
 // The stage pairs the eight densities of a location with the eight weights at its address.
 #pragma once
+#include <array>
 #include <cstdint>
+#include <vector>
 
 #include "models/virim/rtl_models/pipe_stage.h"
 #include "models/virim/rtl_models/types.h"
@@ -15,7 +17,11 @@ class WeightMemory : public PipeStage<Cell, Weighted> {
  public:
   WeightMemory(sc_core::sc_module_name name, int weight_frac_bits = 6);
   // Host side: memory n holds weight V_n of every address.
-  tlmc::BankedStorage<uint16_t>& memories() { return mem_; }
+  tlmc::BankedStorage<uint16_t>& memories() {
+    stale_ = true;  // the host may write through it: rebuild the read-out copy before the next read
+    return mem_;
+  }
+  const tlmc::BankedStorage<uint16_t>& memories() const { return mem_; }
   uint32_t entries() const { return uint32_t(mem_.words()); }
   // Fault injection: every n-th location reads the weights of address a ^ 1 (0 = never).
   void inject_wrong_address(uint64_t every) { fault_every_ = every; }
@@ -31,6 +37,12 @@ class WeightMemory : public PipeStage<Cell, Weighted> {
  private:
   bool process(const Cell& in, Weighted& out) override;
   tlmc::BankedStorage<uint16_t> mem_;
+  // The eight memories are read at one address in one clock; the simulator keeps a copy with
+  // the eight weights of an address side by side, so a read is one host cache line instead of
+  // eight in eight 512 KB arrays (the block's slowest line before). Rebuilt from mem_ after any
+  // host-side access (the host loads the weights between frames).
+  std::vector<std::array<uint16_t, 8>> words_;
+  bool stale_ = true;
   uint64_t fault_every_ = 0, count_ = 0;
 };
 

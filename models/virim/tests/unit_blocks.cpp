@@ -8,6 +8,7 @@
 #include <set>
 
 #include "models/virim/rtl_models/address_generator.h"
+#include "models/virim/rtl_models/dsp_fifos.h"
 #include "models/virim/rtl_models/interpolator.h"
 #include "models/virim/rtl_models/neighbour_memory.h"
 #include "models/virim/rtl_models/sobel.h"
@@ -19,7 +20,6 @@
 #include "reference/object_order/sobel.h"          // golden: sobel_window_fixed
 #include "reference/object_order/weight_memory.h"  // golden host stage: the weight tables
 #include "rtl_models/common/handshake.h"
-#include "rtl_models/common/sync_fifo.h"
 #include "tests/common/sc_test_kit.h"
 
 using namespace sc_core;
@@ -263,26 +263,26 @@ TEST_F(VirimBlocks, SobelMatchesTheGoldenOnItsLineBuffers) {
 TEST_F(VirimBlocks, DspFifoFullEmptyAndBackPressure) {
   sc_clock clk("clk", period());
   sc_signal<bool> rst("rst");
-  vrw::rtl::SyncFifoParams fp;
-  fp.depth = 4;
-  vrw::rtl::SyncFifo<BusWord> fifo("fifo", fp);
+  DspFifosParams fp;
+  fp.fifos = 1, fp.depth = 4;
+  DspFifos fifos("fifos", fp);
   std::vector<BusWord> items;
   for (int i = 0; i < 40; ++i) items.push_back({uint16_t(i), int16_t(-i), int16_t(2 * i)});
   Handshake<BusWord> in("in"), out("out");
   StreamDriver<BusWord> drv("drv", items, [](uint64_t c) { return c > 60 && c < 90; });  // a gap: empty
   // A slow consumer (a DSP taking one word per 5 clocks) fills the FIFO.
   StreamMonitor<BusWord> mon("mon", [](uint64_t c) { return c % 5 != 0; });
-  fifo.clk(clk), fifo.rst(rst), drv.clk(clk), mon.clk(clk);
+  fifos.clk(clk), fifos.rst(rst), drv.clk(clk), mon.clk(clk);
   in.bind_producer(drv.valid, drv.ready, drv.data);
-  in.bind_consumer(fifo.in_valid, fifo.in_ready, fifo.in_data);
-  out.bind_producer(fifo.out_valid, fifo.out_ready, fifo.out_data);
+  in.bind_consumer(fifos.in_valid[0], fifos.in_ready[0], fifos.in_data);
+  out.bind_producer(fifos.out_valid[0], fifos.out_ready[0], fifos.out_data[0]);
   out.bind_consumer(mon.valid, mon.ready, mon.data);
   sc_start(period() * 400);
   ASSERT_EQ(mon.received.size(), items.size());
   for (size_t i = 0; i < items.size(); ++i) ASSERT_EQ(mon.received[i], items[i]);
-  EXPECT_EQ(fifo.stats().max_occupancy, 4u);
-  EXPECT_GT(fifo.stats().full_cycles, 20u);
-  EXPECT_GT(fifo.stats().empty_cycles, 5u);
+  EXPECT_EQ(fifos.stats(0).max_occupancy, 4u);
+  EXPECT_GT(fifos.stats(0).full_cycles, 20u);
+  EXPECT_GT(fifos.stats(0).empty_cycles, 5u);
 }
 
 TEST_F(VirimBlocks, InvalidParametersAreRejectedWithOneLine) {
