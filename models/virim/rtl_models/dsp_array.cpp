@@ -80,21 +80,24 @@ void DspArray::tick() {
       Dsp& d = dsp_[size_t(i)];
       const bool took = d.ready && *d.valid_pin;
       if (took) receive(d, in_data[size_t(i)].read());
-      if (cycle_ < d.busy_until)
+      const bool computing = cycle_ < d.busy_until;
+      if (computing)
         ++d.st.busy_cycles;
       else if (!d.finished)
         ++d.st.starved_cycles;
       else
         ++d.st.idle_cycles;
-      all = all && d.finished && cycle_ + 1 >= d.busy_until;
+      const bool free_next = cycle_ + 1 >= d.busy_until;
+      all = all && d.finished && free_next;
+      // Ready for the next edge: idle by then and expecting words.
+      drive(in_ready[size_t(i)], d.ready, !d.finished && free_next);
     }
   } else {
     all = false;
-  }
-  for (int i = 0; i < p_.dsps; ++i) {
-    Dsp& d = dsp_[size_t(i)];
-    // Ready for the next edge: idle by then and expecting words.
-    drive(in_ready[size_t(i)], d.ready, running_ && !d.finished && cycle_ + 1 >= d.busy_until);
+    for (int i = 0; i < p_.dsps; ++i) {
+      Dsp& d = dsp_[size_t(i)];
+      drive(in_ready[size_t(i)], d.ready, running_ && !d.finished && cycle_ + 1 >= d.busy_until);
+    }
   }
   busy0_ = running_ && cycle_ < dsp_[0].busy_until;
   if (all) running_ = false;

@@ -34,6 +34,7 @@ void DspFifos::tick() {
   const bool reset = rst.read();
   for (size_t d = 0; d < f_.size(); ++d) {
     Fifo& f = f_[d];
+    bool moved = reset || !primed_;  // the outputs follow head and count only
     if (reset) {
       f.head = f.count = 0;
     } else {
@@ -55,11 +56,14 @@ void DspFifos::tick() {
         ++f.st.pushes;
       }
       f.st.max_occupancy = std::max(f.st.max_occupancy, f.count);
+      moved = moved || pop || push;
     }
+    if (!moved) continue;
     drive(in_ready[d], f.in_ready, f.count < p_.depth);
     drive(out_valid[d], f.out_valid, f.count > 0);
     if (f.count > 0) drive(out_data[d], f.out_data, f.ring[f.head]);
   }
+  primed_ = true;
 }
 
 void DspFifos::trace(vrw::sc::VcdTrace& tf, size_t d, const std::string& n) const {

@@ -53,6 +53,7 @@ class DspFifos : public ClockedBlock {
   void tick();
   DspFifosParams p_;
   std::vector<Fifo> f_;
+  bool primed_ = false;  // the outputs were written once
 };
 
 }  // namespace vrw::rtl::virim
