@@ -26,20 +26,6 @@ void LUTs::configure(LutFrame f) {
   f_ = std::move(f);
 }
 
-ShadedSample lut_classify(const LutParams& p, const LutFrame& f, const RexSample& r) {
-  const int ng = 1 << p.lut_grad_bits;
-  ShadedSample s;
-  s.r = r;
-  s.vi = int32_t(r.S >> (p.voxel_bits - p.lut_value_bits));
-  const int gi = int(std::min<uint64_t>(uint64_t(ng - 1), (uint64_t(r.mag) * uint64_t(f.grad_index_scale)) >> 24));
-  const size_t li = size_t(s.vi) * size_t(ng) + size_t(gi);
-  s.alpha = f.alpha[li];
-  s.opaque = f.opaque[li] != 0;
-  for (int q = 0; q < 3; ++q) s.rgb[q] = f.rgb[size_t(s.vi) * 3 + size_t(q)];
-  s.ks = f.ks[size_t(s.vi)];
-  return s;
-}
-
 void LUTs::tick() {
   if (rst.read()) {
     q_.clear();

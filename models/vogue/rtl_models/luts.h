@@ -5,6 +5,7 @@
 //   alpha[vi][gi], opaque[vi][gi] (first/last opaque), rgb[vi], ks[vi]
 // One sample per clock, kLutLatency clocks.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <string>
@@ -37,8 +38,27 @@ struct LutStats {
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LutStats, lookups, transparent)
 
-// The lookup (shared with the TLM unit model).
-ShadedSample lut_classify(const LutParams& p, const LutFrame& f, const RexSample& r);
+// The lookup (shared with the TLM unit model). In place: `s.r` is the REX sample and every
+// other field of `s` is written (the light sums and colour cleared for COLOSSUS), so the unit
+// pipeline reuses one sample without copying it per point.
+inline void lut_classify_into(const LutParams& p, const LutFrame& f, ShadedSample& s) {
+  const int ng = 1 << p.lut_grad_bits;
+  const RexSample& r = s.r;
+  s.vi = int32_t(r.S >> (p.voxel_bits - p.lut_value_bits));
+  const int gi = int(std::min<uint64_t>(uint64_t(ng - 1), (uint64_t(r.mag) * uint64_t(f.grad_index_scale)) >> 24));
+  const size_t li = size_t(s.vi) * size_t(ng) + size_t(gi);
+  s.alpha = f.alpha[li];
+  s.opaque = f.opaque[li] != 0;
+  for (int q = 0; q < 3; ++q) s.rgb[q] = f.rgb[size_t(s.vi) * 3 + size_t(q)], s.c[q] = 0;
+  s.ks = f.ks[size_t(s.vi)];
+  s.diff = 0, s.spec = 0;
+}
+inline ShadedSample lut_classify(const LutParams& p, const LutFrame& f, const RexSample& r) {
+  ShadedSample s;
+  s.r = r;
+  lut_classify_into(p, f, s);
+  return s;
+}
 
 class LUTs : public ClockedBlock {
  public:

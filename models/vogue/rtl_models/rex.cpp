@@ -1,6 +1,7 @@
 #include "models/vogue/rtl_models/rex.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "models/vogue/rtl_models/timing.h"
 #include "rtl_models/common/params.h"
@@ -30,6 +31,18 @@ uint64_t bit_serial_sqrt(uint64_t x) {
   return res;
 }
 
+uint64_t floor_sqrt(uint64_t x) {
+  if (x == 0) return 0;  // empty space: most samples of a frame
+  // The square root of the nearest double is within one of the result; the loops correct it.
+  // Below 2^62 through signed conversions (one instruction each way on x86-64).
+  uint64_t r =
+      x < (uint64_t(1) << 62) ? uint64_t(int64_t(std::sqrt(double(int64_t(x))))) : uint64_t(std::sqrt(double(x)));
+  if (r > 0xffffffffu) r = 0xffffffffu;
+  while (r * r > x) --r;
+  while (r < 0xffffffffu && (r + 1) * (r + 1) <= x) ++r;
+  return r;
+}
+
 REX::REX(sc_core::sc_module_name name, const RexParams& p) : ClockedBlock(name), p_(p) {
   p_.validate(this->name());
   on_clock(&REX::tick);
@@ -42,9 +55,13 @@ void REX::configure(const RexFrame& f) {
 
 int REX::occupancy() const { return rex_occupancy(accesses_, p_.stencil_corners_per_clock); }
 
-void rex_reconstruct(const RexParams& p_, const RexFrame& f_, const int32_t win[64], const SampleTag& tag, RexSample& r,
-                     bool value_only) {
-  const int W = p_.weight_bits;
+namespace {
+// kW > 0: the weight width as a constant (the default 8 bits), so the lerps' shifts are
+// immediate; 0: the configured width.
+template <int kW>
+void reconstruct(const RexParams& p_, const RexFrame& f_, const int32_t win[64], const SampleTag& tag, RexSample& r,
+                 bool value_only) {
+  const int W = kW > 0 ? kW : p_.weight_bits;
   const int64_t half = int64_t(1) << (W - 1);
   auto V = [&](int dx, int dy, int dz) -> int64_t { return win[window_index(dx, dy, dz)]; };
   auto lerp = [&](int64_t a, int64_t b, int64_t w) { return a + (((b - a) * w + half) >> W); };
@@ -98,7 +115,16 @@ void rex_reconstruct(const RexParams& p_, const RexFrame& f_, const int32_t win[
     g[a] = std::min(gmax, std::max(gmin, g[a] >> gshift));
     r.g[a] = (g[a] * f_.axis_scale[size_t(a)] + 8192) >> 14;
   }
-  r.mag = int64_t(bit_serial_sqrt(uint64_t(r.g[0] * r.g[0] + r.g[1] * r.g[1] + r.g[2] * r.g[2])));
+  r.mag = int64_t(floor_sqrt(uint64_t(r.g[0] * r.g[0] + r.g[1] * r.g[1] + r.g[2] * r.g[2])));
+}
+}  // namespace
+
+void rex_reconstruct(const RexParams& p, const RexFrame& f, const int32_t win[64], const SampleTag& tag, RexSample& r,
+                     bool value_only) {
+  if (p.weight_bits == 8)
+    reconstruct<8>(p, f, win, tag, r, value_only);
+  else
+    reconstruct<0>(p, f, win, tag, r, value_only);
 }
 
 void REX::tick() {

@@ -50,6 +50,10 @@ struct RexStats {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RexStats, octets, windows, busy_cycles, max_fifo, starved_cycles)
 
 uint64_t bit_serial_sqrt(uint64_t x);  // floor(sqrt(x)), two result bits per step
+// The same result from the host's floating-point square root and an exact integer correction
+// (equal to bit_serial_sqrt for every x, test VogueRex.SquareRootsAgree): what rex_reconstruct
+// computes |G| with, so the model does not loop over result bits for every sample.
+uint64_t floor_sqrt(uint64_t x);
 
 // The reconstruction unit's arithmetic (the untimed core the pin-level REX and the TLM unit
 // model share): a complete 4x4x4 window (voxel_bits values) -> S, G, |G| (value_only: S alone,

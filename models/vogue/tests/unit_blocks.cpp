@@ -315,6 +315,19 @@ TEST_F(VogueBlocks, RexStencil7GradientExactOnLinearFieldAndEightClocksPerPoint)
   rex_linear(GradientMode::kStencil7);
 }
 
+// rex_reconstruct takes |G| from floor_sqrt; the hardware's algorithm is the bit-serial root.
+TEST(VogueRex, SquareRootsAgree) {
+  for (uint64_t x = 0; x < (1u << 18); ++x) ASSERT_EQ(floor_sqrt(x), bit_serial_sqrt(x)) << x;
+  std::mt19937_64 rng(9);
+  for (int i = 0; i < 20000; ++i) {
+    const uint64_t k = rng() >> (32 + i % 32);  // roots of every size up to 2^32 - 1
+    for (uint64_t x : {k * k - 1, k * k, k * k + 1, k * k + 2 * k, rng() >> (i % 64)})
+      ASSERT_EQ(floor_sqrt(x), bit_serial_sqrt(x)) << x;
+  }
+  EXPECT_EQ(floor_sqrt(~uint64_t(0)), 0xffffffffu);
+  EXPECT_EQ(bit_serial_sqrt(~uint64_t(0)), 0xffffffffu);
+}
+
 TEST(VogueParams, InvalidParametersAreOneLineNamingBlockAndValue) {
   auto one_line = [](const std::function<void()>& f, const std::string& needle) {
     try {

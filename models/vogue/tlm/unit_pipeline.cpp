@@ -54,6 +54,13 @@ void UnitPipeline::configure(const VogueFrame& f, std::vector<int32_t>& fb) {
   A_ = gradient_accesses(f.gradient);
   occ_ = rex_occupancy(A_, p_.stencil_corners_per_clock);
   D_ = p_.rex_windows;
+  off_lo_ = 0, off_hi_ = 1;
+  for (int a = 0; a < A_; ++a)
+    for (int n = 0; n < 8; ++n) {
+      for (int q = 0; q < 8; ++q) lane_[q][a][n] = mem_.offset(q, off_[a][n][0], off_[a][n][1], off_[a][n][2]);
+      for (int d = 0; d < 3; ++d)
+        off_lo_ = std::min(off_lo_, off_[a][n][d]), off_hi_ = std::max(off_hi_, off_[a][n][d]);
+    }
   pipe_ = uint64_t(kRexLatency + kLutLatency + p_.colossus_units * kColossusLatency + kCometLatency);
   value_only_ = f.projection == Projection::kMip || f.projection == Projection::kWeightedSum;
   composite_ = f.projection == Projection::kComposite;
@@ -110,14 +117,26 @@ UnitPipeline::End UnitPipeline::run(const RayEntry& ray, Segment& s, uint64_t re
     tag.ray = s.ray, tag.pixel = ray.pixel, tag.k = k, tag.last = k == ray.count - 1, tag.cue = cue;
     const int lx = base[0] - origin_[0], ly = base[1] - origin_[1], lz = base[2] - origin_[2];
     uint64_t t = 0, mend = 0, rdy = rdy0;
-    for (int a = 0; a < A_; ++a) {
-      for (int n = 0; n < 8; ++n)
-        acc.x[n] = lx + off_[a][n][0], acc.y[n] = ly + off_[a][n][1], acc.z[n] = lz + off_[a][n][2];
-      const VoluMemTarget::Served sv = mem_.serve(acc, rdy);
-      t = sv.start, mend = sv.end;
-      mem_wait += t - rdy;
-      rdy = t + 1;
-      for (int n = 0; n < 8; ++n) win[slot_[a][n]] = int32_t(acc.v[n] >> vshift);
+    if (mem_.parity() && mem_.inside(lx, ly, lz, off_lo_, off_hi_)) {
+      const size_t at = mem_.index(lx, ly, lz);
+      const auto& lane = lane_[(lx & 1) | (ly & 1) << 1 | (lz & 1) << 2];
+      for (int a = 0; a < A_; ++a) {
+        const VoluMemTarget::Served sv = mem_.serve_inside(at, lane[a], acc.v, rdy);
+        t = sv.start, mend = sv.end;
+        mem_wait += t - rdy;
+        rdy = t + 1;
+        for (int n = 0; n < 8; ++n) win[slot_[a][n]] = int32_t(acc.v[n] >> vshift);
+      }
+    } else {
+      for (int a = 0; a < A_; ++a) {
+        for (int n = 0; n < 8; ++n)
+          acc.x[n] = lx + off_[a][n][0], acc.y[n] = ly + off_[a][n][1], acc.z[n] = lz + off_[a][n][2];
+        const VoluMemTarget::Served sv = mem_.serve(acc, rdy);
+        t = sv.start, mend = sv.end;
+        mem_wait += t - rdy;
+        rdy = t + 1;
+        for (int n = 0; n < 8; ++n) win[slot_[a][n]] = int32_t(acc.v[n] >> vshift);
+      }
     }
     mem_end_ = mend;
     st_.accesses += uint64_t(A_);
@@ -137,7 +156,7 @@ UnitPipeline::End UnitPipeline::run(const RayEntry& ray, Segment& s, uint64_t re
     } else {
       rex_reconstruct(dp_.rp, dp_.rf, win, tag, sh.r, value_only_);
       if (!value_only_) {
-        sh = lut_classify(dp_.lp, dp_.lf, sh.r);
+        lut_classify_into(dp_.lp, dp_.lf, sh);
         if (composite_ ? sh.alpha != 0 : sh.opaque)
           for (const auto& cp : dp_.cps) colossus_shade(cp, dp_.cf, sh);
       }

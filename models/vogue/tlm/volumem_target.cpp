@@ -6,24 +6,21 @@
 
 namespace vrw::tlmc::vogue {
 
-using rtl::vogue::volumem_map;
-
 VoluMemTarget::VoluMemTarget(sc_core::sc_module_name name, const rtl::vogue::VoluMemParams& p, double clock_mhz)
     : sc_module(name), p_(p), T_(1e6 / clock_mhz, sc_core::SC_PS) {
-  p_.validate(this->name());
+  p_.validate(this->name());  // the capacity check counts the eight banks' words, not the border
   socket.register_b_transport(this, &VoluMemTarget::b_transport);
-  size_t words = p_.words_per_bank();  // the capacity check (validate) counts the unpadded words
-  if (p_.mapping == rtl::vogue::BankMapping::kParity) {
-    auto bricks = [&](int a) { return (size_t((p_.dims[size_t(a)] + 1) / 2) + 3) / 4; };
-    bx_ = bricks(0) + 1, bxy_ = bx_ * (bricks(1) + 1);
-    words = bxy_ * bricks(2) * 64;
-  }
-  mem_ = BankedStorage<uint16_t>(std::string(this->name()), 8, words);
+  parity_ = p_.mapping == rtl::vogue::BankMapping::kParity;
+  auto blocks = [&](int a) { return size_t(p_.dims[size_t(a)] + 2 * kBorder + 1) / 2; };
+  row_ = blocks(0);
+  slice_ = row_ * blocks(1) + 4;  // + 64 bytes: no power-of-two slice stride
+  mem_ = BankedStorage<uint16_t>(std::string(this->name()), 1, slice_ * blocks(2) * 8);
 }
 
 rtl::vogue::VoluMemStats VoluMemTarget::stats() const {
   rtl::vogue::VoluMemStats s = st_;
   s.busy_cycles = port_.stats().busy_cycles;
+  for (auto& r : s.bank_reads) r += inside_;
   return s;
 }
 
@@ -36,18 +33,15 @@ void VoluMemTarget::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& 
   if (a >= kVoxels && a - kVoxels < 2 * nvox && (a - kVoxels) % 2 == 0 && len % 2 == 0 &&
       len <= 2 * nvox - (a - kVoxels)) {
     const uint64_t i0 = (a - kVoxels) / 2, nx = uint64_t(dims[0]), nxy = nx * uint64_t(dims[1]);
-    const bool parity = p_.mapping == rtl::vogue::BankMapping::kParity;
     int x = int(i0 % nx), y = int((i0 / nx) % uint64_t(dims[1])), z = int(i0 / nxy);  // then stepped
     for (unsigned o = 0; o < len; o += 2) {
-      int b;
-      size_t w;
-      map(parity, x, y, z, b, w);
+      const size_t w = index(x, y, z);
       if (++x == dims[0] && (x = 0, ++y == dims[1])) y = 0, ++z;
       uint16_t v;
       if (tx.is_write())
-        std::memcpy(&v, d + o, 2), mem_.write(size_t(b), w, v), ++st_.host_writes;
+        std::memcpy(&v, d + o, 2), mem_.write(0, w, v), ++st_.host_writes;
       else
-        v = mem_.read(size_t(b), w), std::memcpy(d + o, &v, 2), ++st_.host_reads;
+        v = mem_.read(0, w), std::memcpy(d + o, &v, 2), ++st_.host_reads;
     }
     tx.set_response_status(tlm::TLM_OK_RESPONSE);
     return;

@@ -8,12 +8,14 @@
 // serve() is that access as a function (the core b_transport wraps): the loosely-timed unit
 // models call it directly, as an initiator uses a DMI pointer, so an access costs no payload
 // and no sc_time arithmetic; the banks, their contention and the statistics stay here.
+// serve_inside() is serve() for the common case (parity mapping, every voxel inside the volume).
 //   kVoxels + 2*(x + nx*(y + ny*z))  host loads and reads (untimed), any length
 //   kAccess                          one access: data is a VoxelAccess (coordinates in, voxels out)
 #pragma once
 #include <tlm_utils/simple_target_socket.h>
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <systemc>
@@ -42,42 +44,64 @@ class VoluMemTarget : public sc_core::sc_module {
   };
   // One access of eight voxels, ready at unit edge `ready`: reads acc.v, returns its start and end.
   inline Served serve(VoxelAccess& acc, uint64_t ready);
-  const Resource& bank(int b) const { return banks_[size_t(b)]; }
+
+  // The same access for eight voxels that all lie inside the volume under the parity mapping
+  // (then each bank holds exactly one of them, types.h): `at` is index() of a voxel, `lane` the
+  // eight voxels' offset() from it (for that voxel's parity). The unit pipeline calls it for every point whose window
+  // is inside the volume, serve() for the others; both give the same cycles and statistics.
+  bool parity() const { return parity_; }
+  bool inside(int x, int y, int z, int lo, int hi) const {  // [x+lo, x+hi] (per axis) in the volume
+    return x + lo >= 0 && y + lo >= 0 && z + lo >= 0 && x + hi < p_.dims[0] && y + hi < p_.dims[1] &&
+           z + hi < p_.dims[2];
+  }
+  size_t index(int x, int y, int z) const {
+    const unsigned X = unsigned(x + kBorder), Y = unsigned(y + kBorder), Z = unsigned(z + kBorder);
+    return ((X >> 1) + row_ * (Y >> 1) + slice_ * (Z >> 1)) * 8 + ((X & 1) | (Y & 1) << 1 | (Z & 1) << 2);
+  }
+  // index(x + dx, y + dy, z + dz) - index(x, y, z): the same for every (x, y, z) of one parity.
+  ptrdiff_t offset(int parity, int dx, int dy, int dz) const {
+    const int x = parity & 1, y = parity >> 1 & 1, z = parity >> 2;
+    return ptrdiff_t(index(x + dx, y + dy, z + dz)) - ptrdiff_t(index(x, y, z));
+  }
+  inline Served serve_inside(size_t at, const ptrdiff_t lane[8], uint16_t v[8], uint64_t ready);
+
   const Resource& port() const { return port_; }
   rtl::vogue::VoluMemStats stats() const;  // in the pin-level block's terms
 
  private:
   rtl::vogue::VoluMemParams p_;
   sc_core::sc_time T_;
+  bool parity_ = true;
+  // Host storage of the eight banks, interleaved, bank-address-major: word w of every bank,
+  // i.e. one aligned 2x2x2 block of voxels, in 16 consecutive bytes; the blocks x fastest, with
+  // a zero border of kBorder voxels and a spare cache line per slice against power-of-two
+  // strides. The eight voxels of any cell then lie in one to four host cache lines instead of
+  // eight banks' worth. Where a word sits is not visible to the model: the bank of every voxel,
+  // what the timing and the statistics depend on, is volumem_map's.
+  static constexpr int kBorder = 2;  // even: a voxel's parity is its stored parity
   BankedStorage<uint16_t> mem_;
+  size_t row_ = 0, slice_ = 0;
   std::array<Resource, 8> banks_;
   Resource port_;
   rtl::vogue::VoluMemStats st_;
-  // The parity mapping's banks in bricks: volumem_map's word in a bank is x/2 + hx*(y/2) +
-  // hx*hy*(z/2), so a ray along z steps by a power-of-two stride and touches a new host cache line
-  // at every point. The target stores each bank in bricks of 4 x 4 x 4 words (8 x 8 x 8 voxels of
-  // the volume), with one spare brick per brick row and slice against power-of-two strides; where
-  // a word sits in a bank is not visible to the model (the bank of every voxel, what the timing
-  // and the statistics depend on, is volumem_map's).
-  size_t bx_ = 1, bxy_ = 1;  // bricks per brick row and per brick slice
-  void map(bool parity, int x, int y, int z, int& b, size_t& w) const {
-    if (parity) {
-      const unsigned xh = unsigned(x) >> 1, yh = unsigned(y) >> 1, zh = unsigned(z) >> 1;
-      b = (x & 1) | ((y & 1) << 1) | ((z & 1) << 2);
-      w = (size_t(xh >> 2) + bx_ * size_t(yh >> 2) + bxy_ * size_t(zh >> 2)) * 64 +
-          ((xh & 3) | ((yh & 3) << 2) | ((zh & 3) << 4));
-    } else {
-      rtl::vogue::volumem_map(p_, x, y, z, b, w);
-    }
+  // Accesses by serve_inside: each read every bank once for one bank cycle (added to the banks'
+  // reads in stats()). Their banks are not acquired: an access holds each of its banks from its
+  // start for at most the port's time, so no bank is ever busy when the port is free and the
+  // banks' free times never decide a start (serve() still asks them).
+  uint64_t inside_ = 0;
+  int bank_of(int x, int y, int z) const {
+    if (parity_) return (x & 1) | ((y & 1) << 1) | ((z & 1) << 2);
+    int b;
+    size_t w;
+    rtl::vogue::volumem_map(p_, x, y, z, b, w);
+    return b;
   }
 };
 
 inline VoluMemTarget::Served VoluMemTarget::serve(VoxelAccess& acc, uint64_t ready) {
   // Locals: the compiler cannot keep members in registers across the statistics' stores.
   const int X = p_.dims[0], Y = p_.dims[1], Z = p_.dims[2];
-  const bool parity = p_.mapping == rtl::vogue::BankMapping::kParity;
-  const uint16_t* data = mem_.bank_data(0);
-  const size_t words = mem_.words();
+  const uint16_t* data = &mem_.at(0, 0);
   unsigned used = 0, twice = 0;  // banks used, banks used more than once
   int bank[8];
   uint64_t zeros = 0;
@@ -87,11 +111,9 @@ inline VoluMemTarget::Served VoluMemTarget::serve(VoxelAccess& acc, uint64_t rea
       acc.v[n] = 0, bank[n] = -1, ++zeros;
       continue;
     }
-    int b;
-    size_t w;
-    map(parity, x, y, z, b, w);
+    const int b = bank_of(x, y, z);
     twice |= used & (1u << b), used |= 1u << b, bank[n] = b;
-    acc.v[n] = data[size_t(b) * words + w];
+    acc.v[n] = data[index(x, y, z)];
   }
   st_.zero_lanes += zeros;
   const uint64_t bc = uint64_t(p_.bank_cycle);
@@ -120,6 +142,16 @@ inline VoluMemTarget::Served VoluMemTarget::serve(VoxelAccess& acc, uint64_t rea
   ++st_.accesses;
   st_.conflict_cycles += C - bc;
   return {start, start + C};
+}
+
+inline VoluMemTarget::Served VoluMemTarget::serve_inside(size_t at, const ptrdiff_t lane[8], uint16_t v[8],
+                                                         uint64_t ready) {
+  const uint16_t* d = &mem_.at(0, 0) + at;
+  for (int n = 0; n < 8; ++n) v[n] = d[lane[n]];
+  const uint64_t bc = uint64_t(p_.bank_cycle);
+  const uint64_t start = port_.acquire(std::max(ready, port_.free_at()), bc, 16);
+  ++st_.accesses, ++inside_;
+  return {start, start + bc};
 }
 
 }  // namespace vrw::tlmc::vogue
