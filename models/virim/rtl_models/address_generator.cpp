@@ -41,13 +41,13 @@ Location AddressGenerator::split(const int64_t P[3], const AddressConfig& c) {
 }
 
 void AddressGenerator::tick() {
-  if (rst.read()) {
+  if (rst_(rst)) {
     running_ = false;
     q_.clear();
   } else {
     ++st_.cycles;
-    if (valid_ && out_ready.read()) q_.pop();
-    if (start.read() && !running_) {
+    if (valid_ && out_ready_(out_ready)) q_.pop();
+    if (start_(start) && !running_) {
       // Load the position registers from the ray memory.
       pos_.resize(rays_.size() * 3);
       for (size_t r = 0; r < rays_.size(); ++r)

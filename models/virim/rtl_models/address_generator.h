@@ -76,6 +76,7 @@ class AddressGenerator : public ClockedBlock {
   OutputQueue<Location, 2> q_;
   bool valid_ = false;  // what out_valid and out_data hold
   Location data_;
+  Pin<bool> rst_, start_, out_ready_;  // the input lines, read without the port call
   AddressGeneratorStats st_;
 };
 

@@ -21,7 +21,7 @@ void Bus::configure(int width, int planes) {
 }
 
 void Bus::tick() {
-  if (rst.read()) {
+  if (rst_(rst)) {
     q_.clear();
   } else {
     ++st_.cycles;
@@ -38,8 +38,8 @@ void Bus::tick() {
     } else {
       ++st_.idle_cycles;
     }
-    if (ready_ && in_valid.read()) {
-      Slot s{in_data.read(), pl_ % p_.dsps};
+    if (ready_ && in_valid_(in_valid)) {
+      Slot s{in_data_(in_data), pl_ % p_.dsps};
       if (++u_ == W_) {
         u_ = 0;
         if (++pl_ == P_) pl_ = 0;

@@ -62,6 +62,8 @@ class Bus : public ClockedBlock {
   int target_ = -1;
   bool ready_ = false;
   BusWord data_;
+  Pin<bool> rst_, in_valid_;  // the input lines, read without the port call
+  Pin<BusWord> in_data_;
   BusStats st_;
 };
 

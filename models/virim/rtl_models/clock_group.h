@@ -62,11 +62,22 @@ inline void drive(Port& port, T& reg, const T& v) {
 }
 
 // What a bound input port sees, read without the call through the port: a signal's read()
-// returns a reference to its current value, whose address never changes. For the blocks that
-// sample one line per lane of 16 at every edge (the DSP FIFOs, the DSPs).
+// returns a reference to its current value, whose address never changes. pin(port) for a
+// block that keeps the pointer; Pin<T> binds at its first read (after elaboration).
 template <typename T>
 const T* pin(const sc_core::sc_in<T>& port) {
   return &port->read();
 }
+template <typename T>
+class Pin {
+ public:
+  const T& operator()(const sc_core::sc_in<T>& port) {
+    if (!v_) v_ = pin(port);
+    return *v_;
+  }
+
+ private:
+  const T* v_ = nullptr;
+};
 
 }  // namespace vrw::rtl::virim

@@ -74,7 +74,7 @@ void DspArray::receive(Dsp& d, const BusWord& w) {
 
 void DspArray::tick() {
   bool all = true;
-  if (!rst.read() && running_) {
+  if (!rst_(rst) && running_) {
     ++cycle_;
     for (int i = 0; i < p_.dsps; ++i) {
       Dsp& d = dsp_[size_t(i)];

@@ -92,6 +92,7 @@ class DspArray : public ClockedBlock {
   std::vector<int64_t> pixels_;
   uint64_t cycle_ = 0;
   bool running_ = false;
+  Pin<bool> rst_;                      // read without the port call
   bool done_ = false, busy0_ = false;  // what done holds; DSP 0 computing (a traced register)
 };
 

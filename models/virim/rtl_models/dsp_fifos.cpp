@@ -31,7 +31,7 @@ void DspFifos::tick() {
   if (!f_[0].in_valid_pin)
     for (size_t d = 0; d < f_.size(); ++d)
       f_[d].in_valid_pin = pin(in_valid[d]), f_[d].out_ready_pin = pin(out_ready[d]);
-  const bool reset = rst.read();
+  const bool reset = rst_(rst);
   for (size_t d = 0; d < f_.size(); ++d) {
     Fifo& f = f_[d];
     bool moved = reset || !primed_;  // the outputs follow head and count only
@@ -51,7 +51,7 @@ void DspFifos::tick() {
       }
       if (push) {
         const unsigned tail = f.head + f.count;
-        f.ring[tail >= p_.depth ? tail - p_.depth : tail] = in_data.read();
+        f.ring[tail >= p_.depth ? tail - p_.depth : tail] = in_data_(in_data);
         ++f.count;
         ++f.st.pushes;
       }

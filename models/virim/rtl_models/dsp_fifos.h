@@ -53,6 +53,8 @@ class DspFifos : public ClockedBlock {
   void tick();
   DspFifosParams p_;
   std::vector<Fifo> f_;
+  Pin<bool> rst_;  // the input lines, read without the port call
+  Pin<BusWord> in_data_;
   bool primed_ = false;  // the outputs were written once
 };
 

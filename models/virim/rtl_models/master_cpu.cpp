@@ -31,8 +31,8 @@ void MasterCpu::configure(int width, int planes) {
 
 void MasterCpu::tick() {
   bool d = false;
-  if (!rst.read()) {
-    if (armed_ && dsp_done.read()) {
+  if (!rst_(rst)) {
+    if (armed_ && dsp_done_(dsp_done)) {
       for (int pl = 0; pl < P_; ++pl) {
         const int64_t* src = dsps_.plane_pixels(pl);
         std::copy(src, src + size_t(W_) * 4, &image_[size_t(pl) * size_t(W_) * 4]);

@@ -51,6 +51,7 @@ class MasterCpu : public ClockedBlock {
   uint64_t remaining_ = 0;
   std::vector<int64_t> image_;
   MasterCpuStats st_;
+  Pin<bool> rst_, dsp_done_;  // the input lines, read without the port call
 };
 
 }  // namespace vrw::rtl::virim

@@ -11,16 +11,16 @@ NeighbourMemory::NeighbourMemory(sc_core::sc_module_name name, const NeighbourMe
 
 void NeighbourMemory::tick() {
   int event = 0;
-  if (rst.read()) {
+  if (rst_(rst)) {
     q_.clear();
     pending_ = false;
   } else {
     ++cycle_;
     ++cycles_;
-    if (valid_ && out_ready.read()) q_.pop();
+    if (valid_ && out_ready_(out_ready)) q_.pop();
     if (pending_ && cycle_ >= done_cycle_ && !q_.full()) q_.push(pending_cell_), pending_ = false;
-    if (ready_ && in_valid.read()) {
-      const unsigned cost = core_.access(in_data.read(), pending_cell_);
+    if (ready_ && in_valid_(in_valid)) {
+      const unsigned cost = core_.access(in_data_(in_data), pending_cell_);
       event = core_.traced_event();
       pending_ = true;
       done_cycle_ = cycle_ + cost;

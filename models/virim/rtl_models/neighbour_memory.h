@@ -52,6 +52,8 @@ class NeighbourMemory : public ClockedBlock {
   OutputQueue<Cell, 2> q_;
   bool valid_ = false, ready_ = false;  // what out_valid, in_ready and out_data hold
   Cell data_;
+  Pin<bool> rst_, in_valid_, out_ready_;  // the input lines, read without the port call
+  Pin<Location> in_data_;
   // Traced registers of bank `trace_bank`: its open page, and a pulse per page hit / miss.
   int bank_page_ = 0;
   bool bank_hit_ = false, bank_miss_ = false;

@@ -47,20 +47,20 @@ class PipeStage : public ClockedBlock {
 
  private:
   void tick() {
-    if (rst.read()) {
+    if (rst_(rst)) {
       q_.clear();
       reset_state();
     } else {
       ++st_.cycles;
       // valid_ and ready_ are what out_valid and in_ready hold at this edge.
-      if (valid_ && out_ready.read())
+      if (valid_ && out_ready_(out_ready))
         q_.pop();
       else if (!q_.empty())
         ++st_.output_stall_cycles;
-      if (ready_ && in_valid.read()) {
+      if (ready_ && in_valid_(in_valid)) {
         ++st_.items_in;
         Out o{};
-        if (process(in_data.read(), o)) q_.push(o), ++st_.items_out;
+        if (process(in_data_(in_data), o)) q_.push(o), ++st_.items_out;
       }
     }
     drive(out_valid, valid_, !q_.empty());
@@ -70,6 +70,8 @@ class PipeStage : public ClockedBlock {
   OutputQueue<Out, 2> q_;
   bool valid_ = false, ready_ = false;  // what out_valid, in_ready and out_data hold
   Out data_{};
+  Pin<bool> rst_, in_valid_, out_ready_;  // the input lines, read without the port call
+  Pin<In> in_data_;
   StageStats st_;
 };
 
