@@ -57,7 +57,8 @@ void UnitPipeline::configure(const VogueFrame& f, std::vector<int32_t>& fb) {
   off_lo_ = 0, off_hi_ = 1;
   for (int a = 0; a < A_; ++a)
     for (int n = 0; n < 8; ++n) {
-      for (int q = 0; q < 8; ++q) lane_[q][a][n] = mem_.offset(q, off_[a][n][0], off_[a][n][1], off_[a][n][2]);
+      for (int q = 0; q < 8; ++q)
+        lane_[q][a * 8 + n] = {mem_.offset(q, off_[a][n][0], off_[a][n][1], off_[a][n][2]), slot_[a][n]};
       for (int d = 0; d < 3; ++d)
         off_lo_ = std::min(off_lo_, off_[a][n][d]), off_hi_ = std::max(off_hi_, off_[a][n][d]);
     }
@@ -118,14 +119,17 @@ UnitPipeline::End UnitPipeline::run(const RayEntry& ray, Segment& s, uint64_t re
     const int lx = base[0] - origin_[0], ly = base[1] - origin_[1], lz = base[2] - origin_[2];
     uint64_t t = 0, mend = 0, rdy = rdy0;
     if (mem_.parity() && mem_.inside(lx, ly, lz, off_lo_, off_hi_)) {
-      const size_t at = mem_.index(lx, ly, lz);
-      const auto& lane = lane_[(lx & 1) | (ly & 1) << 1 | (lz & 1) << 2];
+      const uint16_t* d = mem_.voxels() + mem_.index(lx, ly, lz);
+      const Lane* lane = lane_[(lx & 1) | (ly & 1) << 1 | (lz & 1) << 2];
+      if (A_ == 1)  // the fast mode: eight lanes, unrolled
+        for (int i = 0; i < 8; ++i) win[lane[i].slot] = int32_t(d[lane[i].at] >> vshift);
+      else
+        for (int i = 0, n = 8 * A_; i < n; ++i) win[lane[i].slot] = int32_t(d[lane[i].at] >> vshift);
       for (int a = 0; a < A_; ++a) {
-        const VoluMemTarget::Served sv = mem_.serve_inside(at, lane[a], acc.v, rdy);
+        const VoluMemTarget::Served sv = mem_.serve_inside(rdy);
         t = sv.start, mend = sv.end;
         mem_wait += t - rdy;
         rdy = t + 1;
-        for (int n = 0; n < 8; ++n) win[slot_[a][n]] = int32_t(acc.v[n] >> vshift);
       }
     } else {
       for (int a = 0; a < A_; ++a) {

@@ -96,9 +96,14 @@ class UnitPipeline {
   bool value_only_ = false, composite_ = true;
   // Per access and lane: offset from the base voxel and the window slot it fills.
   int off_[7][8][3] = {}, slot_[7][8] = {};
-  // The same as storage offsets in the VoluMem target (serve_inside), and the offsets' range
-  // over the mode's accesses: a point whose window lies inside the volume takes that path.
-  ptrdiff_t lane_[8][7][8] = {};  // [base voxel's parity][access][lane]
+  // The same as storage offsets in the VoluMem target (VoluMemTarget::offset, by the base
+  // voxel's parity) with their window slots, for the points whose window lies inside the volume
+  // (VoluMemTarget::serve_inside), and the offsets' range over the mode's accesses.
+  struct Lane {
+    ptrdiff_t at;
+    int slot;
+  };
+  Lane lane_[8][7 * 8] = {};  // [parity][access * 8 + lane]
   int off_lo_ = 0, off_hi_ = 1;
   // The cycle counters (ASQ, VoluMem port, REX, COMET) and the REX pop edges of the last D points.
   uint64_t prev_ = 1, mem_end_ = 0, rex_next_ = 0, last_c_ = 0, seg_c_ = 0, point_ = 0;

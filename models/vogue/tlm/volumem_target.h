@@ -46,9 +46,11 @@ class VoluMemTarget : public sc_core::sc_module {
   inline Served serve(VoxelAccess& acc, uint64_t ready);
 
   // The same access for eight voxels that all lie inside the volume under the parity mapping
-  // (then each bank holds exactly one of them, types.h): `at` is index() of a voxel, `lane` the
-  // eight voxels' offset() from it (for that voxel's parity). The unit pipeline calls it for every point whose window
-  // is inside the volume, serve() for the others; both give the same cycles and statistics.
+  // (then each bank holds exactly one of them, types.h): the time and the statistics of
+  // serve(). Its initiator reads the voxels through voxels() + index() + offset(), as a DMI
+  // initiator reads through the target's pointer. The unit pipeline takes this path for every
+  // point whose window is inside the volume, serve() for the others; both give the same cycles
+  // and statistics.
   bool parity() const { return parity_; }
   bool inside(int x, int y, int z, int lo, int hi) const {  // [x+lo, x+hi] (per axis) in the volume
     return x + lo >= 0 && y + lo >= 0 && z + lo >= 0 && x + hi < p_.dims[0] && y + hi < p_.dims[1] &&
@@ -63,7 +65,8 @@ class VoluMemTarget : public sc_core::sc_module {
     const int x = parity & 1, y = parity >> 1 & 1, z = parity >> 2;
     return ptrdiff_t(index(x + dx, y + dy, z + dz)) - ptrdiff_t(index(x, y, z));
   }
-  inline Served serve_inside(size_t at, const ptrdiff_t lane[8], uint16_t v[8], uint64_t ready);
+  inline Served serve_inside(uint64_t ready);
+  const uint16_t* voxels() const { return &mem_.at(0, 0); }
 
   const Resource& port() const { return port_; }
   rtl::vogue::VoluMemStats stats() const;  // in the pin-level block's terms
@@ -144,10 +147,7 @@ inline VoluMemTarget::Served VoluMemTarget::serve(VoxelAccess& acc, uint64_t rea
   return {start, start + C};
 }
 
-inline VoluMemTarget::Served VoluMemTarget::serve_inside(size_t at, const ptrdiff_t lane[8], uint16_t v[8],
-                                                         uint64_t ready) {
-  const uint16_t* d = &mem_.at(0, 0) + at;
-  for (int n = 0; n < 8; ++n) v[n] = d[lane[n]];
+inline VoluMemTarget::Served VoluMemTarget::serve_inside(uint64_t ready) {
   const uint64_t bc = uint64_t(p_.bank_cycle);
   const uint64_t start = port_.acquire(std::max(ready, port_.free_at()), bc, 16);
   ++st_.accesses, ++inside_;
