@@ -7,6 +7,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <ostream>
 #include <string>
 #include <systemc>
@@ -25,12 +26,19 @@ struct Cell {
   std::array<uint16_t, 8> v{};  // V_n at (i + n&1, j + (n>>1)&1, k + n>>2)
   uint32_t waddr = 0;
   bool zero = false;
-  bool operator==(const Cell& o) const { return v == o.v && waddr == o.waddr && zero == o.zero; }
+  // memcmp of a constant size compiles inline (std::array's == calls the library's memcmp, a
+  // few percent of the pin-level model's time: every signal write compares).
+  bool operator==(const Cell& o) const {
+    return std::memcmp(v.data(), o.v.data(), sizeof v) == 0 && waddr == o.waddr && zero == o.zero;
+  }
 };
 struct Weighted {
   std::array<uint16_t, 8> d{}, w{};
   bool zero = false;
-  bool operator==(const Weighted& o) const { return d == o.d && w == o.w && zero == o.zero; }
+  bool operator==(const Weighted& o) const {
+    return std::memcmp(d.data(), o.d.data(), sizeof d) == 0 && std::memcmp(w.data(), o.w.data(), sizeof w) == 0 &&
+           zero == o.zero;
+  }
 };
 struct BusWord {
   uint16_t rho = 0;
