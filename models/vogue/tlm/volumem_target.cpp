@@ -38,10 +38,10 @@ void VoluMemTarget::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& 
       const size_t w = index(x, y, z);
       if (++x == dims[0] && (x = 0, ++y == dims[1])) y = 0, ++z;
       uint16_t v;
-      if (tx.is_write())
-        std::memcpy(&v, d + o, 2), mem_.write(0, w, v), ++st_.host_writes;
+      if (tx.is_write())  // unchecked: the transaction's range is checked above
+        std::memcpy(&v, d + o, 2), mem_.at(0, w) = v, ++st_.host_writes;
       else
-        v = mem_.read(0, w), std::memcpy(d + o, &v, 2), ++st_.host_reads;
+        v = mem_.at(0, w), std::memcpy(d + o, &v, 2), ++st_.host_reads;
     }
     tx.set_response_status(tlm::TLM_OK_RESPONSE);
     return;
