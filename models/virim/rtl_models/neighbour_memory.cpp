@@ -20,7 +20,9 @@ void NeighbourMemory::tick() {
     if (valid_ && out_ready_(out_ready)) q_.pop();
     if (pending_ && cycle_ >= done_cycle_ && !q_.full()) q_.push(pending_cell_), pending_ = false;
     if (ready_ && in_valid_(in_valid)) {
-      const unsigned cost = core_.access(in_data_(in_data), pending_cell_);
+      const Location& l = in_data_(in_data);
+      if (hint_) hint_(l.waddr);
+      const unsigned cost = core_.access(l, pending_cell_);
       event = core_.traced_event();
       pending_ = true;
       done_cycle_ = cycle_ + cost;

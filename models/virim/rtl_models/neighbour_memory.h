@@ -4,6 +4,7 @@
 // at edge e + c; the next one is accepted at edge e + c (one location per max(c, 1) clocks).
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <systemc>
@@ -39,6 +40,10 @@ class NeighbourMemory : public ClockedBlock {
   unsigned access(const Location& l, Cell& out) { return core_.access(l, out); }
   void new_frame() { core_.new_frame(); }
   NeighbourMemoryStats stats() const;
+  // A hint for the simulator, not the model: called with each accepted location's weight
+  // address, cost clocks before the weight memory reads it (the machine prefetches the host
+  // cache line of the weights; nothing in the model depends on it).
+  void on_accept(std::function<void(uint32_t)> hint) { hint_ = std::move(hint); }
   const NeighbourMemoryParams& params() const { return core_.params(); }
   void trace(vrw::sc::VcdTrace& tf) const;
 
@@ -54,6 +59,7 @@ class NeighbourMemory : public ClockedBlock {
   Cell data_;
   Pin<bool> rst_, in_valid_, out_ready_;  // the input lines, read without the port call
   Pin<Location> in_data_;
+  std::function<void(uint32_t)> hint_;
   // Traced registers of bank `trace_bank`: its open page, and a pulse per page hit / miss.
   int bank_page_ = 0;
   bool bank_hit_ = false, bank_miss_ = false;

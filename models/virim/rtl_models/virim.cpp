@@ -66,6 +66,7 @@ Virim::Virim(sc_core::sc_module_name name, const VirimParams& p)
   bus_ = std::make_unique<Bus>("bus", bp);
   bus_->inject_drop(p.inject_bus_drop);
   wm_->inject_wrong_address(p.inject_weight_fault);
+  mem_->on_accept([wm = wm_.get()](uint32_t a) { wm->prefetch(a); });
   dsps_ = std::make_unique<DspArray>("dsps", p.dsp);
   master_ = std::make_unique<MasterCpu>("master_cpu", p_.master, *dsps_);
 

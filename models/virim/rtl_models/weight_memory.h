@@ -25,6 +25,10 @@ class WeightMemory : public PipeStage<Cell, Weighted> {
   uint32_t entries() const { return uint32_t(mem_.words()); }
   // Fault injection: every n-th location reads the weights of address a ^ 1 (0 = never).
   void inject_wrong_address(uint64_t every) { fault_every_ = every; }
+  // Simulator only: bring address a's weights into the host's cache ahead of the read.
+  void prefetch(uint32_t a) const {
+    if (a < words_.size()) __builtin_prefetch(&words_[a]);
+  }
   void trace(vrw::sc::VcdTrace& tf) const { trace_ports(tf, name()); }
   // The block's function (shared with the loosely-timed module): the eight densities of a
   // location and the eight weights at address a.
