@@ -14,7 +14,7 @@ void MasterCpuParams::validate(const std::string& who) const {
 MasterCpu::MasterCpu(sc_core::sc_module_name name, const MasterCpuParams& p, const DspArray& dsps)
     : ClockedBlock(name), p_(p), dsps_(dsps) {
   p_.validate(this->name());
-  on_clock(&MasterCpu::tick);
+  if (!ClockGroup::adopt([this] { tick(); })) on_clock(&MasterCpu::tick);
 }
 
 uint64_t MasterCpu::transfer_cycles(uint64_t bytes, const MasterCpuParams& p) {
@@ -31,8 +31,8 @@ void MasterCpu::configure(int width, int planes) {
 
 void MasterCpu::tick() {
   bool d = false;
-  if (!rst.read()) {
-    if (armed_ && dsp_done.read()) {
+  if (!rst_(rst)) {
+    if (armed_ && dsp_done_(dsp_done)) {
       for (int pl = 0; pl < P_; ++pl) {
         const int64_t* src = dsps_.plane_pixels(pl);
         std::copy(src, src + size_t(W_) * 4, &image_[size_t(pl) * size_t(W_) * 4]);
@@ -47,10 +47,10 @@ void MasterCpu::tick() {
       if (remaining_ > 0) --remaining_;
       if (remaining_ == 0) sending_ = false, d = true;
     } else {
-      d = !armed_ && done.read();
+      d = !armed_ && done_;
     }
   }
-  done.write(d);
+  drive(done, done_, d);
 }
 
 }  // namespace vrw::rtl::virim

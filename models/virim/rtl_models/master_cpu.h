@@ -10,6 +10,7 @@
 #include <systemc>
 #include <vector>
 
+#include "models/virim/rtl_models/clock_group.h"
 #include "models/virim/rtl_models/dsp_array.h"
 #include "rtl_models/common/clocked.h"
 #include "testbench/common/sc_support.h"
@@ -46,10 +47,11 @@ class MasterCpu : public ClockedBlock {
   MasterCpuParams p_;
   const DspArray& dsps_;
   int W_ = 1, P_ = 1;
-  bool armed_ = false, sending_ = false;
+  bool armed_ = false, sending_ = false, done_ = false;  // done_: what done holds
   uint64_t remaining_ = 0;
   std::vector<int64_t> image_;
   MasterCpuStats st_;
+  Pin<bool> rst_, dsp_done_;  // the input lines, read without the port call
 };
 
 }  // namespace vrw::rtl::virim
