@@ -8,6 +8,9 @@
 #   scripts/fuzz.sh -n 10000000     10 M executions per target (the long run)
 #   scripts/fuzz.sh -n 1000 vtk     one target
 #   scripts/fuzz.sh -s ...          skip the build and the seeds (runs of several targets at once)
+#   scripts/fuzz.sh -q ...          long runs: ASan keeps no allocation stacks (malloc_context_size=0,
+#                                   a fifth of fuzz_raw_layout's CPU was that bookkeeping); a finding
+#                                   is then replayed through the target for its full report
 # The corpus a run grows is kept in <build>/corpus/<target>/ (the next run starts from it);
 # findings land in <build>/findings/<target>/ and the script exits 1. A finding's input goes to
 # tests/fuzz/regressions/<target>/ once it is fixed (see tests/fuzz/README.md).
@@ -18,9 +21,11 @@ build=${VRW_FUZZ_BUILD:-build-fuzz}
 limit=(-max_total_time=30)
 skip_build=0
 seed=()
-while getopts "t:n:r:s" o; do
+asan_extra=""
+while getopts "t:n:r:sq" o; do
   case $o in
     s) skip_build=1 ;;
+    q) asan_extra=":malloc_context_size=0" ;;
     t) limit=(-max_total_time="$OPTARG") ;;
     n) limit=(-runs="$OPTARG") ;;
     r) seed=(-seed="$OPTARG") ;;
@@ -40,7 +45,7 @@ if [ $skip_build -eq 0 ]; then
 fi
 
 # Leaks inside teem and zlib that vrw cannot free are named one by one in the suppression file.
-export ASAN_OPTIONS=halt_on_error=1:abort_on_error=0
+export ASAN_OPTIONS=halt_on_error=1:abort_on_error=0$asan_extra
 export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 status=0

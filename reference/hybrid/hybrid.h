@@ -31,6 +31,9 @@
 // Scanlines of the base plane are processed top to bottom (b ascending); the
 // ABC buffers hold scanlines b-1, b, b+1; rays a_min-1 and a_max+1 (and the
 // scanlines outside the base plane) are computed only as gradient neighbours.
+// The float path skips dead samples (leap.h: exact, the image is the same) and
+// walks a scanline's rays in lockstep, sample row by sample row, over
+// slice-major planes; the bit-accurate path keeps one ray at a time.
 //
 // Non-cubic volumes: rendered directly (every block takes per-axis dims). A
 // Cube-3 CFB holds n^3; such a volume is stored zero-padded at the high end of
