@@ -1,6 +1,7 @@
 // `vrw vfray`: render a tetrahedral mesh (or a volume split into tetrahedra)
 // with the golden VF-Ray caster; stats JSON with the bytes of every data
 // structure; `--pixel X Y` traces one ray cell by cell.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -119,15 +120,22 @@ int run(const VfrayOptions& o) {
   check_writable(o.out);
   check_writable(stats_path);
   if (!o.exr.empty()) check_writable(o.exr);
-  vfray::VfrayStats st, best;
+  // As every caster: the stats are the median frame's, and every frame's time is beside them.
+  std::vector<vfray::VfrayStats> frames;
   Image img;
   std::vector<double> times;
   for (int i = 0; i < o.repeat; ++i) {
+    vfray::VfrayStats st;
     img = Image();  // release the previous frame first: one image alive at a time
     img = vfray::render_vfray(mesh, p, vp, &st);
     times.push_back(st.base.seconds);
-    if (i == 0 || st.base.seconds < best.base.seconds) best = st;
+    frames.push_back(st);
   }
+  std::vector<size_t> order(frames.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return times[a] < times[b]; });
+  const vfray::VfrayStats& med = frames[order[order.size() / 2]];
+  std::sort(times.begin(), times.end());
   const size_t rss_rendered = vfray::peak_rss_bytes();
   json j = {{"caster", "vfray"},
             {"mesh", mesh.to_json()},
@@ -135,10 +143,10 @@ int run(const VfrayOptions& o) {
             {"precision", vfray::to_string(vp.precision)},
             {"face_buffer_entries", vp.face_buffer},
             {"threads", resolve_threads(p.threads)},
-            {"stats", best.to_json()},
-            {"render_seconds", times},
+            {"stats", med.to_json()},
+            {"seconds_all", times},
             {"memory",
-             {{"data_structures_bytes", best.bytes_total()},
+             {{"data_structures_bytes", med.bytes_total()},
               {"peak_rss_bytes", rss_rendered},
               {"rss_before_load_bytes", rss0},
               {"peak_rss_after_load_bytes", rss_loaded}}},
@@ -167,14 +175,14 @@ int run(const VfrayOptions& o) {
   write_text_file(stats_path, j.dump(2) + "\n");
   if (!o.quiet) {
     std::printf(
-        "vfray %s: %s, %zu cells, %dx%d, %lld rays, %lld cells integrated in %.3f s, %.3f s CPU (best of %d; %.3f s "
+        "vfray %s: %s, %zu cells, %dx%d, %lld rays, %lld cells integrated in %.3f s, %.3f s CPU (median of %d; %.3f s "
         "preprocessing)\n",
-        vfray::to_string(vp.precision), mesh.name.c_str(), mesh.lc.size(), img.width, img.height, best.base.rays,
-        best.base.samples, best.base.seconds, best.cpu_seconds, o.repeat, mesh.preprocess_seconds);
+        vfray::to_string(vp.precision), mesh.name.c_str(), mesh.lc.size(), img.width, img.height, med.base.rays,
+        med.base.samples, med.base.seconds, med.cpu_seconds, o.repeat, mesh.preprocess_seconds);
     std::printf("memory: data structures %.2f MiB (L_v %.2f, L_c %.2f, L_ext %.2f, image %.2f), peak RSS %.2f MiB\n",
-                best.bytes_total() / 1048576.0, best.bytes_lv / 1048576.0, best.bytes_lc / 1048576.0,
-                best.bytes_lext / 1048576.0, best.bytes_image / 1048576.0, rss_rendered / 1048576.0);
-    if (best.walk_failures) std::printf("WARNING: %lld ray walks failed\n", best.walk_failures);
+                med.bytes_total() / 1048576.0, med.bytes_lv / 1048576.0, med.bytes_lc / 1048576.0,
+                med.bytes_lext / 1048576.0, med.bytes_image / 1048576.0, rss_rendered / 1048576.0);
+    if (med.walk_failures) std::printf("WARNING: %lld ray walks failed\n", med.walk_failures);
     if (j.contains("vs_double"))
       std::printf("float vs double: PSNR %.2f dB\n", j["vs_double"]["psnr_db"].get<double>());
     if (j.contains("vs_image_order"))
@@ -211,7 +219,7 @@ void register_vfray(CLI::App& root, std::vector<Command>& out) {
       ->capture_default_str();
   app->add_option("--face-buffer", o->face_buffer, "Face-buffer entries per thread (power of two; 0: none)")
       ->capture_default_str();
-  app->add_option("--repeat", o->repeat, "Render this many times and report the fastest (benchmarking)");
+  app->add_option("--repeat", o->repeat, "Render N times and report the median time (benchmarking)");
   app->add_option("--pixel", o->pixel, "Trace the ray of pixel X Y: cells, entry/exit parameters (no image)")
       ->expected(2);
   app->add_option("-o,--output", o->out, "Output image (.png 8-bit, .exr float)")->capture_default_str();

@@ -23,7 +23,7 @@ def run(binary, args, tag):
     subprocess.run(cmd, check=True)
     with open(js) as f:
         j = json.load(f)
-    return min(j["render_seconds"]), j["stats"]["cpu_seconds"], j, out
+    return min(j["seconds_all"]), j["stats"]["cpu_seconds"], j, out
 
 
 def main():

@@ -170,7 +170,7 @@ def main():
     args = ap.parse_args()
     ours, cmd = run_vrw(args)  # first: its stats give the window and unit length VTK must use
     theirs = run_vtk(args, ours)
-    ours_best = min(ours["render_seconds"])
+    ours_best = min(ours["seconds_all"])
     # A timing counts only when the images agree: the PSNR between the two is printed beside it.
     cmp = subprocess.run([args.vrw, "compare", "--json", ours["image"], theirs["image"]], capture_output=True, text=True)
     psnr = json.loads(cmp.stdout)["psnr_db"]

@@ -482,7 +482,10 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel
   const int H = g.height(), Wd = g.width();
   // Bands of scanlines, one per task; each band primes its ABC buffers with the
   // scanline above it (see prp.h for why the counts stay thread-independent).
-  const int bands = std::max(1, std::min(H / 8, threads * 4));
+  // Eight bands per thread: with leaping a band's cost follows how much of the
+  // object it crosses (9 to 57 ms on bonsai at 512^2), and four per thread left
+  // a thread idle for the last band; the extra priming planes cost under 2 %.
+  const int bands = std::max(1, std::min(H / 8, threads * 8));
   const int band_h = (H + bands - 1) / bands;
   std::vector<Band> per(static_cast<size_t>(threads));
   std::vector<long long> beams(static_cast<size_t>(threads), 0), voxels(static_cast<size_t>(threads), 0);

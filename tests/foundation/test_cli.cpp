@@ -127,7 +127,7 @@ TEST(Cli, BadInputsFailWithOneLine) {
 
 // --repeat on every caster: N frames, the median in the stats and all N beside it.
 TEST(Cli, RepeatReportsEveryFrame) {
-  for (const char* caster : {"render", "hybrid", "object-order"}) {
+  for (const char* caster : {"render", "hybrid", "object-order", "vfray"}) {
     const std::string png = tmp(std::string("repeat_") + caster + ".png");
     ASSERT_EQ(run(std::string(caster) + " gen:ml:16 --size 16x16 --repeat 3 -q -o " + png).code, 0) << caster;
     std::ifstream f(tmp(std::string("repeat_") + caster + ".json"));

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Thread scaling of every golden caster: the frame time at --threads 1 against --threads 2, on
+# real data at 512x512. Rounds are interleaved (1 thread, 2 threads, next caster, ...) so machine
+# noise hits both sides; each figure is the minimum over rounds of the caster's own frame time
+# (the fastest of 5 frames). Run it on an idle machine: with another job on the
+# second core the ratio measures the neighbour, not the caster (the script prints the load average
+# before and after). The images at 1 and 2 threads are compared too: they must be identical.
+# Usage: bench/thread_scaling.sh [ROUNDS]
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+rounds="${1:-3}"
+vrw="${VRW:-$here/build/vrw}"
+data="${VRW_DATA:-$here/../shared/data}"
+[ -d "$data/regular" ] || data=/work/shared/data
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+bonsai="$data/regular/bonsai_256x256x256_uint8.nhdr" engine="$data/regular/engine_256x256x128_uint8.nhdr"
+view=(--size 512x512 --azimuth 30 --elevation 20)
+declare -A cmd=(
+  [render]="render $bonsai --step 0.5"
+  [render-engine]="render $engine --step 0.5"
+  [hybrid]="hybrid $bonsai"
+  [object-order]="object-order $engine"
+  [vfray]="vfray $data/tetra/bluntfin_q0density.off"
+)
+order=(render render-engine hybrid object-order vfray)
+secs() { /usr/bin/python3 -c "import json,sys;print(min(json.load(open(sys.argv[1]))['seconds_all']))" "$1"; }
+best() { sort -g | head -1; }
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+declare -A t
+for r in $(seq "$rounds"); do
+  for c in "${order[@]}"; do
+    for th in 1 2; do
+      # shellcheck disable=SC2086
+      "$vrw" ${cmd[$c]} "${view[@]}" --threads $th --repeat 5 -q -o "$tmp/$c.$th.png"
+      t[$c.$th]+="$(secs "$tmp/$c.$th.json") "
+    done
+  done
+done
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+for c in "${order[@]}"; do
+  a=$(printf '%s\n' ${t[$c.1]} | best) b=$(printf '%s\n' ${t[$c.2]} | best)
+  same=identical; "$vrw" compare "$tmp/$c.1.png" "$tmp/$c.2.png" >/dev/null || same=DIFFERENT
+  /usr/bin/python3 -c "print('%-13s 1 thread %.3f s, 2 threads %.3f s: %.2fx (images %s)' % ('$c', $a, $b, $a/$b, '$same'))"
+done
