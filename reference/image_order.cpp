@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "reference/block_range.h"
 #include "reference/error.h"
@@ -83,16 +84,37 @@ struct FloatTables {
     opacity_corrected.resize(opacity.size());
     ranges = OpacityRanges(opacity, kTable);
   }
+  // The value-indexed tables side by side, so one sample's classification reads one or two
+  // cache lines instead of six (filled by correct_for_step).
+  struct Entry {
+    float a, r, g, b, ks, a_corrected;
+  };
+  std::vector<Entry> cls;
   void correct_for_step(float e) {
     for (size_t i = 0; i < opacity.size(); ++i)
       opacity_corrected[i] = e == 1.0f ? opacity[i] : 1.0f - std::pow(1.0f - std::min(opacity[i], 1.0f), e);
+    cls.resize(opacity.size());
+    for (size_t i = 0; i < opacity.size(); ++i)
+      cls[i] = {opacity[i], r[i], g[i], b[i], ks[i], opacity_corrected[i]};
   }
-  static float lookup(const std::vector<float>& t, int n, float x) {
+  // Where x falls in an n-entry table: entry i, fraction f. Every table read
+  // below is t[i] + (t[i+1] - t[i]) * f, so reading several tables at one
+  // index gives the same floats as looking each up on its own.
+  struct Index {
+    size_t i;
+    float f;
+  };
+  static Index index(int n, float x) {
     x = std::min(std::max(x, 0.0f), 1.0f) * float(n);
     const int i = int(x);
-    const float f = x - float(i);
-    return t[size_t(i)] + (t[size_t(i) + 1] - t[size_t(i)]) * f;
+    return {size_t(i), x - float(i)};
   }
+  static float lookup(const std::vector<float>& t, int n, float x) {
+    const Index q = index(n, x);
+    return t[q.i] + (t[q.i + 1] - t[q.i]) * q.f;
+  }
+  // Entry field m (a pointer to member) interpolated at q.
+  float at(float Entry::*m, Index q) const { return cls[q.i].*m + (cls[q.i + 1].*m - cls[q.i].*m) * q.f; }
   bool transparent(float lo, float hi) const { return ranges.transparent(lo, hi); }
 };
 
@@ -126,6 +148,9 @@ struct BlockRange {
   // The level (1: 16^3, 0: 4^3) of the largest empty block holding cell
   // (i,j,k), or -1. Cells outside the volume (partially outside samples) are
   // never skipped.
+  bool in_blocks(int i, int j, int k) const {
+    return i >= 0 && j >= 0 && k >= 0 && (i >> kShift) < bx && (j >> kShift) < by && (k >> kShift) < bz;
+  }
   int empty_level(int i, int j, int k) const {
     if (i < 0 || j < 0 || k < 0) return -1;
     const int a = i >> kShift, b = j >> kShift, c = k >> kShift;
@@ -171,6 +196,11 @@ struct Cell {
 // floor() for x > -1 by truncation: sample positions lie within the volume up
 // to rounding, and std::floor is a library call on baseline x86-64.
 inline int floor_above_minus1(float x) { return int(x + 1.0f) - 1; }
+// ceil() of a value above -1 (std::ceil is a library call there too).
+inline int ceil_nonneg(double x) {
+  const int i = int(x);
+  return i + (double(i) < x);
+}
 inline Cell locate(float x, float y, float z) {
   if (x <= -1.0f || y <= -1.0f || z <= -1.0f) {  // only via the public test helpers
     const float ix = std::floor(x), iy = std::floor(y), iz = std::floor(z);
@@ -268,6 +298,10 @@ struct FloatRenderer {
   std::vector<float> spec_table;  // x^n over [0,1], kSpec+2 entries, read with interpolation
   static constexpr int kSpec = 4096;
   bool leap;
+  // The gradient cache (VolumeAccel::grad4) when this frame reads it, and the
+  // offsets of a cell's 8 corners in it.
+  const int16_t* gcache = nullptr;
+  ptrdiff_t gcorner[8] = {};
 
   FloatRenderer(const Volume& v, const RenderParams& prm, const T* data, const VolumeAccel& accel)
       : vol(v), p(prm), frame(v, prm), tables(prm.tf), blocks(v, tables, accel.block_lo, accel.block_hi), vx(v, data) {
@@ -281,6 +315,13 @@ struct FloatRenderer {
     spec_table[kSpec + 1] = spec_table[kSpec];
     leap = p.space_leaping && (p.projection == Projection::kComposite || p.projection == Projection::kFirstOpaque ||
                                p.projection == Projection::kLastOpaque);
+    if (std::is_same<T, uint8_t>::value && p.gradient_cache && !accel.grad4.empty() &&
+        p.gradient == GradientMode::kCentral4) {
+      gcache = accel.grad4.data();
+      for (int n = 0; n < 8; ++n)
+        gcorner[n] = 4 * (ptrdiff_t(n & 1) + ptrdiff_t((n >> 1) & 1) * ptrdiff_t(vx.sy) +
+                          ptrdiff_t(n >> 2) * ptrdiff_t(vx.sz));
+    }
   }
 
   // Shaded colour of a classified sample (before compositing).
@@ -332,34 +373,53 @@ struct FloatRenderer {
     long long n_samples = 0, n_skipped = 0;
     const double inv_dp[3] = {seg.dp.x != 0 ? 1 / seg.dp.x : 0, seg.dp.y != 0 ? 1 / seg.dp.y : 0,
                               seg.dp.z != 0 ? 1 / seg.dp.z : 0};
+    // Samples before run_end lie in a 4^3 block already found non-empty, so
+    // they skip the emptiness check. Rounding may put one of them just past
+    // the block's face into an empty block; it is then sampled instead of
+    // skipped and its opacity is exactly 0 (the argument below), so the image
+    // is the same either way.
+    int run_end = 0;
+    // The first sample at or after the ray leaves the level-sh block of cell c.
+    auto block_exit = [&](const Cell& c, int sh, int k) {
+      double k_exit = 1e30;
+      for (int a = 0; a < 3; ++a) {
+        const int cell = a == 0 ? c.i : (a == 1 ? c.j : c.k);
+        const double lo = (cell >> sh) << sh, hi = lo + (1 << sh);
+        if (seg.dp[a] > 0)
+          k_exit = std::min(k_exit, (hi - seg.p0[a]) * inv_dp[a]);
+        else if (seg.dp[a] < 0)
+          k_exit = std::min(k_exit, (lo - seg.p0[a]) * inv_dp[a]);
+      }
+      return std::max(k + 1, ceil_nonneg(std::min(k_exit, double(seg.count))));
+    };
     for (int k = 0; k < seg.count; ++k) {
       const float fk = float(k);
       const Cell c = locate(p0x + dpx * fk, p0y + dpy * fk, p0z + dpz * fk);
-      const int level = leap ? blocks.empty_level(c.i, c.j, c.k) : -1;
-      if (level >= 0) {
-        // Jump to the first sample at or after the ray leaves this block. A
-        // skipped sample that rounding put just past the block face lies within
-        // ~1e-4 voxel of it, so its value is within the block's [min, max] up to
-        // far less than the one-table-entry margin of transparent(): its
-        // opacity is still exactly 0, so the leap never changes the image.
-        double k_exit = 1e30;
-        for (int a = 0; a < 3; ++a) {
-          const int cell = a == 0 ? c.i : (a == 1 ? c.j : c.k);
-          const int sh = level == 1 ? BlockRange::kShift1 : BlockRange::kShift;
-          const double lo = (cell >> sh) << sh, hi = lo + (1 << sh);
-          if (seg.dp[a] > 0)
-            k_exit = std::min(k_exit, (hi - seg.p0[a]) * inv_dp[a]);
-          else if (seg.dp[a] < 0)
-            k_exit = std::min(k_exit, (lo - seg.p0[a]) * inv_dp[a]);
+      if (leap && k >= run_end) {
+        const int level = blocks.empty_level(c.i, c.j, c.k);
+        if (level >= 0) {
+          // Jump to the first sample at or after the ray leaves this block. A
+          // skipped sample that rounding put just past the block face lies within
+          // ~1e-4 voxel of it, so its value is within the block's [min, max] up to
+          // far less than the one-table-entry margin of transparent(): its
+          // opacity is still exactly 0, so the leap never changes the image.
+          const int next = block_exit(c, level == 1 ? BlockRange::kShift1 : BlockRange::kShift, k);
+          n_skipped += next - k;
+          k = next - 1;
+          continue;
         }
-        const int next = std::max(k + 1, int(std::ceil(std::min(k_exit, double(seg.count)))));
-        n_skipped += next - k;
-        k = next - 1;
-        continue;
+        if (blocks.in_blocks(c.i, c.j, c.k)) run_end = block_exit(c, BlockRange::kShift, k);
       }
       ++n_samples;
       float vox[8];
-      fetch8(vx, c, vox, vx.inside(c.i, c.j, c.k, 0));
+      const bool in0 = vx.inside(c.i, c.j, c.k, 0);
+      const int16_t* gq = nullptr;
+      if (gcache && need_gradient && in0) {
+        gq = gcache + 4 * (ptrdiff_t(c.k) * ptrdiff_t(vx.sz) + ptrdiff_t(c.j) * ptrdiff_t(vx.sy) + c.i);
+        for (int n = 0; n < 8; ++n) vox[n] = float(gq[gcorner[n] + 3]);
+      } else {
+        fetch8(vx, c, vox, in0);
+      }
       const float s = trilerp(vox, c.fx, c.fy, c.fz) * vx.scale;
       if (p.projection == Projection::kMip) {
         vmax = std::max(vmax, s);
@@ -370,12 +430,27 @@ struct FloatRenderer {
         xsum += s;
         continue;
       }
-      const float a_value = FloatTables::lookup(tables.opacity, kTable, s);
+      const FloatTables::Index q = FloatTables::index(kTable, s);
+      const float a_value = tables.at(&FloatTables::Entry::a, q);
       if (a_value <= 0) continue;
       Vec3 g{0, 0, 0};
       float gmag = 0;
       if (need_gradient) {
-        const Vec3 gr = gradient_raw(vx, p.gradient, c, vox);
+        Vec3 gr;
+        if (gq) {
+          // gradient_raw's central differences, read from the cache: the same
+          // integers, halved and interpolated in the same order.
+          float gx[8], gy[8], gz[8];
+          for (int n = 0; n < 8; ++n) {
+            const int16_t* e = gq + gcorner[n];
+            gx[n] = 0.5f * float(e[0]);
+            gy[n] = 0.5f * float(e[1]);
+            gz[n] = 0.5f * float(e[2]);
+          }
+          gr = {trilerp(gx, c.fx, c.fy, c.fz), trilerp(gy, c.fx, c.fy, c.fz), trilerp(gz, c.fx, c.fy, c.fz)};
+        } else {
+          gr = gradient_raw(vx, p.gradient, c, vox);
+        }
         g = hadamard(gr, grad_scale);
         gmag = float(length(g));
       }
@@ -385,14 +460,14 @@ struct FloatRenderer {
       const bool opaque = a_raw >= float(p.opaque_threshold);
       if (!composite && !opaque) continue;
       const float t = float(seg.t0 + seg.dt * k);
-      const float base[3] = {FloatTables::lookup(tables.r, kTable, s), FloatTables::lookup(tables.g, kTable, s),
-                             FloatTables::lookup(tables.b, kTable, s)};
+      const float base[3] = {tables.at(&FloatTables::Entry::r, q), tables.at(&FloatTables::Entry::g, q),
+                             tables.at(&FloatTables::Entry::b, q)};
       float col[3] = {base[0], base[1], base[2]};
       if (p.shading) {
         const Vec3 pos = seg.p0 + seg.dp * double(k);
         const Vec3 pw{pos.x * vol.spacing[0], pos.y * vol.spacing[1], pos.z * vol.spacing[2]};
         const Vec3 vd = frame.camera.perspective() ? normalize(pw - ray.origin) : ray.direction;
-        shade(g, gmag, pw, vd, t, base, FloatTables::lookup(tables.ks, kTable, s), col);
+        shade(g, gmag, pw, vd, t, base, tables.at(&FloatTables::Entry::ks, q), col);
       } else {
         apply_cue(t, col);
       }
@@ -405,7 +480,7 @@ struct FloatRenderer {
       }
       // Opacity corrected for the step length, then front-to-back "over".
       const float a = grad_opacity_const
-                          ? FloatTables::lookup(tables.opacity_corrected, kTable, s)
+                          ? tables.at(&FloatTables::Entry::a_corrected, q)
                           : (alpha_exp == 1.0f ? a_raw : 1.0f - std::pow(1.0f - std::min(a_raw, 1.0f), alpha_exp));
       const float w = (1.0f - A) * a;
       for (int q = 0; q < 3; ++q) C[q] += w * col[q];
@@ -499,6 +574,30 @@ void VolumeAccel::build(const Volume& vol, int threads) {
   data_ptr = vol.data.data();
   block_min_max(vol, threads, block_lo, block_hi);
   if (!narrow_to_u8(vol, threads, u8)) u8.clear();
+  grad4.clear();
+}
+
+void VolumeAccel::build_gradient_cache(const Volume& vol, int threads) {
+  if (u8.empty() || vol.voxel_count() * 4 * sizeof(int16_t) > kGradCacheMaxBytes) return;
+  const int nx = vol.dims[0], ny = vol.dims[1], nz = vol.dims[2];
+  const size_t sy = size_t(nx), sz = size_t(nx) * ny;
+  grad4.resize(vol.voxel_count() * 4);
+  const uint8_t* d = u8.data();
+  auto at = [&](int i, int j, int k) -> int {
+    if (unsigned(i) >= unsigned(nx) || unsigned(j) >= unsigned(ny) || unsigned(k) >= unsigned(nz)) return 0;
+    return d[size_t(k) * sz + size_t(j) * sy + size_t(i)];
+  };
+  parallel_tiles(nz, 1, 1, threads, [&](int, int k0, int, int k1, int) {
+    for (int k = k0; k < k1; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          int16_t* e = &grad4[(size_t(k) * sz + size_t(j) * sy + size_t(i)) * 4];
+          e[0] = int16_t(at(i + 1, j, k) - at(i - 1, j, k));
+          e[1] = int16_t(at(i, j + 1, k) - at(i, j - 1, k));
+          e[2] = int16_t(at(i, j, k + 1) - at(i, j, k - 1));
+          e[3] = int16_t(d[size_t(k) * sz + size_t(j) * sy + size_t(i)]);
+        }
+  });
 }
 
 bool VolumeAccel::matches(const Volume& vol) const {
@@ -511,6 +610,9 @@ Image render_image_order_float(const Volume& vol, const RenderParams& p, RenderS
   VolumeAccel local;
   VolumeAccel& accel = cache ? *cache : local;
   if (!accel.matches(vol)) accel.build(vol, resolve_threads(p.threads));
+  const bool need_gradient = p.shading || p.tf.gradient_opacity.points().size() != 1;
+  if (p.gradient_cache && need_gradient && p.gradient == GradientMode::kCentral4 && accel.grad4.empty())
+    accel.build_gradient_cache(vol, resolve_threads(p.threads));
   if (!accel.u8.empty()) return render_with(vol, p, stats, accel.u8.data(), accel, start);
   return render_with(vol, p, stats, vol.data.data(), accel, start);
 }

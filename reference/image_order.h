@@ -48,7 +48,12 @@ struct FrameSetup {
 struct VolumeAccel {
   std::vector<uint16_t> block_lo, block_hi;
   std::vector<uint8_t> u8;
+  // Per voxel of the uint8 copy: the central differences x, y, z (v(i+1)-v(i-1), zero outside
+  // the volume) and the value, as int16; built on first use by a frame that needs it.
+  std::vector<int16_t> grad4;
+  static constexpr size_t kGradCacheMaxBytes = size_t(1) << 30;
   void build(const Volume& vol, int threads);
+  void build_gradient_cache(const Volume& vol, int threads);
   bool matches(const Volume& vol) const;
   void reset() { volume = nullptr; }
 

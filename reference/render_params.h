@@ -71,6 +71,11 @@ struct RenderParams {
   int threads = 0;                // 0 = all hardware threads
   bool progress = false;
   bool space_leaping = true;  // float path: skip blocks of zero opacity (never changes the image)
+  // Float path, central4 gradients of a uint8 volume: keep each voxel's central differences
+  // beside its value (8 bytes a voxel, built once per volume, up to 1 GiB), so a sample reads 8
+  // cells' worth of memory instead of 32 voxels. The same integers go into the same float
+  // arithmetic, so it never changes the image.
+  bool gradient_cache = true;
   bool bit_accurate = false;
   FixedPointConfig fixed;
   void validate() const;  // throws param_error
