@@ -292,7 +292,14 @@ struct FloatRenderer {
   FloatTables tables;
   BlockRange blocks;
   VoxelsT<T> vx;
-  Vec3 grad_scale;                // index-space gradient -> normalised value per reference length, per axis
+  float grad_scale[3];            // index-space gradient -> normalised value per reference length, per axis
+  // Shading in float (single precision is far finer than any display and
+  // than the bit-accurate path; it halves the cost of a shaded sample).
+  struct LightF {
+    float pos[3], intensity;
+  };
+  std::vector<LightF> lights_f;
+  float ambient_f, diffuse_f, gmax_f;
   float alpha_exp;                // step / reference length, for opacity correction
   bool grad_opacity_const;        // gradient factor is 1: opacity depends on the value only, use the corrected table
   std::vector<float> spec_table;  // x^n over [0,1], kSpec+2 entries, read with interpolation
@@ -306,7 +313,13 @@ struct FloatRenderer {
   FloatRenderer(const Volume& v, const RenderParams& prm, const T* data, const VolumeAccel& accel)
       : vol(v), p(prm), frame(v, prm), tables(prm.tf), blocks(v, tables, accel.block_lo, accel.block_hi), vx(v, data) {
     const double r = frame.ref_length;
-    grad_scale = Vec3(r / v.spacing[0], r / v.spacing[1], r / v.spacing[2]) * double(vx.scale);
+    for (int a = 0; a < 3; ++a) grad_scale[a] = float(r / v.spacing[a] * double(vx.scale));
+    for (size_t l = 0; l < frame.light_world.size(); ++l)
+      lights_f.push_back({{float(frame.light_world[l].x), float(frame.light_world[l].y), float(frame.light_world[l].z)},
+                          float(p.lights[l].intensity)});
+    ambient_f = float(p.ambient);
+    diffuse_f = float(p.diffuse);
+    gmax_f = float(p.tf.gradient_max);
     alpha_exp = float(frame.step_world / r);
     tables.correct_for_step(alpha_exp);
     grad_opacity_const = p.tf.gradient_opacity.points().size() == 1 && p.tf.gradient_opacity.points()[0].second == 1.0;
@@ -325,23 +338,36 @@ struct FloatRenderer {
   }
 
   // Shaded colour of a classified sample (before compositing).
-  void shade(const Vec3& g, float gmag, const Vec3& pos_world, const Vec3& view_dir, float t, const float base[3],
+  // Shaded colour of a classified sample (before compositing): g the gradient
+  // (normalised value per reference length), pw the world position, v the unit
+  // vector towards the viewer.
+  void shade(const float g[3], float gmag, const float pw[3], const float v[3], float t, const float base[3],
              float ks, float out[3]) const {
     float diff = 0, spec = 0;
     if (gmag > 0) {
-      Vec3 n = -(g / gmag);
-      const Vec3 v = -view_dir;
-      if (dot(n, v) < 0) n = -n;  // two-sided: the normal faces the viewer
-      for (size_t l = 0; l < frame.light_world.size(); ++l) {
-        const Vec3 L = normalize(frame.light_world[l] - pos_world);
-        const Vec3 H = normalize(L + v);
-        diff += float(p.lights[l].intensity * std::max(0.0, dot(n, L)));
-        spec += float(p.lights[l].intensity) * FloatTables::lookup(spec_table, kSpec, float(dot(n, H)));
+      const float inv = 1.0f / gmag;
+      float n[3] = {-g[0] * inv, -g[1] * inv, -g[2] * inv};
+      if (n[0] * v[0] + n[1] * v[1] + n[2] * v[2] < 0) n[0] = -n[0], n[1] = -n[1], n[2] = -n[2];  // two-sided
+      for (const LightF& lt : lights_f) {
+        float L[3] = {lt.pos[0] - pw[0], lt.pos[1] - pw[1], lt.pos[2] - pw[2]};
+        const float ll = L[0] * L[0] + L[1] * L[1] + L[2] * L[2];
+        if (ll > 0) {
+          const float il = 1.0f / std::sqrt(ll);
+          L[0] *= il, L[1] *= il, L[2] *= il;
+        }
+        float H[3] = {L[0] + v[0], L[1] + v[1], L[2] + v[2]};
+        const float hh = H[0] * H[0] + H[1] * H[1] + H[2] * H[2];
+        if (hh > 0) {
+          const float ih = 1.0f / std::sqrt(hh);
+          H[0] *= ih, H[1] *= ih, H[2] *= ih;
+        }
+        diff += lt.intensity * std::max(0.0f, n[0] * L[0] + n[1] * L[1] + n[2] * L[2]);
+        spec += lt.intensity * FloatTables::lookup(spec_table, kSpec, n[0] * H[0] + n[1] * H[1] + n[2] * H[2]);
       }
     } else {
       diff = 1.0f;  // no gradient: treat as fully lit, no highlight
     }
-    const float f = float(p.ambient) + float(p.diffuse) * diff;
+    const float f = ambient_f + diffuse_f * diff;
     // Clamped to [0,1] as a hardware shader output is (and as the bit-accurate path does).
     for (int c = 0; c < 3; ++c) out[c] = std::min(1.0f, base[c] * f + ks * spec);
     apply_cue(t, out);
@@ -357,6 +383,16 @@ struct FloatRenderer {
   void ray(int u, int v, float* out, RenderStats& st) const {
     const Ray ray = frame.camera.ray(u, v);
     const RaySegment seg = setup_ray(vol, ray, frame.step_world);
+    // World position of sample k is w0 + wd * k; to_eye the unit vector to the
+    // viewer (parallel projection), eye the eye point (perspective).
+    const bool perspective = frame.camera.perspective();
+    float w0[3], wd[3], to_eye[3], eye[3];
+    for (int a = 0; a < 3; ++a) {
+      w0[a] = float(seg.p0[a] * vol.spacing[a]);
+      wd[a] = float(seg.dp[a] * vol.spacing[a]);
+      to_eye[a] = float(-ray.direction[a]);
+      eye[a] = float(ray.origin[a]);
+    }
     out[0] = out[1] = out[2] = out[3] = 0;
     if (seg.count == 0) return;
     ++st.rays;
@@ -433,7 +469,7 @@ struct FloatRenderer {
       const FloatTables::Index q = FloatTables::index(kTable, s);
       const float a_value = tables.at(&FloatTables::Entry::a, q);
       if (a_value <= 0) continue;
-      Vec3 g{0, 0, 0};
+      float g[3] = {0, 0, 0};
       float gmag = 0;
       if (need_gradient) {
         Vec3 gr;
@@ -451,11 +487,11 @@ struct FloatRenderer {
         } else {
           gr = gradient_raw(vx, p.gradient, c, vox);
         }
-        g = hadamard(gr, grad_scale);
-        gmag = float(length(g));
+        for (int a = 0; a < 3; ++a) g[a] = float(gr[a]) * grad_scale[a];
+        gmag = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
       }
       const float a_raw =
-          a_value * FloatTables::lookup(tables.grad_opacity, kGradTable, gmag / float(p.tf.gradient_max));
+          a_value * FloatTables::lookup(tables.grad_opacity, kGradTable, gmag / gmax_f);
       if (a_raw <= 0) continue;
       const bool opaque = a_raw >= float(p.opaque_threshold);
       if (!composite && !opaque) continue;
@@ -464,10 +500,17 @@ struct FloatRenderer {
                              tables.at(&FloatTables::Entry::b, q)};
       float col[3] = {base[0], base[1], base[2]};
       if (p.shading) {
-        const Vec3 pos = seg.p0 + seg.dp * double(k);
-        const Vec3 pw{pos.x * vol.spacing[0], pos.y * vol.spacing[1], pos.z * vol.spacing[2]};
-        const Vec3 vd = frame.camera.perspective() ? normalize(pw - ray.origin) : ray.direction;
-        shade(g, gmag, pw, vd, t, base, tables.at(&FloatTables::Entry::ks, q), col);
+        const float pw[3] = {w0[0] + wd[0] * fk, w0[1] + wd[1] * fk, w0[2] + wd[2] * fk};
+        float v[3] = {to_eye[0], to_eye[1], to_eye[2]};
+        if (perspective) {
+          v[0] = eye[0] - pw[0], v[1] = eye[1] - pw[1], v[2] = eye[2] - pw[2];
+          const float vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+          if (vv > 0) {
+            const float iv = 1.0f / std::sqrt(vv);
+            v[0] *= iv, v[1] *= iv, v[2] *= iv;
+          }
+        }
+        shade(g, gmag, pw, v, t, base, tables.at(&FloatTables::Entry::ks, q), col);
       } else {
         apply_cue(t, col);
       }

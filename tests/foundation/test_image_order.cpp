@@ -381,6 +381,33 @@ TEST(ImageOrder, SpaceLeapingNeverChangesTheImage) {
   }
 }
 
+// The gradient cache holds the same central differences gradient_raw computes,
+// so shaded images (and gradient-opacity ones) are bit-identical with and
+// without it, at the volume's faces too (cells there take the uncached path).
+TEST(ImageOrder, GradientCacheNeverChangesTheImage) {
+  const Volume neg = load_volume(std::string(VRW_DATA_DIR) + "/regular/neghip_64x64x64_uint8.nhdr");
+  for (double az : {0.0, 33.0, 210.0}) {
+    for (bool shading : {true, false}) {
+      RenderParams p;
+      p.view.width = p.view.height = 64;
+      p.view.azimuth = az;
+      p.view.elevation = az / 3;
+      p.view.perspective = az == 210.0;
+      p.shading = shading;
+      p.tf = TransferFunction::preset("ramp");
+      if (!shading) p.tf.gradient_opacity = PiecewiseLinear({{0.0, 0.2}, {0.3, 1.0}}, "gradient opacity");
+      VolumeAccel cached;
+      const Image a = render_image_order(neg, p, nullptr, &cached);
+      ASSERT_EQ(cached.grad4.size(), neg.voxel_count() * 4) << "the frame built the cache";
+      p.gradient_cache = false;
+      VolumeAccel plain;
+      const Image b = render_image_order(neg, p, nullptr, &plain);
+      EXPECT_TRUE(plain.grad4.empty());
+      EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0) << az << shading;
+    }
+  }
+}
+
 TEST(ImageOrder, IsqrtIsExact) {
   for (uint64_t x : {0ull, 1ull, 2ull, 3ull, 4ull, 15ull, 16ull, 17ull, 1ull << 40, (1ull << 52) + 12345, ~0ull >> 2}) {
     const uint64_t r = isqrt64(x);
