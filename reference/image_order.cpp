@@ -120,43 +120,48 @@ struct FloatTables {
 
 // Coarse min/max over blocks of cells, for exact empty-space leaping: a
 // sample whose cell lies in a block whose value range has zero TF opacity
-// would composite with alpha exactly 0, so it is skipped. Two levels: 4^3
-// cells, and 16^3 cells (empty when all its 4^3 children are), so large empty
+// would composite with alpha exactly 0, so it is skipped. Three levels: 4^3
+// cells, 16^3 and 64^3 (empty when all their children are), so large empty
 // regions cost a few jumps per ray.
 struct BlockRange {
-  static constexpr int kShift = kBlockShift, kShift1 = 4;
-  int bx = 0, by = 0, bz = 0, cx = 0, cy = 0, cz = 0;
-  std::vector<uint8_t> empty, empty1;
-  // Emptiness for this frame's transfer function, at both levels.
+  static constexpr int kLevels = 3;
+  static constexpr int kShift = kBlockShift;
+  static constexpr int kShifts[kLevels] = {kBlockShift, kBlockShift + 2, kBlockShift + 4};
+  int bx = 0, by = 0, bz = 0;
+  int n[kLevels][3] = {};                 // blocks per axis at each level
+  std::vector<uint8_t> empty[kLevels];  // 1: every cell of the block is transparent
+  // Emptiness for this frame's transfer function, at every level.
   BlockRange(const Volume& vol, const FloatTables& t, const std::vector<uint16_t>& blo,
              const std::vector<uint16_t>& bhi) {
     bx = block_count(vol.dims[0]);
     by = block_count(vol.dims[1]);
     bz = block_count(vol.dims[2]);
-    empty.resize(blo.size());
-    for (size_t b = 0; b < blo.size(); ++b) empty[b] = t.transparent(blo[b] / 65535.0f, bhi[b] / 65535.0f);
-    const int R = 1 << (kShift1 - kShift);
-    cx = (bx + R - 1) / R;
-    cy = (by + R - 1) / R;
-    cz = (bz + R - 1) / R;
-    empty1.assign(size_t(cx) * cy * cz, 1);
-    for (int c = 0; c < bz; ++c)
-      for (int b = 0; b < by; ++b)
-        for (int a = 0; a < bx; ++a)
-          if (!empty[(size_t(c) * by + b) * bx + a]) empty1[(size_t(c / R) * cy + b / R) * cx + a / R] = 0;
+    n[0][0] = bx, n[0][1] = by, n[0][2] = bz;
+    empty[0].resize(blo.size());
+    for (size_t b = 0; b < blo.size(); ++b) empty[0][b] = t.transparent(blo[b] / 65535.0f, bhi[b] / 65535.0f);
+    for (int l = 1; l < kLevels; ++l) {
+      for (int a = 0; a < 3; ++a) n[l][a] = (n[l - 1][a] + 3) / 4;
+      empty[l].assign(size_t(n[l][0]) * n[l][1] * n[l][2], 1);
+      for (int c = 0; c < n[l - 1][2]; ++c)
+        for (int b = 0; b < n[l - 1][1]; ++b)
+          for (int a = 0; a < n[l - 1][0]; ++a)
+            if (!empty[l - 1][(size_t(c) * n[l - 1][1] + b) * n[l - 1][0] + a])
+              empty[l][(size_t(c / 4) * n[l][1] + b / 4) * n[l][0] + a / 4] = 0;
+    }
   }
-  // The level (1: 16^3, 0: 4^3) of the largest empty block holding cell
-  // (i,j,k), or -1. Cells outside the volume (partially outside samples) are
-  // never skipped.
   bool in_blocks(int i, int j, int k) const {
     return i >= 0 && j >= 0 && k >= 0 && (i >> kShift) < bx && (j >> kShift) < by && (k >> kShift) < bz;
   }
+  // The level (2: 64^3, 1: 16^3, 0: 4^3) of the largest empty block holding
+  // cell (i,j,k), or -1. Cells outside the volume (partially outside samples)
+  // are never skipped.
   int empty_level(int i, int j, int k) const {
-    if (i < 0 || j < 0 || k < 0) return -1;
-    const int a = i >> kShift, b = j >> kShift, c = k >> kShift;
-    if (a >= bx || b >= by || c >= bz) return -1;
-    if (empty1[(size_t(k >> kShift1) * cy + (j >> kShift1)) * cx + (i >> kShift1)]) return 1;
-    return empty[(size_t(c) * by + b) * bx + a] ? 0 : -1;
+    if (!in_blocks(i, j, k)) return -1;
+    for (int l = kLevels - 1; l >= 0; --l) {
+      const int s = kShifts[l];
+      if (empty[l][(size_t(k >> s) * n[l][1] + (j >> s)) * n[l][0] + (i >> s)]) return l;
+    }
+    return -1;
   }
 };
 
@@ -439,7 +444,7 @@ struct FloatRenderer {
           // ~1e-4 voxel of it, so its value is within the block's [min, max] up to
           // far less than the one-table-entry margin of transparent(): its
           // opacity is still exactly 0, so the leap never changes the image.
-          const int next = block_exit(c, level == 1 ? BlockRange::kShift1 : BlockRange::kShift, k);
+          const int next = block_exit(c, BlockRange::kShifts[level], k);
           n_skipped += next - k;
           k = next - 1;
           continue;
@@ -490,8 +495,10 @@ struct FloatRenderer {
         for (int a = 0; a < 3; ++a) g[a] = float(gr[a]) * grad_scale[a];
         gmag = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
       }
-      const float a_raw =
-          a_value * FloatTables::lookup(tables.grad_opacity, kGradTable, gmag / gmax_f);
+      // A constant factor of 1 reads 1 exactly, so it is not looked up.
+      const float a_raw = grad_opacity_const
+                              ? a_value
+                              : a_value * FloatTables::lookup(tables.grad_opacity, kGradTable, gmag / gmax_f);
       if (a_raw <= 0) continue;
       const bool opaque = a_raw >= float(p.opaque_threshold);
       if (!composite && !opaque) continue;
