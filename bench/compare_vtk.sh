@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Side-by-side speed of the golden image-order caster against VTK 9.1's
-# vtkFixedPointVolumeRayCastMapper: same volume, 512x512, sample distance 0.5,
+# vtkFixedPointVolumeRayCastMapper: same volume, SIZE x SIZE (default 512), sample distance 0.5,
 # "ramp" transfer function, orthographic, both cores, shaded and unshaded.
 # Runs are interleaved (ours, VTK, ours, VTK, ...) so machine noise hits both;
 # each figure is the minimum over rounds of a median of 3 renders.
-# Usage: bench/compare_vtk.sh [VOLUME.nhdr] [ROUNDS]   (needs python3-vtk9, xvfb)
+# Usage: bench/compare_vtk.sh [VOLUME.nhdr] [ROUNDS] [SIZE]   (needs python3-vtk9, xvfb)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 vol="${1:-$here/../shared/data/regular/bonsai_256x256x256_uint8.nhdr}"
 rounds="${2:-3}"
+size="${3:-512}"
 vrw="${VRW:-$here/build/vrw}"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
@@ -18,11 +19,11 @@ for mode in shaded unshaded; do
   flag=""; shade=1
   [ "$mode" = unshaded ] && flag="--no-shading" && shade=0
   for r in $(seq "$rounds"); do
-    "$vrw" render "$vol" --size 512x512 --step 0.5 --tf ramp --threads 2 --repeat 3 $flag --gradient fast -q -o "$tmp/f.png"
+    "$vrw" render "$vol" --size ${size}x${size} --step 0.5 --tf ramp --threads 2 --repeat 3 $flag --gradient fast -q -o "$tmp/f.png"
     ours_fast+=("$(/usr/bin/python3 -c "import json;print(json.load(open('$tmp/f.json'))['stats']['seconds'])")")
-    "$vrw" render "$vol" --size 512x512 --step 0.5 --tf ramp --threads 2 --repeat 3 $flag --gradient central4 -q -o "$tmp/c.png"
+    "$vrw" render "$vol" --size ${size}x${size} --step 0.5 --tf ramp --threads 2 --repeat 3 $flag --gradient central4 -q -o "$tmp/c.png"
     ours_c4+=("$(/usr/bin/python3 -c "import json;print(json.load(open('$tmp/c.json'))['stats']['seconds'])")")
-    vtk+=("$(xvfb-run -a /usr/bin/python3 "$here/bench/vtk_image_order.py" "$vol" --size 512 --step 0.5 --shade $shade \
+    vtk+=("$(xvfb-run -a /usr/bin/python3 "$here/bench/vtk_image_order.py" "$vol" --size $size --step 0.5 --shade $shade \
              --repeat 3 --out "$tmp/v.png" 2>/dev/null | tail -1 | /usr/bin/python3 -c "import json,sys;print(json.load(sys.stdin)['seconds'])")")
   done
   f=$(printf '%s\n' "${ours_fast[@]}" | best); c=$(printf '%s\n' "${ours_c4[@]}" | best); v=$(printf '%s\n' "${vtk[@]}" | best)
@@ -30,5 +31,5 @@ for mode in shaded unshaded; do
   # beside it. Unshaded they agree (about 38 dB on bonsai); shaded, the lighting models differ
   # (VTK's headlight on encoded normals against vrw's point lights), so the shaded PSNR is lower.
   psnr=$( ("$vrw" compare --json "$tmp/c.png" "$tmp/v.png" || true) | /usr/bin/python3 -c "import json,sys;print('%.1f' % json.load(sys.stdin)['psnr_db'])")
-  /usr/bin/python3 -c "print('%-9s vtk %.3f s | vrw fast %.3f s (%.2fx) | vrw central4 %.3f s (%.2fx) | PSNR vrw vs vtk %s dB' % ('$mode', $v, $f, $v/$f, $c, $v/$c, '$psnr'))"
+  /usr/bin/python3 -c "print('$(basename "$vol" .nhdr) ${size}^2 %-9s vtk %.3f s | vrw fast %.3f s (%.2fx) | vrw central4 %.3f s (%.2fx) | PSNR vrw vs vtk %s dB' % ('$mode', $v, $f, $v/$f, $c, $v/$c, '$psnr'))"
 done

@@ -4,7 +4,7 @@ same image size, sample distance, view and transfer function as `vrw render`
 (preset "ramp"), so the two can be compared side by side in one run.
 
 Usage (needs Debian python3-vtk9 and xvfb):
-  xvfb-run -a /usr/bin/python3 bench/vtk_image_order.py VOLUME.nhdr [--size 512] [--step 0.5]
+  xvfb-run -a /usr/bin/python3 bench/vtk_image_order.py VOLUME.nhdr (raw or gzip encoding) [--size 512] [--step 0.5]
         [--shade 0|1] [--repeat 5] [--out vtk.png]
 Prints one JSON line: {"seconds": median render time, "samples_per_second": ...}.
 """
@@ -34,13 +34,22 @@ with open(a.volume, "rb") as f:
             continue
         k, _, v = line.partition(":")
         hdr[k.strip()] = v.strip()
-if hdr.get("encoding") != "raw" or "data file" not in hdr:
-    sys.exit("vtk_image_order.py: only detached raw NRRD volumes are supported")
+if hdr.get("encoding") not in ("raw", "gzip") or "data file" not in hdr:
+    sys.exit("vtk_image_order.py: only detached raw or gzip NRRD volumes are supported")
+data_file = os.path.join(os.path.dirname(a.volume), hdr["data file"])
+if hdr["encoding"] == "gzip":  # vtkImageReader2 reads raw bytes: inflate into a temporary file
+    import atexit, gzip, shutil, tempfile
+    tmp = tempfile.NamedTemporaryFile(suffix=".raw", delete=False)
+    atexit.register(os.unlink, tmp.name)
+    with gzip.open(data_file, "rb") as src:
+        shutil.copyfileobj(src, tmp)
+    tmp.close()
+    data_file = tmp.name
 types = {"uint8": vtk.VTK_UNSIGNED_CHAR, "uchar": vtk.VTK_UNSIGNED_CHAR, "uint16": vtk.VTK_UNSIGNED_SHORT,
          "int16": vtk.VTK_SHORT, "short": vtk.VTK_SHORT, "float": vtk.VTK_FLOAT}
 dims = [int(x) for x in hdr["sizes"].split()]
 reader = vtk.vtkImageReader2()
-reader.SetFileName(os.path.join(os.path.dirname(a.volume), hdr["data file"]))
+reader.SetFileName(data_file)
 reader.SetFileDimensionality(3)
 reader.SetDataScalarType(types[hdr["type"]])
 reader.SetDataExtent(0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1)
