@@ -80,9 +80,12 @@ function(vrw_add_test name)
   endif()
   set_property(GLOBAL APPEND PROPERTY VRW_TEST_TARGETS_${first} ${name})  # -> target <label>-tests
   # SystemC's kernel keeps allocations alive to process exit; LeakSanitizer would report them
-  # after the test has passed.
+  # after the test has passed. Test files go under the build tree (GoogleTest's TempDir()
+  # follows TEST_TMPDIR), not into /tmp where every run left a few hundred.
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}" ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}"
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0" ENVIRONMENT_MODIFICATION "TEST_TMPDIR=set:${CMAKE_BINARY_DIR}/test-tmp/")
 endfunction()
 
 # vrw_add_cli_test(name COMMAND vrw ... [PASS_REGEX re] [WILL_FAIL]): the real binary, label cli.
