@@ -150,10 +150,10 @@ void register_virim(CLI::App& root, std::vector<Command>& cmds) {
   app->add_flag("--light-right", s->light_right, "Second light from the right");
   app->add_option("--model", s->model,
                   "rtl: the pin-level modules; tlm: the loosely-timed modules (same cores and latencies, "
-                  "tens of times faster, no VCD). Default rtl, --table1: tlm");
+                  "several times faster, no VCD). Default rtl, --table1: tlm");
   app->add_option("--resample", s->window,
                   "What the geometry unit resamples: box (the view-aligned box of the rotated volume) or ray "
-                  "(each ray between its entry and exit; --model tlm). Default box, --table1: ray");
+                  "(each ray between its entry and exit; both models). Default box, --table1: ray");
   app->add_option("--modules", s->opt.modules, "VIRIM modules (the frame split into bands of planes)")
       ->capture_default_str();
   app->add_option("--dsps", s->dsps, "DSPs per module")->capture_default_str();

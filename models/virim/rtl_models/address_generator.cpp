@@ -40,6 +40,28 @@ Location AddressGenerator::split(const int64_t P[3], const AddressConfig& c) {
   return l;
 }
 
+void AddressGenerator::advance() {
+  if (++u_ > c_.width) {
+    u_ = -1;
+    if (++r_ == c_.rows) {
+      r_ = 0;
+      if (++k_ > c_.slices) running_ = false;
+    }
+  }
+}
+
+void AddressGenerator::skip() {
+  if (!c_.clip) return;
+  while (running_) {
+    const size_t ray = this->ray();
+    const RayRegisters& ry = rays_[ray];
+    if (k_ >= ry.gen_lo && k_ <= ry.gen_hi) return;
+    int64_t* P = &pos_[ray * 3];
+    for (int a = 0; a < 3; ++a) P[a] += ry.dp[a];  // the register steps all the same
+    advance();
+  }
+}
+
 void AddressGenerator::tick() {
   if (rst_(rst)) {
     running_ = false;
@@ -54,22 +76,18 @@ void AddressGenerator::tick() {
         for (int a = 0; a < 3; ++a) pos_[r * 3 + size_t(a)] = rays_[r].p0[a];
       running_ = true;
       u_ = -1, r_ = 0, k_ = -1;
+      skip();
     } else if (running_) {
       if (q_.full()) {
         ++st_.output_stall_cycles;
       } else {
-        const size_t ray = size_t(r_) * size_t(c_.width + 2) + size_t(u_ + 1);
+        const size_t ray = this->ray();
         int64_t* P = &pos_[ray * 3];
         q_.push(split(P, c_));
         ++st_.locations;
         for (int a = 0; a < 3; ++a) P[a] += rays_[ray].dp[a];  // fixed-point step to slice k+1
-        if (++u_ > c_.width) {
-          u_ = -1;
-          if (++r_ == c_.rows) {
-            r_ = 0;
-            if (++k_ > c_.slices) running_ = false;
-          }
-        }
+        advance();
+        skip();
       }
     } else {
       ++st_.idle_cycles;

@@ -13,6 +13,12 @@
 // Open choice: slice-major order. It keeps all DSPs busy at once (each gets a W-element row of
 // each of its planes per slice) and lets the Sobel run on line buffers; the per-ray position
 // registers are the price. One location per clock into a two-entry output register.
+// Per-ray entry and exit (AddressConfig::clip): every position register still steps each
+// slice, but a location outside its ray's gen_lo..gen_hi is not generated; the generator steps
+// over any run of them in the clock it emits the next generated one (skipping costs no clock,
+// as the TLM module assumes), so nothing enters the pipeline for a skipped location. The Sobel
+// and the DSPs read the same ranges (ray memory; the DSPs' copy in their local memory) and fill
+// the skipped positions themselves.
 #pragma once
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -40,6 +46,7 @@ struct AddressConfig {
   int width = 1, rows = 3, slices = 1;  // W, module planes + 2 border rows, K
   int pos_frac_bits = 16, weight_frac_bits = 6;
   bool centres = false;  // data cube kCentres: flag locations outside the centres' box
+  bool clip = false;     // per-ray entry and exit: generate only gen_lo..gen_hi of each ray
   int dims[3] = {1, 1, 1};
   void validate(const std::string& who) const;
 };
@@ -68,6 +75,9 @@ class AddressGenerator : public ClockedBlock {
 
  private:
   void tick();
+  size_t ray() const { return size_t(r_) * size_t(c_.width + 2) + size_t(u_ + 1); }
+  void advance();  // the counters to the next location (running_ false after the last)
+  void skip();     // with clipping: step over locations outside their rays' ranges, in no time
   AddressConfig c_;
   std::vector<RayRegisters> rays_;
   std::vector<int64_t> pos_;  // 3 per ray: the position registers

@@ -17,7 +17,7 @@ Bus::Bus(sc_core::sc_module_name name, const BusParams& p)
 void Bus::configure(int width, int planes) {
   check_range(name(), "width", width, 1, 4096);
   check_range(name(), "planes", planes, 1, 4096);
-  W_ = width, P_ = planes, u_ = pl_ = 0;
+  W_ = width, P_ = planes;
 }
 
 void Bus::tick() {
@@ -39,11 +39,8 @@ void Bus::tick() {
       ++st_.idle_cycles;
     }
     if (ready_ && in_valid_(in_valid)) {
-      Slot s{in_data_(in_data), pl_ % p_.dsps};
-      if (++u_ == W_) {
-        u_ = 0;
-        if (++pl_ == P_) pl_ = 0;
-      }
+      const PlaneWord& in = in_data_(in_data);
+      const Slot s{in.w, in.plane % p_.dsps};
       ++accepted_;
       if (!(drop_every_ && accepted_ % drop_every_ == 0)) q_.push(s);
     }

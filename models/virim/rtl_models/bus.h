@@ -2,9 +2,10 @@
 // of 240MBytes per second at 40MHz" - one 6-byte word (density and two gradients, 16 bits
 // each) per clock, broadcast on shared data lines with one valid line per DSP FIFO; the FIFO
 // whose valid is high and whose registered ready is high takes the word at the edge.
-// Words arrive in the geometry unit's order (slice k, plane p, column u); plane p of the module
-// belongs to DSP p mod n ("one or more scanlines per DSP"). A word for a full FIFO waits on the
-// bus and stalls the geometry unit behind it (back-pressure).
+// Words arrive in the geometry unit's order (slice k, plane p, column u), each with its plane
+// from the Sobel; plane p of the module belongs to DSP p mod n ("one or more scanlines per
+// DSP"). A word for a full FIFO waits on the bus and stalls the geometry unit behind it
+// (back-pressure).
 #pragma once
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -35,7 +36,7 @@ class Bus : public ClockedBlock {
   static constexpr unsigned kWordBytes = 6;
   sc_core::sc_in<bool> in_valid{"in_valid"};
   sc_core::sc_out<bool> in_ready{"in_ready"};
-  sc_core::sc_in<BusWord> in_data{"in_data"};
+  sc_core::sc_in<PlaneWord> in_data{"in_data"};
   sc_core::sc_vector<sc_core::sc_out<bool>> out_valid;
   sc_core::sc_vector<sc_core::sc_in<bool>> out_ready;
   sc_core::sc_out<BusWord> out_data{"out_data"};
@@ -54,7 +55,7 @@ class Bus : public ClockedBlock {
   };
   void tick();
   BusParams p_;
-  int W_ = 1, P_ = 1, u_ = 0, pl_ = 0;
+  int W_ = 1, P_ = 1;
   uint64_t drop_every_ = 0, accepted_ = 0;
   OutputQueue<Slot, 2> q_;
   // What the outputs hold: the one valid line that is high (-1: none; also the traced register
@@ -63,7 +64,7 @@ class Bus : public ClockedBlock {
   bool ready_ = false;
   BusWord data_;
   Pin<bool> rst_, in_valid_;  // the input lines, read without the port call
-  Pin<BusWord> in_data_;
+  Pin<PlaneWord> in_data_;
   BusStats st_;
 };
 

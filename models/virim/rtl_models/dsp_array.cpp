@@ -20,12 +20,16 @@ DspArray::DspArray(sc_core::sc_module_name name, const DspArrayParams& p)
   if (!ClockGroup::adopt([this] { tick(); })) on_clock(&DspArray::tick);
 }
 
-void DspArray::configure(int width, int slices, int planes) {
+void DspArray::configure(int width, int slices, int planes, std::vector<WordRange> words, uint16_t outside) {
   check_range(name(), "width", width, 1, 4096);
   check_range(name(), "slices", slices, 1, 8192);
   check_range(name(), "planes", planes, 1, 4096);
   prog_.validate(name(), slices);
   W_ = width, K_ = slices, P_ = planes;
+  if (!words.empty() && words.size() != size_t(width) * size_t(planes))
+    throw param_error(std::string(name()) + ": the word table holds " + std::to_string(words.size()) +
+                      " entries, the frame needs " + std::to_string(size_t(width) * size_t(planes)));
+  words_ = std::move(words), outside_ = outside;
   run_ = std::make_unique<HeidelbergProgram>(prog_, W_, K_);
   pixels_.assign(size_t(P_) * size_t(W_) * 4, 0);
   const int64_t one = int64_t(1) << prog_.accum_bits;
@@ -40,17 +44,36 @@ void DspArray::configure(int width, int slices, int planes) {
     for (auto& s : d.state) s.reset(W_, one);
     d.finished = d.planes.empty();
     d.st.planes = int(d.planes.size());
+    advance(d);  // rows with no words before the first
   }
   running_ = true;
   cycle_ = 0;
 }
 
 void DspArray::receive(Dsp& d, const BusWord& w) {
-  PlaneState& s = d.state[size_t(d.pi)];
-  s.store(d.k, d.u, w.rho, w.gx, w.gy);
+  d.state[size_t(d.pi)].store(d.k, d.u, w.rho, w.gx, w.gy);
   ++d.st.elements;
   d.busy_until = cycle_ + p_.cycles_per_element;
-  if (++d.u < W_) return;
+  ++d.u;
+  advance(d);
+}
+
+void DspArray::advance(Dsp& d) {
+  while (!d.finished) {
+    if (d.u == W_) {
+      row_end(d);
+      continue;
+    }
+    if (words_.empty()) return;
+    const WordRange& r = words_[size_t(d.planes[size_t(d.pi)]) * size_t(W_) + size_t(d.u)];
+    if (d.k >= r.lo && d.k <= r.hi) return;  // this element comes over the FIFO
+    d.state[size_t(d.pi)].store(d.k, d.u, outside_, 0, 0);
+    ++d.u;
+  }
+}
+
+void DspArray::row_end(Dsp& d) {
+  PlaneState& s = d.state[size_t(d.pi)];
   d.u = 0;
   // Slice d.k of this plane is complete: shade slice d.k - 1.
   const int k = d.k - 1;

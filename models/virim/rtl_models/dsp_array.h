@@ -11,6 +11,12 @@
 // light-1 pass over the plane's columns that follows costs light_pass_cycles per column more
 // (open choice: the paper's 15 cycles are per element; moving the oblique light's buffer is a
 // second loop over the plane, one interpolation per column).
+// Per-ray entry and exit: the host loads each DSP's local memory with the slices whose word of
+// (plane, column) comes over the FIFO (the ray table's word ranges); the DSP stores the outside
+// density for the others when its walk reaches them, at no DSP time, and ends a row (shading,
+// light pass) after its last word, or right after the previous word when no word of the row
+// comes. Open choice: the table in DSP memory instead of a column field on the bus, which
+// keeps the word at the paper's 6 bytes (240 MB/s) and needs no end-of-row mark.
 #pragma once
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -30,6 +36,11 @@ namespace dsp {
 constexpr unsigned kCyclesPerElement = 15;         // Section 3.3
 constexpr unsigned kLightPassCyclesPerColumn = 1;  // one multiply-accumulate per column
 }  // namespace dsp
+
+// Slices (from -1) whose word of one (plane, column) comes over the FIFO, inclusive.
+struct WordRange {
+  int32_t lo = -1, hi = -2;
+};
 
 struct DspArrayParams {
   int dsps = 16;
@@ -64,7 +75,9 @@ class DspArray : public ClockedBlock {
   DspArray(sc_core::sc_module_name name, const DspArrayParams& p);
   // Host side: the program (tables) every DSP runs; the frame's width, slices and planes.
   DspProgram& program() { return prog_; }
-  void configure(int width, int slices, int planes);
+  // `words`: per-ray entry and exit, plane p's column u at p*width + u, the outside density
+  // `outside`; empty: every word comes.
+  void configure(int width, int slices, int planes, std::vector<WordRange> words = {}, uint16_t outside = 0);
   // DSP-local memory: plane p's W pixels (RGBA, accum_bits fraction).
   const int64_t* plane_pixels(int p) const { return &pixels_[size_t(p) * size_t(W_) * 4]; }
   DspArrayStats stats() const;
@@ -84,10 +97,14 @@ class DspArray : public ClockedBlock {
   };
   void tick();
   void receive(Dsp& d, const BusWord& w);
+  void advance(Dsp& d);  // over skipped elements and ended rows to the next word expected
+  void row_end(Dsp& d);
   DspArrayParams p_;
   DspProgram prog_;
   std::unique_ptr<HeidelbergProgram> run_;
   int W_ = 1, K_ = 1, P_ = 1;
+  std::vector<WordRange> words_;
+  uint16_t outside_ = 0;
   std::vector<Dsp> dsp_;
   std::vector<int64_t> pixels_;
   uint64_t cycle_ = 0;

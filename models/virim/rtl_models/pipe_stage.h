@@ -2,7 +2,9 @@
 // rising edge it takes one input (when in_valid and its registered in_ready were high), runs
 // the block's function and queues the result in a two-entry output register (OutputQueue), so
 // it streams one item per clock behind a registered ready (docs/model-pattern.md). The density
-// LUT, weight memory and interpolator are stages; the Sobel is one that may emit nothing.
+// LUT, weight memory and interpolator are stages; the Sobel is one that may emit nothing, or
+// owe an output of its own (owes_: a word of a position with no input, under per-ray clipping),
+// which it emits at the next edges with room (own()) while its in_ready stays low.
 #pragma once
 #include <string>
 #include <systemc>
@@ -43,7 +45,10 @@ class PipeStage : public ClockedBlock {
   }
   // The block's function: returns false when the input produces no output.
   virtual bool process(const In& in, Out& out) = 0;
+  // Called at an edge while owes_ (no input is taken then); returns true with an output.
+  virtual bool own(Out&) { return false; }
   virtual void reset_state() {}
+  bool owes_ = false;  // the block has work of its own: in_ready low until it is done
 
  private:
   void tick() {
@@ -61,11 +66,14 @@ class PipeStage : public ClockedBlock {
         ++st_.items_in;
         Out o{};
         if (process(in_data_(in_data), o)) q_.push(o), ++st_.items_out;
+      } else if (owes_ && !q_.full()) {
+        Out o{};
+        if (own(o)) q_.push(o), ++st_.items_out;
       }
     }
     drive(out_valid, valid_, !q_.empty());
     if (!q_.empty()) drive(out_data, data_, q_.front());
-    drive(in_ready, ready_, !q_.full());
+    drive(in_ready, ready_, !q_.full() && !owes_);
   }
   OutputQueue<Out, 2> q_;
   bool valid_ = false, ready_ = false;  // what out_valid, in_ready and out_data hold

@@ -10,6 +10,7 @@ AddressConfig VirimFrame::address() const {
   c.pos_frac_bits = pos_frac_bits;
   c.weight_frac_bits = weight_frac_bits;
   c.centres = centres;
+  c.clip = ray_clip;
   for (int a = 0; a < 3; ++a) c.dims[a] = dims[a];
   return c;
 }

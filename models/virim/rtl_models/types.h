@@ -4,6 +4,7 @@
 //   Cell      memory -> density LUT -> weight memory: the eight neighbours V0..V7 (voxels, then densities)
 //   Weighted  weight memory -> interpolator: eight densities and their eight weights
 //   BusWord   Sobel -> bus -> DSP FIFOs: density and the two gradients, 16 bits each (6 bytes)
+//   PlaneWord Sobel -> bus: a BusWord and the plane it belongs to (the bus's select lines)
 #pragma once
 #include <array>
 #include <cstdint>
@@ -46,6 +47,15 @@ struct BusWord {
   bool operator==(const BusWord& o) const { return rho == o.rho && gx == o.gx && gy == o.gy; }
 };
 
+// The Sobel hands the bus each word with its plane: plane p's words go to DSP p mod n. With
+// per-ray entry and exit a row's word count varies, so the bus cannot count the words of a row;
+// the plane is the select, not data (the bus's data lines stay the 6-byte BusWord).
+struct PlaneWord {
+  BusWord w;
+  int32_t plane = 0;
+  bool operator==(const PlaneWord& o) const { return w == o.w && plane == o.plane; }
+};
+
 inline std::ostream& operator<<(std::ostream& os, const Location& l) {
   return os << '(' << l.i << ',' << l.j << ',' << l.k << " w" << l.waddr << (l.zero ? " z" : "") << ')';
 }
@@ -60,6 +70,7 @@ inline std::ostream& operator<<(std::ostream& os, const Weighted& c) {
 inline std::ostream& operator<<(std::ostream& os, const BusWord& b) {
   return os << '(' << b.rho << ',' << b.gx << ',' << b.gy << ')';
 }
+inline std::ostream& operator<<(std::ostream& os, const PlaneWord& b) { return os << b.w << " p" << b.plane; }
 
 inline void sc_trace(sc_core::sc_trace_file* tf, const Location& l, const std::string& n) {
   sc_core::sc_trace(tf, l.i, n + ".i");
@@ -80,5 +91,7 @@ inline void sc_trace(sc_core::sc_trace_file* tf, const BusWord& b, const std::st
   sc_core::sc_trace(tf, b.gx, n + ".gx");
   sc_core::sc_trace(tf, b.gy, n + ".gy");
 }
+// Traced as its BusWord (the waveform shows the data lines).
+inline void sc_trace(sc_core::sc_trace_file* tf, const PlaneWord& b, const std::string& n) { sc_trace(tf, b.w, n); }
 
 }  // namespace vrw::rtl::virim

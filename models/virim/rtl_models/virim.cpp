@@ -136,17 +136,26 @@ VirimFrame decode_frame(const std::string& who, const VirimParams& p, const std:
 
 void Virim::request_start() {
   const VirimFrame f = decode_frame(name(), p_, regs_, lut_bits_, slices_, ag_->ray_memory().size());
-  if (f.ray_clip)
-    throw param_error(std::string(name()) +
-                      ": per-ray clipping is modelled by the loosely-timed module only (--model tlm); the "
-                      "pin-level address generator walks the whole window");
   mem_->set_dims(f.dims[0], f.dims[1], f.dims[2]);
   frame_ = f;
   ag_->configure(f.address());
   sobel_->configure(f.width, f.planes + 2);
+  std::vector<WordRange> words;
+  if (f.ray_clip) {
+    // Per-ray entry and exit: the Sobel reads the ray memory's ranges; the host loads the DSPs'
+    // copy of the word ranges (plane p's column u: ray (p+1, u+1)) with their program.
+    const std::vector<RayRegisters>& rays = ag_->ray_memory();
+    sobel_->clip(rays, f.slices, uint16_t(f.outside));
+    words.resize(size_t(f.width) * size_t(f.planes));
+    for (int pl = 0; pl < f.planes; ++pl)
+      for (int u = 0; u < f.width; ++u) {
+        const RayRegisters& r = rays[size_t(pl + 1) * size_t(f.width + 2) + size_t(u + 1)];
+        words[size_t(pl) * size_t(f.width) + size_t(u)] = {r.word_lo, r.word_hi};
+      }
+  }
   bus_->configure(f.width, f.planes);
   dsps_->program() = f.dsp;
-  dsps_->configure(f.width, f.slices, f.planes);
+  dsps_->configure(f.width, f.slices, f.planes, std::move(words), uint16_t(f.outside));
   master_->configure(f.width, f.planes);
   mem_->new_frame();
   start_requested_ = true;

@@ -106,7 +106,7 @@ class Virim : public sc_core::sc_module, public ModuleHostSide {
   Handshake<Cell> mem_lut_{"mem_lut"}, lut_wm_{"lut_wm"};
   Handshake<Weighted> wm_ip_{"wm_ip"};
   Handshake<uint16_t> ip_sobel_{"ip_sobel"};
-  Handshake<BusWord> sobel_bus_{"sobel_bus"};
+  Handshake<PlaneWord> sobel_bus_{"sobel_bus"};
   sc_core::sc_signal<BusWord> bus_data_{"bus_data"};
   sc_core::sc_vector<sc_core::sc_signal<bool>> bus_valid_, bus_ready_, dsp_valid_, dsp_ready_;
   sc_core::sc_vector<sc_core::sc_signal<BusWord>> dsp_data_;

@@ -20,8 +20,6 @@ void VirimOptions::validate() const {
   host.validate("virim host link");
   if (model == VirimModel::kTlm && !vcd.empty())
     throw param_error("virim: a VCD needs the pin-level model (--model rtl); the TLM model has no signals");
-  if (model == VirimModel::kRtl && ray_clip)
-    throw param_error("virim: per-ray clipping (--resample ray) is modelled by the TLM model only (--model tlm)");
   if (model == VirimModel::kTlm && (hw.inject_bus_drop || hw.inject_weight_fault))
     throw param_error("virim: fault injection needs the pin-level model (--model rtl)");
 }

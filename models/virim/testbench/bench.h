@@ -51,7 +51,7 @@ ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o);
 // FIFOs, brick pages); and the host's per-ray entry and exit (table1_options): Section 3.2 stores
 // "the starting point of the ray" per ray, so the host starts each ray where it enters the data
 // cube and the geometry unit resamples about one location per voxel, not the whole box. The
-// TLM model runs it (the pin-level address generator walks the box only).
+// TLM model runs it (the pin-level model gives the same cycles, but a 256^3 frame takes minutes).
 struct Table1Row {
   int modules;
   const char* file;  // under the data directory

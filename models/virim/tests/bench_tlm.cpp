@@ -1,8 +1,8 @@
 // The loosely-timed VIRIM module against the pin-level one on the sizes both run: the same
 // image (both bit-exact against the golden), frame cycles within 1 % (equal where no FIFO
 // fills), the same memory and DSP counts and the same FIFO occupancy series. Each model runs
-// in its own child process (one elaboration per process). Per-ray entry and exit, which only
-// the TLM module models, is checked bit-exact against the golden and against the box.
+// in its own child process (one elaboration per process). Per-ray entry and exit: both models
+// bit-exact with equal cycles (where no FIFO fills), and fewer locations and elements than the box.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -117,11 +117,44 @@ TEST(VirimTlm, PerRayEntryAndExitCentresCubeLightFromTheRightBitExact) {
   EXPECT_TRUE(exact(run(make_marschner_lobb(20), p, o, VirimModel::kTlm)));
 }
 
-TEST(VirimTlm, PinLevelModelRefusesPerRayClippingAndTlmRefusesVcd) {
+TEST(VirimTlm, PerRayEntryAndExitCyclesEqualRtlNeghip) {
+  // The README's neghip frame with per-ray entry and exit: the pin-level address generator,
+  // Sobel and DSPs skip what the TLM module skips, clock for clock.
+  const Volume vol = load_volume(std::string(VRW_DATA_DIR) + "/regular/neghip_64x64x64_uint8.nhdr");
+  auto p = view(64, 64, 30, 20, 0.5);
+  p.tf = TransferFunction::preset("ramp");
   VirimOptions o;
   o.ray_clip = true;
-  EXPECT_THROW(o.validate(), Error);
-  o.ray_clip = false;
+  EXPECT_EQ(compare(vol, p, o, true), 0.0);
+}
+
+TEST(VirimTlm, PerRayEntryAndExitCyclesEqualRtlMarschnerLobbTwoViews) {
+  VirimOptions o;
+  o.ray_clip = true;
+  const Volume vol = make_marschner_lobb(32);
+  EXPECT_EQ(compare(vol, view(48, 48, 30, 20), o, true), 0.0);
+  auto p = view(40, 40, 45, 10);
+  p.view.perspective = true;
+  p.view.distance = 2.0;
+  o.modules = 2;
+  EXPECT_EQ(compare(vol, p, o, true), 0.0);
+}
+
+TEST(VirimTlm, PerRayEntryAndExitMatchesRtlUnderFifoBackPressure) {
+  // 16-word FIFOs, sinc, Phong: as in the box under back-pressure (kInFlight), within 1 %.
+  VirimOptions o;
+  o.hw.fifo_depth = 16;
+  o.ray_clip = true;
+  auto p = view(28, 30, -70, 35);
+  p.filter = oo::ResampleFilter::kSinc;
+  p.shading = oo::ShadingModel::kPhong;
+  EXPECT_LT(std::fabs(compare(make_marschner_lobb(24), p, o, false)), 0.01);
+}
+
+TEST(VirimTlm, TlmRefusesVcd) {
+  VirimOptions o;
+  o.ray_clip = true;
+  EXPECT_NO_THROW(o.validate());  // both models run per-ray entry and exit
   o.model = VirimModel::kTlm;
   o.vcd = "x";
   EXPECT_THROW(o.validate(), Error);

@@ -19,8 +19,10 @@ vrw_add_cli_test(virim_cli_tlm_check
   COMMAND vrw virim gen:ml:16 --size 16x16 --azimuth 30 --elevation 20 --model tlm --resample ray --check
           -o ${CMAKE_BINARY_DIR}/virim_cli_tlm.png
   PASS_REGEX "virim-tlm: frame .*vs golden object-order bit-accurate: bit-exact")
-vrw_add_cli_test(virim_cli_rtl_refuses_ray_clip COMMAND vrw virim gen:ml:16 --resample ray -o ${CMAKE_BINARY_DIR}/virim_bad.png
-  PASS_REGEX "modelled by the TLM model only")
+vrw_add_cli_test(virim_cli_rtl_ray_check
+  COMMAND vrw virim gen:ml:16 --size 16x16 --azimuth 30 --elevation 20 --resample ray --check
+          -o ${CMAKE_BINARY_DIR}/virim_cli_rtl_ray.png
+  PASS_REGEX "virim-rtl: frame .*vs golden object-order bit-accurate: bit-exact")
 vrw_add_cli_test(virim_cli_bad_model COMMAND vrw virim gen:ml:16 --model gate -o ${CMAKE_BINARY_DIR}/virim_bad.png
   PASS_REGEX "--model must be rtl or tlm, not gate")
 # Every parameter that is an option: a value out of range is one line naming the block and the

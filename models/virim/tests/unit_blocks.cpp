@@ -235,9 +235,9 @@ TEST_F(VirimBlocks, SobelMatchesTheGoldenOnItsLineBuffers) {
   std::mt19937 rng(11);
   for (int i = 0; i < (W + 2) * R * slices; ++i) d.push_back(uint16_t(rng()));
   Handshake<uint16_t> in("in");
-  Handshake<BusWord> out("out");
+  Handshake<PlaneWord> out("out");
   StreamDriver<uint16_t> drv("drv", d, [](uint64_t c) { return c % 3 == 0; });
-  StreamMonitor<BusWord> mon("mon", [](uint64_t c) { return c % 5 == 0; });
+  StreamMonitor<PlaneWord> mon("mon", [](uint64_t c) { return c % 5 == 0; });
   sobel.clk(clk), sobel.rst(rst), drv.clk(clk), mon.clk(clk);
   in.bind_producer(drv.valid, drv.ready, drv.data);
   in.bind_consumer(sobel.in_valid, sobel.in_ready, sobel.in_data);
@@ -254,10 +254,73 @@ TEST_F(VirimBlocks, SobelMatchesTheGoldenOnItsLineBuffers) {
           for (int b = 0; b < 3; ++b) win[a][b] = d[size_t(k * R + r - 1 + a) * (W + 2) + size_t(u + b)];
         int16_t gx, gy;
         oo::sobel_window_fixed(win, 16, 16, gx, gy);
-        ASSERT_EQ(mon.received[i].rho, win[1][1]);
-        ASSERT_EQ(mon.received[i].gx, gx) << k << "," << r << "," << u;
-        ASSERT_EQ(mon.received[i].gy, gy);
+        ASSERT_EQ(mon.received[i].w.rho, win[1][1]);
+        ASSERT_EQ(mon.received[i].w.gx, gx) << k << "," << r << "," << u;
+        ASSERT_EQ(mon.received[i].w.gy, gy);
+        ASSERT_EQ(mon.received[i].plane, r - 1);
       }
+}
+
+TEST_F(VirimBlocks, SobelFillsSkippedPositionsAndSendsOnlyTheWordRange) {
+  // Per-ray entry and exit on a hand-made ray table with random ranges, not the host's: words
+  // whose window has skipped positions (they read the outside density), and words completed at
+  // a skipped position (which the block owes and sends at the next edges). Inputs come only for
+  // generated positions.
+  const int W = 6, R = 5, K = 3;
+  const uint16_t outside = 777;
+  std::mt19937 rng(5);
+  std::vector<RayRegisters> rays(size_t((W + 2) * R));
+  for (auto& r : rays) {
+    r.gen_lo = int(rng() % 4) - 1, r.gen_hi = r.gen_lo + int(rng() % 4) - 1;
+    r.word_lo = int(rng() % 4) - 1, r.word_hi = r.word_lo + int(rng() % 4);
+  }
+  auto at = [&](int r, int u) -> const RayRegisters& { return rays[size_t(r * (W + 2) + u)]; };
+  std::vector<uint16_t> in;
+  std::vector<std::vector<uint16_t>> dens(size_t((K + 2) * R), std::vector<uint16_t>(size_t(W + 2)));
+  for (int k = -1; k <= K; ++k)
+    for (int r = 0; r < R; ++r)
+      for (int u = 0; u < W + 2; ++u) {
+        const bool gen = k >= at(r, u).gen_lo && k <= at(r, u).gen_hi;
+        const uint16_t v = gen ? uint16_t(rng()) : outside;
+        if (gen) in.push_back(v);
+        dens[size_t((k + 1) * R + r)][size_t(u)] = v;
+      }
+  std::vector<PlaneWord> want;
+  int owed = 0;  // words whose window completes at a skipped position
+  for (int k = -1; k <= K; ++k)
+    for (int r = 1; r + 1 < R; ++r)
+      for (int u = 1; u <= W; ++u) {
+        if (k < at(r, u).word_lo || k > at(r, u).word_hi) continue;
+        owed += !(k >= at(r + 1, u + 1).gen_lo && k <= at(r + 1, u + 1).gen_hi);
+        int32_t win[3][3];
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) win[a][b] = dens[size_t((k + 1) * R + r - 1 + a)][size_t(u - 1 + b)];
+        PlaneWord w;
+        w.w.rho = uint16_t(win[1][1]);
+        oo::sobel_window_fixed(win, 16, 16, w.w.gx, w.w.gy);
+        w.plane = r - 1;
+        want.push_back(w);
+      }
+  ASSERT_GT(owed, 5);  // the table exercises the owed words
+  ASSERT_LT(in.size(), size_t((K + 2) * R * (W + 2)));
+  sc_clock clk("clk", period());
+  sc_signal<bool> rst("rst");
+  Sobel sobel("sobel", 16, 16);
+  sobel.configure(W, R);
+  sobel.clip(rays, K, outside);
+  Handshake<uint16_t> hin("in");
+  Handshake<PlaneWord> hout("out");
+  StreamDriver<uint16_t> drv("drv", in, [](uint64_t c) { return c % 4 == 0; });
+  StreamMonitor<PlaneWord> mon("mon", [](uint64_t c) { return c % 3 == 0; });
+  sobel.clk(clk), sobel.rst(rst), drv.clk(clk), mon.clk(clk);
+  hin.bind_producer(drv.valid, drv.ready, drv.data);
+  hin.bind_consumer(sobel.in_valid, sobel.in_ready, sobel.in_data);
+  hout.bind_producer(sobel.out_valid, sobel.out_ready, sobel.out_data);
+  hout.bind_consumer(mon.valid, mon.ready, mon.data);
+  sc_start(period() * 2000);
+  EXPECT_EQ(sobel.stage_stats().items_in, in.size());
+  ASSERT_EQ(mon.received.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) ASSERT_EQ(mon.received[i], want[i]) << i;
 }
 
 TEST_F(VirimBlocks, DspFifoFullEmptyAndBackPressure) {

@@ -20,9 +20,9 @@
 //   master    the image transfer after the last DSP is done.
 // The tests require its frame cycles to match the pin-level machine's within 1 % (equal where
 // no FIFO fills; 0.3 % off under heavy back-pressure, where kInFlight approximates the
-// pipeline's capacity) and its image to be bit-exact. Per-ray entry and exit
-// (VirimFrame::ray_clip) is modelled here only: skipped locations cost no clock, skipped
-// elements no DSP time.
+// pipeline's capacity) and its image to be bit-exact, over the box and with per-ray entry and
+// exit (VirimFrame::ray_clip): skipped locations cost no clock, skipped elements no DSP time,
+// as in the pin-level address generator, Sobel and DSPs.
 #pragma once
 #include <tlm_utils/simple_initiator_socket.h>
 #include <nlohmann/json.hpp>
