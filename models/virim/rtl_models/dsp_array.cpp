@@ -1,5 +1,7 @@
 #include "models/virim/rtl_models/dsp_array.h"
 
+#include <algorithm>
+
 #include "rtl_models/common/params.h"
 
 namespace vrw::rtl::virim {
@@ -17,6 +19,9 @@ DspArray::DspArray(sc_core::sc_module_name name, const DspArrayParams& p)
   in_data.init(size_t(p.dsps));
   in_ready.init(size_t(p.dsps));
   dsp_.resize(size_t(p.dsps));
+  wake_.assign(size_t(p.dsps), kNever);
+  ready_.assign(size_t(p.dsps), 0);
+  valid_pins_.assign(size_t(p.dsps), nullptr);
   if (!ClockGroup::adopt([this] { tick(); })) on_clock(&DspArray::tick);
 }
 
@@ -33,21 +38,35 @@ void DspArray::configure(int width, int slices, int planes, std::vector<WordRang
   run_ = std::make_unique<HeidelbergProgram>(prog_, W_, K_);
   pixels_.assign(size_t(P_) * size_t(W_) * 4, 0);
   const int64_t one = int64_t(1) << prog_.accum_bits;
+  cycle_ = 0;
+  wake_.assign(size_t(p_.dsps), kNever);  // the in_ready lines (ready_) keep their values into the frame
+  finished_ = 0;
+  last_free_ = 0;
   for (int i = 0; i < p_.dsps; ++i) {
     Dsp& d = dsp_[size_t(i)];
-    const bool ready = d.ready;  // the in_ready line keeps its value into the frame
     d = Dsp{};
-    d.ready = ready;
-    d.valid_pin = pin(in_valid[size_t(i)]);
+    valid_pins_[size_t(i)] = pin(in_valid[size_t(i)]);
     for (int pl = i; pl < P_; pl += p_.dsps) d.planes.push_back(pl);
     d.state.resize(d.planes.size());
     for (auto& s : d.state) s.reset(W_, one);
     d.finished = d.planes.empty();
     d.st.planes = int(d.planes.size());
-    advance(d);  // rows with no words before the first
+    advance(d);                                                  // rows with no words before the first
+    if (d.busy_until > 1) d.st.busy_cycles += d.busy_until - 1;  // edges 1 .. busy_until-1
+    schedule(size_t(i));
   }
   running_ = true;
-  cycle_ = 0;
+}
+
+void DspArray::schedule(size_t i) {
+  Dsp& d = dsp_[i];
+  if (d.finished) {
+    ++finished_;
+    last_free_ = std::max(last_free_, d.busy_until);
+    d.finished_at = cycle_;
+  } else {
+    wake_[i] = std::max<uint64_t>(cycle_ + 1, d.busy_until > 0 ? d.busy_until - 1 : 0);
+  }
 }
 
 void DspArray::receive(Dsp& d, const BusWord& w) {
@@ -99,27 +118,36 @@ void DspArray::tick() {
   bool all = true;
   if (!rst_(rst) && running_) {
     ++cycle_;
-    for (int i = 0; i < p_.dsps; ++i) {
-      Dsp& d = dsp_[size_t(i)];
-      const bool took = d.ready && *d.valid_pin;
-      if (took) receive(d, in_data[size_t(i)].read());
-      const bool computing = cycle_ < d.busy_until;
-      if (computing)
-        ++d.st.busy_cycles;
-      else if (!d.finished)
-        ++d.st.starved_cycles;
-      else
-        ++d.st.idle_cycles;
-      const bool free_next = cycle_ + 1 >= d.busy_until;
-      all = all && d.finished && free_next;
-      // Ready for the next edge: idle by then and expecting words.
-      drive(in_ready[size_t(i)], d.ready, !d.finished && free_next);
+    const size_t n = dsp_.size();
+    for (size_t w = 0; w < n; w += 64) {
+      const size_t m = std::min<size_t>(64, n - w);
+      uint64_t take = 0, wake = 0;
+      for (size_t b = 0; b < m; ++b) {
+        take |= uint64_t(ready_[w + b] & *valid_pins_[w + b]) << b;  // ready as written at the last edge
+        wake |= uint64_t(wake_[w + b] == cycle_) << b;
+      }
+      for (; take; take &= take - 1) {
+        const size_t i = w + unsigned(__builtin_ctzll(take));
+        Dsp& d = dsp_[i];
+        receive(d, in_data[i].read());
+        d.st.busy_cycles += d.busy_until - cycle_;                // edges cycle_ .. busy_until-1
+        if (!d.finished && cycle_ + 1 >= d.busy_until) continue;  // ready again at the next edge
+        drive(in_ready[i], ready_[i], uint8_t(0));
+        schedule(i);
+      }
+      // Those whose element ends by the next edge: ready for it (as written at this edge).
+      for (; wake; wake &= wake - 1) {
+        const size_t i = w + unsigned(__builtin_ctzll(wake));
+        wake_[i] = kNever;
+        drive(in_ready[i], ready_[i], uint8_t(1));
+      }
     }
+    all = finished_ == p_.dsps && cycle_ + 1 >= last_free_;
   } else {
     all = false;
     for (int i = 0; i < p_.dsps; ++i) {
-      Dsp& d = dsp_[size_t(i)];
-      drive(in_ready[size_t(i)], d.ready, running_ && !d.finished && cycle_ + 1 >= d.busy_until);
+      const Dsp& d = dsp_[size_t(i)];
+      drive(in_ready[size_t(i)], ready_[size_t(i)], uint8_t(running_ && !d.finished && cycle_ + 1 >= d.busy_until));
     }
   }
   busy0_ = running_ && cycle_ < dsp_[0].busy_until;
@@ -131,11 +159,18 @@ DspArrayStats DspArray::stats() const {
   DspArrayStats s;
   s.cycles = cycle_;
   for (const auto& d : dsp_) {
-    s.dsp.push_back(d.st);
-    s.elements += d.st.elements;
-    s.busy_cycles += d.st.busy_cycles;
-    s.idle_cycles += d.st.idle_cycles;
-    s.starved_cycles += d.st.starved_cycles;
+    DspStats t = d.st;
+    // Not computing from max(busy_until, 1) on: idle once finished, starved before.
+    if (d.finished) {
+      const uint64_t from = std::max<uint64_t>({d.busy_until, d.finished_at, 1});
+      t.idle_cycles = cycle_ >= from ? cycle_ - from + 1 : 0;
+    }
+    t.starved_cycles = cycle_ - std::min(cycle_, t.busy_cycles + t.idle_cycles);
+    s.dsp.push_back(t);
+    s.elements += t.elements;
+    s.busy_cycles += t.busy_cycles;
+    s.idle_cycles += t.idle_cycles;
+    s.starved_cycles += t.starved_cycles;
   }
   s.busy_fraction = s.cycles && !dsp_.empty() ? double(s.busy_cycles) / double(s.cycles * dsp_.size()) : 0.0;
   return s;

@@ -2,6 +2,11 @@
 // asynchronously, "within 15 clock cycles the DSPs compute the interaction of light and
 // material for each volume element", one or more scanlines per DSP, results in DSP-local
 // memory. The n DSPs are one clocked process over their states.
+// Simulation speed: at an edge the process reads every DSP's valid line and wake-up edge into
+// bit masks without a branch and visits only the DSPs that take a word (ready and valid high)
+// or whose element ends by the next edge; busy cycles are counted per element, starved and idle
+// cycles from the edges at the end. The counts and
+// lines are those of a visit to every DSP at every edge.
 //
 // Each DSP holds ready high while it is idle; at an edge where its FIFO's valid and its ready
 // are high it takes the word and is busy for cycles_per_element clocks. It knows from the frame
@@ -19,8 +24,11 @@
 // keeps the word at the paper's 6 bytes (240 MB/s) and needs no end-of-row mark.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <queue>
 #include <systemc>
+#include <utility>
 #include <vector>
 
 #include "models/virim/rtl_models/clock_group.h"
@@ -90,15 +98,15 @@ class DspArray : public ClockedBlock {
     std::vector<PlaneState> state;
     int k = -1, pi = 0, u = 0;  // next word: slice k (from -1), plane index, column
     uint64_t busy_until = 0;
+    uint64_t finished_at = 0;  // the edge the last word arrived (0: before the frame)
     bool finished = false;
-    bool ready = false;               // what in_ready holds
-    const bool* valid_pin = nullptr;  // pin(in_valid)
     DspStats st;
   };
   void tick();
   void receive(Dsp& d, const BusWord& w);
   void advance(Dsp& d);  // over skipped elements and ended rows to the next word expected
   void row_end(Dsp& d);
+  void schedule(size_t i);  // after DSP i took a word (or at configure): ready, wake-up or finished
   DspArrayParams p_;
   DspProgram prog_;
   std::unique_ptr<HeidelbergProgram> run_;
@@ -109,6 +117,14 @@ class DspArray : public ClockedBlock {
   std::vector<int64_t> pixels_;
   uint64_t cycle_ = 0;
   bool running_ = false;
+  // Per DSP, side by side: the edge at which its ready goes high (kNever: none pending), what
+  // its in_ready holds, its valid line.
+  static constexpr uint64_t kNever = ~uint64_t(0);
+  std::vector<uint64_t> wake_;
+  std::vector<uint8_t> ready_;
+  std::vector<const bool*> valid_pins_;
+  int finished_ = 0;
+  uint64_t last_free_ = 0;             // the latest busy_until of the finished DSPs
   Pin<bool> rst_;                      // read without the port call
   bool done_ = false, busy0_ = false;  // what done holds; DSP 0 computing (a traced register)
 };

@@ -27,43 +27,78 @@ DspFifos::DspFifos(sc_core::sc_module_name name, const DspFifosParams& p)
   if (!ClockGroup::adopt([this] { tick(); })) on_clock(&DspFifos::tick);
 }
 
-void DspFifos::tick() {
-  if (!f_[0].in_valid_pin)
-    for (size_t d = 0; d < f_.size(); ++d)
-      f_[d].in_valid_pin = pin(in_valid[d]), f_[d].out_ready_pin = pin(out_ready[d]);
-  const bool reset = rst_(rst);
-  for (size_t d = 0; d < f_.size(); ++d) {
-    Fifo& f = f_[d];
-    bool moved = reset || !primed_;  // the outputs follow head and count only
-    if (reset) {
-      f.head = f.count = 0;
-    } else {
-      // Handshakes sampled at this edge: the outputs reflect the count after the previous edge
-      // (out_valid = count > 0, in_ready = count < depth), so only those lines are read.
-      const bool pop = f.count > 0 && *f.out_ready_pin;
-      const bool push = f.count < p_.depth && *f.in_valid_pin;
-      if (f.count == p_.depth) ++f.st.full_cycles;
-      if (f.count == 0) ++f.st.empty_cycles;
-      if (pop) {
-        f.head = f.head + 1 == p_.depth ? 0 : f.head + 1;
-        --f.count;
-        ++f.st.pops;
-      }
-      if (push) {
-        const unsigned tail = f.head + f.count;
-        f.ring[tail >= p_.depth ? tail - p_.depth : tail] = in_data_(in_data);
-        ++f.count;
-        ++f.st.pushes;
-      }
-      f.st.max_occupancy = std::max(f.st.max_occupancy, f.count);
-      moved = moved || pop || push;
-    }
-    if (!moved) continue;
-    drive(in_ready[d], f.in_ready, f.count < p_.depth);
-    drive(out_valid[d], f.out_valid, f.count > 0);
-    if (f.count > 0) drive(out_data[d], f.out_data, f.ring[f.head]);
+void DspFifos::account(Fifo& f, uint64_t to) const {
+  if (to < f.since) return;
+  if (f.count == p_.depth) f.st.full_cycles += to - f.since + 1;
+  if (f.count == 0) f.st.empty_cycles += to - f.since + 1;
+}
+
+SyncFifoStats DspFifos::stats(size_t d) const {
+  Fifo f = f_[d];
+  account(f, edge_);
+  return f.st;
+}
+
+void DspFifos::move(size_t d, bool pop, bool push) {
+  Fifo& f = f_[d];
+  account(f, edge_);  // the edges that saw the count before this one
+  f.since = edge_ + 1;
+  if (pop) {
+    f.head = f.head + 1 == p_.depth ? 0 : f.head + 1;
+    --f.count;
+    ++f.st.pops;
   }
-  primed_ = true;
+  if (push) {
+    const unsigned tail = f.head + f.count;
+    f.ring[tail >= p_.depth ? tail - p_.depth : tail] = in_data_(in_data);
+    ++f.count;
+    ++f.st.pushes;
+    f.st.max_occupancy = std::max(f.st.max_occupancy, f.count);
+  }
+  drive(in_ready[d], f.in_ready, f.count < p_.depth);
+  drive(out_valid[d], f.out_valid, f.count > 0);
+  if (f.count > 0) drive(out_data[d], f.out_data, f.ring[f.head]);
+}
+
+void DspFifos::tick() {
+  if (in_valid_pins_.empty())
+    for (size_t d = 0; d < f_.size(); ++d)
+      in_valid_pins_.push_back(pin(in_valid[d])), out_ready_pins_.push_back(pin(out_ready[d]));
+  if (rst_(rst)) {
+    for (size_t d = 0; d < f_.size(); ++d) {
+      Fifo& f = f_[d];
+      account(f, edge_);
+      f.since = edge_ + 1;
+      f.head = f.count = 0;
+      drive(in_ready[d], f.in_ready, true);
+      drive(out_valid[d], f.out_valid, false);
+    }
+    return;
+  }
+  ++edge_;
+  if (!primed_) {  // the outputs written once
+    for (size_t d = 0; d < f_.size(); ++d) {
+      drive(in_ready[d], f_[d].in_ready, f_[d].count < p_.depth);
+      drive(out_valid[d], f_[d].out_valid, f_[d].count > 0);
+    }
+    primed_ = true;
+  }
+  // Handshakes sampled at this edge: the outputs reflect the count after the previous edge
+  // (out_valid = count > 0, in_ready = count < depth), so only the other sides' lines are read.
+  const size_t n = f_.size();
+  for (size_t w = 0; w < n; w += 64) {
+    const size_t m = std::min<size_t>(64, n - w);
+    uint64_t push = 0, pop = 0;
+    for (size_t b = 0; b < m; ++b) {
+      const size_t d = w + b;
+      push |= uint64_t(*in_valid_pins_[d] & (f_[d].count < p_.depth)) << b;
+      pop |= uint64_t(*out_ready_pins_[d] & (f_[d].count > 0)) << b;
+    }
+    for (uint64_t any = push | pop; any; any &= any - 1) {
+      const unsigned b = unsigned(__builtin_ctzll(any));
+      move(w + b, (pop >> b) & 1, (push >> b) & 1);
+    }
+  }
 }
 
 void DspFifos::trace(vrw::sc::VcdTrace& tf, size_t d, const std::string& n) const {

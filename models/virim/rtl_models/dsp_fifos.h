@@ -4,6 +4,11 @@
 // its own valid/ready pair on both sides; the bus's data lines are shared (broadcast). Per FIFO
 // the kit SyncFifo's behaviour: a word moves at a rising edge where the sender's valid and the
 // receiver's ready were both high; ready = not full, valid = not empty, the head on out_data.
+// Simulation speed: at an edge the process reads every FIFO's two lines into bit masks without
+// a branch and visits only the FIFOs whose in_valid is high and the non-empty ones whose
+// out_ready is high (no other can move); full and empty cycles are counted per stretch of
+// unchanged occupancy. The counts and lines are those of a visit to every FIFO
+// at every edge.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -36,7 +41,7 @@ class DspFifos : public ClockedBlock {
   DspFifos(sc_core::sc_module_name name, const DspFifosParams& p);
   // FIFO d's occupancy register (as written at the last edge).
   unsigned occupancy(size_t d) const { return f_[d].count; }
-  const SyncFifoStats& stats(size_t d) const { return f_[d].st; }
+  SyncFifoStats stats(size_t d) const;
   size_t fifos() const { return f_.size(); }
   // FIFO d's ports and occupancy, named `prefix`.in_valid ... `prefix`.occupancy.
   void trace(vrw::sc::VcdTrace& tf, size_t d, const std::string& prefix) const;
@@ -48,9 +53,14 @@ class DspFifos : public ClockedBlock {
     bool in_ready = false, out_valid = false;  // what the outputs hold
     BusWord out_data;
     SyncFifoStats st;
-    const bool *in_valid_pin = nullptr, *out_ready_pin = nullptr;  // pin(): the lines it samples
+    uint64_t since = 1;  // the first edge that saw the present count (full/empty counted up to it)
   };
   void tick();
+  // FIFO d at this edge with its pre-edge count: pop and/or push, counts, outputs.
+  void move(size_t d, bool pop, bool push);
+  void account(Fifo& f, uint64_t to) const;                  // full/empty cycles of edges since .. to
+  std::vector<const bool*> in_valid_pins_, out_ready_pins_;  // pin(in_valid[d]), pin(out_ready[d])
+  uint64_t edge_ = 0;                                        // edges counted (not in reset)
   DspFifosParams p_;
   std::vector<Fifo> f_;
   Pin<bool> rst_;  // the input lines, read without the port call

@@ -44,10 +44,12 @@ nlohmann::json VirimParams::to_json() const {
           {"inject_weight_fault", inject_weight_fault}};
 }
 
-Virim::Virim(sc_core::sc_module_name name, const VirimParams& p)
+Virim::Virim(sc_core::sc_module_name name, const VirimParams& p, bool clock_signal)
     : sc_module(name),
       p_(p),
-      clk_("clk", validated_period(p, this->name())),
+      clock_signal_(clock_signal),
+      period_(validated_period(p, this->name())),
+      clk_("clk", period_, 0.5, clock_signal ? sc_core::SC_ZERO_TIME : sc_core::sc_max_time()),
       bus_valid_("bus_valid"),
       bus_ready_("bus_ready"),
       dsp_valid_("dsp_valid"),
@@ -107,8 +109,28 @@ Virim::Virim(sc_core::sc_module_name name, const VirimParams& p)
   master_->done(done_);
 
   SC_METHOD(control);
-  sensitive << clk_.posedge_event();
+  if (clock_signal_)
+    sensitive << clk_.posedge_event();
+  else
+    sensitive << control_ev_;
   dont_initialize();
+  if (!clock_signal_) {
+    SC_METHOD(clock_edge);
+    sensitive << edge_ev_;
+    dont_initialize();
+  }
+}
+
+void Virim::start_of_simulation() {
+  // As the sc_clock's first posedge: a delta notification at time 0.
+  if (!clock_signal_) edge_ev_.notify(sc_core::SC_ZERO_TIME);
+}
+
+void Virim::clock_edge() {
+  // Where the sc_clock's posedge callback runs (the first delta of the edge's time); control()
+  // runs one delta later, where the clock signal's posedge event would have run it.
+  control_ev_.notify(sc_core::SC_ZERO_TIME);
+  next_trigger(period_);
 }
 
 Virim::~Virim() = default;

@@ -62,7 +62,12 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FifoStats, pushes, pops, full_cycles, empty_c
 class Virim : public sc_core::sc_module, public ModuleHostSide {
  public:
   SC_HAS_PROCESS(Virim);
-  Virim(sc_core::sc_module_name name, const VirimParams& p);
+  // clock_signal: the clock is a real sc_clock (its waveform in a VCD); false: the machine's
+  // process times itself (clock_edge()), the same edges at the same times and deltas without
+  // the clock's two callbacks, its negedge timestep and its signal updates - about a sixth of
+  // the pin-level run. The sc_clock is still there for the blocks' clk ports and the
+  // watchdog's period, its first edge parked at the end of time.
+  Virim(sc_core::sc_module_name name, const VirimParams& p, bool clock_signal = true);
   ~Virim() override;
   const VirimParams& params() const { return p_; }
 
@@ -84,7 +89,7 @@ class Virim : public sc_core::sc_module, public ModuleHostSide {
   uint64_t frame_cycles() const override { return frame_cycles_; }
   const sc_core::sc_event& done_event() const override { return done_ev_; }
   const VirimFrame& frame() const { return frame_; }
-  sc_core::sc_time period() const { return clk_.period(); }
+  sc_core::sc_time period() const { return period_; }
 
   nlohmann::json block_stats() const;
   AddressGeneratorStats address_stats() const { return ag_->stats(); }
@@ -98,8 +103,13 @@ class Virim : public sc_core::sc_module, public ModuleHostSide {
 
  private:
   void control();
+  void clock_edge();  // without the clock signal: a rising edge, control() one delta later
+  void start_of_simulation() override;
   VirimParams p_;
+  bool clock_signal_;
+  sc_core::sc_time period_;
   sc_core::sc_clock clk_;
+  sc_core::sc_event edge_ev_, control_ev_;
   ClockGroup blocks_;  // every block's tick, run by control() at each rising edge
   sc_core::sc_signal<bool> rst_{"rst"}, start_{"start"}, dsp_done_{"dsp_done"}, done_{"done"};
   Handshake<Location> ag_mem_{"ag_mem"};

@@ -5,6 +5,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <cstdlib>
 #include <vector>
 
 #include "models/virim/rtl_models/pipe_stage.h"
@@ -12,6 +13,25 @@
 #include "tlm/common/storage.h"
 
 namespace vrw::rtl::virim {
+
+// Simulator only: an allocator whose blocks of 2 MB and more are 2 MB aligned and advised as
+// transparent huge pages (Linux madvise; elsewhere, or when refused, ordinary pages).
+template <typename T>
+struct HugePageAllocator {
+  using value_type = T;
+  HugePageAllocator() = default;
+  template <typename U>
+  HugePageAllocator(const HugePageAllocator<U>&) {}
+  T* allocate(size_t n);
+  void deallocate(T* p, size_t) { std::free(p); }
+  bool operator==(const HugePageAllocator&) const { return true; }
+  bool operator!=(const HugePageAllocator&) const { return false; }
+};
+void* huge_page_alloc(size_t bytes);
+template <typename T>
+T* HugePageAllocator<T>::allocate(size_t n) {
+  return static_cast<T*>(huge_page_alloc(n * sizeof(T)));
+}
 
 class WeightMemory : public PipeStage<Cell, Weighted> {
  public:
@@ -45,7 +65,9 @@ class WeightMemory : public PipeStage<Cell, Weighted> {
   // the eight weights of an address side by side, so a read is one host cache line instead of
   // eight in eight 512 KB arrays (the block's slowest line before). Rebuilt from mem_ after any
   // host-side access (the host loads the weights between frames).
-  std::vector<std::array<uint16_t, 8>> words_;
+  // 4 MB read at random: on transparent huge pages where the host has them (madvise), so the
+  // reads and prefetches do not walk the page tables (HugePageAllocator).
+  std::vector<std::array<uint16_t, 8>, HugePageAllocator<std::array<uint16_t, 8>>> words_;
   bool stale_ = true;
   uint64_t fault_every_ = 0, count_ = 0;
 };

@@ -82,7 +82,8 @@ ModelRun run_virim(const Volume& vol, oo::ObjectOrderParams p, VirimOptions o) {
       lts.push_back(std::make_unique<tlmc::virim::VirimLt>(("virim" + s).c_str(), o.hw));
       machines.push_back(lts.back().get());
     } else {
-      rtls.push_back(std::make_unique<rtl::virim::Virim>(("virim" + s).c_str(), o.hw));
+      // The clock signal only where a waveform shows it (module 0 is traced): same edges either way.
+      rtls.push_back(std::make_unique<rtl::virim::Virim>(("virim" + s).c_str(), o.hw, m == 0 && !o.vcd.empty()));
       machines.push_back(rtls.back().get());
     }
     ifs.push_back(std::make_unique<tlmc::virim::HostInterface>(("host_if" + s).c_str(), *machines.back(), o.host));
