@@ -34,7 +34,7 @@ DramBanks::DramBanks(const std::string& who, const NeighbourMemoryParams& p, int
     : who_(who), p_(p), trace_bank_(trace_bank) {
   p_.validate(who_);
   check_range(who_, "traced bank", trace_bank, 0, 7);
-  banks_ = tlmc::BankedStorage<uint16_t>(who_, 8, p_.words_per_bank);
+  banks_ = tlmc::BankedStorage<uint16_t>(who_, 8, 1);  // sized by set_dims
   st_.bank_page_hits.assign(8, 0);
   st_.bank_page_misses.assign(8, 0);
   new_frame();
@@ -51,6 +51,10 @@ void DramBanks::set_dims(int nx, int ny, int nz) {
   brick_bits(p_.page_words, bx_, by_, bz_);
   bricks_x_ = ceil_div(size_t(hx), size_t(1) << bx_);
   bricks_y_ = ceil_div(size_t(hy), size_t(1) << by_);
+  // Simulator only: the banks hold the words a volume of these dims uses (every word the model
+  // can address), not the whole DRAM: zeroing 8 x 2 Mi words for a 64^3 volume was 5 % of a
+  // pin-level run. The DRAM's size is checked above.
+  if (banks_.words() != need) banks_ = tlmc::BankedStorage<uint16_t>(who_, 8, need);
 }
 
 void DramBanks::write_voxel(int x, int y, int z, uint16_t v) {
