@@ -130,7 +130,7 @@ void Virim::clock_edge() {
   // Where the sc_clock's posedge callback runs (the first delta of the edge's time); control()
   // runs one delta later, where the clock signal's posedge event would have run it.
   control_ev_.notify(sc_core::SC_ZERO_TIME);
-  next_trigger(period_);
+  edge_ev_.notify(period_);  // the next edge (static sensitivity: cheaper than next_trigger)
 }
 
 Virim::~Virim() = default;
