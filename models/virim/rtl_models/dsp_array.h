@@ -5,8 +5,8 @@
 // Simulation speed: at an edge the process reads every DSP's valid line and wake-up edge into
 // bit masks without a branch and visits only the DSPs that take a word (ready and valid high)
 // or whose element ends by the next edge; busy cycles are counted per element, starved and idle
-// cycles from the edges at the end. The counts and
-// lines are those of a visit to every DSP at every edge.
+// cycles from the edges at the end. The counts and lines are those of a visit to every DSP at
+// every edge.
 //
 // Each DSP holds ready high while it is idle; at an edge where its FIFO's valid and its ready
 // are high it takes the word and is busy for cycles_per_element clocks. It knows from the frame
@@ -24,11 +24,8 @@
 // keeps the word at the paper's 6 bytes (240 MB/s) and needs no end-of-row mark.
 #pragma once
 #include <cstdint>
-#include <functional>
 #include <nlohmann/json.hpp>
-#include <queue>
 #include <systemc>
-#include <utility>
 #include <vector>
 
 #include "models/virim/rtl_models/clock_group.h"

@@ -7,8 +7,7 @@
 // Simulation speed: at an edge the process reads every FIFO's two lines into bit masks without
 // a branch and visits only the FIFOs whose in_valid is high and the non-empty ones whose
 // out_ready is high (no other can move); full and empty cycles are counted per stretch of
-// unchanged occupancy. The counts and lines are those of a visit to every FIFO
-// at every edge.
+// unchanged occupancy. The counts and lines are those of a visit to every FIFO at every edge.
 #pragma once
 #include <cstdint>
 #include <string>
