@@ -19,9 +19,12 @@ DspArray::DspArray(sc_core::sc_module_name name, const DspArrayParams& p)
   in_data.init(size_t(p.dsps));
   in_ready.init(size_t(p.dsps));
   dsp_.resize(size_t(p.dsps));
-  wake_.assign(size_t(p.dsps), kNever);
   ready_.assign(size_t(p.dsps), 0);
   valid_pins_.assign(size_t(p.dsps), nullptr);
+  data_pins_.assign(size_t(p.dsps), nullptr);
+  words_n_ = (size_t(p.dsps) + 63) / 64;
+  wake_.assign(size_t(p.dsps), kNever);
+  ready_mask_.assign(words_n_, 0), far_mask_.assign(words_n_, 0), ring_.assign(kRing * words_n_, 0);
   if (!ClockGroup::adopt([this] { tick(); })) on_clock(&DspArray::tick);
 }
 
@@ -39,13 +42,16 @@ void DspArray::configure(int width, int slices, int planes, std::vector<WordRang
   pixels_.assign(size_t(P_) * size_t(W_) * 4, 0);
   const int64_t one = int64_t(1) << prog_.accum_bits;
   cycle_ = 0;
-  wake_.assign(size_t(p_.dsps), kNever);  // the in_ready lines (ready_) keep their values into the frame
+  // The in_ready lines (ready_, ready_mask_) keep their values into the frame.
+  wake_.assign(size_t(p_.dsps), kNever);
+  far_mask_.assign(words_n_, 0), ring_.assign(kRing * words_n_, 0);
   finished_ = 0;
   last_free_ = 0;
   for (int i = 0; i < p_.dsps; ++i) {
     Dsp& d = dsp_[size_t(i)];
     d = Dsp{};
     valid_pins_[size_t(i)] = pin(in_valid[size_t(i)]);
+    data_pins_[size_t(i)] = pin(in_data[size_t(i)]);
     for (int pl = i; pl < P_; pl += p_.dsps) d.planes.push_back(pl);
     d.state.resize(d.planes.size());
     for (auto& s : d.state) s.reset(W_, one);
@@ -65,7 +71,14 @@ void DspArray::schedule(size_t i) {
     last_free_ = std::max(last_free_, d.busy_until);
     d.finished_at = cycle_;
   } else {
-    wake_[i] = std::max<uint64_t>(cycle_ + 1, d.busy_until > 0 ? d.busy_until - 1 : 0);
+    const uint64_t e = std::max<uint64_t>(cycle_ + 1, d.busy_until > 0 ? d.busy_until - 1 : 0);
+    const uint64_t bit = uint64_t(1) << (i % 64);
+    if (e - cycle_ < kRing) {
+      ring_[(e % kRing) * words_n_ + i / 64] |= bit;
+    } else {
+      wake_[i] = e;
+      far_mask_[i / 64] |= bit;
+    }
   }
 }
 
@@ -118,27 +131,34 @@ void DspArray::tick() {
   bool all = true;
   if (!rst_(rst) && running_) {
     ++cycle_;
-    const size_t n = dsp_.size();
-    for (size_t w = 0; w < n; w += 64) {
-      const size_t m = std::min<size_t>(64, n - w);
-      uint64_t take = 0, wake = 0;
-      for (size_t b = 0; b < m; ++b) {
-        take |= uint64_t(ready_[w + b] & *valid_pins_[w + b]) << b;  // ready as written at the last edge
-        wake |= uint64_t(wake_[w + b] == cycle_) << b;
+    uint64_t* ring = &ring_[(cycle_ % kRing) * words_n_];
+    for (size_t w = 0; w < words_n_; ++w) {
+      uint64_t take = 0;  // ready as written at the last edge, and valid
+      for (uint64_t r = ready_mask_[w]; r; r &= r - 1) {
+        const unsigned b = unsigned(__builtin_ctzll(r));
+        take |= uint64_t(*valid_pins_[w * 64 + b]) << b;
+      }
+      uint64_t wake = ring[w];
+      ring[w] = 0;
+      for (uint64_t f = far_mask_[w]; f; f &= f - 1) {
+        const unsigned b = unsigned(__builtin_ctzll(f));
+        if (wake_[w * 64 + b] == cycle_) wake |= uint64_t(1) << b, far_mask_[w] &= ~(uint64_t(1) << b);
       }
       for (; take; take &= take - 1) {
-        const size_t i = w + unsigned(__builtin_ctzll(take));
+        const unsigned b = unsigned(__builtin_ctzll(take));
+        const size_t i = w * 64 + b;
         Dsp& d = dsp_[i];
-        receive(d, in_data[i].read());
+        receive(d, *data_pins_[i]);
         d.st.busy_cycles += d.busy_until - cycle_;                // edges cycle_ .. busy_until-1
         if (!d.finished && cycle_ + 1 >= d.busy_until) continue;  // ready again at the next edge
         drive(in_ready[i], ready_[i], uint8_t(0));
+        ready_mask_[w] &= ~(uint64_t(1) << b);
         schedule(i);
       }
       // Those whose element ends by the next edge: ready for it (as written at this edge).
+      ready_mask_[w] |= wake;
       for (; wake; wake &= wake - 1) {
-        const size_t i = w + unsigned(__builtin_ctzll(wake));
-        wake_[i] = kNever;
+        const size_t i = w * 64 + unsigned(__builtin_ctzll(wake));
         drive(in_ready[i], ready_[i], uint8_t(1));
       }
     }
@@ -149,6 +169,8 @@ void DspArray::tick() {
       const Dsp& d = dsp_[size_t(i)];
       drive(in_ready[size_t(i)], ready_[size_t(i)], uint8_t(running_ && !d.finished && cycle_ + 1 >= d.busy_until));
     }
+    for (size_t w = 0; w < words_n_; ++w) ready_mask_[w] = 0;
+    for (size_t i = 0; i < ready_.size(); ++i) ready_mask_[i / 64] |= uint64_t(ready_[i] != 0) << (i % 64);
   }
   busy0_ = running_ && cycle_ < dsp_[0].busy_until;
   if (all) running_ = false;

@@ -2,9 +2,9 @@
 // asynchronously, "within 15 clock cycles the DSPs compute the interaction of light and
 // material for each volume element", one or more scanlines per DSP, results in DSP-local
 // memory. The n DSPs are one clocked process over their states.
-// Simulation speed: at an edge the process reads every DSP's valid line and wake-up edge into
-// bit masks without a branch and visits only the DSPs that take a word (ready and valid high)
-// or whose element ends by the next edge; busy cycles are counted per element, starved and idle
+// Simulation speed: at an edge the process reads the valid lines of the DSPs whose ready is high
+// into a bit mask and visits only the DSPs that take a word or whose element ends by the next
+// edge (a ring of wake-up masks); busy cycles are counted per element, starved and idle
 // cycles from the edges at the end. The counts and lines are those of a visit to every DSP at
 // every edge.
 //
@@ -114,12 +114,17 @@ class DspArray : public ClockedBlock {
   std::vector<int64_t> pixels_;
   uint64_t cycle_ = 0;
   bool running_ = false;
-  // Per DSP, side by side: the edge at which its ready goes high (kNever: none pending), what
-  // its in_ready holds, its valid line.
+  // Per DSP: what its in_ready holds, its valid line, the edge at which its ready goes high
+  // when that is kRing or more edges ahead (kNever: none). Bit masks of 64 DSPs per word: the
+  // ready ones, those with a far wake-up, and a ring of kRing slots of near wake-ups (DSPs to
+  // wake at an edge e in slot e mod kRing).
   static constexpr uint64_t kNever = ~uint64_t(0);
-  std::vector<uint64_t> wake_;
+  static constexpr size_t kRing = 64;
   std::vector<uint8_t> ready_;
   std::vector<const bool*> valid_pins_;
+  std::vector<const BusWord*> data_pins_;
+  std::vector<uint64_t> wake_, ready_mask_, far_mask_, ring_;
+  size_t words_n_ = 1;
   int finished_ = 0;
   uint64_t last_free_ = 0;             // the latest busy_until of the finished DSPs
   Pin<bool> rst_;                      // read without the port call

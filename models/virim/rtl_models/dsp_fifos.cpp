@@ -23,6 +23,7 @@ DspFifos::DspFifos(sc_core::sc_module_name name, const DspFifosParams& p)
   const size_t n = size_t(p.fifos);
   in_valid.init(n), in_ready.init(n), out_valid.init(n), out_data.init(n), out_ready.init(n);
   f_.resize(n);
+  nonempty_.assign((n + 63) / 64, 0);
   for (auto& f : f_) f.ring.resize(p.depth);
   if (!ClockGroup::adopt([this] { tick(); })) on_clock(&DspFifos::tick);
 }
@@ -55,6 +56,8 @@ void DspFifos::move(size_t d, bool pop, bool push) {
     ++f.st.pushes;
     f.st.max_occupancy = std::max(f.st.max_occupancy, f.count);
   }
+  const uint64_t bit = uint64_t(1) << (d % 64);
+  nonempty_[d / 64] = f.count > 0 ? nonempty_[d / 64] | bit : nonempty_[d / 64] & ~bit;
   drive(in_ready[d], f.in_ready, f.count < p_.depth);
   drive(out_valid[d], f.out_valid, f.count > 0);
   if (f.count > 0) drive(out_data[d], f.out_data, f.ring[f.head]);
@@ -70,6 +73,7 @@ void DspFifos::tick() {
       account(f, edge_);
       f.since = edge_ + 1;
       f.head = f.count = 0;
+      nonempty_[d / 64] = 0;
       drive(in_ready[d], f.in_ready, true);
       drive(out_valid[d], f.out_valid, false);
     }
@@ -89,10 +93,10 @@ void DspFifos::tick() {
   for (size_t w = 0; w < n; w += 64) {
     const size_t m = std::min<size_t>(64, n - w);
     uint64_t push = 0, pop = 0;
-    for (size_t b = 0; b < m; ++b) {
-      const size_t d = w + b;
-      push |= uint64_t(*in_valid_pins_[d] & (f_[d].count < p_.depth)) << b;
-      pop |= uint64_t(*out_ready_pins_[d] & (f_[d].count > 0)) << b;
+    for (size_t b = 0; b < m; ++b) push |= uint64_t(*in_valid_pins_[w + b] & (f_[w + b].count < p_.depth)) << b;
+    for (uint64_t r = nonempty_[w / 64]; r; r &= r - 1) {
+      const unsigned b = unsigned(__builtin_ctzll(r));
+      pop |= uint64_t(*out_ready_pins_[w + b]) << b;
     }
     for (uint64_t any = push | pop; any; any &= any - 1) {
       const unsigned b = unsigned(__builtin_ctzll(any));

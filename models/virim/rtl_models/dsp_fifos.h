@@ -4,8 +4,8 @@
 // its own valid/ready pair on both sides; the bus's data lines are shared (broadcast). Per FIFO
 // the kit SyncFifo's behaviour: a word moves at a rising edge where the sender's valid and the
 // receiver's ready were both high; ready = not full, valid = not empty, the head on out_data.
-// Simulation speed: at an edge the process reads every FIFO's two lines into bit masks without
-// a branch and visits only the FIFOs whose in_valid is high and the non-empty ones whose
+// Simulation speed: at an edge the process reads every in_valid line and the non-empty FIFOs'
+// out_ready lines into bit masks and visits only the FIFOs whose in_valid is high and the non-empty ones whose
 // out_ready is high (no other can move); full and empty cycles are counted per stretch of
 // unchanged occupancy. The counts and lines are those of a visit to every FIFO at every edge.
 #pragma once
@@ -59,6 +59,7 @@ class DspFifos : public ClockedBlock {
   void move(size_t d, bool pop, bool push);
   void account(Fifo& f, uint64_t to) const;                  // full/empty cycles of edges since .. to
   std::vector<const bool*> in_valid_pins_, out_ready_pins_;  // pin(in_valid[d]), pin(out_ready[d])
+  std::vector<uint64_t> nonempty_;                           // bit masks of 64 FIFOs per word
   uint64_t edge_ = 0;                                        // edges counted (not in reset)
   DspFifosParams p_;
   std::vector<Fifo> f_;
