@@ -28,7 +28,9 @@ void Bus::tick() {
     if (!q_.empty()) {
       const int d = q_.front().dsp;
       const bool valid = d == target_;  // out_valid[d] as written at the previous edge
-      if (valid && out_ready[size_t(d)].read()) {
+      if (out_ready_pins_.empty())
+        for (auto& r : out_ready) out_ready_pins_.push_back(pin(r));
+      if (valid && *out_ready_pins_[size_t(d)]) {
         q_.pop();
         ++st_.transfers;
         st_.bytes += kWordBytes;

@@ -63,7 +63,8 @@ class Bus : public ClockedBlock {
   int target_ = -1;
   bool ready_ = false;
   BusWord data_;
-  Pin<bool> rst_, in_valid_;  // the input lines, read without the port call
+  Pin<bool> rst_, in_valid_;                 // the input lines, read without the port call
+  std::vector<const bool*> out_ready_pins_;  // pin(out_ready[d])
   Pin<PlaneWord> in_data_;
   BusStats st_;
 };
