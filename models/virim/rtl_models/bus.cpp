@@ -17,7 +17,7 @@ Bus::Bus(sc_core::sc_module_name name, const BusParams& p)
 void Bus::configure(int width, int planes) {
   check_range(name(), "width", width, 1, 4096);
   check_range(name(), "planes", planes, 1, 4096);
-  W_ = width, P_ = planes, u_ = pl_ = 0;
+  W_ = width, P_ = planes;
 }
 
 void Bus::tick() {
@@ -28,7 +28,9 @@ void Bus::tick() {
     if (!q_.empty()) {
       const int d = q_.front().dsp;
       const bool valid = d == target_;  // out_valid[d] as written at the previous edge
-      if (valid && out_ready[size_t(d)].read()) {
+      if (out_ready_pins_.empty())
+        for (auto& r : out_ready) out_ready_pins_.push_back(pin(r));
+      if (valid && *out_ready_pins_[size_t(d)]) {
         q_.pop();
         ++st_.transfers;
         st_.bytes += kWordBytes;
@@ -39,11 +41,8 @@ void Bus::tick() {
       ++st_.idle_cycles;
     }
     if (ready_ && in_valid_(in_valid)) {
-      Slot s{in_data_(in_data), pl_ % p_.dsps};
-      if (++u_ == W_) {
-        u_ = 0;
-        if (++pl_ == P_) pl_ = 0;
-      }
+      const PlaneWord& in = in_data_(in_data);
+      const Slot s{in.w, in.plane % p_.dsps};
       ++accepted_;
       if (!(drop_every_ && accepted_ % drop_every_ == 0)) q_.push(s);
     }
