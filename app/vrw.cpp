@@ -46,6 +46,7 @@ int cmd_render(const cli::VolumeOptions& vo, const cli::RenderOptions& ro, const
   check_writable(out);
   check_writable(stats_path);
   if (!exr.empty()) check_writable(exr);
+  p.gradient_cache = repeat > 1;  // it pays from the second frame on (render_params.h)
   RenderStats st;
   VolumeAccel accel;  // kept across --repeat frames, as an interactive viewer would
   Image img = render_image_order(vol, p, &st, &accel);

@@ -627,26 +627,36 @@ void VolumeAccel::build(const Volume& vol, int threads) {
   grad4.clear();
 }
 
+void VolumeAccel::Int16Buffer::allocate(size_t count) {
+  p.reset(new int16_t[count]);  // uninitialised: every entry is written by the build
+  n = count;
+}
+
 void VolumeAccel::build_gradient_cache(const Volume& vol, int threads) {
   if (u8.empty() || vol.voxel_count() * 4 * sizeof(int16_t) > kGradCacheMaxBytes) return;
   const int nx = vol.dims[0], ny = vol.dims[1], nz = vol.dims[2];
   const size_t sy = size_t(nx), sz = size_t(nx) * ny;
-  grad4.resize(vol.voxel_count() * 4);
+  grad4.allocate(vol.voxel_count() * 4);
   const uint8_t* d = u8.data();
-  auto at = [&](int i, int j, int k) -> int {
-    if (unsigned(i) >= unsigned(nx) || unsigned(j) >= unsigned(ny) || unsigned(k) >= unsigned(nz)) return 0;
-    return d[size_t(k) * sz + size_t(j) * sy + size_t(i)];
-  };
+  int16_t* out = grad4.data();
+  const std::vector<uint8_t> zero(size_t(nx), 0);  // the row beyond a face of the volume
   parallel_tiles(nz, 1, 1, threads, [&](int, int k0, int, int k1, int) {
     for (int k = k0; k < k1; ++k)
-      for (int j = 0; j < ny; ++j)
+      for (int j = 0; j < ny; ++j) {
+        const uint8_t* r = d + size_t(k) * sz + size_t(j) * sy;
+        const uint8_t* ym = j > 0 ? r - sy : zero.data();
+        const uint8_t* yp = j + 1 < ny ? r + sy : zero.data();
+        const uint8_t* zm = k > 0 ? r - sz : zero.data();
+        const uint8_t* zp = k + 1 < nz ? r + sz : zero.data();
+        int16_t* e = out + (size_t(k) * sz + size_t(j) * sy) * 4;
         for (int i = 0; i < nx; ++i) {
-          int16_t* e = &grad4[(size_t(k) * sz + size_t(j) * sy + size_t(i)) * 4];
-          e[0] = int16_t(at(i + 1, j, k) - at(i - 1, j, k));
-          e[1] = int16_t(at(i, j + 1, k) - at(i, j - 1, k));
-          e[2] = int16_t(at(i, j, k + 1) - at(i, j, k - 1));
-          e[3] = int16_t(d[size_t(k) * sz + size_t(j) * sy + size_t(i)]);
+          const int xm = i > 0 ? r[i - 1] : 0, xp = i + 1 < nx ? r[i + 1] : 0;
+          e[4 * i + 0] = int16_t(xp - xm);
+          e[4 * i + 1] = int16_t(int(yp[i]) - int(ym[i]));
+          e[4 * i + 2] = int16_t(int(zp[i]) - int(zm[i]));
+          e[4 * i + 3] = int16_t(r[i]);
         }
+      }
   });
 }
 
@@ -660,8 +670,11 @@ Image render_image_order_float(const Volume& vol, const RenderParams& p, RenderS
   VolumeAccel local;
   VolumeAccel& accel = cache ? *cache : local;
   if (!accel.matches(vol)) accel.build(vol, resolve_threads(p.threads));
+  // The gradient cache only for a caller that keeps the accelerator across
+  // frames: building it (fresh memory, 8 bytes a voxel) costs about what it
+  // saves in one frame.
   const bool need_gradient = p.shading || p.tf.gradient_opacity.points().size() != 1;
-  if (p.gradient_cache && need_gradient && p.gradient == GradientMode::kCentral4 && accel.grad4.empty())
+  if (cache && p.gradient_cache && need_gradient && p.gradient == GradientMode::kCentral4 && accel.grad4.empty())
     accel.build_gradient_cache(vol, resolve_threads(p.threads));
   if (!accel.u8.empty()) return render_with(vol, p, stats, accel.u8.data(), accel, start);
   return render_with(vol, p, stats, vol.data.data(), accel, start);

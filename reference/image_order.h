@@ -8,6 +8,7 @@
 // bit-accurate datapath (image_order_fixed.h) that the VOGUE model must match.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "reference/image.h"
@@ -49,8 +50,18 @@ struct VolumeAccel {
   std::vector<uint16_t> block_lo, block_hi;
   std::vector<uint8_t> u8;
   // Per voxel of the uint8 copy: the central differences x, y, z (v(i+1)-v(i-1), zero outside
-  // the volume) and the value, as int16; built on first use by a frame that needs it.
-  std::vector<int16_t> grad4;
+  // the volume) and the value, as int16; built on first use by a frame that needs it (only
+  // when the caller keeps this accelerator: RenderParams::gradient_cache). Not a
+  // std::vector: zero-filling 8 bytes a voxel before overwriting them cost as much as the build.
+  struct Int16Buffer {
+    std::unique_ptr<int16_t[]> p;
+    size_t n = 0;
+    void allocate(size_t count);
+    void clear() { p.reset(), n = 0; }
+    bool empty() const { return n == 0; }
+    size_t size() const { return n; }
+    int16_t* data() const { return p.get(); }
+  } grad4;
   static constexpr size_t kGradCacheMaxBytes = size_t(1) << 30;
   void build(const Volume& vol, int threads);
   void build_gradient_cache(const Volume& vol, int threads);

@@ -71,10 +71,11 @@ struct RenderParams {
   int threads = 0;                // 0 = all hardware threads
   bool progress = false;
   bool space_leaping = true;  // float path: skip blocks of zero opacity (never changes the image)
-  // Float path, central4 gradients of a uint8 volume: keep each voxel's central differences
-  // beside its value (8 bytes a voxel, built once per volume, up to 1 GiB), so a sample reads 8
-  // cells' worth of memory instead of 32 voxels. The same integers go into the same float
-  // arithmetic, so it never changes the image.
+  // Float path, central4 gradients of a uint8 volume, when the caller keeps a VolumeAccel across
+  // frames: keep each voxel's central differences beside its value (8 bytes a voxel, built
+  // once per volume, up to 1 GiB; the build costs about one frame's saving), so a sample reads
+  // 8 voxels' entries instead of 32 voxels. The same integers go into the same float arithmetic,
+  // so it never changes the image. `vrw render` sets it for --repeat above 1.
   bool gradient_cache = true;
   bool bit_accurate = false;
   FixedPointConfig fixed;
