@@ -607,11 +607,18 @@ bool narrow_to_u8(const Volume& vol, int threads, std::vector<uint8_t>& out) {
   const int n = int((vol.data.size() + 65535) / 65536);
   parallel_tiles(n, 1, 1, threads, [&](int, int c0, int, int c1, int) {
     const size_t b = size_t(c0) * 65536, e = std::min(vol.data.size(), size_t(c1) * 65536);
+    const uint16_t* src = vol.data.data();
+    uint8_t* dst = out.data();
+    // u * 257 has u in both bytes: v >> 8 is v / 257 whenever v is a multiple
+    // of 257, and the check is one compare (a loop the compiler vectorises).
+    uint16_t bad = 0;
     for (size_t i = b; i < e; ++i) {
-      const uint16_t v = vol.data[i];
-      out[i] = uint8_t(v / 257);
-      if (v % 257) ok = false;
+      const uint16_t v = src[i];
+      const uint8_t u = uint8_t(v >> 8);
+      dst[i] = u;
+      bad |= uint16_t(v ^ uint16_t(u * 257u));
     }
+    if (bad) ok = false;
   });
   return ok;
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "reference/block_range.h"
 #include "reference/error.h"
 #include "reference/generators.h"
 #include "reference/image_order.h"
@@ -378,6 +379,37 @@ TEST(ImageOrder, SpaceLeapingNeverChangesTheImage) {
         EXPECT_EQ(without.skipped, 0);
       }
     }
+  }
+}
+
+// Block ranges against brute force: block a along an axis spans voxels
+// [4a, min(n-1, 4a+4)], on sizes that are not multiples of 4 and with any
+// thread count.
+TEST(ImageOrder, BlockMinMaxMatchesBruteForce) {
+  Volume v;
+  v.dims = {13, 10, 7};
+  v.data.resize(v.voxel_count());
+  uint32_t x = 12345;
+  for (auto& d : v.data) d = uint16_t((x = x * 1103515245u + 12345u) >> 16);
+  for (int threads : {1, 3}) {
+    std::vector<uint16_t> lo, hi;
+    block_min_max(v, threads, lo, hi);
+    const int bx = block_count(13), by = block_count(10), bz = block_count(7);
+    ASSERT_EQ(lo.size(), size_t(bx) * by * bz);
+    for (int c = 0; c < bz; ++c)
+      for (int b = 0; b < by; ++b)
+        for (int a = 0; a < bx; ++a) {
+          uint16_t l = 65535, h = 0;
+          for (int k = 4 * c; k <= std::min(6, 4 * c + 4); ++k)
+            for (int j = 4 * b; j <= std::min(9, 4 * b + 4); ++j)
+              for (int i = 4 * a; i <= std::min(12, 4 * a + 4); ++i) {
+                l = std::min(l, v.at(i, j, k));
+                h = std::max(h, v.at(i, j, k));
+              }
+          const size_t n = (size_t(c) * by + b) * bx + a;
+          EXPECT_EQ(lo[n], l) << a << " " << b << " " << c;
+          EXPECT_EQ(hi[n], h) << a << " " << b << " " << c;
+        }
   }
 }
 
