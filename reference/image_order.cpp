@@ -94,8 +94,7 @@ struct FloatTables {
     for (size_t i = 0; i < opacity.size(); ++i)
       opacity_corrected[i] = e == 1.0f ? opacity[i] : 1.0f - std::pow(1.0f - std::min(opacity[i], 1.0f), e);
     cls.resize(opacity.size());
-    for (size_t i = 0; i < opacity.size(); ++i)
-      cls[i] = {opacity[i], r[i], g[i], b[i], ks[i], opacity_corrected[i]};
+    for (size_t i = 0; i < opacity.size(); ++i) cls[i] = {opacity[i], r[i], g[i], b[i], ks[i], opacity_corrected[i]};
   }
   // Where x falls in an n-entry table: entry i, fraction f. Every table read
   // below is t[i] + (t[i+1] - t[i]) * f, so reading several tables at one
@@ -128,7 +127,7 @@ struct BlockRange {
   static constexpr int kShift = kBlockShift;
   static constexpr int kShifts[kLevels] = {kBlockShift, kBlockShift + 2, kBlockShift + 4};
   int bx = 0, by = 0, bz = 0;
-  int n[kLevels][3] = {};                 // blocks per axis at each level
+  int n[kLevels][3] = {};               // blocks per axis at each level
   std::vector<uint8_t> empty[kLevels];  // 1: every cell of the block is transparent
   // Emptiness for this frame's transfer function, at every level.
   BlockRange(const Volume& vol, const FloatTables& t, const std::vector<uint16_t>& blo,
@@ -297,9 +296,10 @@ struct FloatRenderer {
   FloatTables tables;
   BlockRange blocks;
   VoxelsT<T> vx;
-  float grad_scale[3];            // index-space gradient -> normalised value per reference length, per axis
-  // Shading in float (single precision is far finer than any display and
-  // than the bit-accurate path; it halves the cost of a shaded sample).
+  float grad_scale[3];  // index-space gradient -> normalised value per reference length, per axis
+  // Shading in float: single precision is far finer than any display and
+  // than the bit-accurate path, and double precision cost 3 square roots and
+  // 9 divisions a sample.
   struct LightF {
     float pos[3], intensity;
   };
@@ -337,17 +337,16 @@ struct FloatRenderer {
         p.gradient == GradientMode::kCentral4) {
       gcache = accel.grad4.data();
       for (int n = 0; n < 8; ++n)
-        gcorner[n] = 4 * (ptrdiff_t(n & 1) + ptrdiff_t((n >> 1) & 1) * ptrdiff_t(vx.sy) +
-                          ptrdiff_t(n >> 2) * ptrdiff_t(vx.sz));
+        gcorner[n] =
+            4 * (ptrdiff_t(n & 1) + ptrdiff_t((n >> 1) & 1) * ptrdiff_t(vx.sy) + ptrdiff_t(n >> 2) * ptrdiff_t(vx.sz));
     }
   }
 
-  // Shaded colour of a classified sample (before compositing).
   // Shaded colour of a classified sample (before compositing): g the gradient
   // (normalised value per reference length), pw the world position, v the unit
   // vector towards the viewer.
-  void shade(const float g[3], float gmag, const float pw[3], const float v[3], float t, const float base[3],
-             float ks, float out[3]) const {
+  void shade(const float g[3], float gmag, const float pw[3], const float v[3], float t, const float base[3], float ks,
+             float out[3]) const {
     float diff = 0, spec = 0;
     if (gmag > 0) {
       const float inv = 1.0f / gmag;
@@ -496,9 +495,8 @@ struct FloatRenderer {
         gmag = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
       }
       // A constant factor of 1 reads 1 exactly, so it is not looked up.
-      const float a_raw = grad_opacity_const
-                              ? a_value
-                              : a_value * FloatTables::lookup(tables.grad_opacity, kGradTable, gmag / gmax_f);
+      const float a_raw =
+          grad_opacity_const ? a_value : a_value * FloatTables::lookup(tables.grad_opacity, kGradTable, gmag / gmax_f);
       if (a_raw <= 0) continue;
       const bool opaque = a_raw >= float(p.opaque_threshold);
       if (!composite && !opaque) continue;
