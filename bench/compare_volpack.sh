@@ -10,19 +10,12 @@
 # the same picture - normalised cross-correlation 0.96-0.98 - with VolPack's bilinear slice
 # resampling and 8-bit compositing against vrw's; a wrong view or TF gives below 15 dB).
 # Usage: bench/compare_volpack.sh [ROUNDS]     (needs libvolpack1-dev and a C compiler)
-set -euo pipefail
-here="$(cd "$(dirname "$0")/.." && pwd)"
+source "$(dirname "$0")/common.sh"
 rounds="${1:-3}"
-vrw="${VRW:-$here/build/vrw}"
-data="${VRW_DATA:-$here/../shared/data}"
-[ -d "$data/regular" ] || data=/work/shared/data
 nhdr="$data/regular/bonsai_256x256x256_uint8.nhdr" raw="$data/regular/bonsai_256x256x256_uint8.raw"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
 cc -O2 -o "$tmp/volpack_render" "$here/bench/volpack_render.c" -lvolpack -lm
 size=512 az=30 el=20
 secs() { /usr/bin/python3 -c "import json,sys;print(json.load(open(sys.argv[1]))['stats']['seconds'])" "$1"; }
-best() { sort -g | head -1; }
 declare -A t
 for r in $(seq "$rounds"); do
   for th in 1 2; do

@@ -5,15 +5,10 @@
 # Runs are interleaved (ours, VTK, ours, VTK, ...) so machine noise hits both;
 # each figure is the minimum over rounds of a median of 3 renders.
 # Usage: bench/compare_vtk.sh [VOLUME.nhdr] [ROUNDS] [SIZE]   (needs python3-vtk9, xvfb)
-set -euo pipefail
-here="$(cd "$(dirname "$0")/.." && pwd)"
-vol="${1:-$here/../shared/data/regular/bonsai_256x256x256_uint8.nhdr}"
+source "$(dirname "$0")/common.sh"
+vol="${1:-$data/regular/bonsai_256x256x256_uint8.nhdr}"
 rounds="${2:-3}"
 size="${3:-512}"
-vrw="${VRW:-$here/build/vrw}"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-best() { sort -g | head -1; }
 for mode in shaded unshaded; do
   ours_fast=() ours_c4=() vtk=()
   flag=""; shade=1

@@ -6,14 +6,8 @@
 # second core the ratio measures the neighbour, not the caster (the script prints the load average
 # before and after). The images at 1 and 2 threads are compared too: they must be identical.
 # Usage: bench/thread_scaling.sh [ROUNDS]
-set -euo pipefail
-here="$(cd "$(dirname "$0")/.." && pwd)"
+source "$(dirname "$0")/common.sh"
 rounds="${1:-3}"
-vrw="${VRW:-$here/build/vrw}"
-data="${VRW_DATA:-$here/../shared/data}"
-[ -d "$data/regular" ] || data=/work/shared/data
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
 bonsai="$data/regular/bonsai_256x256x256_uint8.nhdr" engine="$data/regular/engine_256x256x128_uint8.nhdr"
 view=(--size 512x512 --azimuth 30 --elevation 20)
 declare -A cmd=(
@@ -25,7 +19,6 @@ declare -A cmd=(
 )
 order=(render render-engine hybrid object-order vfray)
 secs() { /usr/bin/python3 -c "import json,sys;print(min(json.load(open(sys.argv[1]))['seconds_all']))" "$1"; }
-best() { sort -g | head -1; }
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 declare -A t
 for r in $(seq "$rounds"); do
