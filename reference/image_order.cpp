@@ -401,7 +401,7 @@ struct FloatRenderer {
     if (seg.count == 0) return;
     ++st.rays;
     const bool composite = p.projection == Projection::kComposite;
-    const bool need_gradient = p.shading || !(p.tf.gradient_opacity.points().size() == 1);
+    const bool need_gradient = p.needs_gradient();
     float C[3] = {0, 0, 0}, A = 0, vmax = 0;
     double xsum = 0;
     bool found = false;
@@ -678,8 +678,7 @@ Image render_image_order_float(const Volume& vol, const RenderParams& p, RenderS
   // The gradient cache only for a caller that keeps the accelerator across
   // frames: building it (fresh memory, 8 bytes a voxel) costs about what it
   // saves in one frame.
-  const bool need_gradient = p.shading || p.tf.gradient_opacity.points().size() != 1;
-  if (cache && p.gradient_cache && need_gradient && p.gradient == GradientMode::kCentral4 && accel.grad4.empty())
+  if (cache && p.gradient_cache && p.needs_gradient() && p.gradient == GradientMode::kCentral4 && accel.grad4.empty())
     accel.build_gradient_cache(vol, resolve_threads(p.threads));
   if (!accel.u8.empty()) return render_with(vol, p, stats, accel.u8.data(), accel, start);
   return render_with(vol, p, stats, vol.data.data(), accel, start);

@@ -79,6 +79,9 @@ struct RenderParams {
   bool gradient_cache = true;
   bool bit_accurate = false;
   FixedPointConfig fixed;
+  // Whether a sample needs its gradient: for shading, or for a gradient-opacity factor that
+  // is not constant.
+  bool needs_gradient() const { return shading || tf.gradient_opacity.points().size() != 1; }
   void validate() const;  // throws param_error
   nlohmann::json to_json() const;
 };
