@@ -355,6 +355,19 @@ TEST(ImageOrder, LightsDepthCueAndValidation) {
   EXPECT_THROW(render_image_order(v, p), Error);
 }
 
+// The 64x64 views the exactness tests below render: elevation a third of the
+// azimuth, perspective at 210 degrees.
+namespace {
+RenderParams exactness_view(double az) {
+  RenderParams p;
+  p.view.width = p.view.height = 64;
+  p.view.azimuth = az;
+  p.view.elevation = az / 3;
+  p.view.perspective = az == 210.0;
+  return p;
+}
+}  // namespace
+
 // Empty-space leaping only skips samples whose opacity is exactly zero, so
 // images with and without it are bit-identical, in every view and scheme.
 TEST(ImageOrder, SpaceLeapingNeverChangesTheImage) {
@@ -363,11 +376,7 @@ TEST(ImageOrder, SpaceLeapingNeverChangesTheImage) {
   for (const Volume* v : {&ml, &neg}) {
     for (double az : {0.0, 33.0, 45.0, 90.0, 210.0}) {
       for (Projection pr : {Projection::kComposite, Projection::kFirstOpaque, Projection::kLastOpaque}) {
-        RenderParams p;
-        p.view.width = p.view.height = 64;
-        p.view.azimuth = az;
-        p.view.elevation = az / 3;
-        p.view.perspective = az == 210.0;
+        RenderParams p = exactness_view(az);
         p.projection = pr;
         p.tf = TransferFunction::preset(v == &ml ? "ml" : "ramp");
         RenderStats with, without;
@@ -420,11 +429,7 @@ TEST(ImageOrder, GradientCacheNeverChangesTheImage) {
   const Volume neg = load_volume(std::string(VRW_DATA_DIR) + "/regular/neghip_64x64x64_uint8.nhdr");
   for (double az : {0.0, 33.0, 210.0}) {
     for (bool shading : {true, false}) {
-      RenderParams p;
-      p.view.width = p.view.height = 64;
-      p.view.azimuth = az;
-      p.view.elevation = az / 3;
-      p.view.perspective = az == 210.0;
+      RenderParams p = exactness_view(az);
       p.shading = shading;
       p.tf = TransferFunction::preset("ramp");
       if (!shading) p.tf.gradient_opacity = PiecewiseLinear({{0.0, 0.2}, {0.3, 1.0}}, "gradient opacity");

@@ -225,6 +225,25 @@ TEST_F(VirimBlocks, WeightsSumToOneSoAConstantFieldIsReproduced) {
   for (size_t t = 0; t < stream.size(); ++t) ASSERT_EQ(mon.received[t], stream[t].v[0]) << t;
 }
 
+// A Sobel between a stream driver that offers a word every drive_every-th
+// clock and a monitor that accepts one every accept_every-th.
+struct SobelBench {
+  Handshake<uint16_t> in{"in"};
+  Handshake<PlaneWord> out{"out"};
+  StreamDriver<uint16_t> drv;
+  StreamMonitor<PlaneWord> mon;
+  SobelBench(Sobel& sobel, sc_clock& clk, sc_signal<bool>& rst, std::vector<uint16_t> data, uint64_t drive_every,
+             uint64_t accept_every)
+      : drv("drv", std::move(data), [drive_every](uint64_t c) { return c % drive_every == 0; }),
+        mon("mon", [accept_every](uint64_t c) { return c % accept_every == 0; }) {
+    sobel.clk(clk), sobel.rst(rst), drv.clk(clk), mon.clk(clk);
+    in.bind_producer(drv.valid, drv.ready, drv.data);
+    in.bind_consumer(sobel.in_valid, sobel.in_ready, sobel.in_data);
+    out.bind_producer(sobel.out_valid, sobel.out_ready, sobel.out_data);
+    out.bind_consumer(mon.valid, mon.ready, mon.data);
+  }
+};
+
 TEST_F(VirimBlocks, SobelMatchesTheGoldenOnItsLineBuffers) {
   const int W = 7, R = 6, slices = 2;
   sc_clock clk("clk", period());
@@ -234,15 +253,8 @@ TEST_F(VirimBlocks, SobelMatchesTheGoldenOnItsLineBuffers) {
   std::vector<uint16_t> d;
   std::mt19937 rng(11);
   for (int i = 0; i < (W + 2) * R * slices; ++i) d.push_back(uint16_t(rng()));
-  Handshake<uint16_t> in("in");
-  Handshake<PlaneWord> out("out");
-  StreamDriver<uint16_t> drv("drv", d, [](uint64_t c) { return c % 3 == 0; });
-  StreamMonitor<PlaneWord> mon("mon", [](uint64_t c) { return c % 5 == 0; });
-  sobel.clk(clk), sobel.rst(rst), drv.clk(clk), mon.clk(clk);
-  in.bind_producer(drv.valid, drv.ready, drv.data);
-  in.bind_consumer(sobel.in_valid, sobel.in_ready, sobel.in_data);
-  out.bind_producer(sobel.out_valid, sobel.out_ready, sobel.out_data);
-  out.bind_consumer(mon.valid, mon.ready, mon.data);
+  SobelBench bench(sobel, clk, rst, d, 3, 5);
+  auto& mon = bench.mon;
   sc_start(period() * 2000);
   ASSERT_EQ(mon.received.size(), size_t(W * (R - 2) * slices));
   size_t i = 0;
@@ -308,15 +320,8 @@ TEST_F(VirimBlocks, SobelFillsSkippedPositionsAndSendsOnlyTheWordRange) {
   Sobel sobel("sobel", 16, 16);
   sobel.configure(W, R);
   sobel.clip(rays, K, outside);
-  Handshake<uint16_t> hin("in");
-  Handshake<PlaneWord> hout("out");
-  StreamDriver<uint16_t> drv("drv", in, [](uint64_t c) { return c % 4 == 0; });
-  StreamMonitor<PlaneWord> mon("mon", [](uint64_t c) { return c % 3 == 0; });
-  sobel.clk(clk), sobel.rst(rst), drv.clk(clk), mon.clk(clk);
-  hin.bind_producer(drv.valid, drv.ready, drv.data);
-  hin.bind_consumer(sobel.in_valid, sobel.in_ready, sobel.in_data);
-  hout.bind_producer(sobel.out_valid, sobel.out_ready, sobel.out_data);
-  hout.bind_consumer(mon.valid, mon.ready, mon.data);
+  SobelBench bench(sobel, clk, rst, in, 4, 3);
+  auto& mon = bench.mon;
   sc_start(period() * 2000);
   EXPECT_EQ(sobel.stage_stats().items_in, in.size());
   ASSERT_EQ(mon.received.size(), want.size());
