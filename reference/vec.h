@@ -26,4 +26,11 @@ inline Vec3 normalize(Vec3 a) {
 }
 constexpr Vec3 hadamard(Vec3 a, Vec3 b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
 
+// std::floor for |x| < 2^62, inline: on baseline x86-64 (no SSE4.1 round)
+// std::floor is a library call. The same value, except floor(-0.0) = +0.0.
+inline double floor_inline(double x) {
+  const double t = double(static_cast<long long>(x));
+  return t > x ? t - 1.0 : t;
+}
+
 }  // namespace vrw

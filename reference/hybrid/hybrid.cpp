@@ -300,9 +300,11 @@ struct FloatPath {
         const float v = pl[size_t(k) * ks + size_t(ia)];
         L.value = v;
         if (!fr.needs_shade || v < sh.zero_below || sh.lookup(sh.opacity, HybridShaderFloat::kTable, v) <= 0) return;
-        double gr[3];
-        gradient(r, ia, k, gr);
-        const double mag = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
+        double gr[3] = {0, 0, 0}, mag = 0;  // read only when some sample uses its gradient
+        if (sh.uses_gradient) {
+          gradient(r, ia, k, gr);
+          mag = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
+        }
         const double a_raw = sh.raw_alpha(v, mag);
         if (a_raw <= 0) return;
         L.opaque = a_raw >= sh.opaque_threshold;
@@ -521,7 +523,8 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel
           block_min_max(vol, threads, local.block_lo, local.block_hi);
       }
       const HybridShaderFloat sh(vol, p, g, fr.cam);
-      leap.emplace(vol, g, accel->block_lo, accel->block_hi, OpacityRanges(sh.opacity, HybridShaderFloat::kTable));
+      leap.emplace(vol, g, accel->block_lo, accel->block_hi, OpacityRanges(sh.opacity, HybridShaderFloat::kTable),
+                   sh.uses_gradient || g.S > 1);
     }
     const FloatPath path(fr, leap ? &*leap : nullptr);
     res.base = Image(Wd, H);

@@ -18,6 +18,13 @@
 // voxels [4a-4, 4a+8] on each axis, which holds the reach of every position in
 // block a). Positions whose reach leaves the volume are never dead (voxels
 // outside read 0, which the block ranges do not cover).
+// Without gradients (HybridShaderFloat::uses_gradient false) and with one
+// sample per slice, nothing reads a neighbour, and the region is the sample's
+// own footprint: columns c, c+1 and rows r, r+1 of slice t, all inside the
+// block of (c, r, t) (a block's range covers voxels 4a .. 4a+4), so a sample
+// is dead when its own block is empty. (With S > 1 the samples between slices
+// t and t+1 also read slice t+1, where the ray has moved by up to a column and
+// a row: that reach leaves the block, and the gradient region is used.)
 // Not used for perspective views (the rays spread more than one voxel apart,
 // so the reach above does not hold) nor for Gouraud with S > 1 (the per-slice
 // light values are computed at every slice sample, dead or not).
@@ -33,8 +40,9 @@ namespace vrw {
 class HybridLeap {
  public:
   // blo/bhi: block_min_max of vol; opacity: the float shader's opacity table.
+  // gradients: the region holds the ABC neighbours (else the footprint only).
   HybridLeap(const Volume& vol, const HybridGeometry& g, const std::vector<uint16_t>& blo,
-             const std::vector<uint16_t>& bhi, const OpacityRanges& opacity);
+             const std::vector<uint16_t>& bhi, const OpacityRanges& opacity, bool gradients = true);
   // Base index of slice t, row r; kNever when no position of the row can be dead.
   static constexpr int32_t kNever = -1;
   int32_t row(int t, int r) const {

@@ -164,6 +164,7 @@ HybridShaderFloat::HybridShaderFloat(const Volume& vol, const HybridParams& hp, 
   int j = 0;
   while (j <= kTable + 1 && opacity[size_t(j)] <= 0) ++j;
   zero_below = j >= 1 ? float(j - 1) / kTable : 0.0f;
+  uses_gradient = p.shading || std::any_of(grad_opacity.begin(), grad_opacity.end(), [](float x) { return x != 1.0f; });
   const double ref = std::min({vol.spacing[0], vol.spacing[1], vol.spacing[2]});
   alpha_exp = geo.sample_length / ref;
   gradient_max = p.tf.gradient_max;

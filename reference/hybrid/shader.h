@@ -79,6 +79,10 @@ struct HybridShaderFloat {
   static constexpr int kTable = 4096;
   std::vector<float> opacity, r, g, b, ks, grad_opacity;
   float zero_below = 0;  // every value below it looks up an opacity of exactly 0
+  // Some sample's colour or opacity reads its gradient: shading, or a
+  // gradient-opacity factor that is not exactly 1 everywhere (then raw_alpha
+  // of any magnitude equals raw_alpha(s, 0)).
+  bool uses_gradient = true;
   double alpha_exp = 1;  // sample length / reference length
   double gradient_max = 0.5, opaque_threshold = 0.5;
   double ka = 0, kd = 0, spec_power = 1, intensity = 1;

@@ -4,29 +4,47 @@
 
 #include "reference/hybrid/trilin.h"
 #include "reference/parallel.h"
+#include "reference/vec.h"
 
 namespace vrw {
 
+namespace {
+// The bilinear of base pixels (a, b) .. (a+1, b+1), 0 outside the base image,
+// fa, fb in [0, 1): the four corners are found once and the channels mixed
+// together (the same float operations per channel as one channel at a time).
+struct FloatCorners {
+  const Image& base;
+  const float zero[4] = {0, 0, 0, 0};
+  const float* at(int a, int b) const {
+    return a < 0 || b < 0 || a >= base.width || b >= base.height ? zero : base.px(a, b);
+  }
+  void mix(int a, int b, float fa, float fb, float* o) const {
+    const float *p00, *p10, *p01, *p11;
+    if (a >= 0 && b >= 0 && a + 1 < base.width && b + 1 < base.height) {
+      p00 = base.px(a, b), p10 = p00 + 4, p01 = base.px(a, b + 1), p11 = p01 + 4;
+    } else {
+      p00 = at(a, b), p10 = at(a + 1, b), p01 = at(a, b + 1), p11 = at(a + 1, b + 1);
+    }
+    for (int q = 0; q < 4; ++q) {
+      const float t = p00[q] + (p10[q] - p00[q]) * fa;
+      const float u = p01[q] + (p11[q] - p01[q]) * fa;
+      o[q] = t + (u - t) * fb;
+    }
+  }
+};
+}  // namespace
+
 Image warp_float(const Image& base, const double warp[2][3], int width, int height, int threads) {
   Image out(width, height);
-  auto at = [&](int a, int b, int q) -> float {
-    return a < 0 || b < 0 || a >= base.width || b >= base.height ? 0.0f : base.px(a, b)[q];
-  };
+  const FloatCorners px{base};
   parallel_tiles(width, height, 32, threads, [&](int, int x0, int y0, int x1, int y1) {
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x) {
         const double pa = warp[0][0] + warp[0][1] * x + warp[0][2] * y;
         const double pb = warp[1][0] + warp[1][1] * x + warp[1][2] * y;
-        const double fa0 = std::floor(pa), fb0 = std::floor(pb);
+        const double fa0 = floor_inline(pa), fb0 = floor_inline(pb);
         if (fa0 < -2 || fb0 < -2 || fa0 > base.width + 1 || fb0 > base.height + 1) continue;
-        const int a = int(fa0), b = int(fb0);
-        const float fa = float(pa - fa0), fb = float(pb - fb0);
-        float* o = out.px(x, y);
-        for (int q = 0; q < 4; ++q) {
-          const float t = at(a, b, q) + (at(a + 1, b, q) - at(a, b, q)) * fa;
-          const float u = at(a, b + 1, q) + (at(a + 1, b + 1, q) - at(a, b + 1, q)) * fa;
-          o[q] = t + (u - t) * fb;
-        }
+        px.mix(int(fa0), int(fb0), float(pa - fa0), float(pb - fb0), out.px(x, y));
       }
   });
   return out;
@@ -63,9 +81,7 @@ BaseImageFixed warp_fixed(const BaseImageFixed& base, const double warp[2][3], i
 
 Image warp_float_projective(const Image& base, const double h[3][3], int width, int height, int threads) {
   Image out(width, height);
-  auto at = [&](int a, int b, int q) -> float {
-    return a < 0 || b < 0 || a >= base.width || b >= base.height ? 0.0f : base.px(a, b)[q];
-  };
+  const FloatCorners px{base};
   parallel_tiles(width, height, 32, threads, [&](int, int x0, int y0, int x1, int y1) {
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x) {
@@ -73,16 +89,10 @@ Image warp_float_projective(const Image& base, const double h[3][3], int width, 
         if (!(den > 0)) continue;
         const double pa = (h[0][0] + h[0][1] * x + h[0][2] * y) / den;
         const double pb = (h[1][0] + h[1][1] * x + h[1][2] * y) / den;
-        const double fa0 = std::floor(pa), fb0 = std::floor(pb);
+        if (!(std::fabs(pa) < 1e9 && std::fabs(pb) < 1e9)) continue;  // far outside (and floor_inline's range)
+        const double fa0 = floor_inline(pa), fb0 = floor_inline(pb);
         if (fa0 < -2 || fb0 < -2 || fa0 > base.width + 1 || fb0 > base.height + 1) continue;
-        const int a = int(fa0), b = int(fb0);
-        const float fa = float(pa - fa0), fb = float(pb - fb0);
-        float* o = out.px(x, y);
-        for (int q = 0; q < 4; ++q) {
-          const float t = at(a, b, q) + (at(a + 1, b, q) - at(a, b, q)) * fa;
-          const float u = at(a, b + 1, q) + (at(a + 1, b + 1, q) - at(a, b + 1, q)) * fa;
-          o[q] = t + (u - t) * fb;
-        }
+        px.mix(int(fa0), int(fb0), float(pa - fa0), float(pb - fb0), out.px(x, y));
       }
   });
   return out;

@@ -202,27 +202,38 @@ TEST(HybridCaster, SpaceLeapingNeverChangesTheImage) {
       {&ml, "ml", 250, -30, Projection::kComposite, 4, 1, 12},
       {&head, "ct", 20, 70, Projection::kComposite, 2, 1, 6},
   };
-  for (const Case& c : cases) {
-    HybridParams p = params(c.tf, c.az, c.el, 96);
-    p.render.projection = c.pr;
-    p.slice_samples = c.S;
-    p.ray_oversample = c.B;
-    p.abc_samples = c.abc;
-    if (c.v == &head)  // int16 through the full-range window: air is 0.5; transparent up to ~500
-      p.render.tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.508, 0.0}, {0.53, 0.6}, {1.0, 0.6}}, "head opacity");
-    const std::string what = std::string(c.tf) + " az " + std::to_string(c.az) + " S " + std::to_string(c.S);
-    VolumeAccel cache;
-    const HybridResult a = render_hybrid(*c.v, p, &cache), a2 = render_hybrid(*c.v, p, &cache);
-    p.render.space_leaping = false;
-    const HybridResult b = render_hybrid(*c.v, p);
-    EXPECT_EQ(a.image.rgba, b.image.rgba) << what;
-    EXPECT_EQ(a.base.rgba, b.base.rgba) << what;
-    EXPECT_EQ(a2.image.rgba, b.image.rgba) << what << " (cached block ranges)";
-    EXPECT_GT(a.stats.render.skipped, 0) << what;  // the leap did skip something
-    EXPECT_EQ(b.stats.render.skipped, 0) << what;
-    EXPECT_EQ(a.stats.render.samples + a.stats.render.skipped, b.stats.render.samples) << what;
-    EXPECT_EQ(a.stats.render.early_terminated, b.stats.render.early_terminated) << what;
-  }
+  // Unshaded, with no gradient opacity and one sample per slice, nothing reads
+  // a gradient: the region is the sample's own footprint (leap.h), on the
+  // flipped axes too.
+  for (const Case& c : cases)
+    for (const bool shaded : {true, false}) {
+      HybridParams p = params(c.tf, c.az, c.el, 96);
+      p.render.shading = shaded;
+      p.render.projection = c.pr;
+      p.slice_samples = c.S;
+      p.ray_oversample = c.B;
+      p.abc_samples = c.abc;
+      if (c.v == &head)  // int16 through the full-range window: air is 0.5; transparent up to ~500
+        p.render.tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.508, 0.0}, {0.53, 0.6}, {1.0, 0.6}}, "head opacity");
+      const std::string what = std::string(c.tf) + " az " + std::to_string(c.az) + " S " + std::to_string(c.S) +
+                               (shaded ? " shaded" : " unshaded");
+      VolumeAccel cache;
+      const HybridResult a = render_hybrid(*c.v, p, &cache), a2 = render_hybrid(*c.v, p, &cache);
+      p.render.space_leaping = false;
+      const HybridResult b = render_hybrid(*c.v, p);
+      EXPECT_EQ(a.image.rgba, b.image.rgba) << what;
+      EXPECT_EQ(a.base.rgba, b.base.rgba) << what;
+      EXPECT_EQ(a2.image.rgba, b.image.rgba) << what << " (cached block ranges)";
+      EXPECT_GT(a.stats.render.skipped, 0) << what;  // the leap did skip something
+      EXPECT_EQ(b.stats.render.skipped, 0) << what;
+      EXPECT_EQ(a.stats.render.samples + a.stats.render.skipped, b.stats.render.samples) << what;
+      EXPECT_EQ(a.stats.render.early_terminated, b.stats.render.early_terminated) << what;
+      if (!shaded && c.S == 1) {  // the footprint region is the tighter one
+        p.render.shading = true;
+        p.render.space_leaping = true;
+        EXPECT_GT(a.stats.render.skipped, render_hybrid(*c.v, p).stats.render.skipped) << what;
+      }
+    }
   // A zero-opacity window in the middle of the range (neither end transparent).
   HybridParams p = params("ramp", 30, 20, 96);
   p.render.tf.opacity =
