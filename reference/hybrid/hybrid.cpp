@@ -323,19 +323,6 @@ struct FloatPath {
         }
         sh.colour(v, f, sp, L.c);
       };
-      // Per ray: the data-box run k0 .. k1-1. u and w grow with k (du, dw >= 0;
-      // rounding is monotone too), so its ends are found by bisection: k0 where
-      // both u and w reach 0, k1 where one passes its maximum.
-      auto bisect = [](int lo, int hi, auto&& pred) {  // first k in [lo, hi) with pred(k), or hi
-        while (lo < hi) {
-          const int mid = lo + (hi - lo) / 2;
-          if (pred(mid))
-            hi = mid;
-          else
-            lo = mid + 1;
-        }
-        return lo;
-      };
       std::fill(start_head.begin(), start_head.end(), 0);
       std::fill(end_head.begin(), end_head.end(), 0);
       for (int a = g.a_min; a <= g.a_max; ++a) {
@@ -349,13 +336,39 @@ struct FloatPath {
           xs_ray = xs_ref * r.ray.alpha_exp;
         }
         r.acc = RpcFloatAccum(proj, ert, xs_ray);
+        // The data-box run k0 .. k1-1: a straight ray meets the box in one run
+        // of samples. It is found from the real-valued solution and stepped to
+        // the exact integers of the test (slopes of either sign: perspective
+        // rays near the edges of a wide view may have negative ones).
+        const double ua = double(a) / g.B, wb = double(b) / g.B;
         auto inside = [&](int k) {
-          const double u = double(a) / g.B + r.du * k / S, w = double(b) / g.B + dwb * k / S;
+          const double u = ua + r.du * k / S, w = wb + dwb * k / S;
           return u >= 0 && u <= umax && w >= 0 && w <= wmax;
         };
-        r.k0 = bisect(0, K,
-                      [&](int k) { return double(a) / g.B + r.du * k / S >= 0 && double(b) / g.B + dwb * k / S >= 0; });
-        r.k1 = r.k0 < K && inside(r.k0) ? bisect(r.k0, K, [&](int k) { return !inside(k); }) : r.k0;
+        double klo = 0, khi = K;  // the real-valued run
+        auto clip = [&](double x0, double dx, double xmax) {
+          if (dx == 0) {
+            if (x0 < 0 || x0 > xmax) klo = 1e30;
+            return;
+          }
+          const double e0 = -x0 / dx * S, e1 = (xmax - x0) / dx * S;
+          klo = std::max(klo, std::min(e0, e1)), khi = std::min(khi, std::max(e0, e1));
+        };
+        clip(ua, r.du, umax);
+        clip(wb, dwb, wmax);
+        int k0 = klo <= 0 ? 0 : klo >= K ? K : int(klo);
+        if (k0 < K && inside(k0)) {
+          while (k0 > 0 && inside(k0 - 1)) --k0;
+        } else {
+          while (k0 < K && k0 <= khi + 2 && !inside(k0)) ++k0;
+        }
+        r.k0 = r.k1 = k0 < K && inside(k0) ? k0 : K;
+        if (r.k0 < K) {
+          int k1 = khi >= K ? K : std::max(r.k0 + 1, int(khi) + 1);
+          while (k1 > r.k0 + 1 && !inside(k1 - 1)) --k1;
+          while (k1 < K && inside(k1)) ++k1;
+          r.k1 = k1;
+        }
         if (r.k1 > r.k0) {
           ++st.rays;
           ++start_head[size_t(r.k0) + 1];

@@ -29,6 +29,7 @@
 // so the reach above does not hold) nor for Gouraud with S > 1 (the per-slice
 // light values are computed at every slice sample, dead or not).
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -39,30 +40,40 @@ namespace vrw {
 
 class HybridLeap {
  public:
-  // blo/bhi: block_min_max of vol; opacity: the float shader's opacity table.
+  // blo/bhi: block_min_max of vol; opacity: the float shader's opacity table;
   // gradients: the region holds the ABC neighbours (else the footprint only).
   HybridLeap(const Volume& vol, const HybridGeometry& g, const std::vector<uint16_t>& blo,
              const std::vector<uint16_t>& bhi, const OpacityRanges& opacity, bool gradients = true);
-  // Base index of slice t, row r; kNever when no position of the row can be dead.
-  static constexpr int32_t kNever = -1;
-  int32_t row(int t, int r) const {
-    const int32_t bt = slice_[size_t(t)], br = uint32_t(r + kPad) < rows_.size() ? rows_[size_t(r + kPad)] : kNever;
-    return bt < 0 || br < 0 ? kNever : bt + br;
+  // Columns fall into runs: the columns of one volume block (or a run of
+  // columns that are never dead). The dead bits of slice t, row r, one per run
+  // (bit j of word j/64), or nullptr when no position of the row can be dead.
+  const uint64_t* row(int t, int r) const {
+    const int bt = slice_[size_t(t)], br = uint32_t(r + kPad) < rows_.size() ? rows_[size_t(r + kPad)] : kNever;
+    return bt < 0 || br < 0 ? nullptr : &masks_[(size_t(bt) * nb_w_ + size_t(br)) * words_];
   }
-  // Column c (may lie outside [0, n_u)) of a row whose base is not kNever.
-  bool dead(int32_t row, int64_t c) const {
-    const int32_t bc = uint64_t(c + kPad) < uint64_t(cols_.size()) ? cols_[size_t(c + kPad)] : kNever;
-    return bc >= 0 && dead_[size_t(row + bc)] != 0;
+  // The run of column c, c in [-4, n_u + 4).
+  int run(int64_t c) const { return run_[size_t(c + kPad)]; }
+  // From run j of a row on, the longest stretch of runs that are all dead or
+  // all live (dead: which): its last column.
+  int64_t stretch_end(const uint64_t* row, int j, bool& dead) const {
+    dead = (row[j >> 6] >> (j & 63)) & 1;
+    const uint64_t flip = dead ? ~uint64_t(0) : 0;
+    int w = j >> 6;
+    uint64_t x = (row[w] ^ flip) & (~uint64_t(0) << (j & 63));  // runs >= j that differ
+    while (!x && ++w < words_) x = row[w] ^ flip;
+    const int next = w < words_ ? std::min(runs_, w * 64 + __builtin_ctzll(x)) : runs_;
+    return run_last_[size_t(next - 1)];
   }
-  // The last column of the run of columns that share c's block (so are dead
-  // when c is), c itself included.
-  int64_t run_end(int64_t c) const { return run_end_[size_t(c + kPad)]; }
 
  private:
-  static constexpr int kPad = 4;              // columns/rows below 0 that the trilin asks for
-  std::vector<int32_t> cols_, rows_, slice_;  // per traversal position: block offset in dead_, or kNever
-  std::vector<int64_t> run_end_;              // per column (cols_ index): last column with the same offset
-  std::vector<uint8_t> dead_;                 // per volume block: it and its 26 neighbours are empty
+  static constexpr int32_t kNever = -1;
+  static constexpr int kPad = 4;       // columns/rows below 0 that the trilin asks for
+  std::vector<int32_t> rows_, slice_;  // per row/slice: its volume block along that axis, or kNever
+  std::vector<int32_t> run_;           // per column (+kPad): its run
+  std::vector<int64_t> run_last_;      // per run: its last column
+  int runs_ = 0, words_ = 0;
+  size_t nb_w_ = 0;
+  std::vector<uint64_t> masks_;  // per (slice block, row block): the dead bit of each run
 };
 
 }  // namespace vrw

@@ -5,6 +5,7 @@
 
 #include "reference/hybrid/abc.h"
 #include "reference/hybrid/leap.h"
+#include "reference/vec.h"
 
 namespace vrw {
 
@@ -96,16 +97,10 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
   };
   constexpr float kInv = 1.0f / 65535.0f;
   const double dwb = g.ray_dw(b);  // dw for parallel views
-  const int a0 = g.a_min - g.border();
-  auto column = [&](int ia, int t, double& up, double& cf) {
-    const int a = a0 + ia;
-    up = a * inv_b + g.ray_du(a) * t;
-    cf = std::floor(up);
-    return int64_t(cf);
-  };
+  const int a0 = g.a_min - g.border(), B = g.B;
   for (int t = t_begin; t < t_end; ++t) {
     const double wp = b * inv_b + dwb * t;
-    const double rf = std::floor(wp);
+    const double rf = floor_inline(wp);
     const int r = int(rf);
     const float fw = float(wp - rf);
     const uint16_t *top, *bot;
@@ -116,63 +111,104 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
       std::fill(out, out + R, 0.0f);
       continue;
     }
-    auto interpolate = [&](int ia, double up, double cf, int64_t c) {
-      const float fu = float(up - cf);
+    // Columns c, c+1 of both beams at fraction fu; 0 outside [0, n_u).
+    auto edge = [&](int ia, int64_t c, float fu) {
+      if (c < -1 || c >= nu) {
+        out[ia] = 0.0f;
+        return;
+      }
       const float v00 = float(beam_at(top, nu, c)), v10 = float(beam_at(top, nu, c + 1));
       const float v01 = float(beam_at(bot, nu, c)), v11 = float(beam_at(bot, nu, c + 1));
       const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
       out[ia] = (x0 + (x1 - x0) * fw) * kInv;
     };
-    // Rays whose columns c, c+1 both lie outside [0, n_u) read 0. The column
-    // grows with the ray (parallel views: rounding is monotone), so those rays
-    // are a prefix and a suffix, found by bisection; perspective rays are
-    // tested one by one.
-    int lo = 0, hi = R;
-    if (!g.perspective) {
-      double up, cf;
-      auto first = [&](int64_t cmin) {  // first ray with column >= cmin
-        int l = 0, h = R;
-        while (l < h) {
-          const int m = l + (h - l) / 2;
-          if (column(m, t, up, cf) >= cmin)
-            h = m;
-          else
-            l = m + 1;
-        }
-        return l;
-      };
-      lo = first(-1);
-      hi = first(nu);
-      std::fill(out, out + lo, 0.0f);
-      std::fill(out + hi, out + R, 0.0f);
+    if (g.perspective) {  // per-ray slopes: each ray's own column and fraction
+      for (int ia = 0; ia < R; ++ia) {
+        const int a = a0 + ia;
+        const double up = a * inv_b + g.ray_du(a) * t, cf = floor_inline(up);
+        edge(ia, int64_t(cf), float(up - cf));
+      }
+      continue;
     }
-    const int32_t lrow = leap ? leap->row(t, r) : HybridLeap::kNever;
-    for (int ia = lo; ia < hi; ++ia) {
-      double up, cf;
-      const int64_t c = column(ia, t, up, cf);
-      if (c < -1 || c >= nu) {
-        out[ia] = 0.0f;
-        continue;
+    // Parallel views: ray a = q*B + p sits at u = q + y_p, y_p = p/B + du*t,
+    // so its column is q + floor(y_p) and its fraction that of y_p: one
+    // column offset and one fraction per phase p of the slice, as in the
+    // fixed path (where U mod 2^F is the same for every ray of a phase).
+    int64_t cfp[16];  // B <= 16 (HybridParams::validate)
+    float fup[16];
+    for (int ph = 0; ph < B; ++ph) {
+      const double y = double(ph) / B + g.du * t, cf = floor_inline(y);
+      cfp[ph] = int64_t(cf), fup[ph] = float(y - cf);
+    }
+    auto col = [&](int ia) -> int64_t {  // non-decreasing in ia
+      const int a = a0 + ia, q = a >= 0 ? a / B : -((-a + B - 1) / B);
+      return q + cfp[a - q * B];
+    };
+    auto first = [&](int64_t cmin) {  // first ray with column >= cmin
+      int l = 0, h = R;
+      while (l < h) {
+        const int m = l + (h - l) / 2;
+        if (col(m) >= cmin)
+          h = m;
+        else
+          l = m + 1;
       }
-      if (lrow == HybridLeap::kNever || !leap->dead(lrow, c)) {
-        interpolate(ia, up, cf, c);
-        continue;
+      return l;
+    };
+    // Rays whose columns c, c+1 both lie outside [0, n_u) read 0.
+    const int lo = first(-1), hi = first(nu);
+    std::fill(out, out + lo, 0.0f);
+    std::fill(out + hi, out + R, 0.0f);
+    auto one = [&](int ia) {
+      const int a = a0 + ia, q = a >= 0 ? a / B : -((-a + B - 1) / B);
+      edge(ia, col(ia), fup[a - q * B]);
+    };
+    // Rays i0 .. i1, all interpolated. One sample per ray: with B = 1 the
+    // columns are ia + off, and those inside the beams are read directly in
+    // a loop the compiler vectorises (the same float operations as edge()).
+    auto interpolate = [&](int i0, int i1) {
+      if (B != 1) {
+        for (int ia = i0; ia <= i1; ++ia) one(ia);
+        return;
       }
-      // Every ray up to the end of the run of dead columns is dead too
-      // (parallel views: one slope, u grows by 1/B per ray); the last B of them
-      // are left to the test above, a margin against rounding of u.
-      int64_t end = leap->run_end(c);
-      while (end + 1 < nu && leap->dead(lrow, end + 1)) end = leap->run_end(end + 1);  // the next blocks
-      const int last = std::max(ia, std::min(hi - 1, ia + int(end - c) * g.B - 1));
-      if (S > 1 && t > 0)
-        for (int j = ia; j <= last; ++j)
-          if (is_live(j, t - 1)) {  // the samples between it and this one need it
-            double uj, cj;
-            const int64_t c2 = column(j, t, uj, cj);
-            interpolate(j, uj, cj, c2);
-          }
-      clear_live(t, ia, last);
-      ia = last;
+      const int64_t off = a0 + cfp[0];
+      const float fu = fup[0];
+      const int j0 = int(std::max<int64_t>(i0, -off)), j1 = int(std::min<int64_t>(i1, nu - 2 - off));
+      for (int ia = i0; ia <= std::min(i1, j0 - 1); ++ia) edge(ia, ia + off, fu);
+      if (j0 <= j1) {
+        const uint16_t* const tp = top + (j0 + off);
+        const uint16_t* const bp = bot + (j0 + off);
+        float* const o = out + j0;
+        for (int i = 0; i <= j1 - j0; ++i) {
+          const float v00 = float(tp[i]), v10 = float(tp[i + 1]), v01 = float(bp[i]), v11 = float(bp[i + 1]);
+          const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
+          o[i] = (x0 + (x1 - x0) * fw) * kInv;
+        }
+      }
+      for (int ia = std::max(i0, j1 + 1); ia <= i1; ++ia) edge(ia, ia + off, fu);
+    };
+    const uint64_t* const lrow = leap ? leap->row(t, r) : nullptr;
+    if (!lrow) {
+      if (lo < hi) interpolate(lo, hi - 1);
+      continue;
+    }
+    for (int ia = lo; ia < hi;) {
+      // Leaping: the stretch of blocks from ray ia's on that are all live, or
+      // all dead, and its last ray (columns grow with the ray).
+      bool dead;
+      const int64_t end = leap->stretch_end(lrow, leap->run(col(ia)), dead);
+      int last = int(std::min<int64_t>(hi - 1, std::max<int64_t>(ia, (end - cfp[0] + 1) * B - 1 - a0)));
+      while (last > ia && col(last) > end) --last;
+      while (last + 1 < hi && col(last + 1) <= end) ++last;
+      if (!dead) {
+        interpolate(ia, last);
+      } else {
+        if (S > 1 && t > 0)
+          for (int j = ia; j <= last; ++j)
+            if (is_live(j, t - 1)) one(j);  // the samples between it and this one need it
+        clear_live(t, ia, last);
+      }
+      ia = last + 1;
     }
   }
   if (S == 1) return;

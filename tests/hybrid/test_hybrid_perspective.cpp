@@ -136,10 +136,13 @@ TEST(HybridPerspective, EveryVoxelFetchedAtMostOncePerProjection) {
 
 // Bit-accurate vs float (default widths): measured 54.8 .. 61.7 dB final and
 // 48.6 .. 57.4 dB base plane on ML at 128x128, 65.8 .. 71.9 dB on neghip. Bounds 45 dB.
+// At azimuth 120 some rays have negative u-slopes; when the float path found
+// a ray's samples in the data box by bisection (slopes assumed >= 0) it lost
+// samples there: 28.9 dB against the bit-accurate path, now 52.3 dB.
 TEST(HybridPerspective, BitAccurateCloseToFloat) {
   const Volume v = make_marschner_lobb(48);
   for (const auto& [az, el, S, B] :
-       std::vector<std::tuple<double, double, int, int>>{{30, 20, 2, 1}, {135, -40, 1, 2}}) {
+       std::vector<std::tuple<double, double, int, int>>{{30, 20, 2, 1}, {135, -40, 1, 2}, {120, 0, 1, 1}}) {
     HybridParams p = persp("ml", az, el);
     p.slice_samples = S;
     p.ray_oversample = B;
