@@ -30,6 +30,15 @@ Image hybrid_fixed_to_image(const BaseImageFixed& px, Projection proj, const Hyb
 
 namespace {
 
+// Bits set in x. (__builtin_popcountll is a library call on baseline x86-64,
+// which has no popcnt instruction.)
+inline int popcount64(uint64_t x) {
+  x -= (x >> 1) & 0x5555555555555555ULL;
+  x = (x & 0x3333333333333333ULL) + ((x >> 2) & 0x3333333333333333ULL);
+  x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0fULL;
+  return int((x * 0x0101010101010101ULL) >> 56);
+}
+
 struct Band {
   long long rays = 0, samples = 0, skipped = 0, ert = 0, trilin = 0;
 };
@@ -230,7 +239,6 @@ struct FloatPath {
   // composites in), and per row a word of 64 rays says which are in their data
   // box, live (leap.h) and not yet stopped.
   struct RayState {
-    RpcFloatAccum acc;
     int k0 = 0, k1 = 0;  // the samples inside the data box
     double du = 0;
     HybridShaderFloat::Ray ray;     // perspective
@@ -267,6 +275,7 @@ struct FloatPath {
     const float ert = float(fr.p.render.ert_threshold);
     const size_t nR = size_t(R), nK = size_t(K) + 2, nW = size_t(Wr);
     std::vector<RayState> rays(nR);
+    std::vector<RpcFloatAccum> accs(nR);  // apart from RayState: the compositing loop's working set stays in L1
     std::vector<int> start_head(nK), start_list(nR), end_head(nK), end_list(nR);
     std::vector<uint64_t> inrange(nW), active(nW), pending(nW);
     for (int y = y0; y < y1; ++y) {
@@ -299,17 +308,23 @@ struct FloatPath {
       auto classify = [&](const RayState& r, int ia, int k, RpcLeafFloat& L, bool colour) {
         const float v = pl[size_t(k) * ks + size_t(ia)];
         L.value = v;
-        if (!fr.needs_shade || v < sh.zero_below || sh.lookup(sh.opacity, HybridShaderFloat::kTable, v) <= 0) return;
+        if (!fr.needs_shade || v < sh.zero_below) return;
+        const HybridShaderFloat::Sample cs = sh.sample(v);  // every table at one index
+        if (cs.opacity <= 0) return;
         double gr[3] = {0, 0, 0}, mag = 0;  // read only when some sample uses its gradient
         if (sh.uses_gradient) {
           gradient(r, ia, k, gr);
           mag = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
         }
-        const double a_raw = sh.raw_alpha(v, mag);
+        const double a_raw = sh.grad_opacity_unit ? cs.opacity : sh.raw_alpha(v, mag);
         if (a_raw <= 0) return;
         L.opaque = a_raw >= sh.opaque_threshold;
         if (!fr.composite && !L.opaque) return;
-        L.alpha = float(persp ? HybridShaderFloat::step_alpha(a_raw, r.ray.alpha_exp) : sh.step_alpha(a_raw));
+        // The sample-length correction: per ray in perspective; for parallel
+        // views from the corrected table when the opacity is the TF's alone.
+        L.alpha = persp                  ? float(HybridShaderFloat::step_alpha(a_raw, r.ray.alpha_exp))
+                  : sh.grad_opacity_unit ? cs.alpha
+                                         : float(sh.step_alpha(a_raw));
         if (!colour) return;
         double f, sp;
         if (gouraud) {
@@ -321,7 +336,7 @@ struct FloatPath {
         } else {
           f = 1, sp = 0;
         }
-        sh.colour(v, f, sp, L.c);
+        sh.colour(cs, f, sp, L.c);
       };
       std::fill(start_head.begin(), start_head.end(), 0);
       std::fill(end_head.begin(), end_head.end(), 0);
@@ -335,7 +350,7 @@ struct FloatPath {
           sh.ray_setup(r.du, dwb, r.ray);
           xs_ray = xs_ref * r.ray.alpha_exp;
         }
-        r.acc = RpcFloatAccum(proj, ert, xs_ray);
+        accs[size_t(ia)] = RpcFloatAccum(proj, ert, xs_ray);
         // The data-box run k0 .. k1-1: a straight ray meets the box in one run
         // of samples. It is found from the real-valued solution and stepped to
         // the exact integers of the test (slopes of either sign: perspective
@@ -429,8 +444,8 @@ struct FloatPath {
           const uint64_t in = inrange[size_t(w)];
           if (!in) continue;
           const uint64_t lin = in & L[w];
-          taken += __builtin_popcountll(lin);
-          dead += __builtin_popcountll(in & ~L[w]);
+          taken += popcount64(lin);
+          dead += popcount64(in & ~L[w]);
           // Rays stopped by ERT at an earlier row: did the cut remove anything?
           for (uint64_t m = lin & pending[size_t(w)]; m; m &= m - 1) {
             const int ia = w * 64 + __builtin_ctzll(m);
@@ -448,10 +463,11 @@ struct FloatPath {
             RpcLeafFloat lf;
             lf.valid = true;
             classify(r, ia, k, lf, true);
-            r.acc.add(lf);
-            if (r.acc.stop) {
+            RpcFloatAccum& acc = accs[size_t(ia)];
+            acc.add(lf);
+            if (acc.stop) {
               clear(active, ia);
-              if (r.acc.ert_stop) set(pending, ia);
+              if (acc.ert_stop) set(pending, ia);
             }
           }
         }
@@ -472,7 +488,7 @@ struct FloatPath {
       st.skipped += dead;
       for (int a = g.a_min; a <= g.a_max; ++a) {
         const RayState& r = rays[size_t(a - g.a_min + Bd)];
-        const RpcFloatPixel px = r.acc.finish(r.cut);
+        const RpcFloatPixel px = accs[size_t(a - g.a_min + Bd)].finish(r.cut);
         st.ert += px.terminated;
         float* o = base.px(a - g.a_min, y);
         for (int q = 0; q < 4; ++q) o[q] = px.rgba[q];

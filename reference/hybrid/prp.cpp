@@ -2,8 +2,29 @@
 
 #include <algorithm>
 #include <climits>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 namespace vrw {
+
+namespace {
+// dst[i] = src[n-1-i]. std::reverse_copy does not vectorise; SSE2 (baseline
+// x86-64) reverses eight 16-bit words in three shuffles.
+void reverse_copy16(const uint16_t* src, int n, uint16_t* dst) {
+  int i = 0;
+#ifdef __SSE2__
+  for (; i + 8 <= n; i += 8) {
+    __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + n - 8 - i));
+    v = _mm_shufflelo_epi16(v, _MM_SHUFFLE(0, 1, 2, 3));
+    v = _mm_shufflehi_epi16(v, _MM_SHUFFLE(0, 1, 2, 3));
+    v = _mm_shuffle_epi32(v, _MM_SHUFFLE(1, 0, 3, 2));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + i), v);
+  }
+#endif
+  for (; i < n; ++i) dst[i] = src[n - 1 - i];
+}
+}  // namespace
 
 BeamBuffer::BeamBuffer(const Volume& vol, const HybridGeometry& g, uint8_t* fetch_counter)
     : vol_(vol), g_(g), counter_(fetch_counter), nu_(g.n[0]) {
@@ -24,7 +45,7 @@ const uint16_t* BeamBuffer::fetch(int t, int r, int slot, bool count) {
   if (su == 1)  // a row of the volume, forward or (flipped u) backward: contiguous copies
     std::copy(src + base, src + base + nu_, dst);
   else if (su == -1)
-    std::reverse_copy(src + base - (nu_ - 1), src + base + 1, dst);
+    reverse_copy16(src + base - (nu_ - 1), nu_, dst);
   else
     for (int u = 0; u < nu_; ++u) dst[u] = src[base + int64_t(u) * su];
   if (count) {

@@ -164,7 +164,8 @@ HybridShaderFloat::HybridShaderFloat(const Volume& vol, const HybridParams& hp, 
   int j = 0;
   while (j <= kTable + 1 && opacity[size_t(j)] <= 0) ++j;
   zero_below = j >= 1 ? float(j - 1) / kTable : 0.0f;
-  uses_gradient = p.shading || std::any_of(grad_opacity.begin(), grad_opacity.end(), [](float x) { return x != 1.0f; });
+  grad_opacity_unit = std::all_of(grad_opacity.begin(), grad_opacity.end(), [](float x) { return x == 1.0f; });
+  uses_gradient = p.shading || !grad_opacity_unit;
   const double ref = std::min({vol.spacing[0], vol.spacing[1], vol.spacing[2]});
   alpha_exp = geo.sample_length / ref;
   gradient_max = p.tf.gradient_max;
@@ -178,6 +179,9 @@ HybridShaderFloat::HybridShaderFloat(const Volume& vol, const HybridParams& hp, 
   const Vec3 Lt = geo.to_traversal(Lw), Vt = geo.to_traversal(Vw), Ht = normalize(Lt + Vt);
   for (int a = 0; a < 3; ++a) L[a] = Lt[a], V[a] = Vt[a], H[a] = Ht[a];
   S = geo.S;
+  entries_.resize(opacity.size());
+  for (size_t i = 0; i < entries_.size(); ++i)
+    entries_[i] = {opacity[i], float(step_alpha(opacity[i])), {r[i], g[i], b[i]}, ks[i]};
   for (int t = 0; t < 3; ++t) sp[t] = vol.spacing[size_t(geo.vol_axis[size_t(t)])] / ref;
 }
 
@@ -233,6 +237,11 @@ void HybridShaderFloat::light(const double gr[3], double gmag, const double V[3]
     diff = 1.0;
   }
   f = ka + kd * diff;
+}
+
+void HybridShaderFloat::colour(const Sample& c, double f, double spec, float out[3]) const {
+  const double k = c.ks;
+  for (int q = 0; q < 3; ++q) out[q] = float(std::min(1.0, c.rgb[q] * f + k * spec));
 }
 
 void HybridShaderFloat::colour(float s, double f, double spec, float c[3]) const {

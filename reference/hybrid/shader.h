@@ -36,6 +36,7 @@
 // Float: D = (du(a)*s_u, dw(b)*s_w, s_m); len = |D|/(S*ref); V = -D/|D|;
 // H = normalize(L + V); alpha = 1 - (1 - a)^len.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -99,10 +100,36 @@ struct HybridShaderFloat {
   void light(const double g[3], double gmag, const double Vr[3], const double Hr[3], double& f, double& spec) const;
   HybridShaderFloat(const Volume& vol, const HybridParams& p, const HybridGeometry& g, const Camera& cam);
   static float lookup(const std::vector<float>& t, int n, float x);
+  // Every value-indexed table at one value, read with one index and fraction
+  // (the same interpolation as lookup() of each table). alpha: the opacity
+  // corrected for the frame's sample length, interpolated from corrected
+  // entries (step_alpha of each table entry), used when the opacity does not
+  // depend on the gradient; it differs from step_alpha of the interpolated
+  // opacity by the curvature of 1 - (1 - a)^e over 1/kTable (below 1e-6).
+  struct Sample {
+    float opacity, alpha, rgb[3], ks;
+  };
+  Sample sample(float s) const {
+    const float x = std::min(std::max(s, 0.0f), 1.0f) * float(kTable);
+    const int i = int(x);
+    const float f = x - float(i);
+    const Entry &e0 = entries_[size_t(i)], &e1 = entries_[size_t(i) + 1];
+    auto mix = [f](float a, float b) { return a + (b - a) * f; };
+    return {mix(e0.opacity, e1.opacity),
+            mix(e0.alpha, e1.alpha),
+            {mix(e0.rgb[0], e1.rgb[0]), mix(e0.rgb[1], e1.rgb[1]), mix(e0.rgb[2], e1.rgb[2])},
+            mix(e0.ks, e1.ks)};
+  }
+  bool grad_opacity_unit = true;  // the gradient-opacity factor is exactly 1 everywhere
+  void colour(const Sample& c, double f, double spec, float out[3]) const;
   double raw_alpha(float s, double gmag) const;  // TF opacity (per reference length)
   double step_alpha(double a_raw) const;         // corrected for the sample length
   void light(const double g[3], double gmag, double& f, double& spec) const;
   void colour(float s, double f, double spec, float c[3]) const;
+
+ private:
+  using Entry = Sample;
+  std::vector<Entry> entries_;  // kTable + 2, as the tables above
 };
 
 // Unit direction to the parallel light and to the viewer, world frame.

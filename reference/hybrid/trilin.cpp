@@ -61,6 +61,80 @@ void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
   }
 }
 
+namespace {
+constexpr float kInv = 1.0f / 65535.0f;
+// Columns c, c+1 of both beams at fractions fu, fw; 0 outside [0, n_u).
+inline float bilinear(const uint16_t* top, const uint16_t* bot, int nu, int64_t c, float fu, float fw) {
+  if (c < -1 || c >= nu) return 0.0f;
+  const float v00 = float(beam_at(top, nu, c)), v10 = float(beam_at(top, nu, c + 1));
+  const float v01 = float(beam_at(bot, nu, c)), v11 = float(beam_at(bot, nu, c + 1));
+  const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
+  return (x0 + (x1 - x0) * fw) * kInv;
+}
+}  // namespace
+
+TrilinSlice::TrilinSlice(const HybridGeometry& g, BeamBuffer& buf, int b, int t, bool count)
+    : nu_(g.n[0]), a0_(g.a_min - g.border()), B_(g.B), lb_(g.log2B), t_(t) {
+  const double wp = b * (1.0 / g.B) + g.dw * t, rf = floor_inline(wp);
+  r_ = int(rf);
+  fw_ = float(wp - rf);
+  buf.rows(t, r_, count, top_, bot_);
+  outside_ = r_ + 1 < 0 || r_ >= g.n[1];
+  if (outside_) return;  // lo = hi = 0
+  for (int ph = 0; ph < B_; ++ph) {
+    const double y = double(ph) / B_ + g.du * t, cf = floor_inline(y);
+    cfp_[ph] = int64_t(cf), fup_[ph] = float(y - cf);
+  }
+  auto first = [&](int64_t cmin) {  // first ray with column >= cmin
+    int l = 0, h = g.plane_rays();
+    while (l < h) {
+      const int m = l + (h - l) / 2;
+      if (col(m) >= cmin)
+        h = m;
+      else
+        l = m + 1;
+    }
+    return l;
+  };
+  lo = first(-1);
+  hi = first(nu_);
+}
+
+float TrilinSlice::edge(int64_t c, float fu) const { return bilinear(top_, bot_, nu_, c, fu, fw_); }
+
+float TrilinSlice::sample(int ia) const {
+  const int64_t c = col(ia);
+  const float fu = fup_[(a0_ + ia) & (B_ - 1)];
+  if (uint64_t(c) >= uint64_t(nu_ - 1)) return edge(c, fu);
+  const float v00 = float(top_[c]), v10 = float(top_[c + 1]), v01 = float(bot_[c]), v11 = float(bot_[c + 1]);
+  const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
+  return (x0 + (x1 - x0) * fw_) * kInv;
+}
+
+void TrilinSlice::samples(int i0, int i1, float* out) const {
+  if (B_ != 1) {
+    for (int ia = i0; ia <= i1; ++ia) out[ia] = sample(ia);
+    return;
+  }
+  // B = 1: the columns are ia + off; those inside the beams are read directly
+  // in a loop the compiler vectorises (the same float operations as sample()).
+  const int64_t off = a0_ + cfp_[0];
+  const float fu = fup_[0], fw = fw_;
+  const int j0 = int(std::max<int64_t>(i0, -off)), j1 = int(std::min<int64_t>(i1, nu_ - 2 - off));
+  for (int ia = i0; ia <= std::min(i1, j0 - 1); ++ia) out[ia] = edge(ia + off, fu);
+  if (j0 <= j1) {
+    const uint16_t* const tp = top_ + (j0 + off);
+    const uint16_t* const bp = bot_ + (j0 + off);
+    float* const o = out + j0;
+    for (int i = 0; i <= j1 - j0; ++i) {
+      const float v00 = float(tp[i]), v10 = float(tp[i + 1]), v01 = float(bp[i]), v11 = float(bp[i + 1]);
+      const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
+      o[i] = (x0 + (x1 - x0) * fw) * kInv;
+    }
+  }
+  for (int ia = std::max(i0, j1 + 1); ia <= i1; ++ia) out[ia] = edge(ia + off, fu);
+}
+
 int trilin_rows_ready(const HybridGeometry& g, int t_end) {
   return t_end >= g.n[2] ? g.K : g.S == 1 ? t_end : (t_end - 1) * g.S;
 }
@@ -95,121 +169,38 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
       i += n;
     }
   };
-  constexpr float kInv = 1.0f / 65535.0f;
-  const double dwb = g.ray_dw(b);  // dw for parallel views
-  const int a0 = g.a_min - g.border(), B = g.B;
+  const double dwb = g.ray_dw(b);  // dw for parallel views (perspective: of scanline b)
+  const int a0 = g.a_min - g.border();
   for (int t = t_begin; t < t_end; ++t) {
-    const double wp = b * inv_b + dwb * t;
-    const double rf = floor_inline(wp);
-    const int r = int(rf);
-    const float fw = float(wp - rf);
-    const uint16_t *top, *bot;
-    buf.rows(t, r, count, top, bot);
     float* const out = slices + size_t(t) * rs;
-    // Outside the volume every voxel reads 0, and so does the interpolation.
-    if (r + 1 < 0 || r >= g.n[1]) {
-      std::fill(out, out + R, 0.0f);
-      continue;
-    }
-    // Columns c, c+1 of both beams at fraction fu; 0 outside [0, n_u).
-    auto edge = [&](int ia, int64_t c, float fu) {
-      if (c < -1 || c >= nu) {
-        out[ia] = 0.0f;
-        return;
-      }
-      const float v00 = float(beam_at(top, nu, c)), v10 = float(beam_at(top, nu, c + 1));
-      const float v01 = float(beam_at(bot, nu, c)), v11 = float(beam_at(bot, nu, c + 1));
-      const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
-      out[ia] = (x0 + (x1 - x0) * fw) * kInv;
-    };
     if (g.perspective) {  // per-ray slopes: each ray's own column and fraction
+      const double wp = b * inv_b + dwb * t, rf = floor_inline(wp);
+      const int r = int(rf);
+      const float fw = float(wp - rf);
+      const uint16_t *top, *bot;
+      buf.rows(t, r, count, top, bot);
+      if (r + 1 < 0 || r >= g.n[1]) {  // outside the volume every voxel reads 0, and so does the interpolation
+        std::fill(out, out + R, 0.0f);
+        continue;
+      }
       for (int ia = 0; ia < R; ++ia) {
         const int a = a0 + ia;
         const double up = a * inv_b + g.ray_du(a) * t, cf = floor_inline(up);
-        edge(ia, int64_t(cf), float(up - cf));
+        out[ia] = bilinear(top, bot, nu, int64_t(cf), float(up - cf), fw);
       }
       continue;
     }
-    // Parallel views: ray a = q*B + p sits at u = q + y_p, y_p = p/B + du*t,
-    // so its column is q + floor(y_p) and its fraction that of y_p: one
-    // column offset and one fraction per phase p of the slice, as in the
-    // fixed path (where U mod 2^F is the same for every ray of a phase).
-    int64_t cfp[16];  // B <= 16 (HybridParams::validate)
-    float fup[16];
-    for (int ph = 0; ph < B; ++ph) {
-      const double y = double(ph) / B + g.du * t, cf = floor_inline(y);
-      cfp[ph] = int64_t(cf), fup[ph] = float(y - cf);
-    }
-    auto col = [&](int ia) -> int64_t {  // non-decreasing in ia
-      const int a = a0 + ia, q = a >= 0 ? a / B : -((-a + B - 1) / B);
-      return q + cfp[a - q * B];
-    };
-    auto first = [&](int64_t cmin) {  // first ray with column >= cmin
-      int l = 0, h = R;
-      while (l < h) {
-        const int m = l + (h - l) / 2;
-        if (col(m) >= cmin)
-          h = m;
-        else
-          l = m + 1;
-      }
-      return l;
-    };
-    // Rays whose columns c, c+1 both lie outside [0, n_u) read 0.
-    const int lo = first(-1), hi = first(nu);
-    std::fill(out, out + lo, 0.0f);
-    std::fill(out + hi, out + R, 0.0f);
-    auto one = [&](int ia) {
-      const int a = a0 + ia, q = a >= 0 ? a / B : -((-a + B - 1) / B);
-      edge(ia, col(ia), fup[a - q * B]);
-    };
-    // Rays i0 .. i1, all interpolated. One sample per ray: with B = 1 the
-    // columns are ia + off, and those inside the beams are read directly in
-    // a loop the compiler vectorises (the same float operations as edge()).
-    auto interpolate = [&](int i0, int i1) {
-      if (B != 1) {
-        for (int ia = i0; ia <= i1; ++ia) one(ia);
-        return;
-      }
-      const int64_t off = a0 + cfp[0];
-      const float fu = fup[0];
-      const int j0 = int(std::max<int64_t>(i0, -off)), j1 = int(std::min<int64_t>(i1, nu - 2 - off));
-      for (int ia = i0; ia <= std::min(i1, j0 - 1); ++ia) edge(ia, ia + off, fu);
-      if (j0 <= j1) {
-        const uint16_t* const tp = top + (j0 + off);
-        const uint16_t* const bp = bot + (j0 + off);
-        float* const o = out + j0;
-        for (int i = 0; i <= j1 - j0; ++i) {
-          const float v00 = float(tp[i]), v10 = float(tp[i + 1]), v01 = float(bp[i]), v11 = float(bp[i + 1]);
-          const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
-          o[i] = (x0 + (x1 - x0) * fw) * kInv;
-        }
-      }
-      for (int ia = std::max(i0, j1 + 1); ia <= i1; ++ia) edge(ia, ia + off, fu);
-    };
-    const uint64_t* const lrow = leap ? leap->row(t, r) : nullptr;
-    if (!lrow) {
-      if (lo < hi) interpolate(lo, hi - 1);
-      continue;
-    }
-    for (int ia = lo; ia < hi;) {
-      // Leaping: the stretch of blocks from ray ia's on that are all live, or
-      // all dead, and its last ray (columns grow with the ray).
-      bool dead;
-      const int64_t end = leap->stretch_end(lrow, leap->run(col(ia)), dead);
-      int last = int(std::min<int64_t>(hi - 1, std::max<int64_t>(ia, (end - cfp[0] + 1) * B - 1 - a0)));
-      while (last > ia && col(last) > end) --last;
-      while (last + 1 < hi && col(last + 1) <= end) ++last;
-      if (!dead) {
-        interpolate(ia, last);
-      } else {
-        if (S > 1 && t > 0)
-          for (int j = ia; j <= last; ++j)
-            if (is_live(j, t - 1)) one(j);  // the samples between it and this one need it
-        clear_live(t, ia, last);
-      }
-      ia = last + 1;
-    }
+    const TrilinSlice sl(g, buf, b, t, count);
+    std::fill(out, out + sl.lo, 0.0f);
+    std::fill(out + sl.hi, out + R, 0.0f);
+    sl.stretches(
+        leap, [&](int i0, int i1) { sl.samples(i0, i1, out); },
+        [&](int i0, int i1) {
+          if (S > 1 && t > 0)
+            for (int j = i0; j <= i1; ++j)
+              if (is_live(j, t - 1)) out[j] = sl.sample(j);  // the samples between it and this one need it
+          clear_live(t, i0, i1);
+        });
   }
   if (S == 1) return;
   // Slice t's samples lerp toward slice t+1: expand those whose next slice is here.

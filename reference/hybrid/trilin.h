@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "reference/hybrid/leap.h"
 #include "reference/hybrid/prp.h"
 #include "reference/hybrid/templates.h"
 
@@ -46,7 +47,6 @@ void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
 // values are left as they were (nothing reads them), and live[t*W + ia/64] bit
 // ia%64 (W = ceil(rays/64), slice-major like the plane) says which slice
 // samples t of ray ia are live (the samples t*S .. t*S+S-1).
-class HybridLeap;
 // Slices t_begin .. t_end-1 only (t_end -1: to the last), so a caller can work on
 // the rows already made while the plane is still in cache: calls must follow
 // each other in order from t_begin 0 (which sizes the plane), and
@@ -55,5 +55,55 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
                         std::vector<float>& plane, const HybridLeap* leap = nullptr,
                         std::vector<uint64_t>* live = nullptr, int t_begin = 0, int t_end = -1);
 int trilin_rows_ready(const HybridGeometry& g, int t_end);
+
+// Slice t of scanline b for parallel views, the unit trilin_plane_float works
+// in: ray a = q*B + p sits at u = q + y_p, y_p = p/B + du*t, so its column is
+// q + floor(y_p) and its fraction that of y_p (one column offset and one
+// fraction per phase p, as in the fixed path, where U mod 2^F is the same for
+// every ray of a phase). Rays lo .. hi-1 have a column in [-1, n_u); the
+// others read 0 (as do all when the slice's rows lie outside the volume).
+class TrilinSlice {
+ public:
+  TrilinSlice(const HybridGeometry& g, BeamBuffer& buf, int b, int t, bool count);
+  int lo = 0, hi = 0;
+  int64_t col(int ia) const { return ((a0_ + ia) >> lb_) + cfp_[(a0_ + ia) & (B_ - 1)]; }  // non-decreasing in ia
+  float sample(int ia) const;                      // the bilinear slice sample of ray ia, lo <= ia < hi
+  void samples(int i0, int i1, float* out) const;  // out[ia] = sample(ia), ia = i0 .. i1 (B = 1: vectorised)
+  // Leaping (leap.h, may be null: all live): the rays lo .. hi-1 in stretches
+  // of columns all live or all dead, in order: live(i0, i1) or dead(i0, i1).
+  template <class Live, class Dead>
+  void stretches(const HybridLeap* leap, Live&& live, Dead&& dead) const;
+
+ private:
+  float edge(int64_t c, float fu) const;  // with the beams' bounds checked
+  const uint16_t *top_ = nullptr, *bot_ = nullptr;
+  int nu_ = 0, a0_ = 0, B_ = 1, lb_ = 0, t_ = 0, r_ = 0;
+  bool outside_ = false;
+  float fw_ = 0;
+  int64_t cfp_[16] = {};  // B <= 16 (HybridParams::validate)
+  float fup_[16] = {};
+};
+
+template <class Live, class Dead>
+void TrilinSlice::stretches(const HybridLeap* leap, Live&& live, Dead&& dead) const {
+  const uint64_t* const row = leap && !outside_ ? leap->row(t_, r_) : nullptr;
+  if (!row) {
+    if (lo < hi) live(lo, hi - 1);
+    return;
+  }
+  for (int ia = lo; ia < hi;) {
+    // The stretch of blocks from ray ia's on, and its last ray (columns grow with the ray).
+    bool is_dead;
+    const int64_t end = leap->stretch_end(row, leap->run(col(ia)), is_dead);
+    int last = int(std::min<int64_t>(hi - 1, std::max<int64_t>(ia, (end - cfp_[0] + 1) * B_ - 1 - a0_)));
+    while (last > ia && col(last) > end) --last;
+    while (last + 1 < hi && col(last + 1) <= end) ++last;
+    if (is_dead)
+      dead(ia, last);
+    else
+      live(ia, last);
+    ia = last + 1;
+  }
+}
 
 }  // namespace vrw
