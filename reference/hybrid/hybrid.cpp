@@ -269,6 +269,9 @@ struct FloatPath {
     for (int d = -Bd; d < Bd; ++d) plane(y0 + d, abc.planes[size_t(Bd + d)]);
     const bool gouraud = fr.p.shading_model == HybridShading::kGouraud && S > 1;
     const bool shading = fr.p.render.shading;
+    // Compositing of parallel views where no sample reads its gradient: the
+    // common unshaded case, with classify()'s flags known.
+    const bool plain = fr.composite && !g.perspective && !sh.uses_gradient && !gouraud;
     const double umax = g.n[0] - 1, wmax = g.n[1] - 1;
     const bool persp = g.perspective;
     const Projection proj = fr.p.render.projection;
@@ -340,6 +343,7 @@ struct FloatPath {
       };
       std::fill(start_head.begin(), start_head.end(), 0);
       std::fill(end_head.begin(), end_head.end(), 0);
+      long long in_range = 0;  // the scanline's samples inside the data box
       for (int a = g.a_min; a <= g.a_max; ++a) {
         const int ia = a - g.a_min + Bd;
         RayState& r = rays[size_t(ia)];
@@ -384,6 +388,7 @@ struct FloatPath {
           while (k1 < K && inside(k1)) ++k1;
           r.k1 = k1;
         }
+        in_range += r.k1 - r.k0;
         if (r.k1 > r.k0) {
           ++st.rays;
           ++start_head[size_t(r.k0) + 1];
@@ -408,7 +413,7 @@ struct FloatPath {
       auto set = [](std::vector<uint64_t>& m, int ia) { m[size_t(ia >> 6)] |= uint64_t(1) << (ia & 63); };
       auto clear = [](std::vector<uint64_t>& m, int ia) { m[size_t(ia >> 6)] &= ~(uint64_t(1) << (ia & 63)); };
       const std::vector<uint64_t>* lv = leap ? &live[abc.slot(0)] : nullptr;
-      long long taken = 0, dead = 0;
+      long long taken = 0;
       auto row = [&](int k) {
         for (int e = end_head[size_t(k)]; e < end_head[size_t(k) + 1]; ++e) {
           clear(inrange, end_list[size_t(e)]);
@@ -444,8 +449,7 @@ struct FloatPath {
           const uint64_t in = inrange[size_t(w)];
           if (!in) continue;
           const uint64_t lin = in & L[w];
-          taken += popcount64(lin);
-          dead += popcount64(in & ~L[w]);
+          taken += popcount64(lin);  // (dead = in-range - taken, the in-range count is the rays' k1 - k0)
           // Rays stopped by ERT at an earlier row: did the cut remove anything?
           for (uint64_t m = lin & pending[size_t(w)]; m; m &= m - 1) {
             const int ia = w * 64 + __builtin_ctzll(m);
@@ -459,10 +463,22 @@ struct FloatPath {
           }
           for (uint64_t m = lin & active[size_t(w)]; m; m &= m - 1) {
             const int ia = w * 64 + __builtin_ctzll(m);
-            RayState& r = rays[size_t(ia)];
             RpcLeafFloat lf;
             lf.valid = true;
-            classify(r, ia, k, lf, true);
+            if (plain) {
+              // classify() reduced to what it does here: a transparent sample
+              // adds nothing (RpcFloatAccum::add), and the rest take the TF's
+              // opacity, corrected alpha and colour (f = 1, no specular).
+              const float v = pl[size_t(k) * ks + size_t(ia)];
+              if (v < sh.zero_below) continue;
+              const HybridShaderFloat::Sample cs = sh.sample(v);
+              if (cs.opacity <= 0) continue;
+              lf.value = v;
+              lf.alpha = cs.alpha;
+              sh.colour(cs, 1.0, 0.0, lf.c);
+            } else {
+              classify(rays[size_t(ia)], ia, k, lf, true);
+            }
             RpcFloatAccum& acc = accs[size_t(ia)];
             acc.add(lf);
             if (acc.stop) {
@@ -485,7 +501,7 @@ struct FloatPath {
           row(k_next);
       }
       st.samples += taken;
-      st.skipped += dead;
+      st.skipped += in_range - taken;
       for (int a = g.a_min; a <= g.a_max; ++a) {
         const RayState& r = rays[size_t(a - g.a_min + Bd)];
         const RpcFloatPixel px = accs[size_t(a - g.a_min + Bd)].finish(r.cut);

@@ -85,16 +85,13 @@ TrilinSlice::TrilinSlice(const HybridGeometry& g, BeamBuffer& buf, int b, int t,
     const double y = double(ph) / B_ + g.du * t, cf = floor_inline(y);
     cfp_[ph] = int64_t(cf), fup_[ph] = float(y - cf);
   }
-  auto first = [&](int64_t cmin) {  // first ray with column >= cmin
-    int l = 0, h = g.plane_rays();
-    while (l < h) {
-      const int m = l + (h - l) / 2;
-      if (col(m) >= cmin)
-        h = m;
-      else
-        l = m + 1;
-    }
-    return l;
+  const int R = g.plane_rays();
+  auto first = [&](int64_t cmin) {  // first ray with column >= cmin: a guess within B rays, stepped
+    const int64_t guess = (cmin - cfp_[0]) * B_ - a0_;
+    int i = guess <= 0 ? 0 : guess >= R ? R : int(guess);
+    while (i > 0 && col(i - 1) >= cmin) --i;
+    while (i < R && col(i) < cmin) ++i;
+    return i;
   };
   lo = first(-1);
   hi = first(nu_);
@@ -160,15 +157,6 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
   if (leap && t_begin == 0) live->assign(size_t(nm) * W, ~uint64_t(0));
   uint64_t* const lv = leap ? live->data() : nullptr;
   auto is_live = [&](int ia, int t) { return (lv[size_t(t) * W + size_t(ia >> 6)] >> (ia & 63)) & 1; };
-  auto clear_live = [&](int t, int i0, int i1) {  // rays i0 .. i1 of slice t
-    uint64_t* row = lv + size_t(t) * W;
-    for (int i = i0; i <= i1;) {
-      const int b0 = i & 63, n = std::min(64 - b0, i1 - i + 1);
-      const uint64_t bits = n == 64 ? ~uint64_t(0) : ((uint64_t(1) << n) - 1) << b0;
-      row[i >> 6] &= ~bits;
-      i += n;
-    }
-  };
   const double dwb = g.ray_dw(b);  // dw for parallel views (perspective: of scanline b)
   const int a0 = g.a_min - g.border();
   for (int t = t_begin; t < t_end; ++t) {
@@ -199,7 +187,7 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
           if (S > 1 && t > 0)
             for (int j = i0; j <= i1; ++j)
               if (is_live(j, t - 1)) out[j] = sl.sample(j);  // the samples between it and this one need it
-          clear_live(t, i0, i1);
+          clear_bits(lv + size_t(t) * W, i0, i1);
         });
   }
   if (S == 1) return;

@@ -56,6 +56,15 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
                         std::vector<uint64_t>* live = nullptr, int t_begin = 0, int t_end = -1);
 int trilin_rows_ready(const HybridGeometry& g, int t_end);
 
+// Clears bits i0 .. i1 of a bit vector (bit i of word i/64).
+inline void clear_bits(uint64_t* words, int i0, int i1) {
+  for (int i = i0; i <= i1;) {
+    const int b0 = i & 63, n = std::min(64 - b0, i1 - i + 1);
+    words[i >> 6] &= ~(n == 64 ? ~uint64_t(0) : ((uint64_t(1) << n) - 1) << b0);
+    i += n;
+  }
+}
+
 // Slice t of scanline b for parallel views, the unit trilin_plane_float works
 // in: ray a = q*B + p sits at u = q + y_p, y_p = p/B + du*t, so its column is
 // q + floor(y_p) and its fraction that of y_p (one column offset and one
