@@ -250,8 +250,12 @@ struct FloatPath {
     const HybridGeometry& g = fr.g;
     const int R = g.plane_rays(), K = g.K, S = g.S, nm = g.n[2];
     AbcBuffers<float> abc;
-    const int Bd = g.border();
-    abc.init(Bd, R, K, 1, abc_plane_stride(R));                  // slice-major (trilin.h)
+    const int Bd = g.border();  // border rays (and, with gradients, scanlines) of the ABC neighbourhood
+    // Without gradients no sample reads another scanline: the ring holds the
+    // current plane alone, made chunk by chunk just before its rows composite
+    // (no planes primed at a band's start).
+    const int Bp = sh.uses_gradient ? Bd : 0;
+    abc.init(Bp, R, K, 1, abc_plane_stride(R));                  // slice-major (trilin.h)
     std::vector<std::vector<uint64_t>> live(abc.planes.size());  // per plane slot: live slice samples (trilin.h)
     const int Wr = (R + 63) / 64;
     const std::vector<uint64_t> all_live(size_t(Wr), ~uint64_t(0));
@@ -266,7 +270,12 @@ struct FloatPath {
                          t1);
       if (count && t0 == 0) st.trilin += int64_t(R) * K;
     };
-    for (int d = -Bd; d < Bd; ++d) plane(y0 + d, abc.planes[size_t(Bd + d)]);
+    for (int d = -Bp; d < Bp; ++d) plane(y0 + d, abc.planes[size_t(Bp + d)]);
+    if (Bp == 0 && y0 > 0)  // hold the beams of the scanline above, which the band above fetched and counted
+      for (int t = 0; t < nm; ++t) {
+        const uint16_t *top, *bot;
+        buf.rows(t, int(floor_inline(trilin_w(g, g.b_min + y0 - 1, t))), false, top, bot);
+      }
     const bool gouraud = fr.p.shading_model == HybridShading::kGouraud && S > 1;
     const bool shading = fr.p.render.shading;
     // Compositing of parallel views where no sample reads its gradient: the
@@ -347,7 +356,7 @@ struct FloatPath {
       for (int a = g.a_min; a <= g.a_max; ++a) {
         const int ia = a - g.a_min + Bd;
         RayState& r = rays[size_t(ia)];
-        r = RayState{};
+        r.cut = false;       // (the other fields are set below before they are read)
         r.du = g.ray_du(a);  // du, dw for parallel views
         double xs_ray = xs;
         if (persp) {
@@ -361,7 +370,7 @@ struct FloatPath {
         // rays near the edges of a wide view may have negative ones).
         const double ua = double(a) / g.B, wb = double(b) / g.B;
         auto inside = [&](int k) {
-          const double u = ua + r.du * k / S, w = wb + dwb * k / S;
+          const double u = ua + (S == 1 ? r.du * k : r.du * k / S), w = wb + (S == 1 ? dwb * k : dwb * k / S);
           return u >= 0 && u <= umax && w >= 0 && w <= wmax;
         };
         double klo = 0, khi = K;  // the real-valued run
@@ -496,7 +505,7 @@ struct FloatPath {
       int k_next = 0;
       for (int t0 = 0; t0 < nm; t0 += kChunk) {
         const int t1 = std::min(nm, t0 + kChunk);
-        plane(y + Bd, abc.incoming(), t0, t1);
+        plane(y + Bp, abc.incoming(), t0, t1);
         for (const int k_end = t1 == nm ? K : std::max(0, trilin_rows_ready(g, t1) - ahead); k_next < k_end; ++k_next)
           row(k_next);
       }

@@ -75,7 +75,7 @@ inline float bilinear(const uint16_t* top, const uint16_t* bot, int nu, int64_t 
 
 TrilinSlice::TrilinSlice(const HybridGeometry& g, BeamBuffer& buf, int b, int t, bool count)
     : nu_(g.n[0]), a0_(g.a_min - g.border()), B_(g.B), lb_(g.log2B), t_(t) {
-  const double wp = b * (1.0 / g.B) + g.dw * t, rf = floor_inline(wp);
+  const double wp = trilin_w(g, b, t), rf = floor_inline(wp);
   r_ = int(rf);
   fw_ = float(wp - rf);
   buf.rows(t, r_, count, top_, bot_);
@@ -157,12 +157,11 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
   if (leap && t_begin == 0) live->assign(size_t(nm) * W, ~uint64_t(0));
   uint64_t* const lv = leap ? live->data() : nullptr;
   auto is_live = [&](int ia, int t) { return (lv[size_t(t) * W + size_t(ia >> 6)] >> (ia & 63)) & 1; };
-  const double dwb = g.ray_dw(b);  // dw for parallel views (perspective: of scanline b)
   const int a0 = g.a_min - g.border();
   for (int t = t_begin; t < t_end; ++t) {
     float* const out = slices + size_t(t) * rs;
     if (g.perspective) {  // per-ray slopes: each ray's own column and fraction
-      const double wp = b * inv_b + dwb * t, rf = floor_inline(wp);
+      const double wp = trilin_w(g, b, t), rf = floor_inline(wp);
       const int r = int(rf);
       const float fw = float(wp - rf);
       const uint16_t *top, *bot;

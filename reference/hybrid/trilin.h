@@ -56,6 +56,9 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
                         std::vector<uint64_t>* live = nullptr, int t_begin = 0, int t_end = -1);
 int trilin_rows_ready(const HybridGeometry& g, int t_end);
 
+// w of scanline b at slice t (its PRP rows are floor(w) and floor(w) + 1).
+inline double trilin_w(const HybridGeometry& g, int b, int t) { return b * (1.0 / g.B) + g.ray_dw(b) * t; }
+
 // Clears bits i0 .. i1 of a bit vector (bit i of word i/64).
 inline void clear_bits(uint64_t* words, int i0, int i1) {
   for (int i = i0; i <= i1;) {
