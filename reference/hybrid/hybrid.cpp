@@ -578,7 +578,7 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel
       }
       const HybridShaderFloat sh(vol, p, g, fr.cam);
       leap.emplace(vol, g, accel->block_lo, accel->block_hi, OpacityRanges(sh.opacity, HybridShaderFloat::kTable),
-                   sh.uses_gradient || g.S > 1);
+                   sh.uses_gradient || g.S > 1, threads);
     }
     const FloatPath path(fr, leap ? &*leap : nullptr);
     res.base = Image(Wd, H);

@@ -1,12 +1,25 @@
 #include "reference/hybrid/leap.h"
 
+#include "reference/parallel.h"
+
 namespace vrw {
 
 HybridLeap::HybridLeap(const Volume& vol, const HybridGeometry& g, const std::vector<uint16_t>& blo,
-                       const std::vector<uint16_t>& bhi, const OpacityRanges& opacity, bool gradients) {
+                       const std::vector<uint16_t>& bhi, const OpacityRanges& opacity, bool gradients, int threads) {
   const int nb[3] = {block_count(vol.dims[0]), block_count(vol.dims[1]), block_count(vol.dims[2])};
+  const size_t layer = size_t(nb[0]) * nb[1];
+  // Each pass below is a loop over layers of blocks (z), in parallel: this
+  // runs once per frame, before the bands.
+  auto layers = [&](int n, auto&& fn) {
+    parallel_tiles(1, n, 4, threads, [&](int, int, int z0, int, int z1) {
+      for (int z = z0; z < z1; ++z) fn(z);
+    });
+  };
   std::vector<uint8_t> empty(blo.size());
-  for (size_t i = 0; i < blo.size(); ++i) empty[i] = opacity.transparent(blo[i] / 65535.0f, bhi[i] / 65535.0f);
+  layers(nb[2], [&](int z) {
+    for (size_t i = z * layer; i < (z + 1) * layer; ++i)
+      empty[i] = opacity.transparent(blo[i] / 65535.0f, bhi[i] / 65535.0f);
+  });
   // Dilate: a block is dead when it and every neighbour inside the grid are
   // empty (neighbours outside the grid are beyond the volume, which no dead
   // position reaches). Separable: AND over the three neighbours along x, then
@@ -15,13 +28,14 @@ HybridLeap::HybridLeap(const Volume& vol, const HybridGeometry& g, const std::ve
   const int64_t st[3] = {1, nb[0], int64_t(nb[0]) * nb[1]};
   for (int axis = 0; axis < (gradients ? 3 : 0); ++axis) {
     const std::vector<uint8_t> src = dead;
-    for (int z = 0; z < nb[2]; ++z)
+    layers(nb[2], [&](int z) {
       for (int y = 0; y < nb[1]; ++y)
         for (int x = 0; x < nb[0]; ++x) {
           const int p = axis == 0 ? x : axis == 1 ? y : z;
           const size_t i = (size_t(z) * nb[1] + y) * nb[0] + x;
           dead[i] = src[i] && (p == 0 || src[i - st[axis]]) && (p + 1 == nb[axis] || src[i + st[axis]]);
         }
+    });
   }
   // Per traversal axis q: position x -> its volume block along that axis, when
   // the reach [x + lo, x + hi] stays inside the volume. Reach: the footprint
@@ -58,7 +72,7 @@ HybridLeap::HybridLeap(const Volume& vol, const HybridGeometry& g, const std::ve
   const size_t bstride[3] = {1, size_t(nb[0]), size_t(nb[0]) * nb[1]};
   nb_w_ = size_t(nb[va[1]]);
   masks_.assign(size_t(nb[va[2]]) * nb_w_ * size_t(words_), 0);
-  for (int bm = 0; bm < nb[va[2]]; ++bm)
+  layers(nb[va[2]], [&](int bm) {
     for (int bw = 0; bw < nb[va[1]]; ++bw) {
       uint64_t* m = &masks_[(size_t(bm) * nb_w_ + size_t(bw)) * words_];
       for (int j = 0; j < runs_; ++j) {
@@ -67,6 +81,7 @@ HybridLeap::HybridLeap(const Volume& vol, const HybridGeometry& g, const std::ve
           m[j >> 6] |= uint64_t(1) << (j & 63);
       }
     }
+  });
 }
 
 }  // namespace vrw

@@ -43,7 +43,7 @@ class HybridLeap {
   // blo/bhi: block_min_max of vol; opacity: the float shader's opacity table;
   // gradients: the region holds the ABC neighbours (else the footprint only).
   HybridLeap(const Volume& vol, const HybridGeometry& g, const std::vector<uint16_t>& blo,
-             const std::vector<uint16_t>& bhi, const OpacityRanges& opacity, bool gradients = true);
+             const std::vector<uint16_t>& bhi, const OpacityRanges& opacity, bool gradients = true, int threads = 1);
   // Columns fall into runs: the columns of one volume block (or a run of
   // columns that are never dead). The dead bits of slice t, row r, one per run
   // (bit j of word j/64), or nullptr when no position of the row can be dead.
