@@ -550,6 +550,7 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel
         1, H, band_h, threads,
         [&](int t, int, int y0, int, int y1) {
           BeamBuffer buf(vol, g, counter);
+          buf.set_lazy(!p.render.bit_accurate && !g.perspective);  // the float path's TrilinSlice fills what it reads
           path.band(y0, y1, buf, base, per[size_t(t)]);
           beams[size_t(t)] += buf.beams_fetched;
           voxels[size_t(t)] += buf.voxels_fetched;

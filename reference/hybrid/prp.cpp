@@ -32,13 +32,33 @@ BeamBuffer::BeamBuffer(const Volume& vol, const HybridGeometry& g, uint8_t* fetc
   store_.assign(slices * 2 * size_t(nu_), 0);
   row_.assign(slices * 2, INT_MIN);
   top_.assign(slices, 0);
+  filled_.assign(slices * 2, 0);
   zeros_.assign(size_t(nu_), 0);
 }
 
 const uint16_t* BeamBuffer::fetch(int t, int r, int slot, bool count) {
-  row_[size_t(t) * 2 + slot] = r;
+  const size_t s = size_t(t) * 2 + slot;
+  row_[s] = r;
   if (r < 0 || r >= g_.n[1]) return zeros_.data();
-  uint16_t* dst = &store_[(size_t(t) * 2 + slot) * size_t(nu_)];
+  filled_[s] = 0;
+  if (!lazy_) copy(s);
+  if (count) {
+    ++beams_fetched;
+    voxels_fetched += nu_;
+    if (counter_) {
+      const int64_t base = g_.origin + int64_t(r) * g_.stride[1] + int64_t(t) * g_.stride[2];
+      for (int u = 0; u < nu_; ++u) {
+        uint8_t& c = counter_[base + int64_t(u) * g_.stride[0]];
+        if (c < 255) ++c;
+      }
+    }
+  }
+  return &store_[s * size_t(nu_)];
+}
+
+void BeamBuffer::copy(size_t s) {
+  const int r = row_[s], t = int(s / 2);
+  uint16_t* dst = &store_[s * size_t(nu_)];
   const int64_t base = g_.origin + int64_t(r) * g_.stride[1] + int64_t(t) * g_.stride[2];
   const uint16_t* src = vol_.data.data();
   const int64_t su = g_.stride[0];
@@ -48,16 +68,12 @@ const uint16_t* BeamBuffer::fetch(int t, int r, int slot, bool count) {
     reverse_copy16(src + base - (nu_ - 1), nu_, dst);
   else
     for (int u = 0; u < nu_; ++u) dst[u] = src[base + int64_t(u) * su];
-  if (count) {
-    ++beams_fetched;
-    voxels_fetched += nu_;
-    if (counter_)
-      for (int u = 0; u < nu_; ++u) {
-        uint8_t& c = counter_[base + int64_t(u) * g_.stride[0]];
-        if (c < 255) ++c;
-      }
-  }
-  return dst;
+  filled_[s] = 1;
+}
+
+void BeamBuffer::fill(int t) {
+  for (size_t s = size_t(t) * 2; s < size_t(t) * 2 + 2; ++s)
+    if (!filled_[s] && row_[s] >= 0 && row_[s] < g_.n[1]) copy(s);
 }
 
 void BeamBuffer::rows(int t, int r, bool count, const uint16_t*& top, const uint16_t*& bottom) {

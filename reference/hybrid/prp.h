@@ -29,9 +29,16 @@ class BeamBuffer {
   // datapath's 16 bits; a row outside the volume is all zero).
   void rows(int t, int r, bool count, const uint16_t*& top, const uint16_t*& bottom);
   long long beams_fetched = 0, voxels_fetched = 0;
+  // Lazy (the float path's leaping): a fetch is accounted for at once but its
+  // voxels are copied into the buffer only when fill(t) asks for slice t's
+  // beams, so the beams of dead rows are never read. The pointers rows()
+  // returns stay valid; their contents are the beams once fill(t) is called.
+  void set_lazy(bool lazy) { lazy_ = lazy; }
+  void fill(int t);
 
  private:
   const uint16_t* fetch(int t, int r, int slot, bool count);
+  void copy(size_t slot_index);
   const Volume& vol_;
   const HybridGeometry& g_;
   uint8_t* counter_;
@@ -39,6 +46,8 @@ class BeamBuffer {
   std::vector<uint16_t> store_;  // per slice: 2 slots of n_u voxels
   std::vector<int> row_;         // row held by [slice][slot]; slot 0 holds the top row
   std::vector<uint8_t> top_;     // which slot is the top one
+  std::vector<uint8_t> filled_;  // per [slice][slot]: the voxels are copied in
+  bool lazy_ = false;
   std::vector<uint16_t> zeros_;
 };
 

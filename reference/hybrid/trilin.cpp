@@ -74,7 +74,7 @@ inline float bilinear(const uint16_t* top, const uint16_t* bot, int nu, int64_t 
 }  // namespace
 
 TrilinSlice::TrilinSlice(const HybridGeometry& g, BeamBuffer& buf, int b, int t, bool count)
-    : nu_(g.n[0]), a0_(g.a_min - g.border()), B_(g.B), lb_(g.log2B), t_(t) {
+    : buf_(&buf), nu_(g.n[0]), a0_(g.a_min - g.border()), B_(g.B), lb_(g.log2B), t_(t) {
   const double wp = trilin_w(g, b, t), rf = floor_inline(wp);
   r_ = int(rf);
   fw_ = float(wp - rf);
@@ -100,6 +100,7 @@ TrilinSlice::TrilinSlice(const HybridGeometry& g, BeamBuffer& buf, int b, int t,
 float TrilinSlice::edge(int64_t c, float fu) const { return bilinear(top_, bot_, nu_, c, fu, fw_); }
 
 float TrilinSlice::sample(int ia) const {
+  fill();
   const int64_t c = col(ia);
   const float fu = fup_[(a0_ + ia) & (B_ - 1)];
   if (uint64_t(c) >= uint64_t(nu_ - 1)) return edge(c, fu);
@@ -109,6 +110,7 @@ float TrilinSlice::sample(int ia) const {
 }
 
 void TrilinSlice::samples(int i0, int i1, float* out) const {
+  fill();
   if (B_ != 1) {
     for (int ia = i0; ia <= i1; ++ia) out[ia] = sample(ia);
     return;

@@ -88,6 +88,11 @@ class TrilinSlice {
 
  private:
   float edge(int64_t c, float fu) const;  // with the beams' bounds checked
+  void fill() const {                     // a lazy BeamBuffer copies the beams on first use
+    if (!filled_) buf_->fill(t_), filled_ = true;
+  }
+  BeamBuffer* buf_;
+  mutable bool filled_ = false;
   const uint16_t *top_ = nullptr, *bot_ = nullptr;
   int nu_ = 0, a0_ = 0, B_ = 1, lb_ = 0, t_ = 0, r_ = 0;
   bool outside_ = false;
