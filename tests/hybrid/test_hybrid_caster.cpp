@@ -9,9 +9,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "reference/camera.h"
 #include "reference/error.h"
 #include "reference/generators.h"
 #include "reference/hybrid/hybrid.h"
+#include "reference/hybrid/shader.h"
+#include "reference/hybrid/templates.h"
 #include "reference/image.h"
 #include "reference/image_order.h"
 #include "reference/volume_io.h"
@@ -241,6 +244,34 @@ TEST(HybridCaster, SpaceLeapingNeverChangesTheImage) {
   const HybridResult a = render_hybrid(neghip(), p);
   p.render.space_leaping = false;
   EXPECT_EQ(a.image.rgba, render_hybrid(neghip(), p).image.rgba);
+}
+
+TEST(HybridCaster, OneTableReadGivesEveryTableAndTheCorrectedAlpha) {
+  // shader.h: sample(s) reads every value-indexed table at one index, the same
+  // bits as lookup() of each; its alpha is interpolated from corrected entries,
+  // within the curvature of 1 - (1 - a)^e over 1/kTable of the per-sample
+  // correction (measured max 1.2e-7 on these TFs, bound 2e-6).
+  for (const char* tf : {"ramp", "ml", "ct"}) {
+    HybridParams p = params(tf, 30, 20, 64);
+    const Volume& v = neghip();
+    const Camera cam(v, p.render.view);
+    const HybridGeometry g = make_hybrid_geometry(v, cam, 1, 1, p.fixed.pos_frac_bits);
+    const HybridShaderFloat sh(v, p, g, cam);
+    ASSERT_GT(sh.alpha_exp, 1.05) << tf;  // an oblique view: the correction does something
+    constexpr int n = HybridShaderFloat::kTable;
+    bool corrected = false;
+    for (int i = 0; i <= 20000; ++i) {
+      const float s = float(i) / 20000.0f;
+      const HybridShaderFloat::Sample c = sh.sample(s);
+      EXPECT_EQ(c.opacity, HybridShaderFloat::lookup(sh.opacity, n, s)) << tf << " " << s;
+      EXPECT_EQ(c.rgb[0], HybridShaderFloat::lookup(sh.r, n, s)) << tf << " " << s;
+      EXPECT_EQ(c.rgb[2], HybridShaderFloat::lookup(sh.b, n, s)) << tf << " " << s;
+      EXPECT_EQ(c.ks, HybridShaderFloat::lookup(sh.ks, n, s)) << tf << " " << s;
+      EXPECT_NEAR(c.alpha, sh.step_alpha(c.opacity), 2e-6) << tf << " " << s;
+      corrected = corrected || std::fabs(c.alpha - c.opacity) > 1e-3;
+    }
+    EXPECT_TRUE(corrected) << tf;
+  }
 }
 
 TEST(HybridCaster, RejectsWhatCube3DoesNot) {
