@@ -173,6 +173,9 @@ HybridShaderFloat::HybridShaderFloat(const Volume& vol, const HybridParams& hp, 
   ka = p.ambient;
   kd = p.diffuse;
   spec_power = p.specular_power;
+  // An integral exponent (the default 24) by squaring: a few multiplies in
+  // place of a pow() per shaded sample, equal to it to ~1e-15 relative.
+  spec_int = spec_power >= 0 && spec_power <= 1024 && spec_power == std::floor(spec_power) ? int(spec_power) : -1;
   intensity = p.lights.empty() ? 1.0 : p.lights[0].intensity;
   Vec3 Lw, Vw;
   hybrid_light_dirs(cam, p, Lw, Vw);
@@ -196,6 +199,13 @@ void HybridShaderFloat::ray_setup(double du, double dw, Ray& r) const {
   }
   const double hm = std::sqrt(hs[0] * hs[0] + hs[1] * hs[1] + hs[2] * hs[2]);
   for (int a = 0; a < 3; ++a) r.H[a] = hm > 0 ? hs[a] / hm : 0;
+}
+
+double HybridShaderFloat::ipow(double x, int n) {
+  double r = 1;
+  for (; n; n >>= 1, x *= x)
+    if (n & 1) r *= x;
+  return r;
 }
 
 double HybridShaderFloat::step_alpha(double a_raw, double e) {
@@ -232,7 +242,8 @@ void HybridShaderFloat::light(const double gr[3], double gmag, const double V[3]
     if (n[0] * V[0] + n[1] * V[1] + n[2] * V[2] < 0)
       for (auto& x : n) x = -x;
     diff = intensity * std::max(0.0, n[0] * L[0] + n[1] * L[1] + n[2] * L[2]);
-    spec = intensity * std::pow(std::max(0.0, n[0] * H[0] + n[1] * H[1] + n[2] * H[2]), spec_power);
+    const double nh = std::max(0.0, n[0] * H[0] + n[1] * H[1] + n[2] * H[2]);
+    spec = intensity * (spec_int >= 0 ? ipow(nh, spec_int) : std::pow(nh, spec_power));
   } else {
     diff = 1.0;
   }

@@ -87,6 +87,8 @@ struct HybridShaderFloat {
   double alpha_exp = 1;  // sample length / reference length
   double gradient_max = 0.5, opaque_threshold = 0.5;
   double ka = 0, kd = 0, spec_power = 1, intensity = 1;
+  int spec_int = -1;  // spec_power when it is an integer (then x^p by squaring), else -1
+  static double ipow(double x, int n);
   double L[3] = {}, V[3] = {}, H[3] = {};
   // Perspective.
   double sp[3] = {1, 1, 1};  // spacing/ref per traversal axis
