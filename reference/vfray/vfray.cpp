@@ -1,5 +1,6 @@
 #include "reference/vfray/vfray.h"
 
+#include <emmintrin.h>  // SSE2, the x86-64 baseline: the walk's 4-wide table and vertex steps
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <type_traits>
 
 #include "reference/camera.h"
 #include "reference/error.h"
@@ -131,6 +133,13 @@ constexpr std::array<int8_t, 64> make_exit_table() {
   return t;
 }
 constexpr std::array<int8_t, 64> kExitTable = make_exit_table();
+// i + 1 and i - 1 modulo 3 by lookup: the exit index is data-dependent, and a
+// branch on it mispredicts on a third of the cells.
+constexpr int8_t kNext3[3] = {1, 2, 0}, kPrev3[3] = {2, 0, 1};
+// For a 4-bit mask of a cell's vertex slots: the sum of the set slots' indices
+// and how many are set (the neighbour step's local indices and hit count).
+constexpr int8_t kMaskSum[16] = {0, 0, 1, 1, 2, 2, 3, 3, 3, 3, 4, 4, 5, 5, 6, 6};
+constexpr int8_t kMaskCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
 
 // SPU single precision (FloatMode::kSpe): results rounded toward zero, denormals flushed.
 // Each operation is evaluated exactly as hi + lo in double (a float product is exact in
@@ -159,6 +168,17 @@ inline float fnms(float a, float b, float c) { return exact_sum(c, -(static_cast
 inline float div(float a, float b) { return chop(static_cast<double>(a) / b); }
 inline float exp(float a) { return chop(std::exp(static_cast<double>(a))); }
 }  // namespace spu
+
+// std::min({a, b, c}) / std::max({a, b, c}) without the initializer-list loop; the
+// same value (the first of equals, as min_element / max_element pick it).
+template <typename Real>
+inline Real min3(Real a, Real b, Real c) {
+  return std::min(std::min(a, b), c);
+}
+template <typename Real>
+inline Real max3(Real a, Real b, Real c) {
+  return std::max(std::max(a, b), c);
+}
 
 template <bool Spe, typename Real>
 inline Real op_sub(Real a, Real b) {
@@ -199,7 +219,7 @@ template <typename Real>
 struct FaceCoef {
   uint32_t key, stamp;
   int32_t X0, Y0;
-  Real z0, zx, zy, s0, sx, sy;
+  Real z0, s0, zx, sx, zy, sy;  // (z, s) pairs side by side: eval() does each pair in one SSE2 step
 };
 
 template <typename Real, bool Persp, bool Spe = false>
@@ -348,6 +368,23 @@ struct Tables {
   size_t bytes() const { return bin.capacity() * sizeof(Bin<Real>); }
 };
 
+// phi = (1 - e^-kappa) / kappa: the emission of a segment of optical depth
+// kappa whose colour is the opacity-weighted mean colour; alpha = 1 - e^-kappa.
+// A series below 1/64 (truncation < kappa^4/120 < 2e-9) avoids the
+// cancellation of 1 - e^-kappa.
+template <typename Real>
+inline Real emission_factor(Real kappa, Real& alpha) {
+  Real phi;
+  if (kappa < Real(1.0 / 64)) {
+    phi = Real(1) - kappa * (Real(0.5) - kappa * (Real(1.0 / 6) - kappa * Real(1.0 / 24)));
+    alpha = kappa * phi;
+  } else {
+    alpha = Real(1) - std::exp(-kappa);
+    phi = alpha / kappa;
+  }
+  return phi;
+}
+
 // One cell's contribution: optical depth kappa, opacity alpha, emitted colour.
 template <typename Real>
 struct CellLight {
@@ -395,18 +432,39 @@ inline CellLight<Real> integrate_cell(const Tables<Real>& tb, Real s0, Real s1, 
     return r;
   }
   r.kappa = len_units * d[0];
-  // phi = (1 - e^-kappa) / kappa: the emission of a segment of optical depth
-  // kappa whose colour is the opacity-weighted mean colour. A series below
-  // 1/64 (truncation < kappa^4/120 < 2e-9) avoids the cancellation of 1 - e^-kappa.
-  Real phi;
-  if (r.kappa < Real(1.0 / 64)) {
-    phi = Real(1) - r.kappa * (Real(0.5) - r.kappa * (Real(1.0 / 6) - r.kappa * Real(1.0 / 24)));
-    r.alpha = r.kappa * phi;
-  } else {
-    r.alpha = Real(1) - std::exp(-r.kappa);
-    phi = r.alpha / r.kappa;
-  }
+  const Real phi = emission_factor(r.kappa, r.alpha);
   for (int c = 0; c < 3; ++c) r.e[c] = len_units * d[c + 1] * phi;
+  return r;
+}
+
+// integrate_cell<float> (IEEE) with the four channels in one SSE2 register, lane c
+// computed by the same single-precision operations in the same order as the scalar
+// code (the baseline ISA has no FMA to fuse them): the same bits. e: lanes 1-3 the
+// emitted colour (lane 0 is not used).
+struct CellLightSse {
+  float alpha, kappa;
+  __m128 e;
+};
+inline CellLightSse integrate_cell_sse(const Tables<float>& tb, float s0, float s1, float len_units) {
+  constexpr float kN = float(kTableBins);
+  const int i0 = std::min(kTableBins - 1, int(s0 * kN)), i1 = std::min(kTableBins - 1, int(s1 * kN));
+  __m128 d;
+  if (i0 == i1) {
+    d = _mm_loadu_ps(tb.bin[size_t(i0)].slope);
+  } else {
+    const bool up = s0 < s1;
+    const float slo = up ? s0 : s1, shi = up ? s1 : s0;
+    const int ilo = up ? i0 : i1, ihi = up ? i1 : i0;
+    const Bin<float>&bl = tb.bin[size_t(ilo)], &bn = tb.bin[size_t(ilo) + 1], &bh = tb.bin[size_t(ihi)];
+    const float wlo = float(ilo + 1) / kN - slo, whi = shi - float(ihi) / kN, inv = 1.0f / (shi - slo);
+    const __m128 t = _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(bl.slope), _mm_set1_ps(wlo)),
+                                _mm_sub_ps(_mm_loadu_ps(bh.node), _mm_loadu_ps(bn.node)));
+    d = _mm_mul_ps(_mm_add_ps(t, _mm_mul_ps(_mm_loadu_ps(bh.slope), _mm_set1_ps(whi))), _mm_set1_ps(inv));
+  }
+  CellLightSse r;
+  r.kappa = len_units * _mm_cvtss_f32(d);
+  const float phi = emission_factor(r.kappa, r.alpha);
+  r.e = _mm_mul_ps(_mm_mul_ps(_mm_set1_ps(len_units), d), _mm_set1_ps(phi));
   return r;
 }
 
@@ -538,6 +596,7 @@ class Renderer {
 
   struct ThreadState {
     FaceBuffer<Real> fb;
+    FaceCoef<Real> scratch;  // coef()'s result without a face buffer
     std::vector<SegRec<Real>> first;
     std::vector<uint8_t> count;
     std::vector<std::pair<int, SegRec<Real>>> overflow;
@@ -615,7 +674,10 @@ class Renderer {
       seg.entry_face = int(v.ext);
       SegRec<Real> rec;
       rec.vis = bins_[b];
-      walk<true>(ts, v, x, y, px, py, rec, &seg);
+      if (p_.projection == Projection::kComposite)
+        walk<true, true>(ts, v, x, y, px, py, rec, &seg);
+      else
+        walk<true, false>(ts, v, x, y, px, py, rec, &seg);
       for (int c = 0; c < 4; ++c) seg.rgba[c] = float(rec.rgba[c]);
       found.emplace_back(rec, std::move(seg));
     }
@@ -642,6 +704,7 @@ class Renderer {
     const size_t tile = size_t(y0 / kTile) * tiles_x_ + x0 / kTile;
     std::fill(ts.count.begin(), ts.count.end(), 0);
     ts.overflow.clear();
+    const bool composite = p_.projection == Projection::kComposite;
     for (uint32_t b = bin_start_[tile]; b < bin_start_[tile + 1]; ++b) {
       const Visible& v = vis_[bins_[b]];
       ts.fb.clear();  // Algorithm 1, line 12: the face buffer is per visible face
@@ -654,7 +717,10 @@ class Renderer {
           ++ts.st.visible_set_pixels;
           SegRec<Real> rec;
           rec.vis = bins_[b];
-          walk<false>(ts, v, x, y, px, py, rec, nullptr);
+          if (composite)
+            walk<false, true>(ts, v, x, y, px, py, rec, nullptr);
+          else
+            walk<false, false>(ts, v, x, y, px, py, rec, nullptr);
           const int local = (y - y0) * kTile + (x - x0);
           if (ts.count[size_t(local)] == 0)
             ts.first[size_t(local)] = rec;
@@ -728,7 +794,7 @@ class Renderer {
   // Algorithm 1, lines 3-11, for the ray through pixel (x, y) entering the
   // mesh through visible face v: FindNextFace, exit point from the face
   // buffer, lighting integral, repeat until the ray leaves the mesh (or is opaque).
-  template <bool kTrace>
+  template <bool kTrace, bool kComposite>  // kComposite: p_.projection is composite (a constant in the walk)
   void walk(ThreadState& ts, const Visible& v, int x, int y, i64 px, i64 py, SegRec<Real>& rec, TraceSegment* tr) {
     const ExtFace ef = m_.lext[v.ext];
     int32_t t = int32_t(ef.cell());
@@ -755,7 +821,9 @@ class Renderer {
     }
     rec.depth = Persp ? 1.0 / double(z_in) : double(z_in);
     Real Cc[3] = {0, 0, 0}, Aa = 0, bound = 0, vmax = s_in, xsum = 0;
-    const bool composite = p_.projection == Projection::kComposite;
+    constexpr bool kSse = std::is_same_v<Real, float> && !Spe;
+    __m128 Cv = _mm_setzero_ps();  // kSse: Cc in lanes 1-3, as CellLightSse::e
+    constexpr bool composite = kComposite;
     const Real ert = Real(p_.ert_threshold);
     const Real lip = Real(tables_.colour_lipschitz);
     const Real zero_below = vp_.skip_transparent ? tables_.zero_below : Real(0);
@@ -772,40 +840,61 @@ class Renderer {
       // sides. The entry face runs with all sides -1, so face (k, P[i],
       // P[i+1]) is crossed iff side(k->P[i]) == -1 and side(k->P[i+1]) == +1;
       // with exact sides exactly one i qualifies. Table lookup, no branches.
-      const int s0 = side(K, P[0], px, py), s1 = side(K, P[1], px, py), s2 = side(K, P[2], px, py);
-      const int code = (s0 < 0) | (s1 < 0) << 1 | (s2 < 0) << 2 | (s0 > 0) << 3 | (s1 > 0) << 4 | (s2 > 0) << 5;
-      const int i = kExitTable[code];
+      // The three orientations share the ray's offset from k; a zero (the ray
+      // through an edge's line) takes side()'s tie-break, on the rare path.
+      const i64 qx = px - K.X, qy = py - K.Y;
+      const i64 o0 = (i64(P[0].X) - K.X) * qy - (i64(P[0].Y) - K.Y) * qx;
+      const i64 o1 = (i64(P[1].X) - K.X) * qy - (i64(P[1].Y) - K.Y) * qx;
+      const i64 o2 = (i64(P[2].X) - K.X) * qy - (i64(P[2].Y) - K.Y) * qx;
+      // Sign bits; with no zero among them "positive" is "not negative".
+      const int neg = int(uint64_t(o0) >> 63) | int(uint64_t(o1) >> 63) << 1 | int(uint64_t(o2) >> 63) << 2;
+      int code = neg | (neg ^ 7) << 3;
+      if (__builtin_expect((o0 == 0) | (o1 == 0) | (o2 == 0), 0)) {
+        const int s0 = side(K, P[0], px, py), s1 = side(K, P[1], px, py), s2 = side(K, P[2], px, py);
+        code = (s0 < 0) | (s1 < 0) << 1 | (s2 < 0) << 2 | (s0 > 0) << 3 | (s1 > 0) << 4 | (s2 > 0) << 5;
+      }
+      const int i = kExitTable[size_t(code)];
       if (i < 0) {
         failed = true;  // impossible with exact sides on a valid mesh; counted, never hidden
         break;
       }
-      const int i1 = i == 2 ? 0 : i + 1, i2 = i == 0 ? 2 : i - 1;
+      const int i1 = kNext3[i], i2 = kPrev3[i];
       const int lopp = l[i2];  // the vertex opposite the exit face
       const int32_t gx = g[i], gy = g[i1];
       const PV<Real> X = P[i], Y = P[i1];
-      const FaceCoef<Real> f = coef(ts, uint32_t(t) * 4 + uint32_t(lopp), gk, K, gx, X, gy, Y);
+      const int32_t next = cell->n[size_t(lopp)];
+      if (next >= 0) __builtin_prefetch(&m_.lc[size_t(next)]);  // the next step's first load
+      const FaceCoef<Real>& f = coef(ts, uint32_t(t) * 4 + uint32_t(lopp), gk, K, gx, X, gy, Y);
       Real z_out, s_out;
       eval(f, K, X, Y, px, py, z_out, s_out);
       Real len = Persp ? (Real(1) / z_out - Real(1) / z_in) * tfac : op_sub<Spe>(z_out, z_in);
       len = std::max(len, Real(0));  // negative only by rounding: the topology says the ray goes forward
-      const int32_t next = cell->n[size_t(lopp)];
       ++cells;
       Real alpha = 0;
       if (composite && s_in < zero_below && s_out < zero_below) {
         ++skipped;  // transparent: alpha = 0, no emission (Tables::zero_below)
       } else if (composite) {
-        const CellLight<Real> L = integrate_cell<Real, Spe>(tables_, s_in, s_out, op_mul<Spe>(len, inv_unit));
-        const Real w = Real(1) - Aa;  // the error bound's weight (and the IEEE path's)
-        if constexpr (Spe) {          // fma: the products are not rounded
-          const float ws = spu::sub(1.0f, Aa);
-          for (int c = 0; c < 3; ++c) Cc[c] = spu::fma(ws, L.e[c], Cc[c]);
-          Aa = spu::fma(ws, L.alpha, Aa);
-        } else {
-          for (int c = 0; c < 3; ++c) Cc[c] += w * L.e[c];
+        if constexpr (kSse) {
+          const CellLightSse L = integrate_cell_sse(tables_, s_in, s_out, len * inv_unit);
+          const Real w = Real(1) - Aa;
+          Cv = _mm_add_ps(Cv, _mm_mul_ps(_mm_set1_ps(w), L.e));  // Cc[c] += w * L.e[c]
           Aa += w * L.alpha;
+          bound += w * L.kappa * L.alpha * std::min(Real(1), std::fabs(s_out - s_in) * lip);
+          alpha = L.alpha;
+        } else {
+          const CellLight<Real> L = integrate_cell<Real, Spe>(tables_, s_in, s_out, op_mul<Spe>(len, inv_unit));
+          const Real w = Real(1) - Aa;  // the error bound's weight (and the IEEE path's)
+          if constexpr (Spe) {          // fma: the products are not rounded
+            const float ws = spu::sub(1.0f, Aa);
+            for (int c = 0; c < 3; ++c) Cc[c] = spu::fma(ws, L.e[c], Cc[c]);
+            Aa = spu::fma(ws, L.alpha, Aa);
+          } else {
+            for (int c = 0; c < 3; ++c) Cc[c] += w * L.e[c];
+            Aa += w * L.alpha;
+          }
+          bound += w * L.kappa * L.alpha * std::min(Real(1), std::fabs(s_out - s_in) * lip);
+          alpha = L.alpha;
         }
-        bound += w * L.kappa * L.alpha * std::min(Real(1), std::fabs(s_out - s_in) * lip);
-        alpha = L.alpha;
       } else if (p_.projection == Projection::kMip) {
         vmax = std::max(vmax, s_out);
       } else {
@@ -837,16 +926,13 @@ class Renderer {
       // of those three and of the new opposite vertex (0+1+2+3 = 6).
       t = next;
       cell = &m_.lc[size_t(t)];
-      int nk = 0, nx = 0, ny = 0, hits = 0;
-      for (int q = 0; q < 4; ++q) {
-        const int32_t w = cell->v[size_t(q)];
-        const int ek = w == gk, ex = w == gx, ey = w == gy;
-        nk += q * ek;
-        nx += q * ex;
-        ny += q * ey;
-        hits += ek + ex + ey;
-      }
-      if (hits != 3) {
+      // Which slots hold k, x and y: one compare of the four slots each.
+      const __m128i cv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cell->v.data()));
+      const int mk = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(cv, _mm_set1_epi32(gk))));
+      const int mx = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(cv, _mm_set1_epi32(gx))));
+      const int my = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(cv, _mm_set1_epi32(gy))));
+      const int nk = kMaskSum[mk], nx = kMaskSum[mx], ny = kMaskSum[my];
+      if (kMaskCount[mk] + kMaskCount[mx] + kMaskCount[my] != 3) {
         failed = true;
         break;
       }
@@ -864,6 +950,11 @@ class Renderer {
     if (failed) ++ts.st.walk_failures;
     if (kTrace) tr->failed = failed;
     if (composite) {
+      if constexpr (kSse) {
+        alignas(16) float cv[4];
+        _mm_store_ps(cv, Cv);
+        for (int c = 0; c < 3; ++c) Cc[c] = cv[c + 1];
+      }
       for (int c = 0; c < 3; ++c) rec.rgba[c] = Cc[c];
       rec.rgba[3] = Aa;
     } else {
@@ -873,9 +964,10 @@ class Renderer {
     rec.bound = bound;
   }
 
-  FaceCoef<Real> coef(ThreadState& ts, uint32_t key, int32_t ia, const PV<Real>& a, int32_t ib, const PV<Real>& b,
-                      int32_t ic, const PV<Real>& c) {
-    if (vp_.face_buffer == 0) return face_coef<Real, Persp, Spe>(ia, a, ib, b, ic, c);
+  // A reference to the buffer entry (no buffer: to the thread's scratch entry), valid until the next call.
+  const FaceCoef<Real>& coef(ThreadState& ts, uint32_t key, int32_t ia, const PV<Real>& a, int32_t ib,
+                             const PV<Real>& b, int32_t ic, const PV<Real>& c) {
+    if (vp_.face_buffer == 0) return ts.scratch = face_coef<Real, Persp, Spe>(ia, a, ib, b, ic, c);
     FaceCoef<Real>& e = ts.fb.e[(key * 2654435761u) >> ts.fb.shift];
     if (e.stamp == ts.fb.stamp && e.key == key) {
       ++ts.fb.hits;
@@ -895,16 +987,30 @@ class Renderer {
     const Real dx = from_int<Real, Spe>(px - f.X0), dy = from_int<Real, Spe>(py - f.Y0);
     if constexpr (Spe) {  // fma, fma
       z = spu::fma(f.zy, dy, spu::fma(f.zx, dx, f.z0));
-      z = std::min(std::max(z, std::min({a.z, b.z, c.z})), std::max({a.z, b.z, c.z}));
+      z = std::min(std::max(z, min3(a.z, b.z, c.z)), max3(a.z, b.z, c.z));
       const float q = spu::fma(f.sy, dy, spu::fma(f.sx, dx, f.s0));
-      s = std::min(std::max(q, std::min({a.s, b.s, c.s})), std::max({a.s, b.s, c.s}));
+      s = std::min(std::max(q, min3(a.s, b.s, c.s)), max3(a.s, b.s, c.s));
+      return;
+    }
+    if constexpr (std::is_same_v<Real, float> && !Persp) {
+      // z and s as the two low lanes: per lane the same operations as the scalar lines
+      // below. std::min(p, q) is _mm_min_ps(q, p) and std::max(p, q) _mm_max_ps(q, p),
+      // bit for bit (ties, signed zeros and NaNs included).
+      auto pair = [](const float* p) { return _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))); };
+      const __m128 r = _mm_add_ps(_mm_add_ps(pair(&f.z0), _mm_mul_ps(pair(&f.zx), _mm_set1_ps(dx))),
+                                  _mm_mul_ps(pair(&f.zy), _mm_set1_ps(dy)));
+      const __m128 pa = pair(&a.z), pb = pair(&b.z), pc = pair(&c.z);
+      const __m128 lo = _mm_min_ps(pc, _mm_min_ps(pb, pa)), hi = _mm_max_ps(pc, _mm_max_ps(pb, pa));
+      const __m128 q = _mm_min_ps(hi, _mm_max_ps(lo, r));
+      z = _mm_cvtss_f32(q);
+      s = _mm_cvtss_f32(_mm_shuffle_ps(q, q, 1));
       return;
     }
     z = f.z0 + f.zx * dx + f.zy * dy;
-    z = std::min(std::max(z, std::min({a.z, b.z, c.z})), std::max({a.z, b.z, c.z}));
+    z = std::min(std::max(z, min3(a.z, b.z, c.z)), max3(a.z, b.z, c.z));
     Real q = f.s0 + f.sx * dx + f.sy * dy;
     if (Persp) q /= z;
-    s = std::min(std::max(q, std::min({a.s, b.s, c.s})), std::max({a.s, b.s, c.s}));
+    s = std::min(std::max(q, min3(a.s, b.s, c.s)), max3(a.s, b.s, c.s));
   }
 
   const TetMesh& m_;
