@@ -15,7 +15,9 @@ diagonal / zoom, and VTK's homogeneous ray integrator (see run_vtk). The PSNR
 between the two images is printed beside the timing. VTK's first render includes its preprocessing; the timed
 renders are the following ones (each after marking the volume modified).
 Our time is `vrw vfray --repeat`'s best frame (its preprocessing is reported
-apart). Peak memory: the VTK process's peak RSS growth from just before
+apart). Both sides' CPU times are printed too (VTK: the process CPU time of a
+render, all threads; vrw: its frame's), and their ratio, which a shared machine
+disturbs less than the wall-time ratio. Peak memory: the VTK process's peak RSS growth from just before
 the mesh is built; vrw reports the bytes of its data structures and its peak
 RSS growth from before the mesh is read.
 """
@@ -125,13 +127,14 @@ def run_vtk(args, stats):
     t0 = time.perf_counter()
     win.Render()
     first_s = time.perf_counter() - t0
-    times = []
+    times, cpu = [], []
     for _ in range(args.repeat):
         volume.Modified()
         mapper.Modified()
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         win.Render()
         times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)  # all the process's threads: robust on a shared machine
     png = os.path.join(args.out, "vtk_%dx%d.png" % (args.size, args.size))
     w2i = vtk.vtkWindowToImageFilter()
     w2i.SetInput(win)
@@ -141,7 +144,8 @@ def run_vtk(args, stats):
     wr.SetInputConnection(w2i.GetOutputPort())
     wr.Write()
     return {"build_seconds": build_s, "first_render_seconds": first_s, "render_seconds": times,
-            "best_seconds": min(times), "peak_rss_growth_mib": rss_mib() - base, "image": png}
+            "best_seconds": min(times), "render_cpu_seconds": cpu, "best_cpu_seconds": min(cpu),
+            "peak_rss_growth_mib": rss_mib() - base, "image": png}
 
 
 def run_vrw(args):
@@ -185,13 +189,16 @@ def main():
         "vtk_best_seconds": theirs["best_seconds"], "vtk_first_render_seconds": theirs["first_render_seconds"],
         "vtk_peak_rss_growth_mib": theirs["peak_rss_growth_mib"],
         "speedup_vs_vtk": theirs["best_seconds"] / ours_best, "psnr_vrw_vs_vtk_db": psnr,
+        "vtk_best_cpu_seconds": theirs["best_cpu_seconds"],
+        "cpu_speedup_vs_vtk": theirs["best_cpu_seconds"] / ours["stats"]["cpu_seconds"],
         "vfray_command": " ".join(cmd), "images": [ours["image"], theirs["image"]],
     }
     print("%-28s %5dx%-5d threads %d: VF-Ray %.3f s (CPU %.3f s, %.1f MiB structures, %.1f MiB RSS growth), "
-          "VTK %.3f s (first %.3f s, %.1f MiB RSS growth): %.1fx faster, images %.1f dB apart"
+          "VTK %.3f s (CPU %.3f s, first %.3f s, %.1f MiB RSS growth): %.1fx faster (CPU %.1fx), images %.1f dB apart"
           % (row["mesh"], args.size, args.size, args.threads, ours_best, row["vfray_cpu_seconds"],
              row["vfray_data_structures_mib"], row["vfray_peak_rss_growth_mib"], row["vtk_best_seconds"],
-             row["vtk_first_render_seconds"], row["vtk_peak_rss_growth_mib"], row["speedup_vs_vtk"], psnr))
+             row["vtk_best_cpu_seconds"], row["vtk_first_render_seconds"], row["vtk_peak_rss_growth_mib"],
+             row["speedup_vs_vtk"], row["cpu_speedup_vs_vtk"], psnr))
     if args.json:
         with open(args.json, "w") as f:
             json.dump(row, f, indent=2)
