@@ -222,15 +222,19 @@ struct FaceCoef {
   Real z0, s0, zx, sx, zy, sy;  // (z, s) pairs side by side: eval() does each pair in one SSE2 step
 };
 
+constexpr int8_t kSort3[8][3] = {{0, 1, 2}, {1, 0, 2}, {0, 2, 1}, {0, 1, 2},
+                                 {0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+
 template <typename Real, bool Persp, bool Spe = false>
 FaceCoef<Real> face_coef(int32_t ia, const PV<Real>& a, int32_t ib, const PV<Real>& b, int32_t ic, const PV<Real>& c) {
   // Sorted by vertex number, so the coefficients are a function of the face
   // alone (whichever cell and ray computed them).
-  const PV<Real>* v[3] = {&a, &b, &c};
-  int32_t id[3] = {ia, ib, ic};
-  if (id[0] > id[1]) std::swap(id[0], id[1]), std::swap(v[0], v[1]);
-  if (id[1] > id[2]) std::swap(id[1], id[2]), std::swap(v[1], v[2]);
-  if (id[0] > id[1]) std::swap(id[0], id[1]), std::swap(v[0], v[1]);
+  // The order of a face's vertex numbers is random and branches on it mispredict: the
+  // three comparisons index kSort3, the result of compare-and-swap on slots (0,1), (1,2),
+  // (0,1) for each outcome, ties included (codes 3 and 4 cannot occur).
+  const PV<Real>* const p3[3] = {&a, &b, &c};
+  const int8_t* o = kSort3[(ia > ib) | (ib > ic) << 1 | (ia > ic) << 2];
+  const PV<Real>* v[3] = {p3[o[0]], p3[o[1]], p3[o[2]]};
   const Real dx1 = from_int<Real, Spe>(i64(v[1]->X) - v[0]->X), dy1 = from_int<Real, Spe>(i64(v[1]->Y) - v[0]->Y);
   const Real dx2 = from_int<Real, Spe>(i64(v[2]->X) - v[0]->X), dy2 = from_int<Real, Spe>(i64(v[2]->Y) - v[0]->Y);
   FaceCoef<Real> f;
