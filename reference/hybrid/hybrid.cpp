@@ -497,9 +497,10 @@ struct FloatPath {
           }
         }
       };
-      // The incoming plane (scanline b+B) in chunks of slices, and the rows of
-      // this scanline whose neighbours in it (k+S; Gouraud's next slice sample
-      // k+2S) are ready, so both stay in cache.
+      // The incoming plane (scanline b + border; with the one-plane ring, b
+      // itself) in chunks of slices, and the rows of this scanline whose
+      // neighbours in it (k+S; Gouraud's next slice sample k+2S) are ready, so
+      // both stay in cache.
       constexpr int kChunk = 16;
       const int ahead = (gouraud ? 2 : 1) * S;
       int k_next = 0;
@@ -537,7 +538,8 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel
   const int threads = resolve_threads(p.render.threads);
   const int H = g.height(), Wd = g.width();
   // Bands of scanlines, one per task; each band primes its ABC buffers with the
-  // scanline above it (see prp.h for why the counts stay thread-independent).
+  // scanlines above it, or without gradients holds the beams of the one above
+  // it (see prp.h for why the counts stay thread-independent).
   // Eight bands per thread: with leaping a band's cost follows how much of the
   // object it crosses (9 to 57 ms on bonsai at 512^2), and four per thread left
   // a thread idle for the last band; the extra priming planes cost under 2 %.

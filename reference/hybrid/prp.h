@@ -8,10 +8,13 @@
 // as Cube-3 requires. Beams outside the volume read 0 and are not fetched.
 // Fetch accounting (beams, voxels = Fast Bus traffic) is switched on and off
 // by the caller: threads render bands of scanlines, each primed with the
-// scanline above it and ending with the one below it (the ABC neighbours);
-// only the first band counts its priming scanline and only the last band its
-// trailing one, so the counts are those of one sequential pass over scanlines
-// b_min-1 .. b_max+1 whatever the thread count.
+// scanlines above it and ending with those below it that its ABC neighbours
+// need (the bit-accurate path and shaded float frames); only the first band
+// counts its priming scanlines and only the last band its trailing ones, so
+// the counts are those of one sequential pass over the scanlines b_min - border
+// .. b_max + border whatever the thread count. Without gradients (the float
+// path's one-plane ring) a band only holds the beams of the scanline above it,
+// uncounted, and the pass is over b_min .. b_max.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -29,10 +32,11 @@ class BeamBuffer {
   // datapath's 16 bits; a row outside the volume is all zero).
   void rows(int t, int r, bool count, const uint16_t*& top, const uint16_t*& bottom);
   long long beams_fetched = 0, voxels_fetched = 0;
-  // Lazy (the float path's leaping): a fetch is accounted for at once but its
-  // voxels are copied into the buffer only when fill(t) asks for slice t's
-  // beams, so the beams of dead rows are never read. The pointers rows()
-  // returns stay valid; their contents are the beams once fill(t) is called.
+  // Lazy (the float path of parallel views, through TrilinSlice): a fetch is
+  // accounted for at once but its voxels are copied into the buffer only when
+  // fill(t) asks for slice t's beams, so with leaping the beams of dead rows are
+  // never read. The pointers rows() returns stay valid; their contents are the
+  // beams once fill(t) is called.
   void set_lazy(bool lazy) { lazy_ = lazy; }
   void fill(int t);
 

@@ -184,7 +184,19 @@ HybridShaderFloat::HybridShaderFloat(const Volume& vol, const HybridParams& hp, 
   S = geo.S;
   entries_.resize(opacity.size());
   for (size_t i = 0; i < entries_.size(); ++i)
-    entries_[i] = {opacity[i], float(step_alpha(opacity[i])), {r[i], g[i], b[i]}, ks[i]};
+    entries_[i] = {opacity[i], float(step_alpha(opacity[i])), {r[i], g[i], b[i]}, ks[i], true};
+  // g(a) = 1 - (1 - a)^e has |g''| = e|e - 1|(1 - a)^(e - 2), largest at the
+  // pair's larger a for e < 2 (unbounded at a = 1) and at its smaller a above.
+  const double e = alpha_exp;
+  if (e != 1.0)
+    for (size_t i = 0; i + 1 < entries_.size(); ++i) {
+      const double a0 = std::min(1.0, double(opacity[i])), a1 = std::min(1.0, double(opacity[i + 1]));
+      const double lo = std::min(a0, a1), hi = std::max(a0, a1), da = hi - lo;
+      if (da == 0) continue;  // g is constant along the pair: interpolation is exact
+      const double worst = e < 2 ? hi : lo;
+      const double g2 = worst >= 1.0 ? HUGE_VAL : e * std::fabs(e - 1) * std::pow(1.0 - worst, e - 2);
+      entries_[i].tabled = da * da / 8 * g2 <= kAlphaTol;
+    }
   for (int t = 0; t < 3; ++t) sp[t] = vol.spacing[size_t(geo.vol_axis[size_t(t)])] / ref;
 }
 

@@ -104,12 +104,17 @@ struct HybridShaderFloat {
   static float lookup(const std::vector<float>& t, int n, float x);
   // Every value-indexed table at one value, read with one index and fraction
   // (the same interpolation as lookup() of each table). alpha: the opacity
-  // corrected for the frame's sample length, interpolated from corrected
-  // entries (step_alpha of each table entry), used when the opacity does not
-  // depend on the gradient; it differs from step_alpha of the interpolated
-  // opacity by the curvature of 1 - (1 - a)^e over 1/kTable (below 1e-6).
+  // corrected for the frame's sample length, used when the opacity does not
+  // depend on the gradient. Between two entries the opacity is linear, and
+  // 1 - (1 - a)^e is interpolated from its values at the entries where that
+  // is within kAlphaTol of step_alpha of the interpolated opacity (the
+  // interpolation error is at most da^2/8 * max |g''|, checked per entry
+  // pair when the table is made); elsewhere (steep TF steps, opacity near 1
+  // with e < 2) alpha is step_alpha of the interpolated opacity itself.
+  static constexpr double kAlphaTol = 1.0 / (1 << 24);
   struct Sample {
     float opacity, alpha, rgb[3], ks;
+    bool tabled;  // (entries) the corrected alpha is interpolated toward the next entry
   };
   Sample sample(float s) const {
     const float x = std::min(std::max(s, 0.0f), 1.0f) * float(kTable);
@@ -117,10 +122,13 @@ struct HybridShaderFloat {
     const float f = x - float(i);
     const Entry &e0 = entries_[size_t(i)], &e1 = entries_[size_t(i) + 1];
     auto mix = [f](float a, float b) { return a + (b - a) * f; };
-    return {mix(e0.opacity, e1.opacity),
-            mix(e0.alpha, e1.alpha),
-            {mix(e0.rgb[0], e1.rgb[0]), mix(e0.rgb[1], e1.rgb[1]), mix(e0.rgb[2], e1.rgb[2])},
-            mix(e0.ks, e1.ks)};
+    Sample c{mix(e0.opacity, e1.opacity),
+             mix(e0.alpha, e1.alpha),
+             {mix(e0.rgb[0], e1.rgb[0]), mix(e0.rgb[1], e1.rgb[1]), mix(e0.rgb[2], e1.rgb[2])},
+             mix(e0.ks, e1.ks),
+             e0.tabled};
+    if (!c.tabled) c.alpha = float(step_alpha(c.opacity));
+    return c;
   }
   bool grad_opacity_unit = true;  // the gradient-opacity factor is exactly 1 everywhere
   void colour(const Sample& c, double f, double spec, float out[3]) const;

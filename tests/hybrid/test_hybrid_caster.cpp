@@ -248,30 +248,36 @@ TEST(HybridCaster, SpaceLeapingNeverChangesTheImage) {
 
 TEST(HybridCaster, OneTableReadGivesEveryTableAndTheCorrectedAlpha) {
   // shader.h: sample(s) reads every value-indexed table at one index, the same
-  // bits as lookup() of each; its alpha is interpolated from corrected entries,
-  // within the curvature of 1 - (1 - a)^e over 1/kTable of the per-sample
-  // correction (measured max 1.2e-7 on these TFs, bound 2e-6).
-  for (const char* tf : {"ramp", "ml", "ct"}) {
-    HybridParams p = params(tf, 30, 20, 64);
-    const Volume& v = neghip();
-    const Camera cam(v, p.render.view);
-    const HybridGeometry g = make_hybrid_geometry(v, cam, 1, 1, p.fixed.pos_frac_bits);
-    const HybridShaderFloat sh(v, p, g, cam);
-    ASSERT_GT(sh.alpha_exp, 1.05) << tf;  // an oblique view: the correction does something
-    constexpr int n = HybridShaderFloat::kTable;
-    bool corrected = false;
-    for (int i = 0; i <= 20000; ++i) {
-      const float s = float(i) / 20000.0f;
-      const HybridShaderFloat::Sample c = sh.sample(s);
-      EXPECT_EQ(c.opacity, HybridShaderFloat::lookup(sh.opacity, n, s)) << tf << " " << s;
-      EXPECT_EQ(c.rgb[0], HybridShaderFloat::lookup(sh.r, n, s)) << tf << " " << s;
-      EXPECT_EQ(c.rgb[2], HybridShaderFloat::lookup(sh.b, n, s)) << tf << " " << s;
-      EXPECT_EQ(c.ks, HybridShaderFloat::lookup(sh.ks, n, s)) << tf << " " << s;
-      EXPECT_NEAR(c.alpha, sh.step_alpha(c.opacity), 2e-6) << tf << " " << s;
-      corrected = corrected || std::fabs(c.alpha - c.opacity) > 1e-3;
+  // bits as lookup() of each; its alpha is interpolated from corrected entries
+  // where that is within kAlphaTol of the per-sample correction, and is the
+  // per-sample correction elsewhere: on smooth TFs (ramp, ml, ct), on a step
+  // of opacity inside one table entry, at S = 1 (e > 1) and S = 3 (e < 1,
+  // where g'' is unbounded as the opacity nears 1).
+  const PiecewiseLinear step({{0.0, 0.0}, {0.5, 0.0}, {0.50001, 0.9}, {1.0, 0.9}}, "step opacity");
+  for (const char* tf : {"ramp", "ml", "ct", "step"})
+    for (const int S : {1, 3}) {
+      HybridParams p = params(std::string(tf) == "step" ? "ramp" : tf, 30, 20, 64);
+      if (std::string(tf) == "step") p.render.tf.opacity = step;
+      p.slice_samples = S;
+      const Volume& v = neghip();
+      const Camera cam(v, p.render.view);
+      const HybridGeometry g = make_hybrid_geometry(v, cam, 1, S, p.fixed.pos_frac_bits);
+      const HybridShaderFloat sh(v, p, g, cam);
+      ASSERT_TRUE(S == 1 ? sh.alpha_exp > 1.05 : sh.alpha_exp < 0.95) << tf;  // the correction does something
+      constexpr int n = HybridShaderFloat::kTable;
+      bool corrected = false;
+      for (int i = 0; i <= 40000; ++i) {
+        const float s = float(i) / 40000.0f;
+        const HybridShaderFloat::Sample c = sh.sample(s);
+        EXPECT_EQ(c.opacity, HybridShaderFloat::lookup(sh.opacity, n, s)) << tf << " " << s;
+        EXPECT_EQ(c.rgb[0], HybridShaderFloat::lookup(sh.r, n, s)) << tf << " " << s;
+        EXPECT_EQ(c.rgb[2], HybridShaderFloat::lookup(sh.b, n, s)) << tf << " " << s;
+        EXPECT_EQ(c.ks, HybridShaderFloat::lookup(sh.ks, n, s)) << tf << " " << s;
+        EXPECT_NEAR(c.alpha, sh.step_alpha(c.opacity), 2e-7) << tf << " S " << S << " " << s;
+        corrected = corrected || std::fabs(c.alpha - c.opacity) > 1e-3;
+      }
+      EXPECT_TRUE(corrected) << tf;
     }
-    EXPECT_TRUE(corrected) << tf;
-  }
 }
 
 TEST(HybridCaster, RejectsWhatCube3DoesNot) {
