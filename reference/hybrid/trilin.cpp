@@ -62,14 +62,19 @@ void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
 }
 
 namespace {
-constexpr float kInv = 1.0f / 65535.0f;
+// The slice sample from voxels v00, v10 (top beam, columns c, c+1) and v01,
+// v11 (bottom beam): u first, then w, normalised to [0, 1]. The one formula
+// of every float slice sample, so the vectorised and scalar paths agree.
+inline float mix_slice(float v00, float v10, float v01, float v11, float fu, float fw) {
+  constexpr float kInv = 1.0f / 65535.0f;
+  const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
+  return (x0 + (x1 - x0) * fw) * kInv;
+}
 // Columns c, c+1 of both beams at fractions fu, fw; 0 outside [0, n_u).
 inline float bilinear(const uint16_t* top, const uint16_t* bot, int nu, int64_t c, float fu, float fw) {
   if (c < -1 || c >= nu) return 0.0f;
-  const float v00 = float(beam_at(top, nu, c)), v10 = float(beam_at(top, nu, c + 1));
-  const float v01 = float(beam_at(bot, nu, c)), v11 = float(beam_at(bot, nu, c + 1));
-  const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
-  return (x0 + (x1 - x0) * fw) * kInv;
+  return mix_slice(float(beam_at(top, nu, c)), float(beam_at(top, nu, c + 1)), float(beam_at(bot, nu, c)),
+                   float(beam_at(bot, nu, c + 1)), fu, fw);
 }
 }  // namespace
 
@@ -104,9 +109,7 @@ float TrilinSlice::sample(int ia) const {
   const int64_t c = col(ia);
   const float fu = fup_[(a0_ + ia) & (B_ - 1)];
   if (uint64_t(c) >= uint64_t(nu_ - 1)) return edge(c, fu);
-  const float v00 = float(top_[c]), v10 = float(top_[c + 1]), v01 = float(bot_[c]), v11 = float(bot_[c + 1]);
-  const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
-  return (x0 + (x1 - x0) * fw_) * kInv;
+  return mix_slice(float(top_[c]), float(top_[c + 1]), float(bot_[c]), float(bot_[c + 1]), fu, fw_);
 }
 
 void TrilinSlice::samples(int i0, int i1, float* out) const {
@@ -126,9 +129,7 @@ void TrilinSlice::samples(int i0, int i1, float* out) const {
     const uint16_t* const bp = bot_ + (j0 + off);
     float* const o = out + j0;
     for (int i = 0; i <= j1 - j0; ++i) {
-      const float v00 = float(tp[i]), v10 = float(tp[i + 1]), v01 = float(bp[i]), v11 = float(bp[i + 1]);
-      const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
-      o[i] = (x0 + (x1 - x0) * fw) * kInv;
+      o[i] = mix_slice(float(tp[i]), float(tp[i + 1]), float(bp[i]), float(bp[i + 1]), fu, fw);
     }
   }
   for (int ia = std::max(i0, j1 + 1); ia <= i1; ++ia) out[ia] = edge(ia + off, fu);
