@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "reference/error.h"
 #include "reference/hybrid/abc.h"
@@ -224,9 +225,9 @@ struct FloatPath {
   AbcFloatConsts ac;
   double xs, xs_ref;
   const HybridLeap* leap;  // exact empty-space leaping (leap.h), or none
-  FloatPath(const Frame& f, const HybridLeap* lp)
+  FloatPath(const Frame& f, HybridShaderFloat shader, const HybridLeap* lp)
       : fr(f),
-        sh(f.vol, f.p, f.g, f.cam),
+        sh(std::move(shader)),
         ac(abc_float_consts(f.g, f.vol, f.p.abc_samples)),
         xs(f.p.render.xray_gain * f.g.sample_length / f.cam.diagonal()),
         xs_ref(f.p.render.xray_gain * std::min({f.vol.spacing[0], f.vol.spacing[1], f.vol.spacing[2]}) /
@@ -274,7 +275,8 @@ struct FloatPath {
     if (Bp == 0 && y0 > 0)  // hold the beams of the scanline above, which the band above fetched and counted
       for (int t = 0; t < nm; ++t) {
         const uint16_t *top, *bot;
-        buf.rows(t, int(floor_inline(trilin_w(g, g.b_min + y0 - 1, t))), false, top, bot);
+        float fw;
+        buf.rows(t, trilin_row(g, g.b_min + y0 - 1, t, fw), false, top, bot);
       }
     const bool gouraud = fr.p.shading_model == HybridShading::kGouraud && S > 1;
     const bool shading = fr.p.render.shading;
@@ -568,6 +570,7 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel
   } else {
     // Leaping (leap.h) never changes the image; where its argument does not hold it is off.
     const Projection pr = p.render.projection;
+    HybridShaderFloat sh(vol, p, g, fr.cam);
     std::optional<HybridLeap> leap;
     if (p.render.space_leaping && !g.perspective && !(p.shading_model == HybridShading::kGouraud && g.S > 1) &&
         (pr == Projection::kComposite || pr == Projection::kFirstOpaque || pr == Projection::kLastOpaque)) {
@@ -579,11 +582,10 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel
         else
           block_min_max(vol, threads, local.block_lo, local.block_hi);
       }
-      const HybridShaderFloat sh(vol, p, g, fr.cam);
       leap.emplace(vol, g, accel->block_lo, accel->block_hi, OpacityRanges(sh.opacity, HybridShaderFloat::kTable),
                    sh.uses_gradient || g.S > 1, threads);
     }
-    const FloatPath path(fr, leap ? &*leap : nullptr);
+    const FloatPath path(fr, std::move(sh), leap ? &*leap : nullptr);
     res.base = Image(Wd, H);
     run(path, res.base);
   }

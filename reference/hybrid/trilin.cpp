@@ -80,9 +80,7 @@ inline float bilinear(const uint16_t* top, const uint16_t* bot, int nu, int64_t 
 
 TrilinSlice::TrilinSlice(const HybridGeometry& g, BeamBuffer& buf, int b, int t, bool count)
     : buf_(&buf), nu_(g.n[0]), a0_(g.a_min - g.border()), B_(g.B), lb_(g.log2B), t_(t) {
-  const double wp = trilin_w(g, b, t), rf = floor_inline(wp);
-  r_ = int(rf);
-  fw_ = float(wp - rf);
+  r_ = trilin_row(g, b, t, fw_);
   buf.rows(t, r_, count, top_, bot_);
   outside_ = r_ + 1 < 0 || r_ >= g.n[1];
   if (outside_) return;  // lo = hi = 0
@@ -164,9 +162,8 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
   for (int t = t_begin; t < t_end; ++t) {
     float* const out = slices + size_t(t) * rs;
     if (g.perspective) {  // per-ray slopes: each ray's own column and fraction
-      const double wp = trilin_w(g, b, t), rf = floor_inline(wp);
-      const int r = int(rf);
-      const float fw = float(wp - rf);
+      float fw;
+      const int r = trilin_row(g, b, t, fw);
       const uint16_t *top, *bot;
       buf.rows(t, r, count, top, bot);
       if (r + 1 < 0 || r >= g.n[1]) {  // outside the volume every voxel reads 0, and so does the interpolation

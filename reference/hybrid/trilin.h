@@ -29,6 +29,7 @@
 #include "reference/hybrid/leap.h"
 #include "reference/hybrid/prp.h"
 #include "reference/hybrid/templates.h"
+#include "reference/vec.h"
 
 namespace vrw {
 
@@ -56,8 +57,13 @@ void trilin_plane_float(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
                         std::vector<uint64_t>* live = nullptr, int t_begin = 0, int t_end = -1);
 int trilin_rows_ready(const HybridGeometry& g, int t_end);
 
-// w of scanline b at slice t (its PRP rows are floor(w) and floor(w) + 1).
-inline double trilin_w(const HybridGeometry& g, int b, int t) { return b * (1.0 / g.B) + g.ray_dw(b) * t; }
+// The top PRP row r = floor(w) of scanline b at slice t (the bottom one is
+// r + 1), w = b/B + dw(b)*t, and the fraction fw = w - r.
+inline int trilin_row(const HybridGeometry& g, int b, int t, float& fw) {
+  const double w = b * (1.0 / g.B) + g.ray_dw(b) * t, rf = floor_inline(w);
+  fw = float(w - rf);
+  return int(rf);
+}
 
 // Clears bits i0 .. i1 of a bit vector (bit i of word i/64).
 inline void clear_bits(uint64_t* words, int i0, int i1) {
