@@ -4,8 +4,15 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <type_traits>
+#if defined(__SSE2__) && defined(__x86_64__)
+#include <emmintrin.h>
+#define VRW_IO_SIMD 1
+#else
+#define VRW_IO_SIMD 0
+#endif
 
 #include "reference/block_range.h"
 #include "reference/error.h"
@@ -129,6 +136,7 @@ struct BlockRange {
   int bx = 0, by = 0, bz = 0;
   int n[kLevels][3] = {};               // blocks per axis at each level
   std::vector<uint8_t> empty[kLevels];  // 1: every cell of the block is transparent
+  std::vector<int8_t> level;            // per 4^3 block: the largest empty level holding it, or -1
   // Emptiness for this frame's transfer function, at every level.
   BlockRange(const Volume& vol, const FloatTables& t, const std::vector<uint16_t>& blo,
              const std::vector<uint16_t>& bhi) {
@@ -147,6 +155,17 @@ struct BlockRange {
             if (!empty[l - 1][(size_t(c) * n[l - 1][1] + b) * n[l - 1][0] + a])
               empty[l][(size_t(c / 4) * n[l][1] + b / 4) * n[l][0] + a / 4] = 0;
     }
+    level.resize(empty[0].size());
+    for (int c = 0; c < bz; ++c)
+      for (int b = 0; b < by; ++b)
+        for (int a = 0; a < bx; ++a) {
+          int8_t lv = -1;
+          for (int l = kLevels - 1; l >= 0 && lv < 0; --l) {
+            const int s = 2 * l;  // level l's block holds 4^l blocks of 4^3 per axis
+            if (empty[l][(size_t(c >> s) * n[l][1] + (b >> s)) * n[l][0] + (a >> s)]) lv = int8_t(l);
+          }
+          level[(size_t(c) * by + b) * bx + a] = lv;
+        }
   }
   bool in_blocks(int i, int j, int k) const {
     return i >= 0 && j >= 0 && k >= 0 && (i >> kShift) < bx && (j >> kShift) < by && (k >> kShift) < bz;
@@ -154,13 +173,10 @@ struct BlockRange {
   // The level (2: 64^3, 1: 16^3, 0: 4^3) of the largest empty block holding
   // cell (i,j,k), or -1. Cells outside the volume (partially outside samples)
   // are never skipped.
-  int empty_level(int i, int j, int k) const {
-    if (!in_blocks(i, j, k)) return -1;
-    for (int l = kLevels - 1; l >= 0; --l) {
-      const int s = kShifts[l];
-      if (empty[l][(size_t(k >> s) * n[l][1] + (j >> s)) * n[l][0] + (i >> s)]) return l;
-    }
-    return -1;
+  int empty_level(int i, int j, int k) const { return in_blocks(i, j, k) ? level_inside(i, j, k) : -1; }
+  // empty_level() for a cell in the blocks: one read.
+  int level_inside(int i, int j, int k) const {
+    return level[(size_t(k >> kShift) * n[0][1] + (j >> kShift)) * n[0][0] + (i >> kShift)];
   }
 };
 
@@ -218,6 +234,20 @@ inline float trilerp(const float v[8], float fx, float fy, float fz) {
   const float a = lerp(v[0], v[1], fx), b = lerp(v[2], v[3], fx), c = lerp(v[4], v[5], fx), d = lerp(v[6], v[7], fx);
   return lerp(lerp(a, b, fy), lerp(c, d, fy), fz);
 }
+
+#if VRW_IO_SIMD
+// Four lanes of the float path (SSE2, the x86-64 baseline): each operation is
+// the scalar one in every lane, with the same IEEE rounding.
+using f4 = __m128;
+using i4 = __m128i;
+inline f4 splat(float x) { return _mm_set1_ps(x); }
+inline f4 select4(f4 mask, f4 a, f4 b) { return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b)); }
+inline f4 lerp4(f4 a, f4 b, f4 w) { return a + (b - a) * w; }
+inline f4 trilerp4(const f4 v[8], f4 fx, f4 fy, f4 fz) {
+  const f4 a = lerp4(v[0], v[1], fx), b = lerp4(v[2], v[3], fx), c = lerp4(v[4], v[5], fx), d = lerp4(v[6], v[7], fx);
+  return lerp4(lerp4(a, b, fy), lerp4(c, d, fy), fz);
+}
+#endif
 
 // The cell's 8 voxels V0..V7, x fastest (V0=(i,j,k), V1=(i+1,j,k), V2=(i,j+1,k) ...).
 template <typename Vx>
@@ -312,8 +342,11 @@ struct FloatRenderer {
   bool leap;
   // The gradient cache (VolumeAccel::grad4) when this frame reads it, and the
   // offsets of a cell's 8 corners in it.
-  const int16_t* gcache = nullptr;
+  const float* gcache = nullptr;
   ptrdiff_t gcorner[8] = {};
+  ptrdiff_t vcorner[8] = {};   // offsets of a cell's 8 corners in the voxels
+  bool simd = false;           // composite rays take run4() inside the volume
+  bool need_gradient = false;  // p.needs_gradient()
 
   FloatRenderer(const Volume& v, const RenderParams& prm, const T* data, const VolumeAccel& accel)
       : vol(v), p(prm), frame(v, prm), tables(prm.tf), blocks(v, tables, accel.block_lo, accel.block_hi), vx(v, data) {
@@ -333,6 +366,10 @@ struct FloatRenderer {
     spec_table[kSpec + 1] = spec_table[kSpec];
     leap = p.space_leaping && (p.projection == Projection::kComposite || p.projection == Projection::kFirstOpaque ||
                                p.projection == Projection::kLastOpaque);
+    for (int n = 0; n < 8; ++n)
+      vcorner[n] = ptrdiff_t(n & 1) + ptrdiff_t((n >> 1) & 1) * ptrdiff_t(vx.sy) + ptrdiff_t(n >> 2) * ptrdiff_t(vx.sz);
+    simd = VRW_IO_SIMD && p.four_lanes && p.projection == Projection::kComposite;
+    need_gradient = p.needs_gradient();
     if (std::is_same<T, uint8_t>::value && p.gradient_cache && !accel.grad4.empty() &&
         p.gradient == GradientMode::kCentral4) {
       gcache = accel.grad4.data();
@@ -384,174 +421,530 @@ struct FloatRenderer {
     for (int k = 0; k < 3; ++k) c[k] *= cue;
   }
 
-  void ray(int u, int v, float* out, RenderStats& st) const {
-    const Ray ray = frame.camera.ray(u, v);
-    const RaySegment seg = setup_ray(vol, ray, frame.step_world);
+  // One ray's constants: the segment, float positions of its samples, and
+  // the vectors shading needs.
+  struct RayCtx {
+    RaySegment seg;
+    bool perspective;
     // World position of sample k is w0 + wd * k; to_eye the unit vector to the
     // viewer (parallel projection), eye the eye point (perspective).
-    const bool perspective = frame.camera.perspective();
     float w0[3], wd[3], to_eye[3], eye[3];
+    // Positions in float (p0 + k*dp, not accumulated): cheap and exact enough
+    // (k*dp < 2^12 voxels keeps 2^-11 voxel resolution or better).
+    float p0[3], dp[3];
+    double p0d[3], inv_dp[3];
+    int dir[3];  // sign of dp per axis
+    // The cell of sample k, as locate_k() finds it, for a sample inside the volume.
+    void cell_k(int k, int c[3]) const {
+      const float fk = float(k);
+      for (int a = 0; a < 3; ++a) c[a] = floor_above_minus1(p0[a] + dp[a] * fk);
+    }
+    Cell locate_k(int k) const {
+      const float fk = float(k);
+      return locate(p0[0] + dp[0] * fk, p0[1] + dp[1] * fk, p0[2] + dp[2] * fk);
+    }
+  };
+  // Up to four samples for run4: their indices, and how many samples leaps
+  // skipped before each (counted from the group's start).
+  struct Lanes {
+    int k[4];
+    long long skipped_upto[4];  // skipped since the first lane's turn, up to this lane's
+    int n = 0;
+  };
+  // What a ray has gathered so far.
+  struct RayAcc {
+    float C[3] = {0, 0, 0}, A = 0, vmax = 0;
+    double xsum = 0;
+    bool found = false;
+    long long samples = 0, skipped = 0;
+  };
+
+  // The first sample at or after the ray leaves the level-sh block of cell c.
+  static int block_exit(const RayCtx& r, const Cell& c, int sh, int k) {
+    const int cell[3] = {c.i, c.j, c.k};
+    double k_exit = 1e30;
     for (int a = 0; a < 3; ++a) {
-      w0[a] = float(seg.p0[a] * vol.spacing[a]);
-      wd[a] = float(seg.dp[a] * vol.spacing[a]);
-      to_eye[a] = float(-ray.direction[a]);
-      eye[a] = float(ray.origin[a]);
+      if (!r.dir[a]) continue;
+      const double lo = (cell[a] >> sh) << sh, face = r.dir[a] > 0 ? lo + (1 << sh) : lo;
+      k_exit = std::min(k_exit, (face - r.p0d[a]) * r.inv_dp[a]);
+    }
+    return std::max(k + 1, ceil_nonneg(std::min(k_exit, double(r.seg.count))));
+  }
+
+  // Sample k (cell c) of the ray, one at a time: every projection, every
+  // gradient source, cells on the volume's faces. True when the ray stops.
+  bool sample(const RayCtx& r, int k, const Cell& c, RayAcc& acc, RenderStats& st) const {
+    const bool composite = p.projection == Projection::kComposite;
+    const float fk = float(k);
+    ++acc.samples;
+    float vox[8];
+    const bool in0 = vx.inside(c.i, c.j, c.k, 0);
+    const float* gq = nullptr;
+    if (gcache && need_gradient && in0) {
+      gq = gcache + 4 * (ptrdiff_t(c.k) * ptrdiff_t(vx.sz) + ptrdiff_t(c.j) * ptrdiff_t(vx.sy) + c.i);
+      for (int n = 0; n < 8; ++n) vox[n] = gq[gcorner[n] + 3];
+    } else {
+      fetch8(vx, c, vox, in0);
+    }
+    const float s = trilerp(vox, c.fx, c.fy, c.fz) * vx.scale;
+    if (p.projection == Projection::kMip) {
+      acc.vmax = std::max(acc.vmax, s);
+      acc.found = true;
+      return false;
+    }
+    if (p.projection == Projection::kWeightedSum) {
+      acc.xsum += s;
+      return false;
+    }
+    const FloatTables::Index q = FloatTables::index(kTable, s);
+    const float a_value = tables.at(&FloatTables::Entry::a, q);
+    if (a_value <= 0) return false;
+    float g[3] = {0, 0, 0};
+    float gmag = 0;
+    if (need_gradient) {
+      Vec3 gr;
+      if (gq) {
+        // gradient_raw's central differences, read from the cache: the same
+        // halved differences, interpolated in the same order.
+        float gx[8], gy[8], gz[8];
+        for (int n = 0; n < 8; ++n) {
+          const float* e = gq + gcorner[n];
+          gx[n] = e[0];
+          gy[n] = e[1];
+          gz[n] = e[2];
+        }
+        gr = {trilerp(gx, c.fx, c.fy, c.fz), trilerp(gy, c.fx, c.fy, c.fz), trilerp(gz, c.fx, c.fy, c.fz)};
+      } else {
+        gr = gradient_raw(vx, p.gradient, c, vox);
+      }
+      for (int a = 0; a < 3; ++a) g[a] = float(gr[a]) * grad_scale[a];
+      gmag = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    }
+    // A constant factor of 1 reads 1 exactly, so it is not looked up.
+    const float a_raw =
+        grad_opacity_const ? a_value : a_value * FloatTables::lookup(tables.grad_opacity, kGradTable, gmag / gmax_f);
+    if (a_raw <= 0) return false;
+    const bool opaque = a_raw >= float(p.opaque_threshold);
+    if (!composite && !opaque) return false;
+    const float base[3] = {tables.at(&FloatTables::Entry::r, q), tables.at(&FloatTables::Entry::g, q),
+                           tables.at(&FloatTables::Entry::b, q)};
+    float col[3] = {base[0], base[1], base[2]};
+    if (p.shading) {
+      const float pw[3] = {r.w0[0] + r.wd[0] * fk, r.w0[1] + r.wd[1] * fk, r.w0[2] + r.wd[2] * fk};
+      float v[3] = {r.to_eye[0], r.to_eye[1], r.to_eye[2]};
+      if (r.perspective) {
+        v[0] = r.eye[0] - pw[0], v[1] = r.eye[1] - pw[1], v[2] = r.eye[2] - pw[2];
+        const float vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        if (vv > 0) {
+          const float iv = 1.0f / std::sqrt(vv);
+          v[0] *= iv, v[1] *= iv, v[2] *= iv;
+        }
+      }
+      shade(g, gmag, pw, v, sample_t(r, k), base, tables.at(&FloatTables::Entry::ks, q), col);
+    } else {
+      apply_cue(sample_t(r, k), col);
+    }
+    if (!composite) {  // first / last opaque
+      for (int n = 0; n < 3; ++n) acc.C[n] = col[n];
+      acc.A = 1;
+      acc.found = true;
+      return p.projection == Projection::kFirstOpaque;
+    }
+    return composite_over(acc, col, grad_opacity_const ? tables.at(&FloatTables::Entry::a_corrected, q) : a_raw, st);
+  }
+  static float sample_t(const RayCtx& r, int k) { return float(r.seg.t0 + r.seg.dt * k); }
+  // Opacity corrected for the step length (a_or_corrected is already corrected
+  // when the gradient factor is constant), then front-to-back "over". True at
+  // early ray termination.
+  bool composite_over(RayAcc& acc, const float col[3], float a_or_corrected, RenderStats& st) const {
+    const float a = grad_opacity_const || alpha_exp == 1.0f
+                        ? a_or_corrected
+                        : 1.0f - std::pow(1.0f - std::min(a_or_corrected, 1.0f), alpha_exp);
+    const float w = (1.0f - acc.A) * a;
+    for (int n = 0; n < 3; ++n) acc.C[n] += w * col[n];
+    acc.A += w;
+    if (acc.A >= float(p.ert_threshold)) {
+      ++st.early_terminated;
+      return true;
+    }
+    return false;
+  }
+
+#if VRW_IO_SIMD
+  // Up to four samples of a composite ray whose cells lie inside the volume
+  // (no bounds checks), at once: position, cell, the eight voxels (and
+  // the cached gradients), tri-linear interpolation, classification and
+  // shading run in the four lanes of SSE2 registers; the lanes are then
+  // composited one by one in sample order, so early termination and every
+  // accumulator see exactly the scalar sequence. Each lane computes the same
+  // IEEE operations in the same order as sample() (no fused multiply-add on
+  // this ISA), so the image is the same bit for bit. True when the ray stops.
+  __attribute__((always_inline)) bool run4(const RayCtx& r, const Lanes& q4, RayAcc& acc, RenderStats& st) const {
+    const bool cached = gcache && need_gradient;
+    const bool cue = p.depth_cue > 0;
+    {
+      const int lanes = q4.n;
+      // Unused lanes repeat the last sample: safe reads, never composited.
+      const int* kq = q4.k;
+      const f4 fk = _mm_setr_ps(float(kq[0]), float(kq[std::min(1, lanes - 1)]), float(kq[std::min(2, lanes - 1)]),
+                                float(kq[std::min(3, lanes - 1)]));
+      const f4 x = splat(r.p0[0]) + splat(r.dp[0]) * fk;
+      const f4 y = splat(r.p0[1]) + splat(r.dp[1]) * fk;
+      const f4 z = splat(r.p0[2]) + splat(r.dp[2]) * fk;
+      const i4 one = _mm_set1_epi32(1);
+      const i4 ci = _mm_sub_epi32(_mm_cvttps_epi32(x + splat(1.0f)), one);  // floor_above_minus1
+      const i4 cj = _mm_sub_epi32(_mm_cvttps_epi32(y + splat(1.0f)), one);
+      const i4 ck = _mm_sub_epi32(_mm_cvttps_epi32(z + splat(1.0f)), one);
+      const f4 fx = x - _mm_cvtepi32_ps(ci), fy = y - _mm_cvtepi32_ps(cj), fz = z - _mm_cvtepi32_ps(ck);
+      alignas(16) int li[4], lj[4], lk[4];
+      _mm_store_si128(reinterpret_cast<i4*>(li), ci);
+      _mm_store_si128(reinterpret_cast<i4*>(lj), cj);
+      _mm_store_si128(reinterpret_cast<i4*>(lk), ck);
+      // k*sz + j*sy + i in 64 bits, two lanes at a time (the indices are not
+      // negative inside the volume).
+      ptrdiff_t off[4];
+      {
+        const i4 sz = _mm_set1_epi32(int(vx.sz)), sy = _mm_set1_epi32(int(vx.sy));
+        const i4 even = _mm_set_epi32(0, -1, 0, -1);
+        const i4 o02 =
+            _mm_add_epi64(_mm_add_epi64(_mm_mul_epu32(ck, sz), _mm_mul_epu32(cj, sy)), _mm_and_si128(ci, even));
+        const i4 o13 = _mm_add_epi64(
+            _mm_add_epi64(_mm_mul_epu32(_mm_srli_epi64(ck, 32), sz), _mm_mul_epu32(_mm_srli_epi64(cj, 32), sy)),
+            _mm_srli_epi64(ci, 32));
+        off[0] = _mm_cvtsi128_si64(o02);
+        off[2] = _mm_cvtsi128_si64(_mm_unpackhi_epi64(o02, o02));
+        off[1] = _mm_cvtsi128_si64(o13);
+        off[3] = _mm_cvtsi128_si64(_mm_unpackhi_epi64(o13, o13));
+      }
+      f4 vox[8], gc[3], value;
+      if (cached) {
+        // Each lane's eight cache entries (dx/2, dy/2, dz/2, value)
+        // interpolated at once, then transposed to a register per quantity.
+        alignas(16) float fxl[4], fyl[4], fzl[4];
+        _mm_store_ps(fxl, fx), _mm_store_ps(fyl, fy), _mm_store_ps(fzl, fz);
+        f4 e[4];
+        for (int l = 0; l < 4; ++l) {
+          const float* b = gcache + 4 * off[l];
+          f4 c[8];
+          for (int n = 0; n < 8; ++n) c[n] = _mm_loadu_ps(b + gcorner[n]);
+          e[l] = trilerp4(c, splat(fxl[l]), splat(fyl[l]), splat(fzl[l]));
+        }
+        _MM_TRANSPOSE4_PS(e[0], e[1], e[2], e[3]);
+        gc[0] = e[0], gc[1] = e[1], gc[2] = e[2], value = e[3];
+      } else {
+        // Corners 2m and 2m+1 are neighbours in x: one load of both per lane.
+        using Pair = typename std::conditional<sizeof(T) == 1, uint16_t, uint32_t>::type;
+        const i4 low = _mm_set1_epi32(int(T(~T(0))));
+        for (int m = 0; m < 4; ++m) {
+          Pair w[4];
+          for (int l = 0; l < 4; ++l) std::memcpy(&w[l], vx.d + off[l] + vcorner[2 * m], sizeof(Pair));
+          const i4 both = _mm_setr_epi32(int(w[0]), int(w[1]), int(w[2]), int(w[3]));
+          vox[2 * m] = _mm_cvtepi32_ps(_mm_and_si128(both, low));  // little-endian: the lower x first
+          vox[2 * m + 1] = _mm_cvtepi32_ps(_mm_srli_epi32(both, 8 * int(sizeof(T))));
+        }
+        value = trilerp4(vox, fx, fy, fz);
+      }
+      const f4 s = value * splat(vx.scale);
+      // FloatTables::index, lane by lane.
+      const f4 xs = _mm_min_ps(splat(1.0f), _mm_max_ps(splat(0.0f), s)) * splat(float(kTable));
+      const i4 qi = _mm_cvttps_epi32(xs);
+      const f4 qf = xs - _mm_cvtepi32_ps(qi);
+      alignas(16) int q[4];
+      _mm_store_si128(reinterpret_cast<i4*>(q), qi);
+      const FloatTables::Entry* e0[4] = {&tables.cls[size_t(q[0])], &tables.cls[size_t(q[1])],
+                                         &tables.cls[size_t(q[2])], &tables.cls[size_t(q[3])]};
+      // Both entries of every lane, (a, r, g, b) transposed to a register each.
+      f4 lo[4], hi[4];
+      for (int l = 0; l < 4; ++l) {
+        lo[l] = _mm_loadu_ps(&e0[l][0].a);
+        hi[l] = _mm_loadu_ps(&e0[l][1].a);
+      }
+      _MM_TRANSPOSE4_PS(lo[0], lo[1], lo[2], lo[3]);
+      _MM_TRANSPOSE4_PS(hi[0], hi[1], hi[2], hi[3]);
+      // ks (m = 0) or a_corrected (m = 1) of every lane, interpolated.
+      auto ks_or_corrected = [&](int m) {
+        auto two = [&](int l0, int e) {
+          const f4 z = _mm_setzero_ps();
+          return _mm_loadh_pi(_mm_loadl_pi(z, reinterpret_cast<const __m64*>(&e0[l0][e].ks)),
+                              reinterpret_cast<const __m64*>(&e0[l0 + 1][e].ks));
+        };
+        const f4 l01 = two(0, 0), l23 = two(2, 0), h01 = two(0, 1), h23 = two(2, 1);
+        const f4 a = m == 0 ? _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(2, 0, 2, 0))
+                            : _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(3, 1, 3, 1));
+        const f4 b = m == 0 ? _mm_shuffle_ps(h01, h23, _MM_SHUFFLE(2, 0, 2, 0))
+                            : _mm_shuffle_ps(h01, h23, _MM_SHUFFLE(3, 1, 3, 1));
+        return a + (b - a) * qf;
+      };
+      const f4 a_value = lo[0] + (hi[0] - lo[0]) * qf;
+      alignas(16) float av[4];
+      _mm_store_ps(av, a_value);
+      if (!(_mm_movemask_ps(_mm_cmpgt_ps(a_value, splat(0.0f))) & ((1 << lanes) - 1))) {
+        acc.skipped += q4.skipped_upto[lanes - 1];
+        acc.samples += lanes;  // every sample transparent
+        return false;
+      }
+      f4 g0 = splat(0.0f), g1 = g0, g2 = g0, gmag = g0;
+      if (need_gradient) {
+        f4 gr[3];
+        if (cached) {
+          gr[0] = gc[0], gr[1] = gc[1], gr[2] = gc[2];
+        } else {
+          alignas(16) float vl[8][4], fxl[4], fyl[4], fzl[4], gl[3][4] = {};
+          for (int n = 0; n < 8; ++n) _mm_store_ps(vl[n], vox[n]);
+          _mm_store_ps(fxl, fx), _mm_store_ps(fyl, fy), _mm_store_ps(fzl, fz);
+          for (int l = 0; l < lanes; ++l) {
+            if (!(av[l] > 0)) continue;
+            const float v8[8] = {vl[0][l], vl[1][l], vl[2][l], vl[3][l], vl[4][l], vl[5][l], vl[6][l], vl[7][l]};
+            const Vec3 g = gradient_raw(vx, p.gradient, Cell{li[l], lj[l], lk[l], fxl[l], fyl[l], fzl[l]}, v8);
+            for (int a = 0; a < 3; ++a) gl[a][l] = float(g[a]);
+          }
+          for (int a = 0; a < 3; ++a) gr[a] = _mm_load_ps(gl[a]);
+        }
+        g0 = gr[0] * splat(grad_scale[0]);
+        g1 = gr[1] * splat(grad_scale[1]);
+        g2 = gr[2] * splat(grad_scale[2]);
+        gmag = _mm_sqrt_ps(g0 * g0 + g1 * g1 + g2 * g2);
+      }
+      const f4 a_raw =
+          grad_opacity_const ? a_value : a_value * lookup4(tables.grad_opacity, kGradTable, gmag / splat(gmax_f));
+      f4 cr = lo[1] + (hi[1] - lo[1]) * qf, cg = lo[2] + (hi[2] - lo[2]) * qf, cb = lo[3] + (hi[3] - lo[3]) * qf;
+      if (p.shading) {
+        const f4 pw[3] = {splat(r.w0[0]) + splat(r.wd[0]) * fk, splat(r.w0[1]) + splat(r.wd[1]) * fk,
+                          splat(r.w0[2]) + splat(r.wd[2]) * fk};
+        f4 v[3] = {splat(r.to_eye[0]), splat(r.to_eye[1]), splat(r.to_eye[2])};
+        if (r.perspective) {
+          for (int a = 0; a < 3; ++a) v[a] = splat(r.eye[a]) - pw[a];
+          normalise_if_nonzero(v);
+        }
+        shade4(g0, g1, g2, gmag, pw, v, ks_or_corrected(0), cr, cg, cb);
+      }
+      alignas(16) float col[3][4], ac[4];
+      _mm_store_ps(col[0], cr), _mm_store_ps(col[1], cg), _mm_store_ps(col[2], cb);
+      _mm_store_ps(ac, grad_opacity_const ? ks_or_corrected(1) : a_raw);
+      // The lanes sample() would composite: a_value > 0 and a_raw > 0.
+      int live = _mm_movemask_ps(_mm_and_ps(_mm_cmpgt_ps(a_value, splat(0.0f)), _mm_cmpgt_ps(a_raw, splat(0.0f)))) &
+                 ((1 << lanes) - 1);
+      while (live) {
+        const int l = __builtin_ctz(unsigned(live));
+        live &= live - 1;
+        float c[3] = {col[0][l], col[1][l], col[2][l]};
+        if (cue) apply_cue(sample_t(r, kq[l]), c);
+        if (composite_over(acc, c, ac[l], st)) {
+          acc.samples += l + 1;
+          acc.skipped += q4.skipped_upto[l];
+          return true;
+        }
+      }
+      acc.samples += lanes;
+      acc.skipped += q4.skipped_upto[lanes - 1];
+    }
+    return false;
+  }
+  // shade(), lane by lane: base colour (r, g, b) in, shaded colour out.
+  void shade4(f4 g0, f4 g1, f4 g2, f4 gmag, const f4 pw[3], const f4 v[3], f4 ks, f4& r, f4& g, f4& b) const {
+    const f4 zero = splat(0.0f);
+    const f4 lit = _mm_cmpgt_ps(gmag, zero);
+    const f4 inv = splat(1.0f) / gmag;
+    f4 n[3] = {-g0 * inv, -g1 * inv, -g2 * inv};
+    const f4 flip = _mm_cmplt_ps(n[0] * v[0] + n[1] * v[1] + n[2] * v[2], zero);  // two-sided
+    for (int a = 0; a < 3; ++a) n[a] = select4(flip, -n[a], n[a]);
+    f4 diff = zero, spec = zero;
+    for (const LightF& lt : lights_f) {
+      f4 L[3] = {splat(lt.pos[0]) - pw[0], splat(lt.pos[1]) - pw[1], splat(lt.pos[2]) - pw[2]};
+      normalise_if_nonzero(L);
+      f4 H[3] = {L[0] + v[0], L[1] + v[1], L[2] + v[2]};
+      normalise_if_nonzero(H);
+      const f4 I = splat(lt.intensity);
+      diff = diff + I * _mm_max_ps(n[0] * L[0] + n[1] * L[1] + n[2] * L[2], zero);
+      spec = spec + I * lookup4(spec_table, kSpec, n[0] * H[0] + n[1] * H[1] + n[2] * H[2]);
+    }
+    diff = select4(lit, diff, splat(1.0f));  // no gradient: fully lit, no highlight
+    spec = select4(lit, spec, zero);
+    const f4 f = splat(ambient_f) + splat(diffuse_f) * diff, one = splat(1.0f);
+    r = _mm_min_ps(r * f + ks * spec, one);
+    g = _mm_min_ps(g * f + ks * spec, one);
+    b = _mm_min_ps(b * f + ks * spec, one);
+  }
+  // v *= 1/sqrt(v.v) in the lanes where v.v > 0.
+  static void normalise_if_nonzero(f4 v[3]) {
+    const f4 vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    const f4 nz = _mm_cmpgt_ps(vv, splat(0.0f));
+    const f4 iv = splat(1.0f) / _mm_sqrt_ps(vv);
+    for (int a = 0; a < 3; ++a) v[a] = select4(nz, v[a] * iv, v[a]);
+  }
+  // FloatTables::lookup, lane by lane; NaN lanes (unused ones) read entry 0.
+  static f4 lookup4(const std::vector<float>& t, int n, f4 x) {
+    x = _mm_and_ps(x, _mm_cmpord_ps(x, x));
+    x = _mm_min_ps(splat(1.0f), _mm_max_ps(splat(0.0f), x)) * splat(float(n));
+    const i4 qi = _mm_cvttps_epi32(x);
+    const f4 f = x - _mm_cvtepi32_ps(qi);
+    alignas(16) int q[4];
+    _mm_store_si128(reinterpret_cast<i4*>(q), qi);
+    const float* d = t.data();
+    const f4 lo = _mm_setr_ps(d[q[0]], d[q[1]], d[q[2]], d[q[3]]);
+    const f4 hi = _mm_setr_ps(d[q[0] + 1], d[q[1] + 1], d[q[2] + 1], d[q[3] + 1]);
+    return lo + (hi - lo) * f;
+  }
+  // Samples whose cells lie inside the volume by at least kMargin voxels on
+  // every axis: k_lo..k_hi (empty when k_hi < k_lo). The margin exceeds the
+  // float rounding of p0 + k*dp (a few 2^-24 of the position's magnitude,
+  // under 0.01 voxel below 2^16 voxels per axis), so none of these cells
+  // needs a bounds check.
+  void interior(const RayCtx& r, int& k_lo, int& k_hi) const {
+    constexpr double kMargin = 1.0 / 16;
+    const int n[3] = {vx.nx, vx.ny, vx.nz};
+    double lo = 0, hi = r.seg.count - 1;
+    k_lo = 0, k_hi = -1;
+    for (int a = 0; a < 3; ++a) {
+      const double a_lo = kMargin, a_hi = n[a] - 1 - kMargin, p0 = r.seg.p0[a], dp = r.seg.dp[a];
+      if (a_hi < a_lo) return;
+      if (dp == 0) {
+        if (p0 < a_lo || p0 > a_hi) return;
+        continue;
+      }
+      double t1 = (a_lo - p0) / dp, t2 = (a_hi - p0) / dp;
+      if (t1 > t2) std::swap(t1, t2);
+      lo = std::max(lo, t1);
+      hi = std::min(hi, t2);
+    }
+    if (!(lo <= hi)) return;
+    // One sample in from each end against rounding in the divisions.
+    const int a = int(std::ceil(lo)) + 1, b = int(std::floor(hi)) - 1;
+    if (a <= b) k_lo = a, k_hi = b;
+  }
+#endif
+
+  // The leap at sample k (cell c): jumps to the first sample at or after the
+  // ray leaves the largest empty block holding c, or records in run_end how
+  // far the non-empty 4^3 block reaches. True when it jumped (k is then the
+  // next sample to look at).
+  bool leap_at(const RayCtx& r, int& k, const Cell& c, int& run_end, long long& skipped) const {
+    const int level = blocks.empty_level(c.i, c.j, c.k);
+    if (level >= 0) {
+      // A skipped sample that rounding put just past the block face lies
+      // within ~1e-4 voxel of it, so its value is within the block's
+      // [min, max] up to far less than the one-table-entry margin of
+      // transparent(): its opacity is still exactly 0, so the leap never
+      // changes the image.
+      const int next = block_exit(r, c, BlockRange::kShifts[level], k);
+      skipped += next - k;
+      k = next;
+      return true;
+    }
+    if (blocks.in_blocks(c.i, c.j, c.k)) run_end = block_exit(r, c, BlockRange::kShift, k);
+    return false;
+  }
+
+  // leap_at() for a sample inside the volume (so inside the blocks): the
+  // same answer from the cell's indices alone.
+  bool leap_inside(const RayCtx& r, int& k, int& run_end, long long& skipped) const {
+    int c[3];
+    r.cell_k(k, c);
+    const Cell cell{c[0], c[1], c[2], 0, 0, 0};
+    const int level = blocks.level_inside(c[0], c[1], c[2]);
+    if (level < 0) {
+      run_end = block_exit(r, cell, BlockRange::kShift, k);
+      return false;
+    }
+    const int next = block_exit(r, cell, BlockRange::kShifts[level], k);
+    skipped += next - k;
+    k = next;
+    return true;
+  }
+
+  // The ray's samples in order, until it ends or stops.
+  void walk(const RayCtx& r, RayAcc& acc, RenderStats& st) const {
+    // Samples before run_end lie in a 4^3 block already found non-empty, so
+    // they skip the emptiness check. Rounding may put one of them just past
+    // the block's face into an empty block; it is then sampled instead of
+    // skipped and its opacity is exactly 0 (the argument in leap_at), so the
+    // image is the same either way.
+    int run_end = 0;
+    int k = 0;
+#if VRW_IO_SIMD
+    // Four lanes where the ray's samples lie inside the volume with a margin
+    // that float rounding of the positions cannot cross; the faces and the
+    // other projections take sample().
+    int k_lo = 0, k_hi = -1;
+    if (simd) interior(r, k_lo, k_hi);
+    // Samples of non-empty blocks queue up four at a time (not necessarily
+    // neighbours: leaps may lie between them); the samples a leap skipped
+    // before each are counted when that sample is composited, so a ray that
+    // stops counts exactly what the one-at-a-time walk counts.
+    Lanes q4;
+    long long skipped = 0;  // jumped since the current group began
+    while (k <= k_hi) {
+      if (k < k_lo) {
+        const Cell c = r.locate_k(k);
+        if (leap && k >= run_end && leap_at(r, k, c, run_end, acc.skipped)) continue;
+        if (sample(r, k, c, acc, st)) return;
+        ++k;
+        continue;
+      }
+      if (leap && k >= run_end && leap_inside(r, k, run_end, skipped)) continue;
+      // This sample and the rest of its non-empty block (all of the interior
+      // without leaping).
+      const int e = std::min(leap ? std::max(run_end, k + 1) : k_hi + 1, k_hi + 1);
+      for (; k < e; ++k) {
+        q4.k[q4.n] = k;
+        q4.skipped_upto[q4.n++] = skipped;
+        if (q4.n == 4) {
+          if (run4(r, q4, acc, st)) return;
+          q4.n = 0;
+          skipped = 0;
+        }
+      }
+    }
+    if (q4.n) {
+      if (run4(r, q4, acc, st)) return;
+      skipped -= q4.skipped_upto[q4.n - 1];
+    }
+    acc.skipped += skipped;
+#endif
+    while (k < r.seg.count) {
+      const Cell c = r.locate_k(k);
+      if (leap && k >= run_end && leap_at(r, k, c, run_end, acc.skipped)) continue;
+      if (sample(r, k, c, acc, st)) return;
+      ++k;
+    }
+  }
+
+  void ray(int u, int v, float* out, RenderStats& st) const {
+    const Ray ray = frame.camera.ray(u, v);
+    RayCtx r;
+    r.seg = setup_ray(vol, ray, frame.step_world);
+    const RaySegment& seg = r.seg;
+    r.perspective = frame.camera.perspective();
+    for (int a = 0; a < 3; ++a) {
+      r.w0[a] = float(seg.p0[a] * vol.spacing[a]);
+      r.wd[a] = float(seg.dp[a] * vol.spacing[a]);
+      r.to_eye[a] = float(-ray.direction[a]);
+      r.eye[a] = float(ray.origin[a]);
+      r.p0[a] = float(seg.p0[a]);
+      r.dp[a] = float(seg.dp[a]);
+      r.inv_dp[a] = seg.dp[a] != 0 ? 1 / seg.dp[a] : 0;
+      r.p0d[a] = seg.p0[a];
+      r.dir[a] = seg.dp[a] > 0 ? 1 : (seg.dp[a] < 0 ? -1 : 0);
     }
     out[0] = out[1] = out[2] = out[3] = 0;
     if (seg.count == 0) return;
     ++st.rays;
-    const bool composite = p.projection == Projection::kComposite;
-    const bool need_gradient = p.needs_gradient();
-    float C[3] = {0, 0, 0}, A = 0, vmax = 0;
-    double xsum = 0;
-    bool found = false;
-    const float ert = float(p.ert_threshold);
-    // Positions in float (p0 + k*dp, not accumulated): cheap and exact enough
-    // (k*dp < 2^12 voxels keeps 2^-11 voxel resolution or better).
-    const float p0x = float(seg.p0.x), p0y = float(seg.p0.y), p0z = float(seg.p0.z);
-    const float dpx = float(seg.dp.x), dpy = float(seg.dp.y), dpz = float(seg.dp.z);
-    long long n_samples = 0, n_skipped = 0;
-    const double inv_dp[3] = {seg.dp.x != 0 ? 1 / seg.dp.x : 0, seg.dp.y != 0 ? 1 / seg.dp.y : 0,
-                              seg.dp.z != 0 ? 1 / seg.dp.z : 0};
-    // Samples before run_end lie in a 4^3 block already found non-empty, so
-    // they skip the emptiness check. Rounding may put one of them just past
-    // the block's face into an empty block; it is then sampled instead of
-    // skipped and its opacity is exactly 0 (the argument below), so the image
-    // is the same either way.
-    int run_end = 0;
-    // The first sample at or after the ray leaves the level-sh block of cell c.
-    auto block_exit = [&](const Cell& c, int sh, int k) {
-      double k_exit = 1e30;
-      for (int a = 0; a < 3; ++a) {
-        const int cell = a == 0 ? c.i : (a == 1 ? c.j : c.k);
-        const double lo = (cell >> sh) << sh, hi = lo + (1 << sh);
-        if (seg.dp[a] > 0)
-          k_exit = std::min(k_exit, (hi - seg.p0[a]) * inv_dp[a]);
-        else if (seg.dp[a] < 0)
-          k_exit = std::min(k_exit, (lo - seg.p0[a]) * inv_dp[a]);
-      }
-      return std::max(k + 1, ceil_nonneg(std::min(k_exit, double(seg.count))));
-    };
-    for (int k = 0; k < seg.count; ++k) {
-      const float fk = float(k);
-      const Cell c = locate(p0x + dpx * fk, p0y + dpy * fk, p0z + dpz * fk);
-      if (leap && k >= run_end) {
-        const int level = blocks.empty_level(c.i, c.j, c.k);
-        if (level >= 0) {
-          // Jump to the first sample at or after the ray leaves this block. A
-          // skipped sample that rounding put just past the block face lies within
-          // ~1e-4 voxel of it, so its value is within the block's [min, max] up to
-          // far less than the one-table-entry margin of transparent(): its
-          // opacity is still exactly 0, so the leap never changes the image.
-          const int next = block_exit(c, BlockRange::kShifts[level], k);
-          n_skipped += next - k;
-          k = next - 1;
-          continue;
-        }
-        if (blocks.in_blocks(c.i, c.j, c.k)) run_end = block_exit(c, BlockRange::kShift, k);
-      }
-      ++n_samples;
-      float vox[8];
-      const bool in0 = vx.inside(c.i, c.j, c.k, 0);
-      const int16_t* gq = nullptr;
-      if (gcache && need_gradient && in0) {
-        gq = gcache + 4 * (ptrdiff_t(c.k) * ptrdiff_t(vx.sz) + ptrdiff_t(c.j) * ptrdiff_t(vx.sy) + c.i);
-        for (int n = 0; n < 8; ++n) vox[n] = float(gq[gcorner[n] + 3]);
-      } else {
-        fetch8(vx, c, vox, in0);
-      }
-      const float s = trilerp(vox, c.fx, c.fy, c.fz) * vx.scale;
-      if (p.projection == Projection::kMip) {
-        vmax = std::max(vmax, s);
-        found = true;
-        continue;
-      }
-      if (p.projection == Projection::kWeightedSum) {
-        xsum += s;
-        continue;
-      }
-      const FloatTables::Index q = FloatTables::index(kTable, s);
-      const float a_value = tables.at(&FloatTables::Entry::a, q);
-      if (a_value <= 0) continue;
-      float g[3] = {0, 0, 0};
-      float gmag = 0;
-      if (need_gradient) {
-        Vec3 gr;
-        if (gq) {
-          // gradient_raw's central differences, read from the cache: the same
-          // integers, halved and interpolated in the same order.
-          float gx[8], gy[8], gz[8];
-          for (int n = 0; n < 8; ++n) {
-            const int16_t* e = gq + gcorner[n];
-            gx[n] = 0.5f * float(e[0]);
-            gy[n] = 0.5f * float(e[1]);
-            gz[n] = 0.5f * float(e[2]);
-          }
-          gr = {trilerp(gx, c.fx, c.fy, c.fz), trilerp(gy, c.fx, c.fy, c.fz), trilerp(gz, c.fx, c.fy, c.fz)};
-        } else {
-          gr = gradient_raw(vx, p.gradient, c, vox);
-        }
-        for (int a = 0; a < 3; ++a) g[a] = float(gr[a]) * grad_scale[a];
-        gmag = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-      }
-      // A constant factor of 1 reads 1 exactly, so it is not looked up.
-      const float a_raw =
-          grad_opacity_const ? a_value : a_value * FloatTables::lookup(tables.grad_opacity, kGradTable, gmag / gmax_f);
-      if (a_raw <= 0) continue;
-      const bool opaque = a_raw >= float(p.opaque_threshold);
-      if (!composite && !opaque) continue;
-      const float t = float(seg.t0 + seg.dt * k);
-      const float base[3] = {tables.at(&FloatTables::Entry::r, q), tables.at(&FloatTables::Entry::g, q),
-                             tables.at(&FloatTables::Entry::b, q)};
-      float col[3] = {base[0], base[1], base[2]};
-      if (p.shading) {
-        const float pw[3] = {w0[0] + wd[0] * fk, w0[1] + wd[1] * fk, w0[2] + wd[2] * fk};
-        float v[3] = {to_eye[0], to_eye[1], to_eye[2]};
-        if (perspective) {
-          v[0] = eye[0] - pw[0], v[1] = eye[1] - pw[1], v[2] = eye[2] - pw[2];
-          const float vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-          if (vv > 0) {
-            const float iv = 1.0f / std::sqrt(vv);
-            v[0] *= iv, v[1] *= iv, v[2] *= iv;
-          }
-        }
-        shade(g, gmag, pw, v, t, base, tables.at(&FloatTables::Entry::ks, q), col);
-      } else {
-        apply_cue(t, col);
-      }
-      if (!composite) {  // first / last opaque
-        for (int q = 0; q < 3; ++q) C[q] = col[q];
-        A = 1;
-        found = true;
-        if (p.projection == Projection::kFirstOpaque) break;
-        continue;
-      }
-      // Opacity corrected for the step length, then front-to-back "over".
-      const float a = grad_opacity_const
-                          ? tables.at(&FloatTables::Entry::a_corrected, q)
-                          : (alpha_exp == 1.0f ? a_raw : 1.0f - std::pow(1.0f - std::min(a_raw, 1.0f), alpha_exp));
-      const float w = (1.0f - A) * a;
-      for (int q = 0; q < 3; ++q) C[q] += w * col[q];
-      A += w;
-      if (A >= ert) {
-        ++st.early_terminated;
-        break;
-      }
-    }
-    st.samples += n_samples;
-    st.skipped += n_skipped;
+    RayAcc acc;
+    walk(r, acc, st);
+    st.samples += acc.samples;
+    st.skipped += acc.skipped;
     if (p.projection == Projection::kMip) {
-      if (found) out[0] = out[1] = out[2] = vmax, out[3] = 1;
+      if (acc.found) out[0] = out[1] = out[2] = acc.vmax, out[3] = 1;
       return;
     }
     if (p.projection == Projection::kWeightedSum) {
-      const float x = float(std::min(1.0, p.xray_gain * xsum * seg.dt / frame.camera.diagonal()));
+      const float x = float(std::min(1.0, p.xray_gain * acc.xsum * seg.dt / frame.camera.diagonal()));
       out[0] = out[1] = out[2] = x;
       out[3] = 1;
       return;
     }
-    for (int q = 0; q < 3; ++q) out[q] = C[q];
-    out[3] = A;
+    for (int n = 0; n < 3; ++n) out[n] = acc.C[n];
+    out[3] = acc.A;
   }
 };
 
@@ -632,18 +1025,18 @@ void VolumeAccel::build(const Volume& vol, int threads) {
   grad4.clear();
 }
 
-void VolumeAccel::Int16Buffer::allocate(size_t count) {
-  p.reset(new int16_t[count]);  // uninitialised: every entry is written by the build
+void VolumeAccel::FloatBuffer::allocate(size_t count) {
+  p.reset(new float[count]);  // uninitialised: every entry is written by the build
   n = count;
 }
 
 void VolumeAccel::build_gradient_cache(const Volume& vol, int threads) {
-  if (u8.empty() || vol.voxel_count() * 4 * sizeof(int16_t) > kGradCacheMaxBytes) return;
+  if (u8.empty() || vol.voxel_count() * 4 * sizeof(float) > kGradCacheMaxBytes) return;
   const int nx = vol.dims[0], ny = vol.dims[1], nz = vol.dims[2];
   const size_t sy = size_t(nx), sz = size_t(nx) * ny;
   grad4.allocate(vol.voxel_count() * 4);
   const uint8_t* d = u8.data();
-  int16_t* out = grad4.data();
+  float* out = grad4.data();
   const std::vector<uint8_t> zero(size_t(nx), 0);  // the row beyond a face of the volume
   parallel_tiles(nz, 1, 1, threads, [&](int, int k0, int, int k1, int) {
     for (int k = k0; k < k1; ++k)
@@ -653,13 +1046,13 @@ void VolumeAccel::build_gradient_cache(const Volume& vol, int threads) {
         const uint8_t* yp = j + 1 < ny ? r + sy : zero.data();
         const uint8_t* zm = k > 0 ? r - sz : zero.data();
         const uint8_t* zp = k + 1 < nz ? r + sz : zero.data();
-        int16_t* e = out + (size_t(k) * sz + size_t(j) * sy) * 4;
+        float* e = out + (size_t(k) * sz + size_t(j) * sy) * 4;
         for (int i = 0; i < nx; ++i) {
           const int xm = i > 0 ? r[i - 1] : 0, xp = i + 1 < nx ? r[i + 1] : 0;
-          e[4 * i + 0] = int16_t(xp - xm);
-          e[4 * i + 1] = int16_t(int(yp[i]) - int(ym[i]));
-          e[4 * i + 2] = int16_t(int(zp[i]) - int(zm[i]));
-          e[4 * i + 3] = int16_t(r[i]);
+          e[4 * i + 0] = 0.5f * float(xp - xm);
+          e[4 * i + 1] = 0.5f * float(int(yp[i]) - int(ym[i]));
+          e[4 * i + 2] = 0.5f * float(int(zp[i]) - int(zm[i]));
+          e[4 * i + 3] = float(r[i]);
         }
       }
   });

@@ -49,18 +49,19 @@ struct FrameSetup {
 struct VolumeAccel {
   std::vector<uint16_t> block_lo, block_hi;
   std::vector<uint8_t> u8;
-  // Per voxel of the uint8 copy: the central differences x, y, z (v(i+1)-v(i-1), zero outside
-  // the volume) and the value, as int16; built on first use by a frame that needs it (only
-  // when the caller keeps this accelerator: RenderParams::gradient_cache). Not a
-  // std::vector: zero-filling 8 bytes a voxel before overwriting them cost as much as the build.
-  struct Int16Buffer {
-    std::unique_ptr<int16_t[]> p;
+  // Per voxel of the uint8 copy: half the central differences x, y, z ((v(i+1)-v(i-1))/2, zero
+  // outside the volume) and the value, as floats, so a sample reads each corner's four in one
+  // load with nothing to convert (16 bytes a voxel); built on first use by a frame that needs it
+  // (only when the caller keeps this accelerator: RenderParams::gradient_cache). Not a
+  // std::vector: zero-filling the memory before overwriting it cost as much as the build.
+  struct FloatBuffer {
+    std::unique_ptr<float[]> p;
     size_t n = 0;
     void allocate(size_t count);
     void clear() { p.reset(), n = 0; }
     bool empty() const { return n == 0; }
     size_t size() const { return n; }
-    int16_t* data() const { return p.get(); }
+    float* data() const { return p.get(); }
   } grad4;
   static constexpr size_t kGradCacheMaxBytes = size_t(1) << 30;
   void build(const Volume& vol, int threads);

@@ -72,11 +72,14 @@ struct RenderParams {
   bool progress = false;
   bool space_leaping = true;  // float path: skip blocks of zero opacity (never changes the image)
   // Float path, central4 gradients of a uint8 volume, when the caller keeps a VolumeAccel across
-  // frames: keep each voxel's central differences beside its value (8 bytes a voxel, built
-  // once per volume, up to 1 GiB; the build costs about one frame's saving), so a sample reads
-  // 8 voxels' entries instead of 32 voxels. The same integers go into the same float arithmetic,
+  // frames: keep each voxel's halved central differences beside its value (16 bytes a voxel,
+  // built once per volume, up to 1 GiB; the build costs about one frame's saving), so a sample
+  // reads 8 voxels' entries instead of 32 voxels. The same floats go into the same arithmetic,
   // so it never changes the image. `vrw render` sets it for --repeat above 1.
   bool gradient_cache = true;
+  // Float path, composite projection: four samples at once in SSE2 lanes, each lane computing
+  // the one-at-a-time arithmetic exactly, so it never changes the image (false: one at a time).
+  bool four_lanes = true;
   bool bit_accurate = false;
   FixedPointConfig fixed;
   // Whether a sample needs its gradient: for shading, or for a gradient-opacity factor that

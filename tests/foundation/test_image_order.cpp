@@ -391,6 +391,58 @@ TEST(ImageOrder, SpaceLeapingNeverChangesTheImage) {
   }
 }
 
+// Four samples at once (SSE2 lanes) compute each sample's arithmetic exactly as
+// one at a time does, and composite the lanes in order: images and every
+// counter are bit-identical, for every gradient source (the cache, each mode on
+// the fly), voxel type (the uint8 copy and 16-bit data), view, light set and
+// opacity rule, at the volume's faces too.
+TEST(ImageOrder, FourLanesNeverChangeTheImage) {
+  const Volume ml = make_marschner_lobb(40);
+  const Volume neg = load_volume(std::string(VRW_DATA_DIR) + "/regular/neghip_64x64x64_uint8.nhdr");
+  struct Case {
+    const Volume* v;
+    double az;
+    bool shading;
+    GradientMode g;
+    bool cache, grad_opacity, two_lights, cue;
+  };
+  const Case cases[] = {
+      {&neg, 0, true, GradientMode::kCentral4, true, false, false, false},
+      {&neg, 33, true, GradientMode::kCentral4, true, false, true, true},
+      {&neg, 210, true, GradientMode::kCentral4, true, true, false, false},
+      {&neg, 33, false, GradientMode::kCentral4, false, false, false, false},
+      {&neg, 33, false, GradientMode::kCentral4, true, true, false, true},
+      {&neg, 45, true, GradientMode::kFast, false, false, false, false},
+      {&neg, 90, true, GradientMode::kStencil7, false, true, true, false},
+      {&ml, 33, true, GradientMode::kCentral4, false, false, false, false},
+      {&ml, 210, false, GradientMode::kCentral4, false, false, false, true},
+      {&ml, 0, true, GradientMode::kFast, false, true, false, false},
+  };
+  for (const Case& c : cases) {
+    RenderParams p = exactness_view(c.az);
+    p.tf = TransferFunction::preset(c.v == &ml ? "ml" : "ramp");
+    p.shading = c.shading;
+    p.gradient = c.g;
+    p.gradient_cache = c.cache;
+    if (c.grad_opacity) p.tf.gradient_opacity = PiecewiseLinear({{0.0, 0.2}, {0.3, 1.0}}, "gradient opacity");
+    if (c.two_lights) p.lights = {Light{}, Light{{1, 0, -2}, 0.5}};
+    if (c.cue) p.depth_cue = 0.6;
+    p.ert_threshold = c.az == 45 ? 0.5 : 0.99;
+    RenderStats with, without;
+    VolumeAccel a1, a2;
+    const Image a = render_image_order(*c.v, p, &with, &a1);
+    p.four_lanes = false;
+    const Image b = render_image_order(*c.v, p, &without, &a2);
+    const std::string what = "az " + std::to_string(c.az) + " shading " + std::to_string(c.shading);
+    EXPECT_EQ(c.cache, !a1.grad4.empty()) << what;
+    EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0) << what;
+    EXPECT_EQ(with.samples, without.samples) << what;
+    EXPECT_EQ(with.skipped, without.skipped) << what;
+    EXPECT_EQ(with.early_terminated, without.early_terminated) << what;
+    EXPECT_GT(with.samples, 0) << what;
+  }
+}
+
 // Block ranges against brute force: block a along an axis spans voxels
 // [4a, min(n-1, 4a+4)], on sizes that are not multiples of 4 and with any
 // thread count.
