@@ -4,9 +4,14 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <type_traits>
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 #if defined(__SSE2__) && defined(__x86_64__)
 #include <emmintrin.h>
 #define VRW_IO_SIMD 1
@@ -1025,10 +1030,20 @@ void VolumeAccel::build(const Volume& vol, int threads) {
   grad4.clear();
 }
 
+// Uninitialised (every entry is written by the build), in 2 MiB pages where
+// the kernel offers them: faulting in 4 KiB pages cost more than the build.
 void VolumeAccel::FloatBuffer::allocate(size_t count) {
-  p.reset(new float[count]);  // uninitialised: every entry is written by the build
+  constexpr size_t kPage = size_t(1) << 21;
+  const size_t bytes = (count * sizeof(float) + kPage - 1) / kPage * kPage;
+  void* q = std::aligned_alloc(kPage, bytes);
+  if (!q) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+  madvise(q, bytes, MADV_HUGEPAGE);  // advice only: without it the pages are small
+#endif
+  p.reset(static_cast<float*>(q));
   n = count;
 }
+void VolumeAccel::FloatBuffer::Free::operator()(float* q) const { std::free(q); }
 
 void VolumeAccel::build_gradient_cache(const Volume& vol, int threads) {
   if (u8.empty() || vol.voxel_count() * 4 * sizeof(float) > kGradCacheMaxBytes) return;
@@ -1047,14 +1062,45 @@ void VolumeAccel::build_gradient_cache(const Volume& vol, int threads) {
         const uint8_t* zm = k > 0 ? r - sz : zero.data();
         const uint8_t* zp = k + 1 < nz ? r + sz : zero.data();
         float* e = out + (size_t(k) * sz + size_t(j) * sy) * 4;
-        for (int i = 0; i < nx; ++i) {
+        auto one = [&](int i) {
           const int xm = i > 0 ? r[i - 1] : 0, xp = i + 1 < nx ? r[i + 1] : 0;
           e[4 * i + 0] = 0.5f * float(xp - xm);
           e[4 * i + 1] = 0.5f * float(int(yp[i]) - int(ym[i]));
           e[4 * i + 2] = 0.5f * float(int(zp[i]) - int(zm[i]));
           e[4 * i + 3] = float(r[i]);
+        };
+        int i = 0;
+#if VRW_IO_SIMD
+        // Four voxels at a time away from the x faces, the same integers into
+        // the same float operations; streamed past the caches (the frame reads
+        // the entries back a few at a time, long after).
+        one(i++);
+        const i4 z = _mm_setzero_si128();
+        auto load4 = [&](const uint8_t* q) {
+          int32_t w;
+          std::memcpy(&w, q, 4);
+          return _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(w), z), z);
+        };
+        const f4 half = splat(0.5f);
+        for (; i + 4 < nx; i += 4) {
+          f4 dx = half * _mm_cvtepi32_ps(_mm_sub_epi32(load4(r + i + 1), load4(r + i - 1)));
+          f4 dy = half * _mm_cvtepi32_ps(_mm_sub_epi32(load4(yp + i), load4(ym + i)));
+          f4 dz = half * _mm_cvtepi32_ps(_mm_sub_epi32(load4(zp + i), load4(zm + i)));
+          f4 v = _mm_cvtepi32_ps(load4(r + i));
+          _MM_TRANSPOSE4_PS(dx, dy, dz, v);
+          float* q = e + 4 * i;
+          if ((reinterpret_cast<uintptr_t>(q) & 15) == 0) {
+            _mm_stream_ps(q, dx), _mm_stream_ps(q + 4, dy), _mm_stream_ps(q + 8, dz), _mm_stream_ps(q + 12, v);
+          } else {
+            _mm_storeu_ps(q, dx), _mm_storeu_ps(q + 4, dy), _mm_storeu_ps(q + 8, dz), _mm_storeu_ps(q + 12, v);
+          }
         }
+#endif
+        for (; i < nx; ++i) one(i);
       }
+#if VRW_IO_SIMD
+    _mm_sfence();  // the streamed stores are visible before the frame reads them
+#endif
   });
 }
 

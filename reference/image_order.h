@@ -55,7 +55,10 @@ struct VolumeAccel {
   // (only when the caller keeps this accelerator: RenderParams::gradient_cache). Not a
   // std::vector: zero-filling the memory before overwriting it cost as much as the build.
   struct FloatBuffer {
-    std::unique_ptr<float[]> p;
+    struct Free {
+      void operator()(float* q) const;
+    };
+    std::unique_ptr<float[], Free> p;
     size_t n = 0;
     void allocate(size_t count);
     void clear() { p.reset(), n = 0; }
