@@ -798,6 +798,11 @@ class Renderer {
   // Algorithm 1, lines 3-11, for the ray through pixel (x, y) entering the
   // mesh through visible face v: FindNextFace, exit point from the face
   // buffer, lighting integral, repeat until the ray leaves the mesh (or is opaque).
+  // One ray at a time on purpose: 2-8 rays walked at once per thread (a state each, stepped in
+  // turn, the next cell entered half a round ahead so its line and vertex are prefetched) ran
+  // slower, Blunt Fin 512^2 0.44 -> 0.49-0.52 s CPU: the states live in memory (+17-31 %
+  // instructions), and the cell-to-cell chain is short, its data in L2 (a simulated 32 KiB L1
+  // and 512 KiB L2: 1.8 and 0.02 misses per cell), so there is little to overlap.
   template <bool kTrace, bool kComposite>  // kComposite: p_.projection is composite (a constant in the walk)
   void walk(ThreadState& ts, const Visible& v, int x, int y, i64 px, i64 py, SegRec<Real>& rec, TraceSegment* tr) {
     const ExtFace ef = m_.lext[v.ext];
