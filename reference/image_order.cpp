@@ -586,6 +586,7 @@ struct FloatRenderer {
   // this ISA), so the image is the same bit for bit. True when the ray stops.
   __attribute__((always_inline)) bool run4(const RayCtx& r, const Lanes& q4, RayAcc& acc, RenderStats& st) const {
     const bool cached = gcache && need_gradient;
+    const bool central4 = !cached && need_gradient && p.gradient == GradientMode::kCentral4;
     const bool cue = p.depth_cue > 0;
     {
       const int lanes = q4.n;
@@ -622,6 +623,7 @@ struct FloatRenderer {
         off[3] = _mm_cvtsi128_si64(_mm_unpackhi_epi64(o13, o13));
       }
       f4 vox[8], gc[3], value;
+      f4 gxc[8], gyc[8], gzc[8];  // central4 on the fly: each corner's halved differences
       if (cached) {
         // Each lane's eight cache entries (dx/2, dy/2, dz/2, value)
         // interpolated at once, then transposed to a register per quantity.
@@ -637,15 +639,45 @@ struct FloatRenderer {
         _MM_TRANSPOSE4_PS(e[0], e[1], e[2], e[3]);
         gc[0] = e[0], gc[1] = e[1], gc[2] = e[2], value = e[3];
       } else {
-        // Corners 2m and 2m+1 are neighbours in x: one load of both per lane.
+        // Voxels o and o+1 (neighbours in x) of every lane, one load per lane.
         using Pair = typename std::conditional<sizeof(T) == 1, uint16_t, uint32_t>::type;
         const i4 low = _mm_set1_epi32(int(T(~T(0))));
-        for (int m = 0; m < 4; ++m) {
+        auto pair = [&](ptrdiff_t o, f4& a, f4& b) {
           Pair w[4];
-          for (int l = 0; l < 4; ++l) std::memcpy(&w[l], vx.d + off[l] + vcorner[2 * m], sizeof(Pair));
+          for (int l = 0; l < 4; ++l) std::memcpy(&w[l], vx.d + off[l] + o, sizeof(Pair));
           const i4 both = _mm_setr_epi32(int(w[0]), int(w[1]), int(w[2]), int(w[3]));
-          vox[2 * m] = _mm_cvtepi32_ps(_mm_and_si128(both, low));  // little-endian: the lower x first
-          vox[2 * m + 1] = _mm_cvtepi32_ps(_mm_srli_epi32(both, 8 * int(sizeof(T))));
+          a = _mm_cvtepi32_ps(_mm_and_si128(both, low));  // little-endian: the lower x first
+          b = _mm_cvtepi32_ps(_mm_srli_epi32(both, 8 * int(sizeof(T))));
+        };
+        if (central4) {
+          // gradient_raw's central differences of the 8 corners from the 4^3
+          // voxels around the cell (inside the volume by one voxel here):
+          // the same voxels, differences, halvings and interpolation.
+          const ptrdiff_t sy = ptrdiff_t(vx.sy), sz = ptrdiff_t(vx.sz);
+          const f4 half = splat(0.5f);
+          for (int m = 0; m < 4; ++m) {  // the corner row (y, z) = (m & 1, m >> 1), x = -1 .. 2
+            f4 xm, x2;
+            pair(vcorner[2 * m] - 1, xm, vox[2 * m]);
+            pair(vcorner[2 * m] + 1, vox[2 * m + 1], x2);
+            gxc[2 * m] = half * (vox[2 * m + 1] - xm);
+            gxc[2 * m + 1] = half * (x2 - vox[2 * m]);
+          }
+          for (int z = 0; z < 2; ++z) {  // rows j-1 and j+2 beside rows j, j+1
+            f4 a0, a1, b0, b1;
+            pair(-sy + z * sz, a0, a1);
+            pair(2 * sy + z * sz, b0, b1);
+            gyc[4 * z] = half * (vox[4 * z + 2] - a0), gyc[4 * z + 1] = half * (vox[4 * z + 3] - a1);
+            gyc[4 * z + 2] = half * (b0 - vox[4 * z]), gyc[4 * z + 3] = half * (b1 - vox[4 * z + 1]);
+          }
+          for (int y = 0; y < 2; ++y) {  // slices k-1 and k+2 beside slices k, k+1
+            f4 a0, a1, b0, b1;
+            pair(-sz + y * sy, a0, a1);
+            pair(2 * sz + y * sy, b0, b1);
+            gzc[2 * y] = half * (vox[2 * y + 4] - a0), gzc[2 * y + 1] = half * (vox[2 * y + 5] - a1);
+            gzc[2 * y + 4] = half * (b0 - vox[2 * y]), gzc[2 * y + 5] = half * (b1 - vox[2 * y + 1]);
+          }
+        } else {
+          for (int m = 0; m < 4; ++m) pair(vcorner[2 * m], vox[2 * m], vox[2 * m + 1]);
         }
         value = trilerp4(vox, fx, fy, fz);
       }
@@ -693,6 +725,16 @@ struct FloatRenderer {
         f4 gr[3];
         if (cached) {
           gr[0] = gc[0], gr[1] = gc[1], gr[2] = gc[2];
+        } else if (central4) {
+          gr[0] = trilerp4(gxc, fx, fy, fz);
+          gr[1] = trilerp4(gyc, fx, fy, fz);
+          gr[2] = trilerp4(gzc, fx, fy, fz);
+        } else if (p.gradient == GradientMode::kFast) {
+          // gradient_raw's derivative of the tri-linear interpolant.
+          const f4* v = vox;
+          gr[0] = lerp4(lerp4(v[1] - v[0], v[3] - v[2], fy), lerp4(v[5] - v[4], v[7] - v[6], fy), fz);
+          gr[1] = lerp4(lerp4(v[2] - v[0], v[3] - v[1], fx), lerp4(v[6] - v[4], v[7] - v[5], fx), fz);
+          gr[2] = lerp4(lerp4(v[4] - v[0], v[5] - v[1], fx), lerp4(v[6] - v[2], v[7] - v[3], fx), fy);
         } else {
           alignas(16) float vl[8][4], fxl[4], fyl[4], fzl[4], gl[3][4] = {};
           for (int n = 0; n < 8; ++n) _mm_store_ps(vl[n], vox[n]);
@@ -794,14 +836,15 @@ struct FloatRenderer {
   // every axis: k_lo..k_hi (empty when k_hi < k_lo). The margin exceeds the
   // float rounding of p0 + k*dp (a few 2^-24 of the position's magnitude,
   // under 0.01 voxel below 2^16 voxels per axis), so none of these cells
-  // needs a bounds check.
-  void interior(const RayCtx& r, int& k_lo, int& k_hi) const {
+  // needs a bounds check. With margin m the cells lie m voxels further in
+  // (central differences on the fly read one voxel around the cell).
+  void interior(const RayCtx& r, int m, int& k_lo, int& k_hi) const {
     constexpr double kMargin = 1.0 / 16;
     const int n[3] = {vx.nx, vx.ny, vx.nz};
     double lo = 0, hi = r.seg.count - 1;
     k_lo = 0, k_hi = -1;
     for (int a = 0; a < 3; ++a) {
-      const double a_lo = kMargin, a_hi = n[a] - 1 - kMargin, p0 = r.seg.p0[a], dp = r.seg.dp[a];
+      const double a_lo = m + kMargin, a_hi = n[a] - 1 - m - kMargin, p0 = r.seg.p0[a], dp = r.seg.dp[a];
       if (a_hi < a_lo) return;
       if (dp == 0) {
         if (p0 < a_lo || p0 > a_hi) return;
@@ -871,7 +914,7 @@ struct FloatRenderer {
     // that float rounding of the positions cannot cross; the faces and the
     // other projections take sample().
     int k_lo = 0, k_hi = -1;
-    if (simd) interior(r, k_lo, k_hi);
+    if (simd) interior(r, !gcache && need_gradient && p.gradient == GradientMode::kCentral4, k_lo, k_hi);
     // Samples of non-empty blocks queue up four at a time (not necessarily
     // neighbours: leaps may lie between them); the samples a leap skipped
     // before each are counted when that sample is composited, so a ray that

@@ -394,8 +394,8 @@ TEST(ImageOrder, SpaceLeapingNeverChangesTheImage) {
 // Four samples at once (SSE2 lanes) compute each sample's arithmetic exactly as
 // one at a time does, and composite the lanes in order: images and every
 // counter are bit-identical, for every gradient source (the cache, each mode on
-// the fly), voxel type (the uint8 copy and 16-bit data), view, light set and
-// opacity rule, at the volume's faces too.
+// the fly: central4 and fast in the lanes, stencil7 one lane at a time), voxel type (the uint8 copy and 16-bit data),
+// view, light set and opacity rule, at the volume's faces too.
 TEST(ImageOrder, FourLanesNeverChangeTheImage) {
   const Volume ml = make_marschner_lobb(40);
   const Volume neg = load_volume(std::string(VRW_DATA_DIR) + "/regular/neghip_64x64x64_uint8.nhdr");
@@ -411,6 +411,8 @@ TEST(ImageOrder, FourLanesNeverChangeTheImage) {
       {&neg, 33, true, GradientMode::kCentral4, true, false, true, true},
       {&neg, 210, true, GradientMode::kCentral4, true, true, false, false},
       {&neg, 33, false, GradientMode::kCentral4, false, false, false, false},
+      {&neg, 33, true, GradientMode::kCentral4, false, false, false, false},
+      {&neg, 210, true, GradientMode::kCentral4, false, true, true, true},
       {&neg, 33, false, GradientMode::kCentral4, true, true, false, true},
       {&neg, 45, true, GradientMode::kFast, false, false, false, false},
       {&neg, 90, true, GradientMode::kStencil7, false, true, true, false},
