@@ -662,20 +662,20 @@ struct FloatRenderer {
             gxc[2 * m] = half * (vox[2 * m + 1] - xm);
             gxc[2 * m + 1] = half * (x2 - vox[2 * m]);
           }
-          for (int z = 0; z < 2; ++z) {  // rows j-1 and j+2 beside rows j, j+1
-            f4 a0, a1, b0, b1;
-            pair(-sy + z * sz, a0, a1);
-            pair(2 * sy + z * sz, b0, b1);
-            gyc[4 * z] = half * (vox[4 * z + 2] - a0), gyc[4 * z + 1] = half * (vox[4 * z + 3] - a1);
-            gyc[4 * z + 2] = half * (b0 - vox[4 * z]), gyc[4 * z + 3] = half * (b1 - vox[4 * z + 1]);
-          }
-          for (int y = 0; y < 2; ++y) {  // slices k-1 and k+2 beside slices k, k+1
-            f4 a0, a1, b0, b1;
-            pair(-sz + y * sy, a0, a1);
-            pair(2 * sz + y * sy, b0, b1);
-            gzc[2 * y] = half * (vox[2 * y + 4] - a0), gzc[2 * y + 1] = half * (vox[2 * y + 5] - a1);
-            gzc[2 * y + 4] = half * (b0 - vox[2 * y]), gzc[2 * y + 5] = half * (b1 - vox[2 * y + 1]);
-          }
+          // Along axis d (stride s_d, corner bit b_d): the voxels at -1 and +2
+          // beside the cell's two layers, for both layers w of the other axis e.
+          auto differences = [&](ptrdiff_t s_d, int b_d, ptrdiff_t s_e, int b_e, f4* g) {
+            for (int w = 0; w < 2; ++w) {
+              f4 m0, m1, p0, p1;
+              pair(-s_d + w * s_e, m0, m1);
+              pair(2 * s_d + w * s_e, p0, p1);
+              const int n = w * b_e;  // corner (0, 0) of this layer
+              g[n] = half * (vox[n + b_d] - m0), g[n + 1] = half * (vox[n + b_d + 1] - m1);
+              g[n + b_d] = half * (p0 - vox[n]), g[n + b_d + 1] = half * (p1 - vox[n + 1]);
+            }
+          };
+          differences(sy, 2, sz, 4, gyc);
+          differences(sz, 4, sy, 2, gzc);
         } else {
           for (int m = 0; m < 4; ++m) pair(vcorner[2 * m], vox[2 * m], vox[2 * m + 1]);
         }
