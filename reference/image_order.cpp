@@ -437,7 +437,7 @@ struct FloatRenderer {
     // Positions in float (p0 + k*dp, not accumulated): cheap and exact enough
     // (k*dp < 2^12 voxels keeps 2^-11 voxel resolution or better).
     float p0[3], dp[3];
-    double p0d[3], inv_dp[3];
+    double inv_dp[3];
     int dir[3];  // sign of dp per axis
     // The cell of sample k, as locate_k() finds it, for a sample inside the volume.
     void cell_k(int k, int c[3]) const {
@@ -471,7 +471,7 @@ struct FloatRenderer {
     for (int a = 0; a < 3; ++a) {
       if (!r.dir[a]) continue;
       const double lo = (cell[a] >> sh) << sh, face = r.dir[a] > 0 ? lo + (1 << sh) : lo;
-      k_exit = std::min(k_exit, (face - r.p0d[a]) * r.inv_dp[a]);
+      k_exit = std::min(k_exit, (face - r.seg.p0[a]) * r.inv_dp[a]);
     }
     return std::max(k + 1, ceil_nonneg(std::min(k_exit, double(r.seg.count))));
   }
@@ -588,203 +588,201 @@ struct FloatRenderer {
     const bool cached = gcache && need_gradient;
     const bool central4 = !cached && need_gradient && p.gradient == GradientMode::kCentral4;
     const bool cue = p.depth_cue > 0;
+    const int lanes = q4.n;
+    // Unused lanes repeat the last sample: safe reads, never composited.
+    const int* kq = q4.k;
+    const f4 fk = _mm_setr_ps(float(kq[0]), float(kq[std::min(1, lanes - 1)]), float(kq[std::min(2, lanes - 1)]),
+                              float(kq[std::min(3, lanes - 1)]));
+    const f4 x = splat(r.p0[0]) + splat(r.dp[0]) * fk;
+    const f4 y = splat(r.p0[1]) + splat(r.dp[1]) * fk;
+    const f4 z = splat(r.p0[2]) + splat(r.dp[2]) * fk;
+    const i4 one = _mm_set1_epi32(1);
+    const i4 ci = _mm_sub_epi32(_mm_cvttps_epi32(x + splat(1.0f)), one);  // floor_above_minus1
+    const i4 cj = _mm_sub_epi32(_mm_cvttps_epi32(y + splat(1.0f)), one);
+    const i4 ck = _mm_sub_epi32(_mm_cvttps_epi32(z + splat(1.0f)), one);
+    const f4 fx = x - _mm_cvtepi32_ps(ci), fy = y - _mm_cvtepi32_ps(cj), fz = z - _mm_cvtepi32_ps(ck);
+    alignas(16) int li[4], lj[4], lk[4];
+    _mm_store_si128(reinterpret_cast<i4*>(li), ci);
+    _mm_store_si128(reinterpret_cast<i4*>(lj), cj);
+    _mm_store_si128(reinterpret_cast<i4*>(lk), ck);
+    // k*sz + j*sy + i in 64 bits, two lanes at a time (the indices are not
+    // negative inside the volume).
+    ptrdiff_t off[4];
     {
-      const int lanes = q4.n;
-      // Unused lanes repeat the last sample: safe reads, never composited.
-      const int* kq = q4.k;
-      const f4 fk = _mm_setr_ps(float(kq[0]), float(kq[std::min(1, lanes - 1)]), float(kq[std::min(2, lanes - 1)]),
-                                float(kq[std::min(3, lanes - 1)]));
-      const f4 x = splat(r.p0[0]) + splat(r.dp[0]) * fk;
-      const f4 y = splat(r.p0[1]) + splat(r.dp[1]) * fk;
-      const f4 z = splat(r.p0[2]) + splat(r.dp[2]) * fk;
-      const i4 one = _mm_set1_epi32(1);
-      const i4 ci = _mm_sub_epi32(_mm_cvttps_epi32(x + splat(1.0f)), one);  // floor_above_minus1
-      const i4 cj = _mm_sub_epi32(_mm_cvttps_epi32(y + splat(1.0f)), one);
-      const i4 ck = _mm_sub_epi32(_mm_cvttps_epi32(z + splat(1.0f)), one);
-      const f4 fx = x - _mm_cvtepi32_ps(ci), fy = y - _mm_cvtepi32_ps(cj), fz = z - _mm_cvtepi32_ps(ck);
-      alignas(16) int li[4], lj[4], lk[4];
-      _mm_store_si128(reinterpret_cast<i4*>(li), ci);
-      _mm_store_si128(reinterpret_cast<i4*>(lj), cj);
-      _mm_store_si128(reinterpret_cast<i4*>(lk), ck);
-      // k*sz + j*sy + i in 64 bits, two lanes at a time (the indices are not
-      // negative inside the volume).
-      ptrdiff_t off[4];
-      {
-        const i4 sz = _mm_set1_epi32(int(vx.sz)), sy = _mm_set1_epi32(int(vx.sy));
-        const i4 even = _mm_set_epi32(0, -1, 0, -1);
-        const i4 o02 =
-            _mm_add_epi64(_mm_add_epi64(_mm_mul_epu32(ck, sz), _mm_mul_epu32(cj, sy)), _mm_and_si128(ci, even));
-        const i4 o13 = _mm_add_epi64(
-            _mm_add_epi64(_mm_mul_epu32(_mm_srli_epi64(ck, 32), sz), _mm_mul_epu32(_mm_srli_epi64(cj, 32), sy)),
-            _mm_srli_epi64(ci, 32));
-        off[0] = _mm_cvtsi128_si64(o02);
-        off[2] = _mm_cvtsi128_si64(_mm_unpackhi_epi64(o02, o02));
-        off[1] = _mm_cvtsi128_si64(o13);
-        off[3] = _mm_cvtsi128_si64(_mm_unpackhi_epi64(o13, o13));
-      }
-      f4 vox[8], gc[3], value;
-      f4 gxc[8], gyc[8], gzc[8];  // central4 on the fly: each corner's halved differences
-      if (cached) {
-        // Each lane's eight cache entries (dx/2, dy/2, dz/2, value)
-        // interpolated at once, then transposed to a register per quantity.
-        alignas(16) float fxl[4], fyl[4], fzl[4];
-        _mm_store_ps(fxl, fx), _mm_store_ps(fyl, fy), _mm_store_ps(fzl, fz);
-        f4 e[4];
-        for (int l = 0; l < 4; ++l) {
-          const float* b = gcache + 4 * off[l];
-          f4 c[8];
-          for (int n = 0; n < 8; ++n) c[n] = _mm_loadu_ps(b + gcorner[n]);
-          e[l] = trilerp4(c, splat(fxl[l]), splat(fyl[l]), splat(fzl[l]));
-        }
-        _MM_TRANSPOSE4_PS(e[0], e[1], e[2], e[3]);
-        gc[0] = e[0], gc[1] = e[1], gc[2] = e[2], value = e[3];
-      } else {
-        // Voxels o and o+1 (neighbours in x) of every lane, one load per lane.
-        using Pair = typename std::conditional<sizeof(T) == 1, uint16_t, uint32_t>::type;
-        const i4 low = _mm_set1_epi32(int(T(~T(0))));
-        auto pair = [&](ptrdiff_t o, f4& a, f4& b) {
-          Pair w[4];
-          for (int l = 0; l < 4; ++l) std::memcpy(&w[l], vx.d + off[l] + o, sizeof(Pair));
-          const i4 both = _mm_setr_epi32(int(w[0]), int(w[1]), int(w[2]), int(w[3]));
-          a = _mm_cvtepi32_ps(_mm_and_si128(both, low));  // little-endian: the lower x first
-          b = _mm_cvtepi32_ps(_mm_srli_epi32(both, 8 * int(sizeof(T))));
-        };
-        if (central4) {
-          // gradient_raw's central differences of the 8 corners from the 4^3
-          // voxels around the cell (inside the volume by one voxel here):
-          // the same voxels, differences, halvings and interpolation.
-          const ptrdiff_t sy = ptrdiff_t(vx.sy), sz = ptrdiff_t(vx.sz);
-          const f4 half = splat(0.5f);
-          for (int m = 0; m < 4; ++m) {  // the corner row (y, z) = (m & 1, m >> 1), x = -1 .. 2
-            f4 xm, x2;
-            pair(vcorner[2 * m] - 1, xm, vox[2 * m]);
-            pair(vcorner[2 * m] + 1, vox[2 * m + 1], x2);
-            gxc[2 * m] = half * (vox[2 * m + 1] - xm);
-            gxc[2 * m + 1] = half * (x2 - vox[2 * m]);
-          }
-          // Along axis d (stride s_d, corner bit b_d): the voxels at -1 and +2
-          // beside the cell's two layers, for both layers w of the other axis e.
-          auto differences = [&](ptrdiff_t s_d, int b_d, ptrdiff_t s_e, int b_e, f4* g) {
-            for (int w = 0; w < 2; ++w) {
-              f4 m0, m1, p0, p1;
-              pair(-s_d + w * s_e, m0, m1);
-              pair(2 * s_d + w * s_e, p0, p1);
-              const int n = w * b_e;  // corner (0, 0) of this layer
-              g[n] = half * (vox[n + b_d] - m0), g[n + 1] = half * (vox[n + b_d + 1] - m1);
-              g[n + b_d] = half * (p0 - vox[n]), g[n + b_d + 1] = half * (p1 - vox[n + 1]);
-            }
-          };
-          differences(sy, 2, sz, 4, gyc);
-          differences(sz, 4, sy, 2, gzc);
-        } else {
-          for (int m = 0; m < 4; ++m) pair(vcorner[2 * m], vox[2 * m], vox[2 * m + 1]);
-        }
-        value = trilerp4(vox, fx, fy, fz);
-      }
-      const f4 s = value * splat(vx.scale);
-      // FloatTables::index, lane by lane.
-      const f4 xs = _mm_min_ps(splat(1.0f), _mm_max_ps(splat(0.0f), s)) * splat(float(kTable));
-      const i4 qi = _mm_cvttps_epi32(xs);
-      const f4 qf = xs - _mm_cvtepi32_ps(qi);
-      alignas(16) int q[4];
-      _mm_store_si128(reinterpret_cast<i4*>(q), qi);
-      const FloatTables::Entry* e0[4] = {&tables.cls[size_t(q[0])], &tables.cls[size_t(q[1])],
-                                         &tables.cls[size_t(q[2])], &tables.cls[size_t(q[3])]};
-      // Both entries of every lane, (a, r, g, b) transposed to a register each.
-      f4 lo[4], hi[4];
-      for (int l = 0; l < 4; ++l) {
-        lo[l] = _mm_loadu_ps(&e0[l][0].a);
-        hi[l] = _mm_loadu_ps(&e0[l][1].a);
-      }
-      _MM_TRANSPOSE4_PS(lo[0], lo[1], lo[2], lo[3]);
-      _MM_TRANSPOSE4_PS(hi[0], hi[1], hi[2], hi[3]);
-      // ks (m = 0) or a_corrected (m = 1) of every lane, interpolated.
-      auto ks_or_corrected = [&](int m) {
-        auto two = [&](int l0, int e) {
-          const f4 z = _mm_setzero_ps();
-          return _mm_loadh_pi(_mm_loadl_pi(z, reinterpret_cast<const __m64*>(&e0[l0][e].ks)),
-                              reinterpret_cast<const __m64*>(&e0[l0 + 1][e].ks));
-        };
-        const f4 l01 = two(0, 0), l23 = two(2, 0), h01 = two(0, 1), h23 = two(2, 1);
-        const f4 a = m == 0 ? _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(2, 0, 2, 0))
-                            : _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(3, 1, 3, 1));
-        const f4 b = m == 0 ? _mm_shuffle_ps(h01, h23, _MM_SHUFFLE(2, 0, 2, 0))
-                            : _mm_shuffle_ps(h01, h23, _MM_SHUFFLE(3, 1, 3, 1));
-        return a + (b - a) * qf;
-      };
-      const f4 a_value = lo[0] + (hi[0] - lo[0]) * qf;
-      alignas(16) float av[4];
-      _mm_store_ps(av, a_value);
-      if (!(_mm_movemask_ps(_mm_cmpgt_ps(a_value, splat(0.0f))) & ((1 << lanes) - 1))) {
-        acc.skipped += q4.skipped_upto[lanes - 1];
-        acc.samples += lanes;  // every sample transparent
-        return false;
-      }
-      f4 g0 = splat(0.0f), g1 = g0, g2 = g0, gmag = g0;
-      if (need_gradient) {
-        f4 gr[3];
-        if (cached) {
-          gr[0] = gc[0], gr[1] = gc[1], gr[2] = gc[2];
-        } else if (central4) {
-          gr[0] = trilerp4(gxc, fx, fy, fz);
-          gr[1] = trilerp4(gyc, fx, fy, fz);
-          gr[2] = trilerp4(gzc, fx, fy, fz);
-        } else if (p.gradient == GradientMode::kFast) {
-          // gradient_raw's derivative of the tri-linear interpolant.
-          const f4* v = vox;
-          gr[0] = lerp4(lerp4(v[1] - v[0], v[3] - v[2], fy), lerp4(v[5] - v[4], v[7] - v[6], fy), fz);
-          gr[1] = lerp4(lerp4(v[2] - v[0], v[3] - v[1], fx), lerp4(v[6] - v[4], v[7] - v[5], fx), fz);
-          gr[2] = lerp4(lerp4(v[4] - v[0], v[5] - v[1], fx), lerp4(v[6] - v[2], v[7] - v[3], fx), fy);
-        } else {
-          alignas(16) float vl[8][4], fxl[4], fyl[4], fzl[4], gl[3][4] = {};
-          for (int n = 0; n < 8; ++n) _mm_store_ps(vl[n], vox[n]);
-          _mm_store_ps(fxl, fx), _mm_store_ps(fyl, fy), _mm_store_ps(fzl, fz);
-          for (int l = 0; l < lanes; ++l) {
-            if (!(av[l] > 0)) continue;
-            const float v8[8] = {vl[0][l], vl[1][l], vl[2][l], vl[3][l], vl[4][l], vl[5][l], vl[6][l], vl[7][l]};
-            const Vec3 g = gradient_raw(vx, p.gradient, Cell{li[l], lj[l], lk[l], fxl[l], fyl[l], fzl[l]}, v8);
-            for (int a = 0; a < 3; ++a) gl[a][l] = float(g[a]);
-          }
-          for (int a = 0; a < 3; ++a) gr[a] = _mm_load_ps(gl[a]);
-        }
-        g0 = gr[0] * splat(grad_scale[0]);
-        g1 = gr[1] * splat(grad_scale[1]);
-        g2 = gr[2] * splat(grad_scale[2]);
-        gmag = _mm_sqrt_ps(g0 * g0 + g1 * g1 + g2 * g2);
-      }
-      const f4 a_raw =
-          grad_opacity_const ? a_value : a_value * lookup4(tables.grad_opacity, kGradTable, gmag / splat(gmax_f));
-      f4 cr = lo[1] + (hi[1] - lo[1]) * qf, cg = lo[2] + (hi[2] - lo[2]) * qf, cb = lo[3] + (hi[3] - lo[3]) * qf;
-      if (p.shading) {
-        const f4 pw[3] = {splat(r.w0[0]) + splat(r.wd[0]) * fk, splat(r.w0[1]) + splat(r.wd[1]) * fk,
-                          splat(r.w0[2]) + splat(r.wd[2]) * fk};
-        f4 v[3] = {splat(r.to_eye[0]), splat(r.to_eye[1]), splat(r.to_eye[2])};
-        if (r.perspective) {
-          for (int a = 0; a < 3; ++a) v[a] = splat(r.eye[a]) - pw[a];
-          normalise_if_nonzero(v);
-        }
-        shade4(g0, g1, g2, gmag, pw, v, ks_or_corrected(0), cr, cg, cb);
-      }
-      alignas(16) float col[3][4], ac[4];
-      _mm_store_ps(col[0], cr), _mm_store_ps(col[1], cg), _mm_store_ps(col[2], cb);
-      _mm_store_ps(ac, grad_opacity_const ? ks_or_corrected(1) : a_raw);
-      // The lanes sample() would composite: a_value > 0 and a_raw > 0.
-      int live = _mm_movemask_ps(_mm_and_ps(_mm_cmpgt_ps(a_value, splat(0.0f)), _mm_cmpgt_ps(a_raw, splat(0.0f)))) &
-                 ((1 << lanes) - 1);
-      while (live) {
-        const int l = __builtin_ctz(unsigned(live));
-        live &= live - 1;
-        float c[3] = {col[0][l], col[1][l], col[2][l]};
-        if (cue) apply_cue(sample_t(r, kq[l]), c);
-        if (composite_over(acc, c, ac[l], st)) {
-          acc.samples += l + 1;
-          acc.skipped += q4.skipped_upto[l];
-          return true;
-        }
-      }
-      acc.samples += lanes;
-      acc.skipped += q4.skipped_upto[lanes - 1];
+      const i4 sz = _mm_set1_epi32(int(vx.sz)), sy = _mm_set1_epi32(int(vx.sy));
+      const i4 even = _mm_set_epi32(0, -1, 0, -1);
+      const i4 o02 =
+          _mm_add_epi64(_mm_add_epi64(_mm_mul_epu32(ck, sz), _mm_mul_epu32(cj, sy)), _mm_and_si128(ci, even));
+      const i4 o13 = _mm_add_epi64(
+          _mm_add_epi64(_mm_mul_epu32(_mm_srli_epi64(ck, 32), sz), _mm_mul_epu32(_mm_srli_epi64(cj, 32), sy)),
+          _mm_srli_epi64(ci, 32));
+      off[0] = _mm_cvtsi128_si64(o02);
+      off[2] = _mm_cvtsi128_si64(_mm_unpackhi_epi64(o02, o02));
+      off[1] = _mm_cvtsi128_si64(o13);
+      off[3] = _mm_cvtsi128_si64(_mm_unpackhi_epi64(o13, o13));
     }
+    f4 vox[8], gc[3], value;
+    f4 gxc[8], gyc[8], gzc[8];  // central4 on the fly: each corner's halved differences
+    if (cached) {
+      // Each lane's eight cache entries (dx/2, dy/2, dz/2, value)
+      // interpolated at once, then transposed to a register per quantity.
+      alignas(16) float fxl[4], fyl[4], fzl[4];
+      _mm_store_ps(fxl, fx), _mm_store_ps(fyl, fy), _mm_store_ps(fzl, fz);
+      f4 e[4];
+      for (int l = 0; l < 4; ++l) {
+        const float* b = gcache + 4 * off[l];
+        f4 c[8];
+        for (int n = 0; n < 8; ++n) c[n] = _mm_loadu_ps(b + gcorner[n]);
+        e[l] = trilerp4(c, splat(fxl[l]), splat(fyl[l]), splat(fzl[l]));
+      }
+      _MM_TRANSPOSE4_PS(e[0], e[1], e[2], e[3]);
+      gc[0] = e[0], gc[1] = e[1], gc[2] = e[2], value = e[3];
+    } else {
+      // Voxels o and o+1 (neighbours in x) of every lane, one load per lane.
+      using Pair = typename std::conditional<sizeof(T) == 1, uint16_t, uint32_t>::type;
+      const i4 low = _mm_set1_epi32(int(T(~T(0))));
+      auto pair = [&](ptrdiff_t o, f4& a, f4& b) {
+        Pair w[4];
+        for (int l = 0; l < 4; ++l) std::memcpy(&w[l], vx.d + off[l] + o, sizeof(Pair));
+        const i4 both = _mm_setr_epi32(int(w[0]), int(w[1]), int(w[2]), int(w[3]));
+        a = _mm_cvtepi32_ps(_mm_and_si128(both, low));  // little-endian: the lower x first
+        b = _mm_cvtepi32_ps(_mm_srli_epi32(both, 8 * int(sizeof(T))));
+      };
+      if (central4) {
+        // gradient_raw's central differences of the 8 corners from the 4^3
+        // voxels around the cell (inside the volume by one voxel here):
+        // the same voxels, differences, halvings and interpolation.
+        const ptrdiff_t sy = ptrdiff_t(vx.sy), sz = ptrdiff_t(vx.sz);
+        const f4 half = splat(0.5f);
+        for (int m = 0; m < 4; ++m) {  // the corner row (y, z) = (m & 1, m >> 1), x = -1 .. 2
+          f4 xm, x2;
+          pair(vcorner[2 * m] - 1, xm, vox[2 * m]);
+          pair(vcorner[2 * m] + 1, vox[2 * m + 1], x2);
+          gxc[2 * m] = half * (vox[2 * m + 1] - xm);
+          gxc[2 * m + 1] = half * (x2 - vox[2 * m]);
+        }
+        // Along axis d (stride s_d, corner bit b_d): the voxels at -1 and +2
+        // beside the cell's two layers, for both layers w of the other axis e.
+        auto differences = [&](ptrdiff_t s_d, int b_d, ptrdiff_t s_e, int b_e, f4* g) {
+          for (int w = 0; w < 2; ++w) {
+            f4 m0, m1, p0, p1;
+            pair(-s_d + w * s_e, m0, m1);
+            pair(2 * s_d + w * s_e, p0, p1);
+            const int n = w * b_e;  // corner (0, 0) of this layer
+            g[n] = half * (vox[n + b_d] - m0), g[n + 1] = half * (vox[n + b_d + 1] - m1);
+            g[n + b_d] = half * (p0 - vox[n]), g[n + b_d + 1] = half * (p1 - vox[n + 1]);
+          }
+        };
+        differences(sy, 2, sz, 4, gyc);
+        differences(sz, 4, sy, 2, gzc);
+      } else {
+        for (int m = 0; m < 4; ++m) pair(vcorner[2 * m], vox[2 * m], vox[2 * m + 1]);
+      }
+      value = trilerp4(vox, fx, fy, fz);
+    }
+    const f4 s = value * splat(vx.scale);
+    // FloatTables::index, lane by lane.
+    const f4 xs = _mm_min_ps(splat(1.0f), _mm_max_ps(splat(0.0f), s)) * splat(float(kTable));
+    const i4 qi = _mm_cvttps_epi32(xs);
+    const f4 qf = xs - _mm_cvtepi32_ps(qi);
+    alignas(16) int q[4];
+    _mm_store_si128(reinterpret_cast<i4*>(q), qi);
+    const FloatTables::Entry* e0[4] = {&tables.cls[size_t(q[0])], &tables.cls[size_t(q[1])], &tables.cls[size_t(q[2])],
+                                       &tables.cls[size_t(q[3])]};
+    // Both entries of every lane, (a, r, g, b) transposed to a register each.
+    f4 lo[4], hi[4];
+    for (int l = 0; l < 4; ++l) {
+      lo[l] = _mm_loadu_ps(&e0[l][0].a);
+      hi[l] = _mm_loadu_ps(&e0[l][1].a);
+    }
+    _MM_TRANSPOSE4_PS(lo[0], lo[1], lo[2], lo[3]);
+    _MM_TRANSPOSE4_PS(hi[0], hi[1], hi[2], hi[3]);
+    // ks (m = 0) or a_corrected (m = 1) of every lane, interpolated.
+    auto ks_or_corrected = [&](int m) {
+      auto two = [&](int l0, int e) {
+        const f4 z = _mm_setzero_ps();
+        return _mm_loadh_pi(_mm_loadl_pi(z, reinterpret_cast<const __m64*>(&e0[l0][e].ks)),
+                            reinterpret_cast<const __m64*>(&e0[l0 + 1][e].ks));
+      };
+      const f4 l01 = two(0, 0), l23 = two(2, 0), h01 = two(0, 1), h23 = two(2, 1);
+      const f4 a = m == 0 ? _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(2, 0, 2, 0))
+                          : _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(3, 1, 3, 1));
+      const f4 b = m == 0 ? _mm_shuffle_ps(h01, h23, _MM_SHUFFLE(2, 0, 2, 0))
+                          : _mm_shuffle_ps(h01, h23, _MM_SHUFFLE(3, 1, 3, 1));
+      return a + (b - a) * qf;
+    };
+    const f4 a_value = lo[0] + (hi[0] - lo[0]) * qf;
+    alignas(16) float av[4];
+    _mm_store_ps(av, a_value);
+    if (!(_mm_movemask_ps(_mm_cmpgt_ps(a_value, splat(0.0f))) & ((1 << lanes) - 1))) {
+      acc.skipped += q4.skipped_upto[lanes - 1];
+      acc.samples += lanes;  // every sample transparent
+      return false;
+    }
+    f4 g0 = splat(0.0f), g1 = g0, g2 = g0, gmag = g0;
+    if (need_gradient) {
+      f4 gr[3];
+      if (cached) {
+        gr[0] = gc[0], gr[1] = gc[1], gr[2] = gc[2];
+      } else if (central4) {
+        gr[0] = trilerp4(gxc, fx, fy, fz);
+        gr[1] = trilerp4(gyc, fx, fy, fz);
+        gr[2] = trilerp4(gzc, fx, fy, fz);
+      } else if (p.gradient == GradientMode::kFast) {
+        // gradient_raw's derivative of the tri-linear interpolant.
+        const f4* v = vox;
+        gr[0] = lerp4(lerp4(v[1] - v[0], v[3] - v[2], fy), lerp4(v[5] - v[4], v[7] - v[6], fy), fz);
+        gr[1] = lerp4(lerp4(v[2] - v[0], v[3] - v[1], fx), lerp4(v[6] - v[4], v[7] - v[5], fx), fz);
+        gr[2] = lerp4(lerp4(v[4] - v[0], v[5] - v[1], fx), lerp4(v[6] - v[2], v[7] - v[3], fx), fy);
+      } else {
+        alignas(16) float vl[8][4], fxl[4], fyl[4], fzl[4], gl[3][4] = {};
+        for (int n = 0; n < 8; ++n) _mm_store_ps(vl[n], vox[n]);
+        _mm_store_ps(fxl, fx), _mm_store_ps(fyl, fy), _mm_store_ps(fzl, fz);
+        for (int l = 0; l < lanes; ++l) {
+          if (!(av[l] > 0)) continue;
+          const float v8[8] = {vl[0][l], vl[1][l], vl[2][l], vl[3][l], vl[4][l], vl[5][l], vl[6][l], vl[7][l]};
+          const Vec3 g = gradient_raw(vx, p.gradient, Cell{li[l], lj[l], lk[l], fxl[l], fyl[l], fzl[l]}, v8);
+          for (int a = 0; a < 3; ++a) gl[a][l] = float(g[a]);
+        }
+        for (int a = 0; a < 3; ++a) gr[a] = _mm_load_ps(gl[a]);
+      }
+      g0 = gr[0] * splat(grad_scale[0]);
+      g1 = gr[1] * splat(grad_scale[1]);
+      g2 = gr[2] * splat(grad_scale[2]);
+      gmag = _mm_sqrt_ps(g0 * g0 + g1 * g1 + g2 * g2);
+    }
+    const f4 a_raw =
+        grad_opacity_const ? a_value : a_value * lookup4(tables.grad_opacity, kGradTable, gmag / splat(gmax_f));
+    f4 cr = lo[1] + (hi[1] - lo[1]) * qf, cg = lo[2] + (hi[2] - lo[2]) * qf, cb = lo[3] + (hi[3] - lo[3]) * qf;
+    if (p.shading) {
+      const f4 pw[3] = {splat(r.w0[0]) + splat(r.wd[0]) * fk, splat(r.w0[1]) + splat(r.wd[1]) * fk,
+                        splat(r.w0[2]) + splat(r.wd[2]) * fk};
+      f4 v[3] = {splat(r.to_eye[0]), splat(r.to_eye[1]), splat(r.to_eye[2])};
+      if (r.perspective) {
+        for (int a = 0; a < 3; ++a) v[a] = splat(r.eye[a]) - pw[a];
+        normalise_if_nonzero(v);
+      }
+      shade4(g0, g1, g2, gmag, pw, v, ks_or_corrected(0), cr, cg, cb);
+    }
+    alignas(16) float col[3][4], ac[4];
+    _mm_store_ps(col[0], cr), _mm_store_ps(col[1], cg), _mm_store_ps(col[2], cb);
+    _mm_store_ps(ac, grad_opacity_const ? ks_or_corrected(1) : a_raw);
+    // The lanes sample() would composite: a_value > 0 and a_raw > 0.
+    int live = _mm_movemask_ps(_mm_and_ps(_mm_cmpgt_ps(a_value, splat(0.0f)), _mm_cmpgt_ps(a_raw, splat(0.0f)))) &
+               ((1 << lanes) - 1);
+    while (live) {
+      const int l = __builtin_ctz(unsigned(live));
+      live &= live - 1;
+      float c[3] = {col[0][l], col[1][l], col[2][l]};
+      if (cue) apply_cue(sample_t(r, kq[l]), c);
+      if (composite_over(acc, c, ac[l], st)) {
+        acc.samples += l + 1;
+        acc.skipped += q4.skipped_upto[l];
+        return true;
+      }
+    }
+    acc.samples += lanes;
+    acc.skipped += q4.skipped_upto[lanes - 1];
     return false;
   }
   // shade(), lane by lane: base colour (r, g, b) in, shaded colour out.
@@ -971,7 +969,6 @@ struct FloatRenderer {
       r.p0[a] = float(seg.p0[a]);
       r.dp[a] = float(seg.dp[a]);
       r.inv_dp[a] = seg.dp[a] != 0 ? 1 / seg.dp[a] : 0;
-      r.p0d[a] = seg.p0[a];
       r.dir[a] = seg.dp[a] > 0 ? 1 : (seg.dp[a] < 0 ? -1 : 0);
     }
     out[0] = out[1] = out[2] = out[3] = 0;
