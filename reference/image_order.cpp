@@ -212,7 +212,12 @@ struct VoxelsT {
   }
 };
 
-inline float lerp(float a, float b, float w) { return a + (b - a) * w; }
+// Interpolation for one sample (V = float) or four lanes (V = f4, below): the
+// same operations either way.
+template <typename V>
+inline V lerp(V a, V b, V w) {
+  return a + (b - a) * w;
+}
 
 struct Cell {
   int i, j, k;
@@ -235,8 +240,9 @@ inline Cell locate(float x, float y, float z) {
   return {i, j, k, x - float(i), y - float(j), z - float(k)};
 }
 
-inline float trilerp(const float v[8], float fx, float fy, float fz) {
-  const float a = lerp(v[0], v[1], fx), b = lerp(v[2], v[3], fx), c = lerp(v[4], v[5], fx), d = lerp(v[6], v[7], fx);
+template <typename V>
+inline V trilerp(const V v[8], V fx, V fy, V fz) {
+  const V a = lerp(v[0], v[1], fx), b = lerp(v[2], v[3], fx), c = lerp(v[4], v[5], fx), d = lerp(v[6], v[7], fx);
   return lerp(lerp(a, b, fy), lerp(c, d, fy), fz);
 }
 
@@ -247,11 +253,6 @@ using f4 = __m128;
 using i4 = __m128i;
 inline f4 splat(float x) { return _mm_set1_ps(x); }
 inline f4 select4(f4 mask, f4 a, f4 b) { return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b)); }
-inline f4 lerp4(f4 a, f4 b, f4 w) { return a + (b - a) * w; }
-inline f4 trilerp4(const f4 v[8], f4 fx, f4 fy, f4 fz) {
-  const f4 a = lerp4(v[0], v[1], fx), b = lerp4(v[2], v[3], fx), c = lerp4(v[4], v[5], fx), d = lerp4(v[6], v[7], fx);
-  return lerp4(lerp4(a, b, fy), lerp4(c, d, fy), fz);
-}
 #endif
 
 // The cell's 8 voxels V0..V7, x fastest (V0=(i,j,k), V1=(i+1,j,k), V2=(i,j+1,k) ...).
@@ -633,7 +634,7 @@ struct FloatRenderer {
         const float* b = gcache + 4 * off[l];
         f4 c[8];
         for (int n = 0; n < 8; ++n) c[n] = _mm_loadu_ps(b + gcorner[n]);
-        e[l] = trilerp4(c, splat(fxl[l]), splat(fyl[l]), splat(fzl[l]));
+        e[l] = trilerp(c, splat(fxl[l]), splat(fyl[l]), splat(fzl[l]));
       }
       _MM_TRANSPOSE4_PS(e[0], e[1], e[2], e[3]);
       gc[0] = e[0], gc[1] = e[1], gc[2] = e[2], value = e[3];
@@ -678,7 +679,7 @@ struct FloatRenderer {
       } else {
         for (int m = 0; m < 4; ++m) pair(vcorner[2 * m], vox[2 * m], vox[2 * m + 1]);
       }
-      value = trilerp4(vox, fx, fy, fz);
+      value = trilerp(vox, fx, fy, fz);
     }
     const f4 s = value * splat(vx.scale);
     // FloatTables::index, lane by lane.
@@ -725,15 +726,15 @@ struct FloatRenderer {
       if (cached) {
         gr[0] = gc[0], gr[1] = gc[1], gr[2] = gc[2];
       } else if (central4) {
-        gr[0] = trilerp4(gxc, fx, fy, fz);
-        gr[1] = trilerp4(gyc, fx, fy, fz);
-        gr[2] = trilerp4(gzc, fx, fy, fz);
+        gr[0] = trilerp(gxc, fx, fy, fz);
+        gr[1] = trilerp(gyc, fx, fy, fz);
+        gr[2] = trilerp(gzc, fx, fy, fz);
       } else if (p.gradient == GradientMode::kFast) {
         // gradient_raw's derivative of the tri-linear interpolant.
         const f4* v = vox;
-        gr[0] = lerp4(lerp4(v[1] - v[0], v[3] - v[2], fy), lerp4(v[5] - v[4], v[7] - v[6], fy), fz);
-        gr[1] = lerp4(lerp4(v[2] - v[0], v[3] - v[1], fx), lerp4(v[6] - v[4], v[7] - v[5], fx), fz);
-        gr[2] = lerp4(lerp4(v[4] - v[0], v[5] - v[1], fx), lerp4(v[6] - v[2], v[7] - v[3], fx), fy);
+        gr[0] = lerp(lerp(v[1] - v[0], v[3] - v[2], fy), lerp(v[5] - v[4], v[7] - v[6], fy), fz);
+        gr[1] = lerp(lerp(v[2] - v[0], v[3] - v[1], fx), lerp(v[6] - v[4], v[7] - v[5], fx), fz);
+        gr[2] = lerp(lerp(v[4] - v[0], v[5] - v[1], fx), lerp(v[6] - v[2], v[7] - v[3], fx), fy);
       } else {
         alignas(16) float vl[8][4], fxl[4], fyl[4], fzl[4], gl[3][4] = {};
         for (int n = 0; n < 8; ++n) _mm_store_ps(vl[n], vox[n]);
