@@ -50,7 +50,7 @@ struct HybridCmd {
   RenderOptions ro;
   std::string out = "hybrid.png", base, stats, exr, shading = "phong", rpc = "tree";
   int slice_samples = 1, oversample = 1, repeat = 1, abc_samples = 6;
-  bool vs_float = false, vs_image_order = false, quiet = false;
+  bool vs_float = false, vs_image_order = false, quiet = false, preclassified = false;
 
   int run() const {
     const Volume vol = vo.load();
@@ -66,6 +66,7 @@ struct HybridCmd {
     p.slice_samples = slice_samples;
     p.ray_oversample = oversample;
     p.abc_samples = abc_samples;
+    p.preclassified = preclassified;
     p.shading_model = hybrid_shading_from_string(shading);
     if (rpc != "tree" && rpc != "sequential") throw param_error("--rpc must be tree or sequential");
     p.rpc_order = rpc == "tree" ? RpcOrder::kTree : RpcOrder::kSequential;
@@ -77,15 +78,16 @@ struct HybridCmd {
     check_writable(stats_path);
     if (!exr.empty()) check_writable(exr);
     check_repeat(repeat);
-    VolumeAccel accel;  // the block ranges for space leaping, kept across --repeat frames
-    HybridResult res = render_hybrid(vol, p, &accel);
+    VolumeAccel accel;            // the block ranges for space leaping, kept across --repeat frames
+    HybridClassified classified;  // --preclassified: the classified volume, kept the same way
+    HybridResult res = render_hybrid(vol, p, &accel, &classified);
     std::vector<double> times;
     res.stats.render.seconds = repeat_median(
         repeat, res.stats.render.seconds,
         [&] {
           HybridParams q = p;
           q.render.progress = false;
-          return render_hybrid(vol, q, &accel).stats.render.seconds;
+          return render_hybrid(vol, q, &accel, &classified).stats.render.seconds;
         },
         times);
     nlohmann::json j = {
@@ -162,6 +164,10 @@ void register_hybrid(CLI::App& root, std::vector<Command>& out) {
   app->add_option("--shading-model", cmd->shading, "phong or gouraud")->capture_default_str();
   app->add_option("--rpc", cmd->rpc, "RPC evaluation: tree (the VCU tree) or sequential (equal bit for bit)")
       ->capture_default_str();
+  app->add_flag("--preclassified", cmd->preclassified,
+                "Float path: classify the voxels once and interpolate classified voxels (shear-warp's "
+                "pre-classified volume: faster, a different image at sharp TF edges; composite, parallel, one "
+                "slice sample, one ray per voxel)");
   app->add_flag("--vs-float", cmd->vs_float, "Bit-accurate: also render the float path and report PSNR");
   app->add_flag("--vs-image-order", cmd->vs_image_order, "Also render the image-order caster and report PSNR");
   app->add_flag("-q,--quiet", cmd->quiet, "No progress or summary");

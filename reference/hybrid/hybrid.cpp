@@ -528,7 +528,7 @@ struct FloatPath {
 
 }  // namespace
 
-HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel* cache) {
+HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel* cache, HybridClassified* classified) {
   p.validate();
   const auto start = std::chrono::steady_clock::now();
   const Frame fr(vol, p);
@@ -567,6 +567,20 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel
     res.base_fixed.height = H;
     res.base_fixed.rgba.assign(size_t(Wd) * H * 4, 0);
     run(path, res.base_fixed);
+  } else if (p.preclassified) {
+    const HybridShaderFloat sh(vol, p, g, fr.cam);
+    if (!sh.grad_opacity_unit)
+      throw param_error("pre-classified hybrid: not defined for a gradient-opacity TF (it classifies by value)");
+    HybridClassified local;
+    HybridClassified& cls = classified ? *classified : local;
+    cls.prepare(vol, sh, p.render.shading);
+    const double before = cls.build_seconds;
+    res.base = Image(Wd, H);
+    RenderStats rs;
+    render_hybrid_classified(cls, g, sh, p.render, threads, res.base, rs);
+    res.stats.classify_seconds = cls.build_seconds - before;
+    res.stats.classified_voxels = cls.voxels(g.major());
+    per[0].rays = rs.rays, per[0].samples = rs.samples, per[0].skipped = rs.skipped, per[0].ert = rs.early_terminated;
   } else {
     // Leaping (leap.h) never changes the image; where its argument does not hold it is off.
     const Projection pr = p.render.projection;

@@ -43,6 +43,7 @@
 #pragma once
 #include <vector>
 
+#include "reference/hybrid/classified.h"
 #include "reference/hybrid/hybrid_params.h"
 #include "reference/hybrid/templates.h"
 #include "reference/hybrid/warp.h"
@@ -64,7 +65,10 @@ struct HybridResult {
 // cache: the volume's block ranges for empty-space leaping (float path), kept
 // across frames of one volume as for the image-order caster; rebuilt when it
 // does not match vol.
-HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel* cache = nullptr);
+// classified: with p.preclassified, the classified volume (classified.h), kept
+// across frames the same way; rebuilt when it does not match vol and the TF.
+HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel* cache = nullptr,
+                           HybridClassified* classified = nullptr);
 
 // Integer pixels -> float image (as the final conversion of the bit-accurate path).
 Image hybrid_fixed_to_image(const BaseImageFixed& px, Projection proj, const HybridFixedConfig& cfg);

@@ -60,6 +60,16 @@ void HybridParams::validate() const {
     throw param_error("hybrid ABC gradient: " + std::to_string(abc_samples) + " samples; use 6, 10 or 12");
   if (ray_oversample < 1 || ray_oversample > 16 || (ray_oversample & (ray_oversample - 1)) != 0)
     throw param_error("ray oversampling must be 1, 2, 4, 8 or 16");
+  if (preclassified) {
+    const char* no = render.bit_accurate                           ? "the bit-accurate datapath"
+                     : render.view.perspective                     ? "perspective views"
+                     : render.projection != Projection::kComposite ? "projections other than composite"
+                     : slice_samples != 1                          ? "more than one slice sample"
+                     : ray_oversample != 1                         ? "ray oversampling"
+                     : abc_samples != 6 ? "ABC gradients (it shades from voxel central differences)"
+                                        : nullptr;
+    if (no) throw param_error(std::string("pre-classified hybrid: not defined for ") + no);
+  }
   fixed.validate();
   if ((1 << 6) * ray_oversample > (1 << fixed.pos_frac_bits))
     throw param_error("pos_frac_bits too small for the oversampling");
@@ -77,6 +87,7 @@ nlohmann::json HybridParams::to_json() const {
   j["shading_model"] = to_string(shading_model);
   j["rpc_order"] = rpc_order == RpcOrder::kTree ? "tree" : "sequential";
   if (render.bit_accurate) j["fixed"] = fixed.to_json();
+  if (preclassified) j["preclassified"] = true;
   return j;
 }
 
@@ -105,6 +116,10 @@ nlohmann::json HybridStats::to_json() const {
             {"trilin_samples", trilin_samples},
             {"volume_voxels", volume_voxels},
             {"warp_seconds", warp_seconds}});
+  if (classified_voxels >= 0) {
+    j["classify_seconds"] = classify_seconds;
+    j["classified_voxels"] = classified_voxels;
+  }
   if (max_fetches_per_voxel >= 0) {
     j["max_fetches_per_voxel"] = max_fetches_per_voxel;
     j["voxels_never_fetched"] = voxels_never_fetched;

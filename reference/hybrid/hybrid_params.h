@@ -69,7 +69,10 @@ struct HybridParams {
   int abc_samples = 6;
   HybridFixedConfig fixed;
   bool count_voxel_fetches = false;  // keep a per-voxel fetch counter (tests; costs a byte per voxel)
-  void validate() const;             // throws param_error
+  // Float path: classify voxels once and interpolate the classified voxels
+  // (classified.h); golden-caster speed option, a different image.
+  bool preclassified = false;
+  void validate() const;  // throws param_error
   nlohmann::json to_json() const;
 };
 
@@ -93,6 +96,10 @@ struct HybridStats {
   int max_fetches_per_voxel = -1;  // with count_voxel_fetches
   long long voxels_never_fetched = -1;
   double warp_seconds = 0;
+  // Pre-classified path: the classification and run-length encoding this frame
+  // did (0 when a kept classification served it), and the encoded voxels.
+  double classify_seconds = 0;
+  long long classified_voxels = -1;
   nlohmann::json to_json() const;
 };
 

@@ -1,6 +1,7 @@
 #include "reference/hybrid/warp.h"
 
 #include <cmath>
+#include <cstring>
 
 #include "reference/hybrid/trilin.h"
 #include "reference/parallel.h"
@@ -9,9 +10,16 @@
 namespace vrw {
 
 namespace {
+typedef float F4 __attribute__((vector_size(16)));  // one pixel's four channels (GCC/Clang vector extension)
+inline F4 load4(const float* p) {
+  F4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
 // The bilinear of base pixels (a, b) .. (a+1, b+1), 0 outside the base image,
 // fa, fb in [0, 1): the four corners are found once and the channels mixed
-// together (the same float operations per channel as one channel at a time).
+// four lanes at once (the same float operations per channel as one channel
+// at a time).
 struct FloatCorners {
   const Image& base;
   const float zero[4] = {0, 0, 0, 0};
@@ -25,11 +33,9 @@ struct FloatCorners {
     } else {
       p00 = at(a, b), p10 = at(a + 1, b), p01 = at(a, b + 1), p11 = at(a + 1, b + 1);
     }
-    for (int q = 0; q < 4; ++q) {
-      const float t = p00[q] + (p10[q] - p00[q]) * fa;
-      const float u = p01[q] + (p11[q] - p01[q]) * fa;
-      o[q] = t + (u - t) * fb;
-    }
+    const F4 v00 = load4(p00), v10 = load4(p10), v01 = load4(p01), v11 = load4(p11);
+    const F4 t = v00 + (v10 - v00) * fa, u = v01 + (v11 - v01) * fa, r = t + (u - t) * fb;
+    std::memcpy(o, &r, sizeof r);
   }
 };
 }  // namespace

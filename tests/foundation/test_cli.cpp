@@ -116,6 +116,8 @@ TEST(Cli, BadInputsFailWithOneLine) {
   expect_failure("render gen:ml:16 --view-up 0,1", 2, "--view-up", out);
   expect_failure("hybrid gen:ml:16 --repeat 0", 2, "--repeat", out);
   expect_failure("hybrid gen:ml:16 --abc-samples 8", 2, "ABC gradient", out);
+  expect_failure("hybrid gen:ml:16 --preclassified --perspective", 2, "pre-classified", out);
+  expect_failure("hybrid gen:ml:16 --preclassified --bits weight=6", 2, "pre-classified", out);
   expect_failure("object-order gen:ml:16 --repeat 1001", 2, "--repeat", out);
   expect_failure("render gen:ml:16 --view-up 0,0,0", 2, "view-up", out);
   const CliRun r = run("render gen:ml:16 -q -o /nonexistent-dir/out.png");
@@ -123,6 +125,17 @@ TEST(Cli, BadInputsFailWithOneLine) {
   EXPECT_NE(r.err.find("/nonexistent-dir/out.png"), std::string::npos) << r.err;
   EXPECT_EQ(run("nosuchcommand").code, 2);
   EXPECT_EQ(run("info " + kData + "missing.nhdr").code, 3);
+}
+
+// hybrid --preclassified: the classification is made by the first frame and kept for the rest.
+TEST(Cli, HybridPreclassifiedClassifiesOnce) {
+  const std::string png = tmp("preclassified.png");
+  ASSERT_EQ(
+      run("hybrid gen:ml:24 --size 24x24 --azimuth 30 --elevation 20 --preclassified --repeat 2 -q -o " + png).code, 0);
+  std::ifstream f(tmp("preclassified.json"));
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["params"]["preclassified"], true);
+  EXPECT_GT(j["stats"]["classified_voxels"].get<long long>(), 0);
 }
 
 // --repeat on every caster: N frames, the median in the stats and all N beside it.

@@ -1,0 +1,376 @@
+#include "reference/hybrid/classified.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+#include "reference/parallel.h"
+
+namespace vrw {
+
+namespace {
+constexpr int kCells = 1 << HybridClassified::kNormalBits;
+inline double sign_of(double x) { return x < 0 ? -1.0 : 1.0; }
+}  // namespace
+
+uint32_t HybridClassified::encode_normal(double x, double y, double z) {
+  const double l1 = std::fabs(x) + std::fabs(y) + std::fabs(z);
+  double px = x / l1, py = y / l1;
+  if (z < 0) {
+    const double qx = (1 - std::fabs(py)) * sign_of(px), qy = (1 - std::fabs(px)) * sign_of(py);
+    px = qx, py = qy;
+  }
+  auto cell = [](double v) { return uint32_t(std::clamp(int((v + 1) * 0.5 * kCells), 0, kCells - 1)); };
+  return cell(py) << kNormalBits | cell(px);
+}
+
+std::array<double, 3> HybridClassified::decode_normal(uint32_t code) {
+  double px = ((code & (kCells - 1)) + 0.5) / kCells * 2 - 1, py = ((code >> kNormalBits) + 0.5) / kCells * 2 - 1;
+  const double z = 1 - std::fabs(px) - std::fabs(py);
+  if (z < 0) {
+    const double qx = (1 - std::fabs(py)) * sign_of(px), qy = (1 - std::fabs(px)) * sign_of(py);
+    px = qx, py = qy;
+  }
+  const double l = std::sqrt(px * px + py * py + z * z);
+  return {px / l, py / l, z / l};
+}
+
+bool HybridClassified::matches(const Volume& vol, const HybridShaderFloat& sh, bool shaded) const {
+  return volume_ == &vol && voxel_count_ == vol.voxel_count() && data_ == vol.data.data() && shaded_ == shaded &&
+         opacity_ == sh.opacity && r_ == sh.r && g_ == sh.g && b_ == sh.b && ks_ == sh.ks;
+}
+
+void HybridClassified::prepare(const Volume& vol, const HybridShaderFloat& sh, bool shaded) {
+  if (matches(vol, sh, shaded)) return;
+  volume_ = &vol, voxel_count_ = vol.voxel_count(), data_ = vol.data.data(), shaded_ = shaded;
+  opacity_ = sh.opacity, r_ = sh.r, g_ = sh.g, b_ = sh.b, ks_ = sh.ks;
+  for (Axis& a : axes_) a = Axis{};
+}
+
+size_t HybridClassified::bytes() const {
+  size_t n = 0;
+  for (const Axis& a : axes_)
+    for (const Slice& s : a.slices)
+      n += s.row_runs.size() * 4 + s.run_voxel.size() * 4 + s.runs.size() * sizeof(Run) + s.colour.size() * sizeof(F4) +
+           s.shading.size() * sizeof(Shading);
+  return n;
+}
+
+long long HybridClassified::voxels(int m) const {
+  long long n = 0;
+  for (const Slice& s : axes_[size_t(m)].slices) n += (long long)s.colour.size();
+  return n;
+}
+
+const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
+  Axis& ax = axes_[size_t(m)];
+  if (ax.built) return ax;
+  const auto start = std::chrono::steady_clock::now();
+  const Volume& vol = *volume_;
+  ax.u = m == 0 ? 1 : 0;
+  ax.w = m == 2 ? 1 : 2;
+  const int nu = vol.dims[size_t(ax.u)], nw = vol.dims[size_t(ax.w)], nm = vol.dims[size_t(m)];
+  const int64_t st[3] = {1, vol.dims[0], int64_t(vol.dims[0]) * vol.dims[1]};
+  const int64_t su = st[ax.u], sw = st[ax.w], sm = st[m];
+  ax.slices.assign(size_t(nm), Slice{});
+  // The TF as the float shader reads it (its tables, sh.sample()); a shader
+  // made from the kept tables would need a view, so the lookup is repeated here.
+  constexpr int kTable = HybridShaderFloat::kTable;
+  auto tab = [](const std::vector<float>& t, float x) {
+    const float y = std::min(std::max(x, 0.0f), 1.0f) * float(kTable);
+    const int i = int(y);
+    return t[size_t(i)] + (t[size_t(i) + 1] - t[size_t(i)]) * (y - float(i));
+  };
+  const uint16_t* d = vol.data.data();
+  const int dims[3] = {vol.dims[0], vol.dims[1], vol.dims[2]};
+  parallel_tiles(1, nm, 4, threads, [&](int, int, int s0, int, int s1) {
+    for (int s = s0; s < s1; ++s) {
+      Slice& sl = ax.slices[size_t(s)];
+      sl.row_runs.assign(size_t(nw) + 1, 0);
+      for (int j = 0; j < nw; ++j) {
+        sl.row_runs[size_t(j)] = uint32_t(sl.runs.size());
+        const uint16_t* row = d + j * sw + s * sm;
+        int i = 0;
+        while (i < nu) {
+          while (i < nu && tab(opacity_, row[i * su] * (1.0f / 65535.0f)) <= 0) ++i;
+          if (i == nu) break;
+          const int i0 = i;
+          sl.run_voxel.push_back(uint32_t(sl.colour.size()));
+          for (; i < nu; ++i) {
+            const float v = row[i * su] * (1.0f / 65535.0f);
+            const float a = tab(opacity_, v);
+            if (a <= 0) break;
+            const float rgb[3] = {tab(r_, v), tab(g_, v), tab(b_, v)};
+            if (!shaded_) {  // the float shader's colour at f = 1, no specular: min(1, rgb)
+              sl.colour.push_back(
+                  F4{std::min(1.0f, rgb[0]) * a, std::min(1.0f, rgb[1]) * a, std::min(1.0f, rgb[2]) * a, a});
+              continue;
+            }
+            sl.colour.push_back(F4{rgb[0], rgb[1], rgb[2], a});
+            // Central differences, index space, zero outside the volume; then world units.
+            int idx[3];
+            idx[ax.u] = i, idx[ax.w] = j, idx[m] = s;
+            const int64_t at = idx[0] + idx[1] * st[1] + idx[2] * st[2];
+            double gr[3];
+            for (int q = 0; q < 3; ++q) {
+              const double hi = idx[q] + 1 < dims[q] ? d[at + st[q]] : 0.0;
+              const double lo = idx[q] > 0 ? d[at - st[q]] : 0.0;
+              gr[q] = (hi - lo) * 0.5 / vol.spacing[size_t(q)];
+            }
+            const double mag = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
+            sl.shading.push_back(
+                Shading{tab(ks_, v), mag > 0 ? encode_normal(-gr[0] / mag, -gr[1] / mag, -gr[2] / mag) : kZeroNormal});
+          }
+          sl.runs.push_back(Run{uint16_t(i0), uint16_t(i)});
+        }
+      }
+      sl.row_runs[size_t(nw)] = uint32_t(sl.runs.size());
+    }
+  });
+  ax.built = true;
+  build_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return ax;
+}
+
+namespace {
+
+using F4 = HybridClassified::F4;
+// A base-image pixel's four floats in place (unaligned, may alias the floats).
+typedef float F4u __attribute__((vector_size(16), aligned(4), may_alias));
+
+// A row of one slice decoded to alpha-weighted colour per volume column
+// (entry i + 1, so columns -1 and n_u read the zero guards), with the runs it
+// wrote: in volume columns (begin, end), and in traversal columns
+// (inclusive), ascending.
+struct RowBuffer {
+  int row = INT32_MIN;
+  std::vector<F4> px;
+  std::vector<std::pair<int, int>> written, runs;
+  void clear() {
+    for (const auto& r : written) std::fill(px.begin() + (r.first + 1), px.begin() + (r.second + 1), F4{0, 0, 0, 0});
+    written.clear();
+    runs.clear();
+    row = INT32_MIN;
+  }
+};
+
+// The first pixel >= x of a row that is not opaque (skip links, path halving).
+inline int find_open(int* next, int x) {
+  while (next[x] != x) x = next[x] = next[next[x]];
+  return x;
+}
+
+// One base row's pixels against two decoded rows (top, bottom): pixel x reads
+// entries off + dir*x and off + dir*(x + 1) of each. A plain function of
+// values, so nothing in the loop is reloaded after the in-place stores.
+struct RowPass {
+  const F4 *top, *bot;
+  ptrdiff_t off, dir;
+  float fu, fw, ert;
+  const float* ratio;  // kCorrection + 2 entries
+  int correction;
+  F4u* acc;
+  uint8_t* hit;
+  int* next;
+  // Pixels x0 .. x1 not yet opaque; returns how many were sampled, adds the stopped ones.
+  long long run(int x0, int x1, int& stopped) const {
+    long long n = 0;
+    for (int x = find_open(next, x0); x <= x1; x = find_open(next, x + 1)) {
+      ++n;
+      hit[x] = 1;
+      const ptrdiff_t i = off + dir * x, i1 = i + dir;
+      const F4 a0 = top[i] + (top[i1] - top[i]) * fu, a1 = bot[i] + (bot[i1] - bot[i]) * fu;
+      const F4 smp = a0 + (a1 - a0) * fw;
+      if (smp[3] <= 0) continue;
+      const float ax = std::min(smp[3], 1.0f) * float(correction);
+      const int ai = int(ax);
+      const float rt = ratio[ai] + (ratio[ai + 1] - ratio[ai]) * (ax - float(ai));
+      F4 o = acc[x];
+      o += smp * ((1.0f - o[3]) * rt);
+      acc[x] = o;
+      if (o[3] >= ert) {
+        next[x] = x + 1;
+        ++stopped;
+      }
+    }
+    return n;
+  }
+};
+
+}  // namespace
+
+void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, const HybridShaderFloat& sh,
+                              const RenderParams& rp, int threads, Image& base, RenderStats& stats) {
+  const HybridClassified::Axis& ax = cls.axis(g.major(), threads);
+  const int nu = g.n[0], nw = g.n[1], nm = g.n[2], Wd = g.width(), H = g.height();
+  const bool flip_u = g.flip[0], flip_w = g.flip[1], flip_m = g.flip[2];
+  const bool shading = cls.shaded();
+  // Per-frame light of every normal code (the float shader's own formula, fed
+  // the decoded normal as a unit gradient in the traversal frame).
+  std::vector<float> shade_f, shade_s;
+  if (shading) {
+    const size_t n = size_t(HybridClassified::kZeroNormal) + 1;
+    shade_f.resize(n), shade_s.resize(n);
+    parallel_tiles(1, kCells + 1, 16, threads, [&](int, int, int y0, int, int y1) {
+      for (int y = y0; y < y1; ++y)
+        for (int x = 0; x < (y == kCells ? 1 : kCells); ++x) {
+          const uint32_t code =
+              y == kCells ? HybridClassified::kZeroNormal : uint32_t(y) << HybridClassified::kNormalBits | uint32_t(x);
+          double f = 0, sp = 0;
+          if (code == HybridClassified::kZeroNormal) {
+            const double zero[3] = {0, 0, 0};
+            sh.light(zero, 0.0, f, sp);
+          } else {
+            const auto nv = HybridClassified::decode_normal(code);
+            const Vec3 nt = g.to_traversal(Vec3{nv[0], nv[1], nv[2]});
+            const double gr[3] = {-nt[0], -nt[1], -nt[2]};
+            sh.light(gr, 1.0, f, sp);
+          }
+          shade_f[code] = float(f), shade_s[code] = float(sp);
+        }
+    });
+  }
+  // (1 - (1 - a)^e)/a on kCorrection + 1 points, read linearly: the sample-length
+  // correction of an interpolated alpha (the limit e at a = 0).
+  constexpr int kCorrection = 4096;
+  const double e = sh.alpha_exp;
+  std::vector<float> ratio(kCorrection + 2);
+  for (int i = 0; i <= kCorrection; ++i) {
+    const double a = double(i) / kCorrection;
+    ratio[size_t(i)] = float(e == 1.0 ? 1.0 : i == 0 ? e : HybridShaderFloat::step_alpha(a, e) / a);
+  }
+  ratio[kCorrection + 1] = ratio[kCorrection];
+  const float ert = float(rp.ert_threshold);
+  // Per slice: column and row offsets and fractions (one sample per slice, one ray per voxel).
+  std::vector<int> cu(static_cast<size_t>(nm)), cw(static_cast<size_t>(nm));
+  std::vector<float> fu(static_cast<size_t>(nm)), fw(static_cast<size_t>(nm));
+  for (int t = 0; t < nm; ++t) {
+    const double x = g.du * t, y = g.dw * t, fx = std::floor(x), fy = std::floor(y);
+    cu[size_t(t)] = int(fx), cw[size_t(t)] = int(fy);
+    fu[size_t(t)] = float(x - fx), fw[size_t(t)] = float(y - fy);
+  }
+  std::mutex mu;
+  const int bands = std::max(1, std::min(H / 8, threads * 8));
+  const int band_h = (H + bands - 1) / bands;
+  parallel_tiles(
+      1, H, band_h, threads,
+      [&](int, int, int y0, int, int y1) {
+        const int bh = y1 - y0;
+        std::vector<int> next(size_t(bh) * (Wd + 1));  // skip links over opaque pixels, per row (+ sentinel)
+        for (int y = 0; y < bh; ++y)
+          for (int x = 0; x <= Wd; ++x) next[size_t(y) * (Wd + 1) + x] = x;
+        std::vector<int> live(size_t(bh), Wd);
+        std::vector<uint8_t> hit(size_t(bh) * Wd, 0);
+        RenderStats st;
+        RowBuffer buf[2];
+        for (RowBuffer& b : buf) b.px.assign(size_t(nu) + 2, F4{0, 0, 0, 0});
+        std::vector<std::pair<int, int>> spans;
+        for (int t = 0; t < nm; ++t) {
+          const int s = flip_m ? nm - 1 - t : t;
+          const HybridClassified::Slice& sl = ax.slices[size_t(s)];
+          const float fut = fu[size_t(t)], fwt = fw[size_t(t)];
+          const int cut = cu[size_t(t)], cwt = cw[size_t(t)];
+          // The data box: columns c = a + cu in [0, n_u - 2], or n_u - 1 at fraction 0 (same for rows).
+          const int c_hi = nu - 2 + (fut == 0), r_hi = nw - 2 + (fwt == 0);
+          const int x_lo = std::max(0, -cut - g.a_min), x_hi = std::min(Wd - 1, c_hi - cut - g.a_min);
+          if (x_lo > x_hi) continue;
+          for (RowBuffer& b : buf) b.clear();  // rows of the last slice
+          const int b_lo = std::max(y0, -cwt - g.b_min), b_hi = std::min(y1 - 1, r_hi - cwt - g.b_min);
+          // Does base row yy (in the data box and this band) have a pixel in lo .. hi that is not opaque?
+          auto open = [&](int yy, int lo, int hi) {
+            if (yy < b_lo || yy > b_hi || live[size_t(yy - y0)] == 0) return false;
+            lo = std::max(lo, x_lo), hi = std::min(hi, x_hi);
+            return lo <= hi && find_open(&next[size_t(yy - y0) * (Wd + 1)], lo) <= hi;
+          };
+          // Row rr of the slice, decoded where a pixel that reads it (base rows
+          // rr - cw as the top row, rr - cw - 1 as the bottom one) is not opaque.
+          auto decode = [&](int rr) -> RowBuffer& {
+            for (RowBuffer& b : buf)
+              if (b.row == rr) return b;
+            RowBuffer& b = buf[0].row == rr - 1 ? buf[1] : buf[0];  // keep the row above
+            b.clear();
+            b.row = rr;
+            if (rr < 0 || rr >= nw) return b;
+            const int j = flip_w ? nw - 1 - rr : rr;
+            const uint32_t r0 = sl.row_runs[size_t(j)], r1 = sl.row_runs[size_t(j) + 1];
+            for (uint32_t k = 0; k < r1 - r0; ++k) {
+              const uint32_t ri = flip_u ? r1 - 1 - k : r0 + k;  // ascending traversal columns
+              const HybridClassified::Run run = sl.runs[ri];
+              const int n = run.end - run.begin;
+              const int c0 = flip_u ? nu - run.end : run.begin;
+              const int lo = c0 - 1 - cut - g.a_min, hi = c0 + n - 1 - cut - g.a_min, yy = rr - cwt - g.b_min;
+              if (!open(yy, lo, hi) && !open(yy - 1, lo, hi)) continue;
+              b.runs.emplace_back(c0, c0 + n - 1);
+              b.written.emplace_back(run.begin, run.end);
+              const F4* v = &sl.colour[sl.run_voxel[ri]];
+              F4* o = &b.px[size_t(run.begin) + 1];
+              if (!shading) {
+                std::copy(v, v + n, o);
+                continue;
+              }
+              const HybridClassified::Shading* h = &sl.shading[sl.run_voxel[ri]];
+              const F4 one{1, 1, 1, 1};
+              for (int q = 0; q < n; ++q) {
+                const F4 c = v[q];
+                const float f = shade_f[h[q].normal], sp = shade_s[h[q].normal] * h[q].ks;
+                F4 x = c * f + sp;  // the float shader's colour: min(1, rgb*f + ks*spec), then times alpha
+                x = (x < one ? x : one) * c[3];
+                x[3] = c[3];
+                o[q] = x;
+              }
+            }
+            return b;
+          };
+          if (b_lo <= b_hi) st.skipped += (long long)(b_hi - b_lo + 1) * (x_hi - x_lo + 1);
+          for (int yy = b_lo; yy <= b_hi; ++yy) {
+            const int y = yy - y0;
+            if (live[size_t(y)] == 0) continue;
+            const int rr = g.b_min + yy + cwt;
+            const RowBuffer& top = decode(rr);
+            const RowBuffer& bot = decode(rr + 1);
+            if (top.runs.empty() && bot.runs.empty()) continue;
+            // Pixels whose footprint (columns a + cu, a + cu + 1) meets a run of either row.
+            spans.clear();
+            size_t i = 0, k = 0;
+            while (i < top.runs.size() || k < bot.runs.size()) {
+              const bool take_top =
+                  k == bot.runs.size() || (i < top.runs.size() && top.runs[i].first <= bot.runs[k].first);
+              const auto r = take_top ? top.runs[i++] : bot.runs[k++];
+              const int lo = r.first - 1 - cut - g.a_min, hi = r.second - cut - g.a_min;
+              if (!spans.empty() && lo <= spans.back().second + 1)
+                spans.back().second = std::max(spans.back().second, hi);
+              else
+                spans.emplace_back(lo, hi);
+            }
+            // Pixel x reads traversal columns c = a_min + x + cu and c + 1: the
+            // buffer entries off + dir*x and one further along dir.
+            const ptrdiff_t dir = flip_u ? -1 : 1, off = flip_u ? nu - g.a_min - cut : g.a_min + cut + 1;
+            const RowPass pass{top.px.data(),
+                               bot.px.data(),
+                               off,
+                               dir,
+                               fut,
+                               fwt,
+                               ert,
+                               ratio.data(),
+                               kCorrection,
+                               reinterpret_cast<F4u*>(base.px(0, yy)),  // composited in place
+                               &hit[size_t(y) * Wd],
+                               &next[size_t(y) * (Wd + 1)]};
+            int stopped = 0;
+            for (const auto& sp : spans)
+              st.samples += pass.run(std::max(sp.first, x_lo), std::min(sp.second, x_hi), stopped);
+            live[size_t(y)] -= stopped;
+            st.early_terminated += stopped;
+          }
+        }
+        for (uint8_t h : hit) st.rays += h;
+        st.skipped -= st.samples;
+        const std::lock_guard<std::mutex> lock(mu);
+        stats.add(st);
+      },
+      rp.progress);
+}
+
+}  // namespace vrw

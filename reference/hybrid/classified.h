@@ -1,0 +1,102 @@
+// Pre-classified rendering for the float hybrid path (HybridParams::preclassified).
+//
+// The hybrid classifies each sample after interpolating the values (post-
+// classification, as Cube-3 does). This option classifies each voxel once, for
+// a volume and a TF, and interpolates the classified voxels instead, as
+// Lacroute's shear-warp does with its pre-classified volume; it trades image
+// quality at sharp TF edges (the classified voxels are interpolated, not the
+// values) for speed, since transparent voxels are never read again:
+//   - HybridClassified holds, per major axis, the voxels of non-zero opacity
+//     run-length encoded along the traversal's u axis, one list of runs per
+//     (slice, row), each voxel's TF opacity, colour and specular weight and,
+//     for shading, its unit normal (index-space central differences scaled by
+//     the spacing, octahedral code of kNormalBits per axis).
+//   - A frame walks slices front to back; each thread owns a band of base-plane
+//     rows, whose rays read voxel rows r = b + floor(dw*t) and r + 1 of slice t
+//     (the hybrid's footprint at one sample per slice). Each voxel row is
+//     decoded once per band and slice into opacity-weighted colour (shaded
+//     from a per-frame table of the normal codes), and only the pixels whose
+//     footprint holds a non-transparent voxel, inside the data box and not yet
+//     opaque (skip links, as shear-warp's opaque-pixel runs), are sampled.
+//   - A sample is the bilinear mix of its four voxels' (alpha*c, alpha), the
+//     opacity-weighted interpolation that keeps a transparent voxel's colour
+//     out; alpha is corrected for the sample length from a table of
+//     (1 - (1 - a)^e)/a (linear, kCorrection entries), and composited front to
+//     back with early termination, as the post-classified path.
+// Supported where it is defined: the float path, parallel views, composite
+// projection, one sample per slice, one ray per voxel, value-only opacity
+// (no gradient-opacity TF), ABC 6 (the voxel gradient is the central
+// difference); HybridParams::validate refuses the rest.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "reference/hybrid/shader.h"
+#include "reference/image.h"
+#include "reference/render_params.h"
+#include "reference/volume.h"
+
+namespace vrw {
+
+class HybridClassified {
+ public:
+  static constexpr int kNormalBits = 8;                             // per octahedral axis
+  static constexpr uint32_t kZeroNormal = 1u << (2 * kNormalBits);  // code of a zero gradient
+  // Four floats in one SSE register (GCC/Clang vector extension).
+  typedef float F4 __attribute__((vector_size(16)));
+  // Unshaded: the alpha-weighted colour (a*min(1, rgb), a); shaded: (rgb, a),
+  // with the specular weight and normal code beside it.
+  struct Shading {
+    float ks;
+    uint32_t normal;  // octahedral code, or kZeroNormal
+  };
+  struct Run {
+    uint16_t begin, end;  // volume columns begin .. end-1 along the axis's u
+  };
+  // One slice of an axis (volume order): row j's runs are runs[row_runs[j] ..
+  // row_runs[j + 1]), run i's voxels start at colour[run_voxel[i]] (and
+  // shading[...] when shaded).
+  struct Slice {
+    std::vector<uint32_t> row_runs, run_voxel;
+    std::vector<Run> runs;
+    std::vector<F4> colour;
+    std::vector<Shading> shading;
+  };
+  // One major axis: slices along it, rows along w, runs along u (u < w, the
+  // other two volume axes in increasing order, as the traversal frame).
+  struct Axis {
+    bool built = false;
+    int u = 0, w = 1;  // volume axes
+    std::vector<Slice> slices;
+  };
+  // True when this classification was made for vol with sh's tables, shaded or not.
+  bool matches(const Volume& vol, const HybridShaderFloat& sh, bool shaded) const;
+  // Classifies for vol and sh (dropping what was there) unless it matches.
+  void prepare(const Volume& vol, const HybridShaderFloat& sh, bool shaded);
+  bool shaded() const { return shaded_; }
+  // The axis m, run-length encoded on first use.
+  const Axis& axis(int m, int threads);
+  double build_seconds = 0;  // classification and encoding, summed over calls
+  size_t bytes() const;
+  long long voxels(int m) const;  // non-transparent voxels encoded on axis m
+
+  static uint32_t encode_normal(double x, double y, double z);  // unit vector -> octahedral code
+  static std::array<double, 3> decode_normal(uint32_t code);    // code -> unit vector (cell centre)
+
+ private:
+  const Volume* volume_ = nullptr;
+  size_t voxel_count_ = 0;
+  const uint16_t* data_ = nullptr;
+  bool shaded_ = false;
+  std::vector<float> opacity_, r_, g_, b_, ks_;
+  std::array<Axis, 3> axes_;
+};
+
+// One frame of the pre-classified path: the base-plane image (g's width x
+// height) from cls.axis(g.major()); st gets rays (pixels given a sample),
+// samples, skipped (data-box samples never read) and early_terminated.
+void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, const HybridShaderFloat& sh,
+                              const RenderParams& rp, int threads, Image& base, RenderStats& st);
+
+}  // namespace vrw
