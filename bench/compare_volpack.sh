@@ -7,7 +7,7 @@
 # thread and on both, post-classified (its default) and with --preclassified (against VolPack's
 # classified path; both classify once, outside the timed frames). Rounds are interleaved (vrw,
 # VolPack, vrw, ...) so machine noise hits both; each figure is the minimum over rounds of the
-# best of 3 frames (vrw: of frames 2 and 3, the first builds). The PSNR between vrw's and
+# best of 3 frames (vrw: of 4, the first of which builds). The PSNR between vrw's and
 # VolPack's images is printed beside the timing (33 dB on bonsai at 512x512, 22-24 dB at 128x128:
 # the same picture - normalised cross-correlation 0.96-0.98 - with VolPack's bilinear slice
 # resampling and 8-bit compositing against vrw's; a wrong view or TF gives below 15 dB).
@@ -17,14 +17,15 @@ rounds="${1:-3}"
 nhdr="$data/regular/bonsai_256x256x256_uint8.nhdr" raw="$data/regular/bonsai_256x256x256_uint8.raw"
 cc -O2 -o "$tmp/volpack_render" "$here/bench/volpack_render.c" -lvolpack -lm
 size=512 az=30 el=20
-# The best of vrw's frames after the first (the first classifies or builds the block ranges).
-best_frame() { /usr/bin/python3 -c "import json,sys;print(min(json.load(open(sys.argv[1]))['seconds_all'][1:]))" "$1"; }
+# The best of vrw's frames (seconds_all is sorted; the first frame, which classifies or builds
+# the block ranges, is the slowest).
+best_frame() { /usr/bin/python3 -c "import json,sys;print(min(json.load(open(sys.argv[1]))['seconds_all']))" "$1"; }
 declare -A t
 for r in $(seq "$rounds"); do
   for th in 1 2; do
     for pc in "" pc; do
       "$vrw" hybrid "$nhdr" --size ${size}x${size} --azimuth $az --elevation $el --tf ramp --no-shading \
-        --color 0:1:1:1,255:1:1:1 --threads $th --repeat 3 -q -o "$tmp/vrw$pc$th.png" ${pc:+--preclassified}
+        --color 0:1:1:1,255:1:1:1 --threads $th --repeat 4 -q -o "$tmp/vrw$pc$th.png" ${pc:+--preclassified}
       t[vrw$pc$th]+="$(best_frame "$tmp/vrw$pc$th.json") "
     done
   done

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <mutex>
 
+#include "reference/error.h"
 #include "reference/parallel.h"
 
 namespace vrw {
@@ -46,6 +47,7 @@ void HybridClassified::prepare(const Volume& vol, const HybridShaderFloat& sh, b
   volume_ = &vol, voxel_count_ = vol.voxel_count(), data_ = vol.data.data(), shaded_ = shaded;
   opacity_ = sh.opacity, r_ = sh.r, g_ = sh.g, b_ = sh.b, ks_ = sh.ks;
   for (Axis& a : axes_) a = Axis{};
+  count_ = -1;
 }
 
 size_t HybridClassified::bytes() const {
@@ -73,7 +75,6 @@ const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
   const int nu = vol.dims[size_t(ax.u)], nw = vol.dims[size_t(ax.w)], nm = vol.dims[size_t(m)];
   const int64_t st[3] = {1, vol.dims[0], int64_t(vol.dims[0]) * vol.dims[1]};
   const int64_t su = st[ax.u], sw = st[ax.w], sm = st[m];
-  ax.slices.assign(size_t(nm), Slice{});
   // The TF as the float shader reads it (its tables, sh.sample()); a shader
   // made from the kept tables would need a view, so the lookup is repeated here.
   constexpr int kTable = HybridShaderFloat::kTable;
@@ -83,6 +84,27 @@ const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
     return t[size_t(i)] + (t[size_t(i) + 1] - t[size_t(i)]) * (y - float(i));
   };
   const uint16_t* d = vol.data.data();
+  if (count_ < 0) {  // the memory an axis needs, before any is made
+    std::vector<long long> per(size_t(std::max(1, threads)), 0);
+    parallel_tiles(1, vol.dims[2], 4, threads, [&](int t, int, int z0, int, int z1) {
+      for (size_t i = size_t(z0) * st[2]; i < size_t(z1) * st[2]; ++i)
+        per[size_t(t)] += tab(opacity_, d[i] * (1.0f / 65535.0f)) > 0;
+    });
+    count_ = 0;
+    for (long long n : per) count_ += n;
+  }
+  // Each voxel's values, and at most a run and a half-row's offsets per voxel.
+  const size_t need = size_t(count_) * (sizeof(F4) + (shaded_ ? sizeof(Shading) : 0) + sizeof(Run) + 4) +
+                      size_t(nm) * (size_t(nw) + 1) * 4;
+  if (need > max_bytes)
+    throw param_error("pre-classified hybrid: " + std::to_string(count_) + " voxels of non-zero opacity need " +
+                      std::to_string(need >> 20) + " MiB, more than the " + std::to_string(max_bytes >> 20) +
+                      " MiB limit (use the post-classified path)");
+  if (nu > 65535) throw param_error("pre-classified hybrid: volume axes are limited to 65535 voxels");
+  if (bytes() + need > max_bytes)
+    for (Axis& a : axes_)
+      if (&a != &ax) a = Axis{};
+  ax.slices.assign(size_t(nm), Slice{});
   const int dims[3] = {vol.dims[0], vol.dims[1], vol.dims[2]};
   parallel_tiles(1, nm, 4, threads, [&](int, int, int s0, int, int s1) {
     for (int s = s0; s < s1; ++s) {

@@ -75,8 +75,12 @@ class HybridClassified {
   // Classifies for vol and sh (dropping what was there) unless it matches.
   void prepare(const Volume& vol, const HybridShaderFloat& sh, bool shaded);
   bool shaded() const { return shaded_; }
-  // The axis m, run-length encoded on first use.
+  // The axis m, run-length encoded on first use. At most max_bytes are kept:
+  // the other axes are dropped to make room (and re-encoded when a view needs
+  // them), and an axis larger than that alone is a param_error.
   const Axis& axis(int m, int threads);
+  bool built(int m) const { return axes_[size_t(m)].built; }
+  size_t max_bytes = size_t(2) << 30;
   double build_seconds = 0;  // classification and encoding, summed over calls
   size_t bytes() const;
   long long voxels(int m) const;  // non-transparent voxels encoded on axis m
@@ -91,6 +95,7 @@ class HybridClassified {
   bool shaded_ = false;
   std::vector<float> opacity_, r_, g_, b_, ks_;
   std::array<Axis, 3> axes_;
+  long long count_ = -1;  // voxels of non-zero opacity (the same on every axis), once counted
 };
 
 // One frame of the pre-classified path: the base-plane image (g's width x

@@ -43,15 +43,18 @@ struct FloatCorners {
 Image warp_float(const Image& base, const double warp[2][3], int width, int height, int threads) {
   Image out(width, height);
   const FloatCorners px{base};
+  const double a_hi = base.width + 1, b_hi = base.height + 1;
   parallel_tiles(width, height, 32, threads, [&](int, int x0, int y0, int x1, int y1) {
-    for (int y = y0; y < y1; ++y)
+    for (int y = y0; y < y1; ++y) {
+      float* const o = out.px(0, y);
       for (int x = x0; x < x1; ++x) {
         const double pa = warp[0][0] + warp[0][1] * x + warp[0][2] * y;
         const double pb = warp[1][0] + warp[1][1] * x + warp[1][2] * y;
         const double fa0 = floor_inline(pa), fb0 = floor_inline(pb);
-        if (fa0 < -2 || fb0 < -2 || fa0 > base.width + 1 || fb0 > base.height + 1) continue;
-        px.mix(int(fa0), int(fb0), float(pa - fa0), float(pb - fb0), out.px(x, y));
+        if (fa0 < -2 || fb0 < -2 || fa0 > a_hi || fb0 > b_hi) continue;
+        px.mix(int(fa0), int(fb0), float(pa - fa0), float(pb - fb0), o + size_t(x) * 4);
       }
+    }
   });
   return out;
 }

@@ -170,6 +170,33 @@ TEST(HybridClassified, KeptClassificationIsReusedAndRebuiltOnChange) {
   }
 }
 
+TEST(HybridClassified, KeepsWithinItsMemoryLimit) {
+  const Volume& v = neghip();
+  HybridParams p = pre(params("ramp", 30, 20, true));
+  HybridClassified kept;
+  const HybridResult a = render_hybrid(v, p, nullptr, &kept);
+  const size_t one = kept.bytes();
+  ASSERT_GT(one, 0u);
+  // Room for one axis: a view along another drops the first, with the same images.
+  kept.max_bytes = one + one / 2;
+  p.render.view.azimuth = 120;
+  const HybridResult b = render_hybrid(v, p, nullptr, &kept);
+  EXPECT_LE(kept.bytes(), kept.max_bytes);
+  EXPECT_EQ(int(kept.built(0)) + int(kept.built(1)) + int(kept.built(2)), 1);
+  EXPECT_EQ(b.image.rgba, render_hybrid(v, p).image.rgba);
+  p.render.view.azimuth = 30;
+  EXPECT_EQ(render_hybrid(v, p, nullptr, &kept).image.rgba, a.image.rgba);
+  // No room for one axis: a clear error naming the limit.
+  HybridClassified tight;
+  tight.max_bytes = one / 4;
+  try {
+    render_hybrid(v, p, nullptr, &tight);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("MiB limit"), std::string::npos) << e.what();
+  }
+}
+
 TEST(HybridClassified, NormalCodesRoundTripWithinACell) {
   std::mt19937 rng(7);
   std::normal_distribution<double> n01;
