@@ -120,11 +120,17 @@ struct HybridCmd {
       const HybridStats& s = res.stats;
       std::printf(
           "hybrid %s: base plane %dx%d (major axis %s), %d samples/ray, %lld samples in %.3f s (%.1f Msamples/s)\n",
-          p.render.bit_accurate ? "bit-accurate" : "float", s.base_width, s.base_height,
-          j["stats"]["major_axis"].get<std::string>().c_str(), s.samples_per_ray, s.render.samples, s.render.seconds,
-          s.render.samples_per_second() / 1e6);
-      std::printf("CFB: %lld beams, %lld voxels fetched of %lld; RPC: %d leaves, %d VCUs, %d levels\n", s.beams_fetched,
-                  s.voxels_fetched, s.volume_voxels, s.rpc_leaves, s.rpc_vcus, s.rpc_levels);
+          p.render.bit_accurate ? "bit-accurate"
+          : p.preclassified     ? "float pre-classified"
+                                : "float",
+          s.base_width, s.base_height, j["stats"]["major_axis"].get<std::string>().c_str(), s.samples_per_ray,
+          s.render.samples, s.render.seconds, s.render.samples_per_second() / 1e6);
+      if (p.preclassified)
+        std::printf("classified: %lld voxels of non-zero opacity of %lld, run-length encoded in %.3f s\n",
+                    s.classified_voxels, s.volume_voxels, classified.build_seconds);
+      else
+        std::printf("CFB: %lld beams, %lld voxels fetched of %lld; RPC: %d leaves, %d VCUs, %d levels\n",
+                    s.beams_fetched, s.voxels_fetched, s.volume_voxels, s.rpc_leaves, s.rpc_vcus, s.rpc_levels);
       if (j.contains("vs_float"))
         std::printf("bit-accurate vs float: PSNR %.2f dB\n", j["vs_float"]["psnr_db"].get<double>());
       if (j.contains("vs_image_order"))
