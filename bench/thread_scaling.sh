@@ -14,10 +14,11 @@ declare -A cmd=(
   [render]="render $bonsai --step 0.5"
   [render-engine]="render $engine --step 0.5"
   [hybrid]="hybrid $bonsai"
+  [hybrid-pre]="hybrid $bonsai --preclassified"
   [object-order]="object-order $engine"
   [vfray]="vfray $data/tetra/bluntfin_q0density.off"
 )
-order=(render render-engine hybrid object-order vfray)
+order=(render render-engine hybrid hybrid-pre object-order vfray)
 secs() { /usr/bin/python3 -c "import json,sys;print(min(json.load(open(sys.argv[1]))['seconds_all']))" "$1"; }
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 declare -A t
