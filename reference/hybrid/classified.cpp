@@ -12,16 +12,19 @@ namespace vrw {
 
 namespace {
 constexpr int kCells = 1 << HybridClassified::kNormalBits;
-inline double sign_of(double x) { return x < 0 ? -1.0 : 1.0; }
+// The octahedral map's fold of the lower hemisphere onto the corners of the
+// square (its own inverse).
+void fold(double& px, double& py) {
+  auto sign_of = [](double x) { return x < 0 ? -1.0 : 1.0; };
+  const double qx = (1 - std::fabs(py)) * sign_of(px), qy = (1 - std::fabs(px)) * sign_of(py);
+  px = qx, py = qy;
+}
 }  // namespace
 
 uint32_t HybridClassified::encode_normal(double x, double y, double z) {
   const double l1 = std::fabs(x) + std::fabs(y) + std::fabs(z);
   double px = x / l1, py = y / l1;
-  if (z < 0) {
-    const double qx = (1 - std::fabs(py)) * sign_of(px), qy = (1 - std::fabs(px)) * sign_of(py);
-    px = qx, py = qy;
-  }
+  if (z < 0) fold(px, py);
   auto cell = [](double v) { return uint32_t(std::clamp(int((v + 1) * 0.5 * kCells), 0, kCells - 1)); };
   return cell(py) << kNormalBits | cell(px);
 }
@@ -29,10 +32,7 @@ uint32_t HybridClassified::encode_normal(double x, double y, double z) {
 std::array<double, 3> HybridClassified::decode_normal(uint32_t code) {
   double px = ((code & (kCells - 1)) + 0.5) / kCells * 2 - 1, py = ((code >> kNormalBits) + 0.5) / kCells * 2 - 1;
   const double z = 1 - std::fabs(px) - std::fabs(py);
-  if (z < 0) {
-    const double qx = (1 - std::fabs(py)) * sign_of(px), qy = (1 - std::fabs(px)) * sign_of(py);
-    px = qx, py = qy;
-  }
+  if (z < 0) fold(px, py);
   const double l = std::sqrt(px * px + py * py + z * z);
   return {px / l, py / l, z / l};
 }
@@ -75,13 +75,9 @@ const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
   const int nu = vol.dims[size_t(ax.u)], nw = vol.dims[size_t(ax.w)], nm = vol.dims[size_t(m)];
   const int64_t st[3] = {1, vol.dims[0], int64_t(vol.dims[0]) * vol.dims[1]};
   const int64_t su = st[ax.u], sw = st[ax.w], sm = st[m];
-  // The TF as the float shader reads it (its tables, sh.sample()); a shader
-  // made from the kept tables would need a view, so the lookup is repeated here.
-  constexpr int kTable = HybridShaderFloat::kTable;
+  // The TF as the float shader reads it: its kept tables, read as it reads them.
   auto tab = [](const std::vector<float>& t, float x) {
-    const float y = std::min(std::max(x, 0.0f), 1.0f) * float(kTable);
-    const int i = int(y);
-    return t[size_t(i)] + (t[size_t(i) + 1] - t[size_t(i)]) * (y - float(i));
+    return HybridShaderFloat::lookup(t, HybridShaderFloat::kTable, x);
   };
   const uint16_t* d = vol.data.data();
   if (count_ < 0) {  // the memory an axis needs, before any is made
