@@ -283,7 +283,6 @@ struct FloatPath {
     // Compositing of parallel views where no sample reads its gradient: the
     // common unshaded case, with classify()'s flags known.
     const bool plain = fr.composite && !g.perspective && !sh.uses_gradient && !gouraud;
-    const double umax = g.n[0] - 1, wmax = g.n[1] - 1;
     const bool persp = g.perspective;
     const Projection proj = fr.p.render.projection;
     const float ert = float(fr.p.render.ert_threshold);
@@ -366,39 +365,7 @@ struct FloatPath {
           xs_ray = xs_ref * r.ray.alpha_exp;
         }
         accs[size_t(ia)] = RpcFloatAccum(proj, ert, xs_ray);
-        // The data-box run k0 .. k1-1: a straight ray meets the box in one run
-        // of samples. It is found from the real-valued solution and stepped to
-        // the exact integers of the test (slopes of either sign: perspective
-        // rays near the edges of a wide view may have negative ones).
-        const double ua = double(a) / g.B, wb = double(b) / g.B;
-        auto inside = [&](int k) {
-          const double u = ua + (S == 1 ? r.du * k : r.du * k / S), w = wb + (S == 1 ? dwb * k : dwb * k / S);
-          return u >= 0 && u <= umax && w >= 0 && w <= wmax;
-        };
-        double klo = 0, khi = K;  // the real-valued run
-        auto clip = [&](double x0, double dx, double xmax) {
-          if (dx == 0) {
-            if (x0 < 0 || x0 > xmax) klo = 1e30;
-            return;
-          }
-          const double e0 = -x0 / dx * S, e1 = (xmax - x0) / dx * S;
-          klo = std::max(klo, std::min(e0, e1)), khi = std::min(khi, std::max(e0, e1));
-        };
-        clip(ua, r.du, umax);
-        clip(wb, dwb, wmax);
-        int k0 = klo <= 0 ? 0 : klo >= K ? K : int(klo);
-        if (k0 < K && inside(k0)) {
-          while (k0 > 0 && inside(k0 - 1)) --k0;
-        } else {
-          while (k0 < K && k0 <= khi + 2 && !inside(k0)) ++k0;
-        }
-        r.k0 = r.k1 = k0 < K && inside(k0) ? k0 : K;
-        if (r.k0 < K) {
-          int k1 = khi >= K ? K : std::max(r.k0 + 1, int(khi) + 1);
-          while (k1 > r.k0 + 1 && !inside(k1 - 1)) --k1;
-          while (k1 < K && inside(k1)) ++k1;
-          r.k1 = k1;
-        }
+        hybrid_data_box(g, a, b, r.du, dwb, r.k0, r.k1);
         in_range += r.k1 - r.k0;
         if (r.k1 > r.k0) {
           ++st.rays;

@@ -13,6 +13,40 @@ Vec3 HybridGeometry::to_traversal(Vec3 world) const {
   return out;
 }
 
+void hybrid_data_box(const HybridGeometry& g, int a, int b, double du, double dw, int& k0_out, int& k1_out) {
+  const int S = g.S, K = g.K;
+  const double umax = g.n[0] - 1, wmax = g.n[1] - 1;
+  const double ua = double(a) / g.B, wb = double(b) / g.B;
+  auto inside = [&](int k) {
+    const double u = ua + (S == 1 ? du * k : du * k / S), w = wb + (S == 1 ? dw * k : dw * k / S);
+    return u >= 0 && u <= umax && w >= 0 && w <= wmax;
+  };
+  double klo = 0, khi = K;  // the real-valued run
+  auto clip = [&](double x0, double dx, double xmax) {
+    if (dx == 0) {
+      if (x0 < 0 || x0 > xmax) klo = 1e30;
+      return;
+    }
+    const double e0 = -x0 / dx * S, e1 = (xmax - x0) / dx * S;
+    klo = std::max(klo, std::min(e0, e1)), khi = std::min(khi, std::max(e0, e1));
+  };
+  clip(ua, du, umax);
+  clip(wb, dw, wmax);
+  int k0 = klo <= 0 ? 0 : klo >= K ? K : int(klo);
+  if (k0 < K && inside(k0)) {
+    while (k0 > 0 && inside(k0 - 1)) --k0;
+  } else {
+    while (k0 < K && k0 <= khi + 2 && !inside(k0)) ++k0;
+  }
+  k0_out = k1_out = k0 < K && inside(k0) ? k0 : K;
+  if (k0_out < K) {
+    int k1 = khi >= K ? K : std::max(k0_out + 1, int(khi) + 1);
+    while (k1 > k0_out + 1 && !inside(k1 - 1)) --k1;
+    while (k1 < K && inside(k1)) ++k1;
+    k1_out = k1;
+  }
+}
+
 std::array<int, 3> HybridGeometry::to_volume(int u, int w, int m) const {
   std::array<int, 3> idx{0, 0, 0};
   const int c[3] = {u, w, m};

@@ -117,6 +117,14 @@ struct HybridGeometry {
   std::array<int, 3> to_volume(int u, int w, int m) const;
 };
 
+// The samples k0 .. k1-1 of continuous ray (a, b), slopes du, dw per slice,
+// that lie in the data box: 0 <= a/B + du*k/S <= n_u - 1, same for w (the
+// float path's mask; k0 = k1 = K when none). A straight ray meets the box in
+// one run of samples: found from the real-valued solution and stepped to the
+// exact test (slopes of either sign: perspective rays near the edges of a
+// wide view may have negative ones).
+void hybrid_data_box(const HybridGeometry& g, int a, int b, double du, double dw, int& k0, int& k1);
+
 // Chooses the base plane and sets up the templates and the warp. B must be a
 // power of two no larger than 2^F. Perspective views: param_error when the eye
 // is less than one slice in front of the base plane or when a final-image
