@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "reference/error.h"
+#include "reference/hybrid/trilin.h"
 #include "reference/parallel.h"
 
 namespace vrw {
@@ -38,14 +39,24 @@ std::array<double, 3> HybridClassified::decode_normal(uint32_t code) {
 }
 
 bool HybridClassified::matches(const Volume& vol, const HybridShaderFloat& sh, bool shaded) const {
-  return volume_ == &vol && voxel_count_ == vol.voxel_count() && data_ == vol.data.data() && shaded_ == shaded &&
-         opacity_ == sh.opacity && r_ == sh.r && g_ == sh.g && b_ == sh.b && ks_ == sh.ks;
+  return volume_ == &vol && voxel_count_ == vol.voxel_count() && data_ == vol.data.data() && !values_ &&
+         shaded_ == shaded && opacity_ == sh.opacity && r_ == sh.r && g_ == sh.g && b_ == sh.b && ks_ == sh.ks;
 }
 
 void HybridClassified::prepare(const Volume& vol, const HybridShaderFloat& sh, bool shaded) {
   if (matches(vol, sh, shaded)) return;
-  volume_ = &vol, voxel_count_ = vol.voxel_count(), data_ = vol.data.data(), shaded_ = shaded;
+  volume_ = &vol, voxel_count_ = vol.voxel_count(), data_ = vol.data.data(), shaded_ = shaded, values_ = false;
   opacity_ = sh.opacity, r_ = sh.r, g_ = sh.g, b_ = sh.b, ks_ = sh.ks;
+  for (Axis& a : axes_) a = Axis{};
+  count_ = -1;
+}
+
+void HybridClassified::prepare_values(const Volume& vol, uint16_t threshold) {
+  if (volume_ == &vol && voxel_count_ == vol.voxel_count() && data_ == vol.data.data() && values_ &&
+      threshold_ == threshold)
+    return;
+  volume_ = &vol, voxel_count_ = vol.voxel_count(), data_ = vol.data.data(), shaded_ = false, values_ = true;
+  threshold_ = threshold;
   for (Axis& a : axes_) a = Axis{};
   count_ = -1;
 }
@@ -55,13 +66,13 @@ size_t HybridClassified::bytes() const {
   for (const Axis& a : axes_)
     for (const Slice& s : a.slices)
       n += s.row_runs.size() * 4 + s.run_voxel.size() * 4 + s.runs.size() * sizeof(Run) + s.colour.size() * sizeof(F4) +
-           s.shading.size() * sizeof(Shading);
+           s.shading.size() * sizeof(Shading) + s.value.size() * sizeof(float);
   return n;
 }
 
 long long HybridClassified::voxels(int m) const {
   long long n = 0;
-  for (const Slice& s : axes_[size_t(m)].slices) n += (long long)s.colour.size();
+  for (const Slice& s : axes_[size_t(m)].slices) n += (long long)(values_ ? s.value.size() : s.colour.size());
   return n;
 }
 
@@ -80,18 +91,21 @@ const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
     return HybridShaderFloat::lookup(t, HybridShaderFloat::kTable, x);
   };
   const uint16_t* d = vol.data.data();
+  // A voxel is in a run when its TF opacity is not 0 (or, value runs, when it reaches the threshold).
+  auto in_run = [&](uint16_t v) { return values_ ? v >= threshold_ : tab(opacity_, v * (1.0f / 65535.0f)) > 0; };
   if (count_ < 0) {  // the memory an axis needs, before any is made
     std::vector<long long> per(size_t(std::max(1, threads)), 0);
     parallel_tiles(1, vol.dims[2], 4, threads, [&](int t, int, int z0, int, int z1) {
-      for (size_t i = size_t(z0) * st[2]; i < size_t(z1) * st[2]; ++i)
-        per[size_t(t)] += tab(opacity_, d[i] * (1.0f / 65535.0f)) > 0;
+      for (size_t i = size_t(z0) * st[2]; i < size_t(z1) * st[2]; ++i) per[size_t(t)] += in_run(d[i]);
     });
     count_ = 0;
     for (long long n : per) count_ += n;
   }
   // Each voxel's values, and at most a run and a half-row's offsets per voxel.
-  const size_t need = size_t(count_) * (sizeof(F4) + (shaded_ ? sizeof(Shading) : 0) + sizeof(Run) + 4) +
-                      size_t(nm) * (size_t(nw) + 1) * 4;
+  const size_t voxel = values_ ? sizeof(float) : sizeof(F4) + (shaded_ ? sizeof(Shading) : 0);
+  // (Value runs hold the 3x3 neighbourhood of each voxel at the threshold.)
+  const size_t encoded = values_ ? std::min(size_t(count_) * 9, vol.voxel_count()) : size_t(count_);
+  const size_t need = encoded * (voxel + sizeof(Run) + 4) + size_t(nm) * (size_t(nw) + 1) * 4;
   if (need > max_bytes)
     throw param_error("pre-classified hybrid: " + std::to_string(count_) + " voxels of non-zero opacity need " +
                       std::to_string(need >> 20) + " MiB, more than the " + std::to_string(max_bytes >> 20) +
@@ -103,18 +117,36 @@ const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
   ax.slices.assign(size_t(nm), Slice{});
   const int dims[3] = {vol.dims[0], vol.dims[1], vol.dims[2]};
   parallel_tiles(1, nm, 4, threads, [&](int, int, int s0, int, int s1) {
+    std::vector<uint8_t> keep;  // value runs: the slice's voxels within one (u, w) step of one at the threshold
     for (int s = s0; s < s1; ++s) {
       Slice& sl = ax.slices[size_t(s)];
       sl.row_runs.assign(size_t(nw) + 1, 0);
+      if (values_) {
+        // A sample's footprint (2x2 voxels) that holds a voxel at the threshold
+        // then lies in runs, with the values it interpolates; any other sample
+        // is below zero_below whatever it reads (values are not negative).
+        keep.assign(size_t(nu) * nw, 0);
+        for (int j = 0; j < nw; ++j)
+          for (int i = 0; i < nu; ++i)
+            if (d[j * sw + s * sm + i * su] >= threshold_)
+              for (int jj = std::max(0, j - 1); jj <= std::min(nw - 1, j + 1); ++jj)
+                for (int ii = std::max(0, i - 1); ii <= std::min(nu - 1, i + 1); ++ii) keep[size_t(jj) * nu + ii] = 1;
+      }
       for (int j = 0; j < nw; ++j) {
         sl.row_runs[size_t(j)] = uint32_t(sl.runs.size());
         const uint16_t* row = d + j * sw + s * sm;
+        const uint8_t* kr = values_ ? &keep[size_t(j) * nu] : nullptr;
         int i = 0;
         while (i < nu) {
-          while (i < nu && tab(opacity_, row[i * su] * (1.0f / 65535.0f)) <= 0) ++i;
+          while (i < nu && (kr ? !kr[i] : !in_run(row[i * su]))) ++i;
           if (i == nu) break;
           const int i0 = i;
-          sl.run_voxel.push_back(uint32_t(sl.colour.size()));
+          sl.run_voxel.push_back(uint32_t(values_ ? sl.value.size() : sl.colour.size()));
+          if (values_) {
+            for (; i < nu && kr[i]; ++i) sl.value.push_back(float(row[i * su]));
+            sl.runs.push_back(Run{uint16_t(i0), uint16_t(i)});
+            continue;
+          }
           for (; i < nu; ++i) {
             const float v = row[i * su] * (1.0f / 65535.0f);
             const float a = tab(opacity_, v);
@@ -157,21 +189,39 @@ using F4 = HybridClassified::F4;
 // A base-image pixel's four floats in place (unaligned, may alias the floats).
 typedef float F4u __attribute__((vector_size(16), aligned(4), may_alias));
 
-// A row of one slice decoded to alpha-weighted colour per volume column
-// (entry i + 1, so columns -1 and n_u read the zero guards), with the runs it
-// wrote: in volume columns (begin, end), and in traversal columns
+// A row of one slice decoded per volume column (entry i + 1, so columns -1
+// and n_u read the zero guards): alpha-weighted colours, or values. With the
+// runs it wrote: in volume columns (begin, end), and in traversal columns
 // (inclusive), ascending.
+template <class T>
 struct RowBuffer {
   int row = INT32_MIN;
-  std::vector<F4> px;
+  std::vector<T> px;
   std::vector<std::pair<int, int>> written, runs;
   void clear() {
-    for (const auto& r : written) std::fill(px.begin() + (r.first + 1), px.begin() + (r.second + 1), F4{0, 0, 0, 0});
+    for (const auto& r : written) std::fill(px.begin() + (r.first + 1), px.begin() + (r.second + 1), T{});
     written.clear();
     runs.clear();
     row = INT32_MIN;
   }
 };
+
+// The pixels x whose footprint (traversal columns c = x + shift and c + 1)
+// meets a run of either row: the union of [first - 1 - shift, last - shift]
+// over both rows' runs, ascending.
+void merge_spans(const std::vector<std::pair<int, int>>& a, const std::vector<std::pair<int, int>>& b, int shift,
+                 std::vector<std::pair<int, int>>& spans) {
+  spans.clear();
+  size_t i = 0, k = 0;
+  while (i < a.size() || k < b.size()) {
+    const auto r = k == b.size() || (i < a.size() && a[i].first <= b[k].first) ? a[i++] : b[k++];
+    const int lo = r.first - 1 - shift, hi = r.second - shift;
+    if (!spans.empty() && lo <= spans.back().second + 1)
+      spans.back().second = std::max(spans.back().second, hi);
+    else
+      spans.emplace_back(lo, hi);
+  }
+}
 
 // The first pixel >= x of a row that is not opaque (skip links, path halving).
 inline int find_open(int* next, int x) {
@@ -281,8 +331,8 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
         std::vector<int> live(size_t(bh), Wd);
         std::vector<uint8_t> hit(size_t(bh) * Wd, 0);
         RenderStats st;
-        RowBuffer buf[2];
-        for (RowBuffer& b : buf) b.px.assign(size_t(nu) + 2, F4{0, 0, 0, 0});
+        RowBuffer<F4> buf[2];
+        for (RowBuffer<F4>& b : buf) b.px.assign(size_t(nu) + 2, F4{0, 0, 0, 0});
         std::vector<std::pair<int, int>> spans;
         for (int t = 0; t < nm; ++t) {
           const int s = flip_m ? nm - 1 - t : t;
@@ -293,7 +343,7 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
           const int c_hi = nu - 2 + (fut == 0), r_hi = nw - 2 + (fwt == 0);
           const int x_lo = std::max(0, -cut - g.a_min), x_hi = std::min(Wd - 1, c_hi - cut - g.a_min);
           if (x_lo > x_hi) continue;
-          for (RowBuffer& b : buf) b.clear();  // rows of the last slice
+          for (RowBuffer<F4>& b : buf) b.clear();  // rows of the last slice
           const int b_lo = std::max(y0, -cwt - g.b_min), b_hi = std::min(y1 - 1, r_hi - cwt - g.b_min);
           // Does base row yy (in the data box and this band) have a pixel in lo .. hi that is not opaque?
           auto open = [&](int yy, int lo, int hi) {
@@ -303,10 +353,10 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
           };
           // Row rr of the slice, decoded where a pixel that reads it (base rows
           // rr - cw as the top row, rr - cw - 1 as the bottom one) is not opaque.
-          auto decode = [&](int rr) -> RowBuffer& {
-            for (RowBuffer& b : buf)
+          auto decode = [&](int rr) -> RowBuffer<F4>& {
+            for (RowBuffer<F4>& b : buf)
               if (b.row == rr) return b;
-            RowBuffer& b = buf[0].row == rr - 1 ? buf[1] : buf[0];  // keep the row above
+            RowBuffer<F4>& b = buf[0].row == rr - 1 ? buf[1] : buf[0];  // keep the row above
             b.clear();
             b.row = rr;
             if (rr < 0 || rr >= nw) return b;
@@ -345,22 +395,10 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
             const int y = yy - y0;
             if (live[size_t(y)] == 0) continue;
             const int rr = g.b_min + yy + cwt;
-            const RowBuffer& top = decode(rr);
-            const RowBuffer& bot = decode(rr + 1);
+            const RowBuffer<F4>& top = decode(rr);
+            const RowBuffer<F4>& bot = decode(rr + 1);
             if (top.runs.empty() && bot.runs.empty()) continue;
-            // Pixels whose footprint (columns a + cu, a + cu + 1) meets a run of either row.
-            spans.clear();
-            size_t i = 0, k = 0;
-            while (i < top.runs.size() || k < bot.runs.size()) {
-              const bool take_top =
-                  k == bot.runs.size() || (i < top.runs.size() && top.runs[i].first <= bot.runs[k].first);
-              const auto r = take_top ? top.runs[i++] : bot.runs[k++];
-              const int lo = r.first - 1 - cut - g.a_min, hi = r.second - cut - g.a_min;
-              if (!spans.empty() && lo <= spans.back().second + 1)
-                spans.back().second = std::max(spans.back().second, hi);
-              else
-                spans.emplace_back(lo, hi);
-            }
+            merge_spans(top.runs, bot.runs, cut + g.a_min, spans);
             // Pixel x reads traversal columns c = a_min + x + cu and c + 1: the
             // buffer entries off + dir*x and one further along dir.
             const ptrdiff_t dir = flip_u ? -1 : 1, off = flip_u ? nu - g.a_min - cut : g.a_min + cut + 1;
@@ -384,6 +422,149 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
           }
         }
         for (uint8_t h : hit) st.rays += h;
+        st.skipped -= st.samples;
+        const std::lock_guard<std::mutex> lock(mu);
+        stats.add(st);
+      },
+      rp.progress);
+}
+
+uint16_t hybrid_runs_threshold(const HybridShaderFloat& sh) {
+  // One LSB under zero_below: four voxels below it interpolate (u, then w, in
+  // float) to at most their largest plus a few ulps, still below zero_below.
+  const double t = std::floor(double(sh.zero_below) * 65535.0) - 1;
+  return uint16_t(std::clamp(t, 0.0, 65535.0));
+}
+
+void render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const HybridShaderFloat& sh,
+                        const RenderParams& rp, int threads, Image& base, RenderStats& stats) {
+  const HybridClassified::Axis& ax = cls.axis(g.major(), threads);
+  const int nu = g.n[0], nw = g.n[1], nm = g.n[2], Wd = g.width(), H = g.height();
+  const bool flip_u = g.flip[0], flip_w = g.flip[1], flip_m = g.flip[2];
+  const float ert = float(rp.ert_threshold);
+  std::mutex mu;
+  const int bands = std::max(1, std::min(H / 8, threads * 8));
+  const int band_h = (H + bands - 1) / bands;
+  enum : uint8_t { kActive, kPending, kDone };  // kPending: stopped by ERT, is anything cut?
+  // The data box of a parallel ray is its u-run (from a) met with its w-run
+  // (from b): each is hybrid_data_box with the other axis held inside the box.
+  std::vector<int> ku0(static_cast<size_t>(Wd)), ku1(static_cast<size_t>(Wd));
+  std::vector<int> kw0(static_cast<size_t>(H)), kw1(static_cast<size_t>(H));
+  for (int x = 0; x < Wd; ++x) hybrid_data_box(g, g.a_min + x, 0, g.du, 0.0, ku0[size_t(x)], ku1[size_t(x)]);
+  for (int y = 0; y < H; ++y) hybrid_data_box(g, 0, g.b_min + y, 0.0, g.dw, kw0[size_t(y)], kw1[size_t(y)]);
+  parallel_tiles(
+      1, H, band_h, threads,
+      [&](int, int, int y0, int, int y1) {
+        const int bh = y1 - y0;
+        RenderStats st;
+        // Per pixel: its data-box run, its state; per row: skip links over done pixels.
+        std::vector<int> k0(size_t(bh) * Wd), k1(size_t(bh) * Wd), next(size_t(bh) * (Wd + 1));
+        std::vector<uint8_t> state(size_t(bh) * Wd, kActive);
+        std::vector<int> live(size_t(bh), 0);
+        for (int y = 0; y < bh; ++y) {
+          for (int x = 0; x <= Wd; ++x) next[size_t(y) * (Wd + 1) + x] = x;
+          for (int x = 0; x < Wd; ++x) {
+            const size_t i = size_t(y) * Wd + x;
+            k0[i] = std::max(ku0[size_t(x)], kw0[size_t(y0 + y)]),
+            k1[i] = std::min(ku1[size_t(x)], kw1[size_t(y0 + y)]);
+            if (k1[i] > k0[i]) {
+              ++st.rays, ++live[size_t(y)];
+              st.skipped += k1[i] - k0[i];  // less the samples taken, below
+            } else {
+              state[i] = kDone, next[size_t(y) * (Wd + 1) + x] = x + 1;
+            }
+          }
+        }
+        auto done = [&](int y, int x) {
+          state[size_t(y) * Wd + x] = kDone;
+          next[size_t(y) * (Wd + 1) + x] = x + 1;
+          --live[size_t(y)];
+        };
+        RowBuffer<float> buf[2];
+        for (RowBuffer<float>& b : buf) b.px.assign(size_t(nu) + 2, 0.0f);
+        std::vector<std::pair<int, int>> spans;
+        for (int t = 0; t < nm; ++t) {
+          const HybridClassified::Slice& sl = ax.slices[size_t(flip_m ? nm - 1 - t : t)];
+          // Columns as TrilinSlice's (B = 1: offset floor(du*t), fraction du*t - offset).
+          const double yu = g.du * t, cf = floor_inline(yu);
+          const int cut = int(cf);
+          const float fut = float(yu - cf);
+          const int cwt = int(floor_inline(g.dw * t));  // rows: b + cw, or one more (trilin_row rounds b + dw*t)
+          for (RowBuffer<float>& b : buf) b.clear();
+          auto open = [&](int yy, int lo, int hi) {  // base row yy has a pixel in lo .. hi not done
+            const int y = yy - y0;
+            if (y < 0 || y >= bh || live[size_t(y)] == 0) return false;
+            lo = std::max(lo, 0), hi = std::min(hi, Wd - 1);
+            return lo <= hi && find_open(&next[size_t(y) * (Wd + 1)], lo) <= hi;
+          };
+          // Row rr, decoded where a pixel that may read it is not done (base rows
+          // whose row r is rr or rr - 1: r - cw is b or b + 1).
+          auto decode = [&](int rr) -> RowBuffer<float>& {
+            for (RowBuffer<float>& b : buf)
+              if (b.row == rr) return b;
+            RowBuffer<float>& b = buf[0].row == rr - 1 ? buf[1] : buf[0];
+            b.clear();
+            b.row = rr;
+            if (rr < 0 || rr >= nw) return b;
+            const int j = flip_w ? nw - 1 - rr : rr;
+            const uint32_t r0 = sl.row_runs[size_t(j)], r1 = sl.row_runs[size_t(j) + 1];
+            const int yy = rr - cwt - g.b_min;
+            for (uint32_t k = 0; k < r1 - r0; ++k) {
+              const uint32_t ri = flip_u ? r1 - 1 - k : r0 + k;
+              const HybridClassified::Run run = sl.runs[ri];
+              const int n = run.end - run.begin, c0 = flip_u ? nu - run.end : run.begin;
+              const int lo = c0 - 1 - cut - g.a_min, hi = c0 + n - 1 - cut - g.a_min;
+              if (!open(yy, lo, hi) && !open(yy - 1, lo, hi) && !open(yy - 2, lo, hi)) continue;
+              b.runs.emplace_back(c0, c0 + n - 1);
+              b.written.emplace_back(run.begin, run.end);
+              const float* v = &sl.value[sl.run_voxel[ri]];
+              std::copy(v, v + n, &b.px[size_t(run.begin) + 1]);
+            }
+            return b;
+          };
+          const ptrdiff_t dir = flip_u ? -1 : 1, off = flip_u ? nu - g.a_min - cut : g.a_min + cut + 1;
+          for (int y = 0; y < bh; ++y) {
+            if (live[size_t(y)] == 0) continue;
+            float fwt;
+            const int rr = trilin_row(g, g.b_min + y0 + y, t, fwt);  // as the post-classified path
+            const RowBuffer<float>& top = decode(rr);
+            const RowBuffer<float>& bot = decode(rr + 1);
+            if (top.runs.empty() && bot.runs.empty()) continue;
+            merge_spans(top.runs, bot.runs, cut + g.a_min, spans);
+            int* nx = &next[size_t(y) * (Wd + 1)];
+            F4u* acc = reinterpret_cast<F4u*>(base.px(0, y0 + y));  // (C, A), composited in place
+            const float *tp = top.px.data(), *bp = bot.px.data();
+            for (const auto& sp : spans)
+              for (int x = find_open(nx, std::max(sp.first, 0)); x <= std::min(sp.second, Wd - 1);
+                   x = find_open(nx, x + 1)) {
+                const size_t p = size_t(y) * Wd + x;
+                if (t < k0[p]) continue;
+                if (t >= k1[p]) {
+                  done(y, x);
+                  continue;
+                }
+                ++st.samples;
+                const ptrdiff_t i = off + dir * x, i1 = i + dir;
+                // FloatPath's plain compositing of this sample (and its cut test once stopped).
+                const float v = mix_slice(tp[i], tp[i1], bp[i], bp[i1], fut, fwt);
+                if (v < sh.zero_below) continue;
+                const HybridShaderFloat::Sample cs = sh.sample(v);
+                if (cs.opacity <= 0 || cs.alpha <= 0) continue;
+                if (state[p] == kPending) {  // something after the stop is not transparent: a cut
+                  ++st.early_terminated;
+                  done(y, x);
+                  continue;
+                }
+                // sh.colour(cs, 1, 0): min(1, rgb*1 + ks*0) in double is min(1, rgb), exactly.
+                const F4 c{std::min(1.0f, cs.rgb[0]), std::min(1.0f, cs.rgb[1]), std::min(1.0f, cs.rgb[2]), 1.0f};
+                F4 o = acc[x];
+                const float w = (1.0f - o[3]) * cs.alpha;  // RpcFloatAccum::add
+                o += c * w;
+                acc[x] = o;
+                if (o[3] >= ert) state[p] = kPending;
+              }
+          }
+        }
         st.skipped -= st.samples;
         const std::lock_guard<std::mutex> lock(mu);
         stats.add(st);

@@ -23,6 +23,10 @@
 //     out; alpha is corrected for the sample length from a table of
 //     (1 - (1 - a)^e)/a (linear, kCorrection entries), and composited front to
 //     back with early termination, as the post-classified path.
+// The same run-length encoding, of values (prepare_values), is the exact
+// leaping of the post-classified float path where no sample reads a gradient
+// (render_hybrid_runs below): it is used whenever the caller keeps a
+// HybridClassified, as `vrw hybrid` does.
 // Supported where it is defined: the float path, parallel views, composite
 // projection, one sample per slice, one ray per voxel, value-only opacity
 // (no gradient-opacity TF), ABC 6 (the voxel gradient is the central
@@ -62,6 +66,7 @@ class HybridClassified {
     std::vector<Run> runs;
     std::vector<F4> colour;
     std::vector<Shading> shading;
+    std::vector<float> value;  // value runs (prepare_values): the voxels' values (0 .. 65535)
   };
   // One major axis: slices along it, rows along w, runs along u (u < w, the
   // other two volume axes in increasing order, as the traversal frame).
@@ -74,6 +79,9 @@ class HybridClassified {
   bool matches(const Volume& vol, const HybridShaderFloat& sh, bool shaded) const;
   // Classifies for vol and sh (dropping what was there) unless it matches.
   void prepare(const Volume& vol, const HybridShaderFloat& sh, bool shaded);
+  // Or, for the post-classified path's exact leaping (render_hybrid_runs):
+  // runs of the voxels whose value is at least `threshold`, with their values.
+  void prepare_values(const Volume& vol, uint16_t threshold);
   bool shaded() const { return shaded_; }
   // The axis m, run-length encoded on first use. At most max_bytes are kept:
   // the other axes are dropped to make room (and re-encoded when a view needs
@@ -93,6 +101,8 @@ class HybridClassified {
   size_t voxel_count_ = 0;
   const uint16_t* data_ = nullptr;
   bool shaded_ = false;
+  bool values_ = false;  // value runs (prepare_values), not classified voxels
+  uint16_t threshold_ = 0;
   std::vector<float> opacity_, r_, g_, b_, ks_;
   std::array<Axis, 3> axes_;
   long long count_ = -1;  // voxels of non-zero opacity (the same on every axis), once counted
@@ -103,5 +113,21 @@ class HybridClassified {
 // samples, skipped (data-box samples never read) and early_terminated.
 void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, const HybridShaderFloat& sh,
                               const RenderParams& rp, int threads, Image& base, RenderStats& st);
+
+// Exact empty-space leaping of the post-classified float path where no sample
+// reads a gradient (composite, parallel, unshaded, value-only opacity, one
+// sample per slice, one ray per voxel): the same samples, classification and
+// compositing as FloatPath bit for bit (the tests compare the images and the
+// stats), but only where a sample's footprint holds a voxel at or above
+// cls's threshold, one LSB below sh.zero_below (interpolated values of voxels
+// below it stay below zero_below, which looks up an opacity of exactly 0).
+// st: rays (in the data box) and early_terminated (rays cut) as FloatPath's;
+// samples read, and skipped (the data-box samples not read). The runs hold the
+// 3x3 (u, w) neighbourhood of each voxel at the threshold, with its value, so
+// a footprint that holds one reads what FloatPath reads.
+void render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const HybridShaderFloat& sh,
+                        const RenderParams& rp, int threads, Image& base, RenderStats& st);
+// The threshold render_hybrid_runs needs for sh (0: none, every voxel may count).
+uint16_t hybrid_runs_threshold(const HybridShaderFloat& sh);
 
 }  // namespace vrw

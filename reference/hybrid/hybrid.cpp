@@ -534,41 +534,49 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel
     res.base_fixed.height = H;
     res.base_fixed.rgba.assign(size_t(Wd) * H * 4, 0);
     run(path, res.base_fixed);
-  } else if (p.preclassified) {
-    const HybridShaderFloat sh(vol, p, g, fr.cam);
-    if (!sh.grad_opacity_unit)
-      throw param_error("pre-classified hybrid: not defined for a gradient-opacity TF (it classifies by value)");
-    HybridClassified local;
-    HybridClassified& cls = classified ? *classified : local;
-    cls.prepare(vol, sh, p.render.shading);
-    const double before = cls.build_seconds;
-    res.base = Image(Wd, H);
-    RenderStats rs;
-    render_hybrid_classified(cls, g, sh, p.render, threads, res.base, rs);
-    res.stats.classify_seconds = cls.build_seconds - before;
-    res.stats.classified_voxels = cls.voxels(g.major());
-    per[0].rays = rs.rays, per[0].samples = rs.samples, per[0].skipped = rs.skipped, per[0].ert = rs.early_terminated;
   } else {
-    // Leaping (leap.h) never changes the image; where its argument does not hold it is off.
-    const Projection pr = p.render.projection;
     HybridShaderFloat sh(vol, p, g, fr.cam);
-    std::optional<HybridLeap> leap;
-    if (p.render.space_leaping && !g.perspective && !(p.shading_model == HybridShading::kGouraud && g.S > 1) &&
-        (pr == Projection::kComposite || pr == Projection::kFirstOpaque || pr == Projection::kLastOpaque)) {
-      VolumeAccel local;
-      VolumeAccel* accel = cache ? cache : &local;
-      if (!accel->matches(vol)) {
-        if (cache)
-          cache->build(vol, threads);
-        else
-          block_min_max(vol, threads, local.block_lo, local.block_hi);
-      }
-      leap.emplace(vol, g, accel->block_lo, accel->block_hi, OpacityRanges(sh.opacity, HybridShaderFloat::kTable),
-                   sh.uses_gradient || g.S > 1, threads);
-    }
-    const FloatPath path(fr, std::move(sh), leap ? &*leap : nullptr);
     res.base = Image(Wd, H);
-    run(path, res.base);
+    RenderStats rs;  // of the two run-length paths (classified.h)
+    const Projection pr = p.render.projection;
+    const bool runs = !p.preclassified && classified && p.render.space_leaping && pr == Projection::kComposite &&
+                      !g.perspective && g.S == 1 && g.B == 1 && !sh.uses_gradient && hybrid_runs_threshold(sh) > 0;
+    if (p.preclassified) {
+      if (!sh.grad_opacity_unit)
+        throw param_error("pre-classified hybrid: not defined for a gradient-opacity TF (it classifies by value)");
+      HybridClassified local;
+      HybridClassified& cls = classified ? *classified : local;
+      cls.prepare(vol, sh, p.render.shading);
+      const double before = cls.build_seconds;
+      render_hybrid_classified(cls, g, sh, p.render, threads, res.base, rs);
+      res.stats.classify_seconds = cls.build_seconds - before;
+      res.stats.classified_voxels = cls.voxels(g.major());
+    } else if (runs) {
+      // No sample reads a gradient: leaping over the footprints of value runs,
+      // kept by the caller (classified.h); the same image as FloatPath's.
+      classified->prepare_values(vol, hybrid_runs_threshold(sh));
+      render_hybrid_runs(*classified, g, sh, p.render, threads, res.base, rs);
+    } else {
+      // Leaping (leap.h) never changes the image; where its argument does not hold it is off.
+      std::optional<HybridLeap> leap;
+      if (p.render.space_leaping && !g.perspective && !(p.shading_model == HybridShading::kGouraud && g.S > 1) &&
+          (pr == Projection::kComposite || pr == Projection::kFirstOpaque || pr == Projection::kLastOpaque)) {
+        VolumeAccel local;
+        VolumeAccel* accel = cache ? cache : &local;
+        if (!accel->matches(vol)) {
+          if (cache)
+            cache->build(vol, threads);
+          else
+            block_min_max(vol, threads, local.block_lo, local.block_hi);
+        }
+        leap.emplace(vol, g, accel->block_lo, accel->block_hi, OpacityRanges(sh.opacity, HybridShaderFloat::kTable),
+                     sh.uses_gradient || g.S > 1, threads);
+      }
+      const FloatPath path(fr, std::move(sh), leap ? &*leap : nullptr);
+      run(path, res.base);
+    }
+    if (p.preclassified || runs)
+      per[0].rays = rs.rays, per[0].samples = rs.samples, per[0].skipped = rs.skipped, per[0].ert = rs.early_terminated;
   }
   const auto warp_start = std::chrono::steady_clock::now();
   const ViewParams& v = p.render.view;

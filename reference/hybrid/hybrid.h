@@ -67,6 +67,9 @@ struct HybridResult {
 // does not match vol.
 // classified: with p.preclassified, the classified volume (classified.h), kept
 // across frames the same way; rebuilt when it does not match vol and the TF.
+// Without it, where no sample reads a gradient (unshaded, parallel, one sample
+// per slice and ray per voxel), the value runs that leap the float path
+// exactly (render_hybrid_runs), kept the same way.
 HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel* cache = nullptr,
                            HybridClassified* classified = nullptr);
 

@@ -62,14 +62,6 @@ void trilin_plane_fixed(const HybridGeometry& g, BeamBuffer& buf, int b, bool co
 }
 
 namespace {
-// The slice sample from voxels v00, v10 (top beam, columns c, c+1) and v01,
-// v11 (bottom beam): u first, then w, normalised to [0, 1]. The one formula
-// of every float slice sample, so the vectorised and scalar paths agree.
-inline float mix_slice(float v00, float v10, float v01, float v11, float fu, float fw) {
-  constexpr float kInv = 1.0f / 65535.0f;
-  const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
-  return (x0 + (x1 - x0) * fw) * kInv;
-}
 // Columns c, c+1 of both beams at fractions fu, fw; 0 outside [0, n_u).
 inline float bilinear(const uint16_t* top, const uint16_t* bot, int nu, int64_t c, float fu, float fw) {
   if (c < -1 || c >= nu) return 0.0f;

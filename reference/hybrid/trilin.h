@@ -37,6 +37,16 @@ inline int64_t trilin_lerp(int64_t a, int64_t b, int64_t w, int W) {
   return a + (((b - a) * w + (int64_t(1) << (W - 1))) >> W);
 }
 
+// The float slice sample from voxels v00, v10 (top beam, columns c, c+1) and
+// v01, v11 (bottom beam): u first, then w, normalised to [0, 1]. The one
+// formula of every float slice sample, so the vectorised, scalar and run
+// (classified.h) paths agree.
+inline float mix_slice(float v00, float v10, float v01, float v11, float fu, float fw) {
+  constexpr float kInv = 1.0f / 65535.0f;
+  const float x0 = v00 + (v10 - v00) * fu, x1 = v01 + (v11 - v01) * fu;
+  return (x0 + (x1 - x0) * fw) * kInv;
+}
+
 // Along-ray weights ws[s], s = 0..S-1, W bits.
 std::vector<int64_t> trilin_ray_weights(int S, int W);
 

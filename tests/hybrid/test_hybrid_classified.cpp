@@ -197,6 +197,50 @@ TEST(HybridClassified, KeepsWithinItsMemoryLimit) {
   }
 }
 
+TEST(HybridClassified, ValueRunsLeapTheUnshadedPostClassifiedPathExactly) {
+  // render_hybrid_runs: with a kept HybridClassified, the unshaded
+  // post-classified float path samples only the footprints that hold a voxel
+  // at the threshold, and its image is FloatPath's bit for bit, with the same
+  // rays and ERT cuts, on views that flip and permute the traversal axes,
+  // uint8, int16 and generated volumes, an early-termination threshold low
+  // enough that many rays stop (and are checked for a cut), any thread count.
+  const Volume ml = make_marschner_lobb(40);
+  const Volume head = load_volume(std::string(VRW_DATA_DIR) + "/regular/headsq_64x64x93_int16le.nhdr");
+  struct Case {
+    const Volume* v;
+    const char* tf;
+    double az, el, ert;
+    int threads;
+  };
+  const Case cases[] = {
+      {&neghip(), "ramp", 30, 20, 0.99, 2},  {&neghip(), "ramp", 120, -35, 0.5, 3},
+      {&neghip(), "ramp", 200, 50, 0.99, 1}, {&neghip(), "ramp", 290, -60, 0.3, 2},
+      {&neghip(), "ramp", 10, 5, 0.99, 5},   {&neghip(), "ramp", 45, 35.26, 0.7, 2},
+      {&ml, "ml", 33, 21, 0.99, 2},          {&ml, "ml", 250, -30, 0.6, 1},
+      {&head, "ct", 20, 70, 0.99, 2},        {&head, "ct", 160, -15, 0.5, 3},
+  };
+  for (const Case& c : cases) {
+    HybridParams p = params(c.tf, c.az, c.el, false);
+    p.render.ert_threshold = c.ert;
+    p.render.threads = c.threads;
+    if (c.v == &head)  // int16 through the full-range window: air is 0.5; transparent up to ~500
+      p.render.tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.508, 0.0}, {0.53, 0.6}, {1.0, 0.6}}, "head opacity");
+    const std::string what = std::string(c.tf) + " az " + std::to_string(c.az) + " el " + std::to_string(c.el);
+    HybridClassified kept;
+    const HybridResult a = render_hybrid(*c.v, p, nullptr, &kept), b = render_hybrid(*c.v, p);
+    EXPECT_EQ(a.base.rgba, b.base.rgba) << what;
+    EXPECT_EQ(a.image.rgba, b.image.rgba) << what;
+    EXPECT_EQ(a.stats.render.rays, b.stats.render.rays) << what;
+    EXPECT_EQ(a.stats.render.early_terminated, b.stats.render.early_terminated) << what;
+    EXPECT_EQ(a.stats.render.samples + a.stats.render.skipped, b.stats.render.samples + b.stats.render.skipped) << what;
+    if (c.ert < 0.9) {
+      EXPECT_GT(a.stats.render.early_terminated, 0) << what;
+    }
+    EXPECT_GT(kept.voxels(a.stats.major_axis), 0) << what;  // the runs path was taken
+    EXPECT_EQ(render_hybrid(*c.v, p, nullptr, &kept).image.rgba, a.image.rgba) << what << " (kept runs)";
+  }
+}
+
 TEST(HybridClassified, NormalCodesRoundTripWithinACell) {
   std::mt19937 rng(7);
   std::normal_distribution<double> n01;
