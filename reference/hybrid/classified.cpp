@@ -66,7 +66,8 @@ size_t HybridClassified::bytes() const {
   for (const Axis& a : axes_)
     for (const Slice& s : a.slices)
       n += s.row_runs.size() * 4 + s.run_voxel.size() * 4 + s.runs.size() * sizeof(Run) + s.colour.size() * sizeof(F4) +
-           s.shading.size() * sizeof(Shading) + s.value.size() * sizeof(float);
+           s.shading.size() * sizeof(Shading) + s.value.size() * sizeof(float) + s.core_row_runs.size() * 4 +
+           s.core.size() * sizeof(Run);
   return n;
 }
 
@@ -132,10 +133,20 @@ const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
               for (int jj = std::max(0, j - 1); jj <= std::min(nw - 1, j + 1); ++jj)
                 for (int ii = std::max(0, i - 1); ii <= std::min(nu - 1, i + 1); ++ii) keep[size_t(jj) * nu + ii] = 1;
       }
+      if (values_) sl.core_row_runs.assign(size_t(nw) + 1, 0);
       for (int j = 0; j < nw; ++j) {
         sl.row_runs[size_t(j)] = uint32_t(sl.runs.size());
         const uint16_t* row = d + j * sw + s * sm;
         const uint8_t* kr = values_ ? &keep[size_t(j) * nu] : nullptr;
+        if (values_) {
+          sl.core_row_runs[size_t(j)] = uint32_t(sl.core.size());
+          for (int i = 0; i < nu;) {
+            while (i < nu && row[i * su] < threshold_) ++i;
+            const int i0 = i;
+            while (i < nu && row[i * su] >= threshold_) ++i;
+            if (i > i0) sl.core.push_back(Run{uint16_t(i0), uint16_t(i)});
+          }
+        }
         int i = 0;
         while (i < nu) {
           while (i < nu && (kr ? !kr[i] : !in_run(row[i * su]))) ++i;
@@ -176,6 +187,7 @@ const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
         }
       }
       sl.row_runs[size_t(nw)] = uint32_t(sl.runs.size());
+      if (values_) sl.core_row_runs[size_t(nw)] = uint32_t(sl.core.size());
     }
   });
   ax.built = true;
@@ -509,16 +521,24 @@ void render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
             const int j = flip_w ? nw - 1 - rr : rr;
             const uint32_t r0 = sl.row_runs[size_t(j)], r1 = sl.row_runs[size_t(j) + 1];
             const int yy = rr - cwt - g.b_min;
+            auto wanted = [&](const HybridClassified::Run& run, int& c0, int& n) {
+              n = run.end - run.begin, c0 = flip_u ? nu - run.end : run.begin;
+              const int lo = c0 - 1 - cut - g.a_min, hi = c0 + n - 1 - cut - g.a_min;
+              return open(yy, lo, hi) || open(yy - 1, lo, hi) || open(yy - 2, lo, hi);
+            };
+            // Values from the neighbourhood runs; the pixels to sample from the core runs.
             for (uint32_t k = 0; k < r1 - r0; ++k) {
               const uint32_t ri = flip_u ? r1 - 1 - k : r0 + k;
-              const HybridClassified::Run run = sl.runs[ri];
-              const int n = run.end - run.begin, c0 = flip_u ? nu - run.end : run.begin;
-              const int lo = c0 - 1 - cut - g.a_min, hi = c0 + n - 1 - cut - g.a_min;
-              if (!open(yy, lo, hi) && !open(yy - 1, lo, hi) && !open(yy - 2, lo, hi)) continue;
-              b.runs.emplace_back(c0, c0 + n - 1);
-              b.written.emplace_back(run.begin, run.end);
+              int c0, n;
+              if (!wanted(sl.runs[ri], c0, n)) continue;
+              b.written.emplace_back(sl.runs[ri].begin, sl.runs[ri].end);
               const float* v = &sl.value[sl.run_voxel[ri]];
-              std::copy(v, v + n, &b.px[size_t(run.begin) + 1]);
+              std::copy(v, v + n, &b.px[size_t(sl.runs[ri].begin) + 1]);
+            }
+            const uint32_t q0 = sl.core_row_runs[size_t(j)], q1 = sl.core_row_runs[size_t(j) + 1];
+            for (uint32_t k = 0; k < q1 - q0; ++k) {
+              int c0, n;
+              if (wanted(sl.core[flip_u ? q1 - 1 - k : q0 + k], c0, n)) b.runs.emplace_back(c0, c0 + n - 1);
             }
             return b;
           };

@@ -67,6 +67,10 @@ class HybridClassified {
     std::vector<F4> colour;
     std::vector<Shading> shading;
     std::vector<float> value;  // value runs (prepare_values): the voxels' values (0 .. 65535)
+    // Value runs: the voxels at the threshold themselves (the runs above are
+    // their neighbourhoods), row j's in core[core_row_runs[j] .. [j + 1]).
+    std::vector<uint32_t> core_row_runs;
+    std::vector<Run> core;
   };
   // One major axis: slices along it, rows along w, runs along u (u < w, the
   // other two volume axes in increasing order, as the traversal frame).
