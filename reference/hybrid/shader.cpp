@@ -183,8 +183,10 @@ HybridShaderFloat::HybridShaderFloat(const Volume& vol, const HybridParams& hp, 
   for (int a = 0; a < 3; ++a) L[a] = Lt[a], V[a] = Vt[a], H[a] = Ht[a];
   S = geo.S;
   entries_.resize(opacity.size());
-  for (size_t i = 0; i < entries_.size(); ++i)
-    entries_[i] = {opacity[i], float(step_alpha(opacity[i])), {r[i], g[i], b[i]}, ks[i], true};
+  for (size_t i = 0; i < entries_.size(); ++i) {
+    entries_[i].lo = Entry::F4{opacity[i], float(step_alpha(opacity[i])), r[i], g[i]};
+    entries_[i].hi = Entry::F4{b[i], ks[i], 1.0f, 0.0f};
+  }
   // g(a) = 1 - (1 - a)^e has |g''| = e|e - 1|(1 - a)^(e - 2), largest at the
   // pair's larger a for e < 2 (unbounded at a = 1) and at its smaller a above.
   const double e = alpha_exp;
@@ -195,7 +197,7 @@ HybridShaderFloat::HybridShaderFloat(const Volume& vol, const HybridParams& hp, 
       if (da == 0) continue;  // g is constant along the pair: interpolation is exact
       const double worst = e < 2 ? hi : lo;
       const double g2 = worst >= 1.0 ? HUGE_VAL : e * std::fabs(e - 1) * std::pow(1.0 - worst, e - 2);
-      entries_[i].tabled = da * da / 8 * g2 <= kAlphaTol;
+      entries_[i].hi[2] = da * da / 8 * g2 <= kAlphaTol ? 1.0f : 0.0f;  // tabled
     }
   for (int t = 0; t < 3; ++t) sp[t] = vol.spacing[size_t(geo.vol_axis[size_t(t)])] / ref;
 }

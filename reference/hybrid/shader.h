@@ -121,12 +121,9 @@ struct HybridShaderFloat {
     const int i = int(x);
     const float f = x - float(i);
     const Entry &e0 = entries_[size_t(i)], &e1 = entries_[size_t(i) + 1];
-    auto mix = [f](float a, float b) { return a + (b - a) * f; };
-    Sample c{mix(e0.opacity, e1.opacity),
-             mix(e0.alpha, e1.alpha),
-             {mix(e0.rgb[0], e1.rgb[0]), mix(e0.rgb[1], e1.rgb[1]), mix(e0.rgb[2], e1.rgb[2])},
-             mix(e0.ks, e1.ks),
-             e0.tabled};
+    // Every table at once, four lanes a vector (each lane a + (b - a)*f, as lookup()).
+    const Entry::F4 m0 = e0.lo + (e1.lo - e0.lo) * f, m1 = e0.hi + (e1.hi - e0.hi) * f;
+    Sample c{m0[0], m0[1], {m0[2], m0[3], m1[0]}, m1[1], e0.hi[2] != 0};
     if (!c.tabled) c.alpha = float(step_alpha(c.opacity));
     return c;
   }
@@ -138,7 +135,11 @@ struct HybridShaderFloat {
   void colour(float s, double f, double spec, float c[3]) const;
 
  private:
-  using Entry = Sample;
+  // (opacity, alpha, r, g) and (b, ks, tabled, 0), a sample's two vectors.
+  struct Entry {
+    typedef float F4 __attribute__((vector_size(16)));
+    F4 lo, hi;
+  };
   std::vector<Entry> entries_;  // kTable + 2, as the tables above
 };
 
