@@ -218,6 +218,31 @@ struct RowBuffer {
   }
 };
 
+// The two decoded rows a base row reads; the next base row's top row is this
+// one's bottom, so it is kept.
+template <class T>
+struct RowPair {
+  RowBuffer<T> buf[2];
+  explicit RowPair(int nu) {
+    for (RowBuffer<T>& b : buf) b.px.assign(size_t(nu) + 2, T{});
+  }
+  void clear() {
+    for (RowBuffer<T>& b : buf) b.clear();
+  }
+  // The buffer of row rr; fresh: it is not decoded yet (it was cleared, and
+  // the row above, when held, kept).
+  RowBuffer<T>& get(int rr, bool& fresh) {
+    fresh = false;
+    for (RowBuffer<T>& b : buf)
+      if (b.row == rr) return b;
+    RowBuffer<T>& b = buf[0].row == rr - 1 ? buf[1] : buf[0];
+    b.clear();
+    b.row = rr;
+    fresh = true;
+    return b;
+  }
+};
+
 // The pixels x whose footprint (traversal columns c = x + shift and c + 1)
 // meets a run of either row: the union of [first - 1 - shift, last - shift]
 // over both rows' runs, ascending.
@@ -343,8 +368,7 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
         std::vector<int> live(size_t(bh), Wd);
         std::vector<uint8_t> hit(size_t(bh) * Wd, 0);
         RenderStats st;
-        RowBuffer<F4> buf[2];
-        for (RowBuffer<F4>& b : buf) b.px.assign(size_t(nu) + 2, F4{0, 0, 0, 0});
+        RowPair<F4> rows(nu);
         std::vector<std::pair<int, int>> spans;
         for (int t = 0; t < nm; ++t) {
           const int s = flip_m ? nm - 1 - t : t;
@@ -355,7 +379,7 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
           const int c_hi = nu - 2 + (fut == 0), r_hi = nw - 2 + (fwt == 0);
           const int x_lo = std::max(0, -cut - g.a_min), x_hi = std::min(Wd - 1, c_hi - cut - g.a_min);
           if (x_lo > x_hi) continue;
-          for (RowBuffer<F4>& b : buf) b.clear();  // rows of the last slice
+          rows.clear();  // rows of the last slice
           const int b_lo = std::max(y0, -cwt - g.b_min), b_hi = std::min(y1 - 1, r_hi - cwt - g.b_min);
           // Does base row yy (in the data box and this band) have a pixel in lo .. hi that is not opaque?
           auto open = [&](int yy, int lo, int hi) {
@@ -366,12 +390,9 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
           // Row rr of the slice, decoded where a pixel that reads it (base rows
           // rr - cw as the top row, rr - cw - 1 as the bottom one) is not opaque.
           auto decode = [&](int rr) -> RowBuffer<F4>& {
-            for (RowBuffer<F4>& b : buf)
-              if (b.row == rr) return b;
-            RowBuffer<F4>& b = buf[0].row == rr - 1 ? buf[1] : buf[0];  // keep the row above
-            b.clear();
-            b.row = rr;
-            if (rr < 0 || rr >= nw) return b;
+            bool fresh;
+            RowBuffer<F4>& b = rows.get(rr, fresh);
+            if (!fresh || rr < 0 || rr >= nw) return b;
             const int j = flip_w ? nw - 1 - rr : rr;
             const uint32_t r0 = sl.row_runs[size_t(j)], r1 = sl.row_runs[size_t(j) + 1];
             for (uint32_t k = 0; k < r1 - r0; ++k) {
@@ -492,8 +513,7 @@ void render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
           next[size_t(y) * (Wd + 1) + x] = x + 1;
           --live[size_t(y)];
         };
-        RowBuffer<float> buf[2];
-        for (RowBuffer<float>& b : buf) b.px.assign(size_t(nu) + 2, 0.0f);
+        RowPair<float> rows(nu);
         std::vector<std::pair<int, int>> spans;
         for (int t = 0; t < nm; ++t) {
           const HybridClassified::Slice& sl = ax.slices[size_t(flip_m ? nm - 1 - t : t)];
@@ -502,7 +522,7 @@ void render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
           const int cut = int(cf);
           const float fut = float(yu - cf);
           const int cwt = int(floor_inline(g.dw * t));  // rows: b + cw, or one more (trilin_row rounds b + dw*t)
-          for (RowBuffer<float>& b : buf) b.clear();
+          rows.clear();
           auto open = [&](int yy, int lo, int hi) {  // base row yy has a pixel in lo .. hi not done
             const int y = yy - y0;
             if (y < 0 || y >= bh || live[size_t(y)] == 0) return false;
@@ -512,12 +532,9 @@ void render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
           // Row rr, decoded where a pixel that may read it is not done (base rows
           // whose row r is rr or rr - 1: r - cw is b or b + 1).
           auto decode = [&](int rr) -> RowBuffer<float>& {
-            for (RowBuffer<float>& b : buf)
-              if (b.row == rr) return b;
-            RowBuffer<float>& b = buf[0].row == rr - 1 ? buf[1] : buf[0];
-            b.clear();
-            b.row = rr;
-            if (rr < 0 || rr >= nw) return b;
+            bool fresh;
+            RowBuffer<float>& b = rows.get(rr, fresh);
+            if (!fresh || rr < 0 || rr >= nw) return b;
             const int j = flip_w ? nw - 1 - rr : rr;
             const uint32_t r0 = sl.row_runs[size_t(j)], r1 = sl.row_runs[size_t(j) + 1];
             const int yy = rr - cwt - g.b_min;

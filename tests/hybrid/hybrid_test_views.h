@@ -12,8 +12,19 @@
 #include "reference/hybrid/hybrid.h"
 #include "reference/image.h"
 #include "reference/image_order.h"
+#include "reference/volume_io.h"
 
 namespace vrw {
+
+// The int16 head through the full-range window (air is 0.5), and an opacity
+// that is transparent up to ~500.
+inline const Volume& headsq() {
+  static const Volume v = load_volume(std::string(VRW_DATA_DIR) + "/regular/headsq_64x64x93_int16le.nhdr");
+  return v;
+}
+inline PiecewiseLinear head_opacity() {
+  return PiecewiseLinear({{0.0, 0.0}, {0.508, 0.0}, {0.53, 0.6}, {1.0, 0.6}}, "head opacity");
+}
 
 // PSNR of the hybrid's final image against the image-order caster (same eye, TF, light,
 // central sample length).

@@ -151,7 +151,7 @@ TEST(HybridCaster, GouraudEqualsPhongAtOneSamplePerSliceAndDiffersAbove) {
 
 TEST(HybridCaster, NonCubicAndAnisotropicVolumes) {
   // headsq: 64x64x93 int16 with its own spacing.
-  const Volume head = load_volume(std::string(VRW_DATA_DIR) + "/regular/headsq_64x64x93_int16le.nhdr");
+  const Volume& head = headsq();
   HybridParams p = params("ct", 20, 70);
   p.slice_samples = 2;
   EXPECT_GT(psnr_vs_image_order(head, p), 33.0);
@@ -187,7 +187,7 @@ TEST(HybridCaster, SpaceLeapingNeverChangesTheImage) {
   // neighbours), the 6- and 12-sample ABC estimators, and a TF whose zero
   // window is in the middle of the range.
   const Volume ml = make_marschner_lobb(40);
-  const Volume head = load_volume(std::string(VRW_DATA_DIR) + "/regular/headsq_64x64x93_int16le.nhdr");
+  const Volume& head = headsq();
   struct Case {
     const Volume* v;
     const char* tf;
@@ -216,8 +216,7 @@ TEST(HybridCaster, SpaceLeapingNeverChangesTheImage) {
       p.slice_samples = c.S;
       p.ray_oversample = c.B;
       p.abc_samples = c.abc;
-      if (c.v == &head)  // int16 through the full-range window: air is 0.5; transparent up to ~500
-        p.render.tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.508, 0.0}, {0.53, 0.6}, {1.0, 0.6}}, "head opacity");
+      if (c.v == &head) p.render.tf.opacity = head_opacity();
       const std::string what = std::string(c.tf) + " az " + std::to_string(c.az) + " S " + std::to_string(c.S) +
                                (shaded ? " shaded" : " unshaded");
       VolumeAccel cache;

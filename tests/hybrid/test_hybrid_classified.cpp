@@ -16,6 +16,7 @@
 #include "reference/hybrid/hybrid.h"
 #include "reference/image.h"
 #include "reference/volume_io.h"
+#include "tests/hybrid/hybrid_test_views.h"
 
 namespace vrw {
 namespace {
@@ -205,7 +206,7 @@ TEST(HybridClassified, ValueRunsLeapTheUnshadedPostClassifiedPathExactly) {
   // uint8, int16 and generated volumes, an early-termination threshold low
   // enough that many rays stop (and are checked for a cut), any thread count.
   const Volume ml = make_marschner_lobb(40);
-  const Volume head = load_volume(std::string(VRW_DATA_DIR) + "/regular/headsq_64x64x93_int16le.nhdr");
+  const Volume& head = headsq();
   struct Case {
     const Volume* v;
     const char* tf;
@@ -223,8 +224,7 @@ TEST(HybridClassified, ValueRunsLeapTheUnshadedPostClassifiedPathExactly) {
     HybridParams p = params(c.tf, c.az, c.el, false);
     p.render.ert_threshold = c.ert;
     p.render.threads = c.threads;
-    if (c.v == &head)  // int16 through the full-range window: air is 0.5; transparent up to ~500
-      p.render.tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.508, 0.0}, {0.53, 0.6}, {1.0, 0.6}}, "head opacity");
+    if (c.v == &head) p.render.tf.opacity = head_opacity();
     const std::string what = std::string(c.tf) + " az " + std::to_string(c.az) + " el " + std::to_string(c.el);
     HybridClassified kept;
     const HybridResult a = render_hybrid(*c.v, p, nullptr, &kept), b = render_hybrid(*c.v, p);
