@@ -1,6 +1,7 @@
 #include "reference/hybrid/classified.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -66,20 +67,36 @@ size_t HybridClassified::bytes() const {
   for (const Axis& a : axes_)
     for (const Slice& s : a.slices)
       n += s.row_runs.size() * 4 + s.run_voxel.size() * 4 + s.runs.size() * sizeof(Run) + s.colour.size() * sizeof(F4) +
-           s.shading.size() * sizeof(Shading) + s.value.size() * sizeof(float) + s.core_row_runs.size() * 4 +
-           s.core.size() * sizeof(Run);
+           s.shading.size() * sizeof(Shading);
   return n;
 }
 
 long long HybridClassified::voxels(int m) const {
   long long n = 0;
-  for (const Slice& s : axes_[size_t(m)].slices) n += (long long)(values_ ? s.value.size() : s.colour.size());
+  for (const Slice& s : axes_[size_t(m)].slices)
+    if (values_)
+      for (const Run& r : s.runs) n += r.end - r.begin;
+    else
+      n += (long long)s.colour.size();
   return n;
 }
 
 const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
+  const Axis* a = try_axis(m, threads);
+  if (a) return *a;
+  if (volume_->dims[size_t(m == 0 ? 1 : 0)] > 65535)
+    throw param_error("hybrid runs: volume axes are limited to 65535 voxels");
+  if (values_)
+    throw param_error("hybrid value runs: they need more than the " + std::to_string(max_bytes >> 20) + " MiB limit");
+  throw param_error("pre-classified hybrid: " + std::to_string(count_) + " voxels of non-zero opacity need " +
+                    std::to_string(need_ >> 20) + " MiB, more than the " + std::to_string(max_bytes >> 20) +
+                    " MiB limit (use the post-classified path)");
+}
+
+const HybridClassified::Axis* HybridClassified::try_axis(int m, int threads) {
   Axis& ax = axes_[size_t(m)];
-  if (ax.built) return ax;
+  if (ax.built) return &ax;
+  if (ax.too_big) return nullptr;
   const auto start = std::chrono::steady_clock::now();
   const Volume& vol = *volume_;
   ax.u = m == 0 ? 1 : 0;
@@ -87,6 +104,7 @@ const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
   const int nu = vol.dims[size_t(ax.u)], nw = vol.dims[size_t(ax.w)], nm = vol.dims[size_t(m)];
   const int64_t st[3] = {1, vol.dims[0], int64_t(vol.dims[0]) * vol.dims[1]};
   const int64_t su = st[ax.u], sw = st[ax.w], sm = st[m];
+  ax.su = su, ax.sw = sw, ax.sm = sm;
   // The TF as the float shader reads it: its kept tables, read as it reads them.
   auto tab = [](const std::vector<float>& t, float x) {
     return HybridShaderFloat::lookup(t, HybridShaderFloat::kTable, x);
@@ -94,70 +112,54 @@ const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
   const uint16_t* d = vol.data.data();
   // A voxel is in a run when its TF opacity is not 0 (or, value runs, when it reaches the threshold).
   auto in_run = [&](uint16_t v) { return values_ ? v >= threshold_ : tab(opacity_, v * (1.0f / 65535.0f)) > 0; };
-  if (count_ < 0) {  // the memory an axis needs, before any is made
-    std::vector<long long> per(size_t(std::max(1, threads)), 0);
-    parallel_tiles(1, vol.dims[2], 4, threads, [&](int t, int, int z0, int, int z1) {
-      for (size_t i = size_t(z0) * st[2]; i < size_t(z1) * st[2]; ++i) per[size_t(t)] += in_run(d[i]);
-    });
-    count_ = 0;
-    for (long long n : per) count_ += n;
+  if (nu > 65535) {  // Run's columns are 16 bits
+    ax.too_big = true;
+    return nullptr;
   }
-  // Each voxel's values, and at most a run and a half-row's offsets per voxel.
-  const size_t voxel = values_ ? sizeof(float) : sizeof(F4) + (shaded_ ? sizeof(Shading) : 0);
-  // (Value runs hold the 3x3 neighbourhood of each voxel at the threshold.)
-  const size_t encoded = values_ ? std::min(size_t(count_) * 9, vol.voxel_count()) : size_t(count_);
-  const size_t need = encoded * (voxel + sizeof(Run) + 4) + size_t(nm) * (size_t(nw) + 1) * 4;
-  if (need > max_bytes)
-    throw param_error("pre-classified hybrid: " + std::to_string(count_) + " voxels of non-zero opacity need " +
-                      std::to_string(need >> 20) + " MiB, more than the " + std::to_string(max_bytes >> 20) +
-                      " MiB limit (use the post-classified path)");
-  if (nu > 65535) throw param_error("pre-classified hybrid: volume axes are limited to 65535 voxels");
-  if (bytes() + need > max_bytes)
-    for (Axis& a : axes_)
-      if (&a != &ax) a = Axis{};
+  // Value runs are a few bytes a row: they are counted as they are made. A
+  // classified voxel's colour is more: its axis's size is known before.
+  const size_t rows = size_t(nm) * (size_t(nw) + 1) * 4;
+  if (!values_) {
+    if (count_ < 0) {  // the memory an axis needs, before any is made
+      std::vector<long long> per(size_t(std::max(1, threads)), 0);
+      parallel_tiles(1, vol.dims[2], 4, threads, [&](int t, int, int z0, int, int z1) {
+        for (size_t i = size_t(z0) * st[2]; i < size_t(z1) * st[2]; ++i) per[size_t(t)] += in_run(d[i]);
+      });
+      count_ = 0;
+      for (long long n : per) count_ += n;
+    }
+    // Each voxel's values, and at most a run and its offset per voxel.
+    const size_t voxel = sizeof(F4) + (shaded_ ? sizeof(Shading) : 0);
+    need_ = size_t(count_) * (voxel + sizeof(Run) + 4) + rows;
+    if (need_ > max_bytes) {
+      ax.too_big = true;
+      return nullptr;
+    }
+    if (bytes() + need_ > max_bytes)
+      for (Axis& a : axes_)
+        if (&a != &ax) a = Axis{};
+  }
   ax.slices.assign(size_t(nm), Slice{});
   const int dims[3] = {vol.dims[0], vol.dims[1], vol.dims[2]};
+  std::atomic<size_t> used{rows};
   parallel_tiles(1, nm, 4, threads, [&](int, int, int s0, int, int s1) {
-    std::vector<uint8_t> keep;  // value runs: the slice's voxels within one (u, w) step of one at the threshold
-    for (int s = s0; s < s1; ++s) {
+    for (int s = s0; s < s1 && used <= max_bytes; ++s) {
       Slice& sl = ax.slices[size_t(s)];
       sl.row_runs.assign(size_t(nw) + 1, 0);
-      if (values_) {
-        // A sample's footprint (2x2 voxels) that holds a voxel at the threshold
-        // then lies in runs, with the values it interpolates; any other sample
-        // is below zero_below whatever it reads (values are not negative).
-        keep.assign(size_t(nu) * nw, 0);
-        for (int j = 0; j < nw; ++j)
-          for (int i = 0; i < nu; ++i)
-            if (d[j * sw + s * sm + i * su] >= threshold_)
-              for (int jj = std::max(0, j - 1); jj <= std::min(nw - 1, j + 1); ++jj)
-                for (int ii = std::max(0, i - 1); ii <= std::min(nu - 1, i + 1); ++ii) keep[size_t(jj) * nu + ii] = 1;
-      }
-      if (values_) sl.core_row_runs.assign(size_t(nw) + 1, 0);
       for (int j = 0; j < nw; ++j) {
         sl.row_runs[size_t(j)] = uint32_t(sl.runs.size());
         const uint16_t* row = d + j * sw + s * sm;
-        const uint8_t* kr = values_ ? &keep[size_t(j) * nu] : nullptr;
-        if (values_) {
-          sl.core_row_runs[size_t(j)] = uint32_t(sl.core.size());
-          for (int i = 0; i < nu;) {
-            while (i < nu && row[i * su] < threshold_) ++i;
-            const int i0 = i;
-            while (i < nu && row[i * su] >= threshold_) ++i;
-            if (i > i0) sl.core.push_back(Run{uint16_t(i0), uint16_t(i)});
-          }
-        }
         int i = 0;
         while (i < nu) {
-          while (i < nu && (kr ? !kr[i] : !in_run(row[i * su]))) ++i;
+          while (i < nu && !in_run(row[i * su])) ++i;
           if (i == nu) break;
           const int i0 = i;
-          sl.run_voxel.push_back(uint32_t(values_ ? sl.value.size() : sl.colour.size()));
           if (values_) {
-            for (; i < nu && kr[i]; ++i) sl.value.push_back(float(row[i * su]));
+            while (i < nu && row[i * su] >= threshold_) ++i;
             sl.runs.push_back(Run{uint16_t(i0), uint16_t(i)});
             continue;
           }
+          sl.run_voxel.push_back(uint32_t(sl.colour.size()));
           for (; i < nu; ++i) {
             const float v = row[i * su] * (1.0f / 65535.0f);
             const float a = tab(opacity_, v);
@@ -187,12 +189,21 @@ const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
         }
       }
       sl.row_runs[size_t(nw)] = uint32_t(sl.runs.size());
-      if (values_) sl.core_row_runs[size_t(nw)] = uint32_t(sl.core.size());
+      if (values_) used += sl.runs.size() * sizeof(Run);
     }
   });
+  if (used > max_bytes) {  // value runs only: the classified axis's size was checked before
+    need_ = used;
+    ax = Axis{};
+    ax.too_big = true;
+    return nullptr;
+  }
+  if (values_ && bytes() > max_bytes)
+    for (Axis& a : axes_)
+      if (&a != &ax) a = Axis{};
   ax.built = true;
   build_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return ax;
+  return &ax;
 }
 
 namespace {
@@ -202,16 +213,15 @@ using F4 = HybridClassified::F4;
 typedef float F4u __attribute__((vector_size(16), aligned(4), may_alias));
 
 // A row of one slice decoded per volume column (entry i + 1, so columns -1
-// and n_u read the zero guards): alpha-weighted colours, or values. With the
-// runs it wrote: in volume columns (begin, end), and in traversal columns
+// and n_u read the zero guards) into alpha-weighted colours. With the runs it
+// wrote: in volume columns (begin, end), and in traversal columns
 // (inclusive), ascending.
-template <class T>
 struct RowBuffer {
   int row = INT32_MIN;
-  std::vector<T> px;
+  std::vector<F4> px;
   std::vector<std::pair<int, int>> written, runs;
   void clear() {
-    for (const auto& r : written) std::fill(px.begin() + (r.first + 1), px.begin() + (r.second + 1), T{});
+    for (const auto& r : written) std::fill(px.begin() + (r.first + 1), px.begin() + (r.second + 1), F4{});
     written.clear();
     runs.clear();
     row = INT32_MIN;
@@ -220,22 +230,21 @@ struct RowBuffer {
 
 // The two decoded rows a base row reads; the next base row's top row is this
 // one's bottom, so it is kept.
-template <class T>
 struct RowPair {
-  RowBuffer<T> buf[2];
+  RowBuffer buf[2];
   explicit RowPair(int nu) {
-    for (RowBuffer<T>& b : buf) b.px.assign(size_t(nu) + 2, T{});
+    for (RowBuffer& b : buf) b.px.assign(size_t(nu) + 2, F4{});
   }
   void clear() {
-    for (RowBuffer<T>& b : buf) b.clear();
+    for (RowBuffer& b : buf) b.clear();
   }
   // The buffer of row rr; fresh: it is not decoded yet (it was cleared, and
   // the row above, when held, kept).
-  RowBuffer<T>& get(int rr, bool& fresh) {
+  RowBuffer& get(int rr, bool& fresh) {
     fresh = false;
-    for (RowBuffer<T>& b : buf)
+    for (RowBuffer& b : buf)
       if (b.row == rr) return b;
-    RowBuffer<T>& b = buf[0].row == rr - 1 ? buf[1] : buf[0];
+    RowBuffer& b = buf[0].row == rr - 1 ? buf[1] : buf[0];
     b.clear();
     b.row = rr;
     fresh = true;
@@ -243,15 +252,37 @@ struct RowPair {
   }
 };
 
+// A row's runs in traversal columns (first, last), ascending: a decoded
+// row's list of them, or its encoded Runs (volume columns, mirrored when the
+// traversal flips u).
+struct ListedRuns {
+  const std::pair<int, int>*lo, *hi;
+  bool empty() const { return lo == hi; }
+  std::pair<int, int> front() const { return *lo; }
+  void pop() { ++lo; }
+};
+struct EncodedRuns {
+  const HybridClassified::Run *lo = nullptr, *hi = nullptr;
+  bool flip = false;
+  int nu = 0;
+  bool empty() const { return lo == hi; }
+  std::pair<int, int> front() const {
+    if (!flip) return {lo->begin, lo->end - 1};
+    return {nu - hi[-1].end, nu - 1 - hi[-1].begin};
+  }
+  void pop() { flip ? --hi : ++lo; }
+};
+
 // The pixels x whose footprint (traversal columns c = x + shift and c + 1)
 // meets a run of either row: the union of [first - 1 - shift, last - shift]
 // over both rows' runs, ascending.
-void merge_spans(const std::vector<std::pair<int, int>>& a, const std::vector<std::pair<int, int>>& b, int shift,
-                 std::vector<std::pair<int, int>>& spans) {
+template <class Runs>
+void merge_spans(Runs a, Runs b, int shift, std::vector<std::pair<int, int>>& spans) {
   spans.clear();
-  size_t i = 0, k = 0;
-  while (i < a.size() || k < b.size()) {
-    const auto r = k == b.size() || (i < a.size() && a[i].first <= b[k].first) ? a[i++] : b[k++];
+  while (!a.empty() || !b.empty()) {
+    Runs& from = b.empty() || (!a.empty() && a.front().first <= b.front().first) ? a : b;
+    const auto r = from.front();
+    from.pop();
     const int lo = r.first - 1 - shift, hi = r.second - shift;
     if (!spans.empty() && lo <= spans.back().second + 1)
       spans.back().second = std::max(spans.back().second, hi);
@@ -368,7 +399,7 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
         std::vector<int> live(size_t(bh), Wd);
         std::vector<uint8_t> hit(size_t(bh) * Wd, 0);
         RenderStats st;
-        RowPair<F4> rows(nu);
+        RowPair rows(nu);
         std::vector<std::pair<int, int>> spans;
         for (int t = 0; t < nm; ++t) {
           const int s = flip_m ? nm - 1 - t : t;
@@ -389,9 +420,9 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
           };
           // Row rr of the slice, decoded where a pixel that reads it (base rows
           // rr - cw as the top row, rr - cw - 1 as the bottom one) is not opaque.
-          auto decode = [&](int rr) -> RowBuffer<F4>& {
+          auto decode = [&](int rr) -> RowBuffer& {
             bool fresh;
-            RowBuffer<F4>& b = rows.get(rr, fresh);
+            RowBuffer& b = rows.get(rr, fresh);
             if (!fresh || rr < 0 || rr >= nw) return b;
             const int j = flip_w ? nw - 1 - rr : rr;
             const uint32_t r0 = sl.row_runs[size_t(j)], r1 = sl.row_runs[size_t(j) + 1];
@@ -428,10 +459,11 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
             const int y = yy - y0;
             if (live[size_t(y)] == 0) continue;
             const int rr = g.b_min + yy + cwt;
-            const RowBuffer<F4>& top = decode(rr);
-            const RowBuffer<F4>& bot = decode(rr + 1);
+            const RowBuffer& top = decode(rr);
+            const RowBuffer& bot = decode(rr + 1);
             if (top.runs.empty() && bot.runs.empty()) continue;
-            merge_spans(top.runs, bot.runs, cut + g.a_min, spans);
+            auto listed = [](const RowBuffer& b) { return ListedRuns{b.runs.data(), b.runs.data() + b.runs.size()}; };
+            merge_spans(listed(top), listed(bot), cut + g.a_min, spans);
             // Pixel x reads traversal columns c = a_min + x + cu and c + 1: the
             // buffer entries off + dir*x and one further along dir.
             const ptrdiff_t dir = flip_u ? -1 : 1, off = flip_u ? nu - g.a_min - cut : g.a_min + cut + 1;
@@ -469,9 +501,12 @@ uint16_t hybrid_runs_threshold(const HybridShaderFloat& sh) {
   return uint16_t(std::clamp(t, 0.0, 65535.0));
 }
 
-void render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const HybridShaderFloat& sh,
+bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const HybridShaderFloat& sh,
                         const RenderParams& rp, int threads, Image& base, RenderStats& stats) {
-  const HybridClassified::Axis& ax = cls.axis(g.major(), threads);
+  const HybridClassified::Axis* axp = cls.try_axis(g.major(), threads);
+  if (!axp) return false;
+  const HybridClassified::Axis& ax = *axp;
+  const uint16_t* d = cls.volume().data.data();
   const int nu = g.n[0], nw = g.n[1], nm = g.n[2], Wd = g.width(), H = g.height();
   const bool flip_u = g.flip[0], flip_w = g.flip[1], flip_m = g.flip[2];
   const float ert = float(rp.ert_threshold);
@@ -513,64 +548,48 @@ void render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
           next[size_t(y) * (Wd + 1) + x] = x + 1;
           --live[size_t(y)];
         };
-        RowPair<float> rows(nu);
         std::vector<std::pair<int, int>> spans;
         for (int t = 0; t < nm; ++t) {
-          const HybridClassified::Slice& sl = ax.slices[size_t(flip_m ? nm - 1 - t : t)];
+          const int s = flip_m ? nm - 1 - t : t;
+          const HybridClassified::Slice& sl = ax.slices[size_t(s)];
           // Columns as TrilinSlice's (B = 1: offset floor(du*t), fraction du*t - offset).
           const double yu = g.du * t, cf = floor_inline(yu);
           const int cut = int(cf);
           const float fut = float(yu - cf);
-          const int cwt = int(floor_inline(g.dw * t));  // rows: b + cw, or one more (trilin_row rounds b + dw*t)
-          rows.clear();
-          auto open = [&](int yy, int lo, int hi) {  // base row yy has a pixel in lo .. hi not done
-            const int y = yy - y0;
-            if (y < 0 || y >= bh || live[size_t(y)] == 0) return false;
-            lo = std::max(lo, 0), hi = std::min(hi, Wd - 1);
-            return lo <= hi && find_open(&next[size_t(y) * (Wd + 1)], lo) <= hi;
-          };
-          // Row rr, decoded where a pixel that may read it is not done (base rows
-          // whose row r is rr or rr - 1: r - cw is b or b + 1).
-          auto decode = [&](int rr) -> RowBuffer<float>& {
-            bool fresh;
-            RowBuffer<float>& b = rows.get(rr, fresh);
-            if (!fresh || rr < 0 || rr >= nw) return b;
+          // Row rr's runs at the threshold, in traversal columns, and where its
+          // values start in the volume (the voxel of traversal column 0).
+          auto runs = [&](int rr) {
+            EncodedRuns r;
+            if (rr < 0 || rr >= nw) return r;
             const int j = flip_w ? nw - 1 - rr : rr;
-            const uint32_t r0 = sl.row_runs[size_t(j)], r1 = sl.row_runs[size_t(j) + 1];
-            const int yy = rr - cwt - g.b_min;
-            auto wanted = [&](const HybridClassified::Run& run, int& c0, int& n) {
-              n = run.end - run.begin, c0 = flip_u ? nu - run.end : run.begin;
-              const int lo = c0 - 1 - cut - g.a_min, hi = c0 + n - 1 - cut - g.a_min;
-              return open(yy, lo, hi) || open(yy - 1, lo, hi) || open(yy - 2, lo, hi);
-            };
-            // Values from the neighbourhood runs; the pixels to sample from the core runs.
-            for (uint32_t k = 0; k < r1 - r0; ++k) {
-              const uint32_t ri = flip_u ? r1 - 1 - k : r0 + k;
-              int c0, n;
-              if (!wanted(sl.runs[ri], c0, n)) continue;
-              b.written.emplace_back(sl.runs[ri].begin, sl.runs[ri].end);
-              const float* v = &sl.value[sl.run_voxel[ri]];
-              std::copy(v, v + n, &b.px[size_t(sl.runs[ri].begin) + 1]);
-            }
-            const uint32_t q0 = sl.core_row_runs[size_t(j)], q1 = sl.core_row_runs[size_t(j) + 1];
-            for (uint32_t k = 0; k < q1 - q0; ++k) {
-              int c0, n;
-              if (wanted(sl.core[flip_u ? q1 - 1 - k : q0 + k], c0, n)) b.runs.emplace_back(c0, c0 + n - 1);
-            }
-            return b;
+            const HybridClassified::Run* all = sl.runs.data();
+            r.lo = all + sl.row_runs[size_t(j)], r.hi = all + sl.row_runs[size_t(j) + 1];
+            r.flip = flip_u, r.nu = nu;
+            return r;
           };
-          const ptrdiff_t dir = flip_u ? -1 : 1, off = flip_u ? nu - g.a_min - cut : g.a_min + cut + 1;
+          auto row_start = [&](int rr) {
+            const int j = flip_w ? nw - 1 - rr : rr;
+            return s * ax.sm + j * ax.sw + (flip_u ? nu - 1 : 0) * ax.su;
+          };
+          // Pixel x reads traversal columns c = a_min + cut + x and c + 1: the
+          // volume's voxels at x*step and one step further from the row's
+          // column a_min + cut. At fraction 0 the data box lets c be n_u - 1,
+          // and column c + 1, weighted 0, need not exist: it reads c again,
+          // which gives the same value (v + (v' - v)*0 is v for finite v').
+          const ptrdiff_t step = (flip_u ? -1 : 1) * ax.su, ustep = fut == 0 ? 0 : step;
+          const ptrdiff_t col = ptrdiff_t(g.a_min + cut) * step;
           for (int y = 0; y < bh; ++y) {
             if (live[size_t(y)] == 0) continue;
             float fwt;
             const int rr = trilin_row(g, g.b_min + y0 + y, t, fwt);  // as the post-classified path
-            const RowBuffer<float>& top = decode(rr);
-            const RowBuffer<float>& bot = decode(rr + 1);
-            if (top.runs.empty() && bot.runs.empty()) continue;
-            merge_spans(top.runs, bot.runs, cut + g.a_min, spans);
+            const EncodedRuns top = runs(rr), bot = runs(rr + 1);
+            if (top.empty() && bot.empty()) continue;
+            merge_spans(top, bot, cut + g.a_min, spans);
+            // Rows rr and rr + 1 (rr again at fraction 0, as for the columns;
+            // a row past the volume is then never read: the data box ends before).
+            const ptrdiff_t tp = row_start(rr) + col, bp = fwt == 0 || rr + 1 >= nw ? tp : row_start(rr + 1) + col;
             int* nx = &next[size_t(y) * (Wd + 1)];
             F4u* acc = reinterpret_cast<F4u*>(base.px(0, y0 + y));  // (C, A), composited in place
-            const float *tp = top.px.data(), *bp = bot.px.data();
             for (const auto& sp : spans)
               for (int x = find_open(nx, std::max(sp.first, 0)); x <= std::min(sp.second, Wd - 1);
                    x = find_open(nx, x + 1)) {
@@ -581,9 +600,9 @@ void render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
                   continue;
                 }
                 ++st.samples;
-                const ptrdiff_t i = off + dir * x, i1 = i + dir;
+                const ptrdiff_t i = x * step;
                 // FloatPath's plain compositing of this sample (and its cut test once stopped).
-                const float v = mix_slice(tp[i], tp[i1], bp[i], bp[i1], fut, fwt);
+                const float v = mix_slice(d[tp + i], d[tp + i + ustep], d[bp + i], d[bp + i + ustep], fut, fwt);
                 if (v < sh.zero_below) continue;
                 const HybridShaderFloat::Sample cs = sh.sample(v);
                 if (cs.opacity <= 0 || cs.alpha <= 0) continue;
@@ -607,6 +626,7 @@ void render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
         stats.add(st);
       },
       rp.progress);
+  return true;
 }
 
 }  // namespace vrw

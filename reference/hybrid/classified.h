@@ -23,10 +23,10 @@
 //     out; alpha is corrected for the sample length from a table of
 //     (1 - (1 - a)^e)/a (linear, kCorrection entries), and composited front to
 //     back with early termination, as the post-classified path.
-// The same run-length encoding, of values (prepare_values), is the exact
-// leaping of the post-classified float path where no sample reads a gradient
-// (render_hybrid_runs below): it is used whenever the caller keeps a
-// HybridClassified, as `vrw hybrid` does.
+// The same run-length encoding, of the voxels at a value threshold
+// (prepare_values), is the exact leaping of the post-classified float path
+// where no sample reads a gradient (render_hybrid_runs below): it is used
+// whenever the caller keeps a HybridClassified, as `vrw hybrid` does.
 // Supported where it is defined: the float path, parallel views, composite
 // projection, one sample per slice, one ray per voxel, value-only opacity
 // (no gradient-opacity TF), ABC 6 (the voxel gradient is the central
@@ -60,23 +60,21 @@ class HybridClassified {
   };
   // One slice of an axis (volume order): row j's runs are runs[row_runs[j] ..
   // row_runs[j + 1]), run i's voxels start at colour[run_voxel[i]] (and
-  // shading[...] when shaded).
+  // shading[...] when shaded). Value runs (prepare_values) hold the runs only:
+  // their values are read from the volume.
   struct Slice {
     std::vector<uint32_t> row_runs, run_voxel;
     std::vector<Run> runs;
     std::vector<F4> colour;
     std::vector<Shading> shading;
-    std::vector<float> value;  // value runs (prepare_values): the voxels' values (0 .. 65535)
-    // Value runs: the voxels at the threshold themselves (the runs above are
-    // their neighbourhoods), row j's in core[core_row_runs[j] .. [j + 1]).
-    std::vector<uint32_t> core_row_runs;
-    std::vector<Run> core;
   };
   // One major axis: slices along it, rows along w, runs along u (u < w, the
   // other two volume axes in increasing order, as the traversal frame).
   struct Axis {
     bool built = false;
-    int u = 0, w = 1;  // volume axes
+    bool too_big = false;            // refused for max_bytes (until the next prepare)
+    int u = 0, w = 1;                // volume axes
+    int64_t su = 1, sw = 0, sm = 0;  // their strides in the volume's data, and the slice's
     std::vector<Slice> slices;
   };
   // True when this classification was made for vol with sh's tables, shaded or not.
@@ -89,13 +87,15 @@ class HybridClassified {
   bool shaded() const { return shaded_; }
   // The axis m, run-length encoded on first use. At most max_bytes are kept:
   // the other axes are dropped to make room (and re-encoded when a view needs
-  // them), and an axis larger than that alone is a param_error.
+  // them), and an axis larger than that alone is a param_error (try_axis: null).
   const Axis& axis(int m, int threads);
+  const Axis* try_axis(int m, int threads);
+  const Volume& volume() const { return *volume_; }
   bool built(int m) const { return axes_[size_t(m)].built; }
   size_t max_bytes = size_t(2) << 30;
   double build_seconds = 0;  // classification and encoding, summed over calls
   size_t bytes() const;
-  long long voxels(int m) const;  // non-transparent voxels encoded on axis m
+  long long voxels(int m) const;  // voxels encoded on axis m (non-transparent, or at the threshold)
 
   static uint32_t encode_normal(double x, double y, double z);  // unit vector -> octahedral code
   static std::array<double, 3> decode_normal(uint32_t code);    // code -> unit vector (cell centre)
@@ -110,6 +110,7 @@ class HybridClassified {
   std::vector<float> opacity_, r_, g_, b_, ks_;
   std::array<Axis, 3> axes_;
   long long count_ = -1;  // voxels of non-zero opacity (the same on every axis), once counted
+  size_t need_ = 0;       // what the last axis refused needed
 };
 
 // One frame of the pre-classified path: the base-plane image (g's width x
@@ -125,11 +126,11 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
 // stats), but only where a sample's footprint holds a voxel at or above
 // cls's threshold, one LSB below sh.zero_below (interpolated values of voxels
 // below it stay below zero_below, which looks up an opacity of exactly 0).
+// Those samples read their four voxels from the volume itself.
 // st: rays (in the data box) and early_terminated (rays cut) as FloatPath's;
-// samples read, and skipped (the data-box samples not read). The runs hold the
-// 3x3 (u, w) neighbourhood of each voxel at the threshold, with its value, so
-// a footprint that holds one reads what FloatPath reads.
-void render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const HybridShaderFloat& sh,
+// samples read, and skipped (the data-box samples not read). False, with
+// nothing drawn, when the runs need more than cls.max_bytes.
+bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const HybridShaderFloat& sh,
                         const RenderParams& rp, int threads, Image& base, RenderStats& st);
 // The threshold render_hybrid_runs needs for sh (0: none, every voxel may count).
 uint16_t hybrid_runs_threshold(const HybridShaderFloat& sh);

@@ -541,6 +541,7 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel
     const Projection pr = p.render.projection;
     const bool runs = !p.preclassified && classified && p.render.space_leaping && pr == Projection::kComposite &&
                       !g.perspective && g.S == 1 && g.B == 1 && !sh.uses_gradient && hybrid_runs_threshold(sh) > 0;
+    bool ran = false;  // one of the run-length paths drew the base plane
     if (p.preclassified) {
       if (!sh.grad_opacity_unit)
         throw param_error("pre-classified hybrid: not defined for a gradient-opacity TF (it classifies by value)");
@@ -551,12 +552,15 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel
       render_hybrid_classified(cls, g, sh, p.render, threads, res.base, rs);
       res.stats.classify_seconds = cls.build_seconds - before;
       res.stats.classified_voxels = cls.voxels(g.major());
+      ran = true;
     } else if (runs) {
       // No sample reads a gradient: leaping over the footprints of value runs,
-      // kept by the caller (classified.h); the same image as FloatPath's.
+      // kept by the caller (classified.h); the same image as FloatPath's. Runs
+      // over the memory limit fall back to FloatPath.
       classified->prepare_values(vol, hybrid_runs_threshold(sh));
-      render_hybrid_runs(*classified, g, sh, p.render, threads, res.base, rs);
-    } else {
+      ran = render_hybrid_runs(*classified, g, sh, p.render, threads, res.base, rs);
+    }
+    if (!ran) {
       // Leaping (leap.h) never changes the image; where its argument does not hold it is off.
       std::optional<HybridLeap> leap;
       if (p.render.space_leaping && !g.perspective && !(p.shading_model == HybridShading::kGouraud && g.S > 1) &&
@@ -574,9 +578,9 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel
       }
       const FloatPath path(fr, std::move(sh), leap ? &*leap : nullptr);
       run(path, res.base);
-    }
-    if (p.preclassified || runs)
+    } else {
       per[0].rays = rs.rays, per[0].samples = rs.samples, per[0].skipped = rs.skipped, per[0].ert = rs.early_terminated;
+    }
   }
   const auto warp_start = std::chrono::steady_clock::now();
   const ViewParams& v = p.render.view;

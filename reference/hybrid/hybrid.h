@@ -69,7 +69,8 @@ struct HybridResult {
 // across frames the same way; rebuilt when it does not match vol and the TF.
 // Without it, where no sample reads a gradient (unshaded, parallel, one sample
 // per slice and ray per voxel), the value runs that leap the float path
-// exactly (render_hybrid_runs), kept the same way.
+// exactly (render_hybrid_runs), kept the same way (FloatPath draws the frame
+// when they would need more than classified->max_bytes).
 HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel* cache = nullptr,
                            HybridClassified* classified = nullptr);
 

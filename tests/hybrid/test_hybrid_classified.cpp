@@ -241,6 +241,24 @@ TEST(HybridClassified, ValueRunsLeapTheUnshadedPostClassifiedPathExactly) {
   }
 }
 
+TEST(HybridClassified, ValueRunsOverTheMemoryLimitFallBackToTheFloatPath) {
+  // Runs that would need more than max_bytes are not kept: FloatPath draws
+  // the frame (the same image, as always), where the pre-classified path
+  // refuses (MemoryLimitDropsAxesOrRefuses).
+  const HybridParams p = params("ramp", 30, 20, false);
+  HybridClassified roomy, tight;
+  tight.max_bytes = 4096;
+  const HybridResult a = render_hybrid(neghip(), p, nullptr, &roomy), b = render_hybrid(neghip(), p, nullptr, &tight);
+  const int m = a.stats.major_axis;
+  EXPECT_GT(roomy.voxels(m), 0);
+  EXPECT_FALSE(tight.built(m));
+  EXPECT_LE(tight.bytes(), tight.max_bytes);
+  EXPECT_EQ(a.image.rgba, b.image.rgba);
+  EXPECT_EQ(a.stats.render.rays, b.stats.render.rays);
+  EXPECT_EQ(a.stats.render.samples + a.stats.render.skipped, b.stats.render.samples + b.stats.render.skipped);
+  EXPECT_LT(a.stats.render.samples, b.stats.render.samples);  // the runs read fewer
+}
+
 TEST(HybridClassified, NormalCodesRoundTripWithinACell) {
   std::mt19937 rng(7);
   std::normal_distribution<double> n01;
