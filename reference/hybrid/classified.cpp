@@ -516,30 +516,34 @@ bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
   enum : uint8_t { kActive, kPending, kDone };  // kPending: stopped by ERT, is anything cut?
   // The data box of a parallel ray is its u-run (from a) met with its w-run
   // (from b): each is hybrid_data_box with the other axis held inside the box.
+  // Each run is one interval of samples t, an interval of columns (rows) at
+  // any t: slice t samples pixel x of row y when x is in [x_lo[t], x_hi[t]]
+  // and t in [kw0[y], kw1[y]).
   std::vector<int> ku0(static_cast<size_t>(Wd)), ku1(static_cast<size_t>(Wd));
   std::vector<int> kw0(static_cast<size_t>(H)), kw1(static_cast<size_t>(H));
   for (int x = 0; x < Wd; ++x) hybrid_data_box(g, g.a_min + x, 0, g.du, 0.0, ku0[size_t(x)], ku1[size_t(x)]);
   for (int y = 0; y < H; ++y) hybrid_data_box(g, 0, g.b_min + y, 0.0, g.dw, kw0[size_t(y)], kw1[size_t(y)]);
+  std::vector<int> x_lo(static_cast<size_t>(nm), Wd), x_hi(static_cast<size_t>(nm), -1);
+  for (int x = 0; x < Wd; ++x)
+    for (int t = ku0[size_t(x)]; t < ku1[size_t(x)]; ++t)
+      x_lo[size_t(t)] = std::min(x_lo[size_t(t)], x), x_hi[size_t(t)] = std::max(x_hi[size_t(t)], x);
   parallel_tiles(
       1, H, band_h, threads,
       [&](int, int, int y0, int, int y1) {
         const int bh = y1 - y0;
         RenderStats st;
-        // Per pixel: its data-box run, its state; per row: skip links over done pixels.
-        std::vector<int> k0(size_t(bh) * Wd), k1(size_t(bh) * Wd), next(size_t(bh) * (Wd + 1));
+        // Per pixel its state; per row skip links over the pixels cut.
+        std::vector<int> next(size_t(bh) * (Wd + 1));
         std::vector<uint8_t> state(size_t(bh) * Wd, kActive);
         std::vector<int> live(size_t(bh), 0);
         for (int y = 0; y < bh; ++y) {
           for (int x = 0; x <= Wd; ++x) next[size_t(y) * (Wd + 1) + x] = x;
+          const int w0 = kw0[size_t(y0 + y)], w1 = kw1[size_t(y0 + y)];
           for (int x = 0; x < Wd; ++x) {
-            const size_t i = size_t(y) * Wd + x;
-            k0[i] = std::max(ku0[size_t(x)], kw0[size_t(y0 + y)]),
-            k1[i] = std::min(ku1[size_t(x)], kw1[size_t(y0 + y)]);
-            if (k1[i] > k0[i]) {
+            const int k0 = std::max(ku0[size_t(x)], w0), k1 = std::min(ku1[size_t(x)], w1);
+            if (k1 > k0) {
               ++st.rays, ++live[size_t(y)];
-              st.skipped += k1[i] - k0[i];  // less the samples taken, below
-            } else {
-              state[i] = kDone, next[size_t(y) * (Wd + 1) + x] = x + 1;
+              st.skipped += k1 - k0;  // less the samples taken, below
             }
           }
         }
@@ -578,8 +582,9 @@ bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
           // which gives the same value (v + (v' - v)*0 is v for finite v').
           const ptrdiff_t step = (flip_u ? -1 : 1) * ax.su, ustep = fut == 0 ? 0 : step;
           const ptrdiff_t col = ptrdiff_t(g.a_min + cut) * step;
+          if (x_lo[size_t(t)] > x_hi[size_t(t)]) continue;
           for (int y = 0; y < bh; ++y) {
-            if (live[size_t(y)] == 0) continue;
+            if (live[size_t(y)] == 0 || t < kw0[size_t(y0 + y)] || t >= kw1[size_t(y0 + y)]) continue;
             float fwt;
             const int rr = trilin_row(g, g.b_min + y0 + y, t, fwt);  // as the post-classified path
             const EncodedRuns top = runs(rr), bot = runs(rr + 1);
@@ -591,14 +596,9 @@ bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
             int* nx = &next[size_t(y) * (Wd + 1)];
             F4u* acc = reinterpret_cast<F4u*>(base.px(0, y0 + y));  // (C, A), composited in place
             for (const auto& sp : spans)
-              for (int x = find_open(nx, std::max(sp.first, 0)); x <= std::min(sp.second, Wd - 1);
-                   x = find_open(nx, x + 1)) {
+              for (int x = find_open(nx, std::max(sp.first, x_lo[size_t(t)]));
+                   x <= std::min(sp.second, x_hi[size_t(t)]); x = find_open(nx, x + 1)) {
                 const size_t p = size_t(y) * Wd + x;
-                if (t < k0[p]) continue;
-                if (t >= k1[p]) {
-                  done(y, x);
-                  continue;
-                }
                 ++st.samples;
                 const ptrdiff_t i = x * step;
                 // FloatPath's plain compositing of this sample (and its cut test once stopped).
