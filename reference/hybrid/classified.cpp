@@ -48,8 +48,23 @@ void HybridClassified::prepare(const Volume& vol, const HybridShaderFloat& sh, b
   if (matches(vol, sh, shaded)) return;
   volume_ = &vol, voxel_count_ = vol.voxel_count(), data_ = vol.data.data(), shaded_ = shaded, values_ = false;
   opacity_ = sh.opacity, r_ = sh.r, g_ = sh.g, b_ = sh.b, ks_ = sh.ks;
+  // The TF as the float shader reads it: its kept tables, read as it reads them.
+  auto tab = [](const std::vector<float>& t, float x) {
+    return HybridShaderFloat::lookup(t, HybridShaderFloat::kTable, x);
+  };
+  colour_.resize(65536);
+  specular_.resize(shaded ? 65536 : 0);
+  for (int i = 0; i < 65536; ++i) {
+    const float v = float(i) * (1.0f / 65535.0f), a = tab(opacity_, v);
+    const float rgb[3] = {tab(r_, v), tab(g_, v), tab(b_, v)};
+    if (shaded) {
+      colour_[size_t(i)] = F4{rgb[0], rgb[1], rgb[2], a};
+      specular_[size_t(i)] = tab(ks_, v);
+    } else {  // the float shader's colour at f = 1, no specular: min(1, rgb)
+      colour_[size_t(i)] = F4{std::min(1.0f, rgb[0]) * a, std::min(1.0f, rgb[1]) * a, std::min(1.0f, rgb[2]) * a, a};
+    }
+  }
   for (Axis& a : axes_) a = Axis{};
-  count_ = -1;
 }
 
 void HybridClassified::prepare_values(const Volume& vol, uint16_t threshold) {
@@ -59,15 +74,14 @@ void HybridClassified::prepare_values(const Volume& vol, uint16_t threshold) {
   volume_ = &vol, voxel_count_ = vol.voxel_count(), data_ = vol.data.data(), shaded_ = false, values_ = true;
   threshold_ = threshold;
   for (Axis& a : axes_) a = Axis{};
-  count_ = -1;
 }
 
 size_t HybridClassified::bytes() const {
   size_t n = 0;
   for (const Axis& a : axes_)
     for (const Slice& s : a.slices)
-      n += s.row_runs.size() * 4 + s.run_voxel.size() * 4 + s.runs.size() * sizeof(Run) + s.colour.size() * sizeof(F4) +
-           s.shading.size() * sizeof(Shading);
+      n += s.row_runs.size() * 4 + s.run_voxel.size() * 4 + s.runs.size() * sizeof(Run) + s.value.size() * 2 +
+           s.normal.size() * 4;
   return n;
 }
 
@@ -77,7 +91,7 @@ long long HybridClassified::voxels(int m) const {
     if (values_)
       for (const Run& r : s.runs) n += r.end - r.begin;
     else
-      n += (long long)s.colour.size();
+      n += (long long)s.value.size();
   return n;
 }
 
@@ -88,9 +102,8 @@ const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
     throw param_error("hybrid runs: volume axes are limited to 65535 voxels");
   if (values_)
     throw param_error("hybrid value runs: they need more than the " + std::to_string(max_bytes >> 20) + " MiB limit");
-  throw param_error("pre-classified hybrid: " + std::to_string(count_) + " voxels of non-zero opacity need " +
-                    std::to_string(need_ >> 20) + " MiB, more than the " + std::to_string(max_bytes >> 20) +
-                    " MiB limit (use the post-classified path)");
+  throw param_error("pre-classified hybrid: the voxels of non-zero opacity need more than the " +
+                    std::to_string(max_bytes >> 20) + " MiB limit (use the post-classified path)");
 }
 
 const HybridClassified::Axis* HybridClassified::try_axis(int m, int threads) {
@@ -105,102 +118,73 @@ const HybridClassified::Axis* HybridClassified::try_axis(int m, int threads) {
   const int64_t st[3] = {1, vol.dims[0], int64_t(vol.dims[0]) * vol.dims[1]};
   const int64_t su = st[ax.u], sw = st[ax.w], sm = st[m];
   ax.su = su, ax.sw = sw, ax.sm = sm;
-  // The TF as the float shader reads it: its kept tables, read as it reads them.
-  auto tab = [](const std::vector<float>& t, float x) {
-    return HybridShaderFloat::lookup(t, HybridShaderFloat::kTable, x);
-  };
   const uint16_t* d = vol.data.data();
   // A voxel is in a run when its TF opacity is not 0 (or, value runs, when it reaches the threshold).
-  auto in_run = [&](uint16_t v) { return values_ ? v >= threshold_ : tab(opacity_, v * (1.0f / 65535.0f)) > 0; };
+  auto in_run = [&](uint16_t v) { return values_ ? v >= threshold_ : colour_[v][3] > 0; };
   if (nu > 65535) {  // Run's columns are 16 bits
     ax.too_big = true;
     return nullptr;
   }
-  // Value runs are a few bytes a row: they are counted as they are made. A
-  // classified voxel's colour is more: its axis's size is known before.
-  const size_t rows = size_t(nm) * (size_t(nw) + 1) * 4;
-  if (!values_) {
-    if (count_ < 0) {  // the memory an axis needs, before any is made
-      std::vector<long long> per(size_t(std::max(1, threads)), 0);
-      parallel_tiles(1, vol.dims[2], 4, threads, [&](int t, int, int z0, int, int z1) {
-        for (size_t i = size_t(z0) * st[2]; i < size_t(z1) * st[2]; ++i) per[size_t(t)] += in_run(d[i]);
-      });
-      count_ = 0;
-      for (long long n : per) count_ += n;
-    }
-    // Each voxel's values, and at most a run and its offset per voxel.
-    const size_t voxel = sizeof(F4) + (shaded_ ? sizeof(Shading) : 0);
-    need_ = size_t(count_) * (voxel + sizeof(Run) + 4) + rows;
-    if (need_ > max_bytes) {
+  const int dims[3] = {vol.dims[0], vol.dims[1], vol.dims[2]};
+  // The axis is counted as it is made: within room, or false.
+  std::atomic<size_t> used{0};
+  auto build = [&](size_t room) {
+    ax.slices.assign(size_t(nm), Slice{});
+    used = size_t(nm) * (size_t(nw) + 1) * 4;
+    parallel_tiles(1, nm, 4, threads, [&](int, int, int s0, int, int s1) {
+      for (int s = s0; s < s1 && used <= room; ++s) {
+        Slice& sl = ax.slices[size_t(s)];
+        sl.row_runs.assign(size_t(nw) + 1, 0);
+        for (int j = 0; j < nw; ++j) {
+          sl.row_runs[size_t(j)] = uint32_t(sl.runs.size());
+          const uint16_t* row = d + j * sw + s * sm;
+          int i = 0;
+          while (i < nu) {
+            while (i < nu && !in_run(row[i * su])) ++i;
+            if (i == nu) break;
+            const int i0 = i;
+            if (values_) {
+              while (i < nu && row[i * su] >= threshold_) ++i;
+              sl.runs.push_back(Run{uint16_t(i0), uint16_t(i)});
+              continue;
+            }
+            sl.run_voxel.push_back(uint32_t(sl.value.size()));
+            for (; i < nu && in_run(row[i * su]); ++i) {
+              sl.value.push_back(row[i * su]);
+              if (!shaded_) continue;
+              // Central differences, index space, zero outside the volume; then world units.
+              int idx[3];
+              idx[ax.u] = i, idx[ax.w] = j, idx[m] = s;
+              const int64_t at = idx[0] + idx[1] * st[1] + idx[2] * st[2];
+              double gr[3];
+              for (int q = 0; q < 3; ++q) {
+                const double hi = idx[q] + 1 < dims[q] ? d[at + st[q]] : 0.0;
+                const double lo = idx[q] > 0 ? d[at - st[q]] : 0.0;
+                gr[q] = (hi - lo) * 0.5 / vol.spacing[size_t(q)];
+              }
+              const double mag = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
+              sl.normal.push_back(mag > 0 ? encode_normal(-gr[0] / mag, -gr[1] / mag, -gr[2] / mag) : kZeroNormal);
+            }
+            sl.runs.push_back(Run{uint16_t(i0), uint16_t(i)});
+          }
+        }
+        sl.row_runs[size_t(nw)] = uint32_t(sl.runs.size());
+        used += sl.runs.size() * sizeof(Run) + sl.run_voxel.size() * 4 + sl.value.size() * 2 + sl.normal.size() * 4;
+      }
+    });
+    return used <= room;
+  };
+  // In the room the other axes leave; failing that, they are dropped to make room.
+  const size_t others = bytes();
+  if (!build(max_bytes - std::min(max_bytes, others))) {
+    for (Axis& a : axes_)
+      if (&a != &ax) a = Axis{};
+    if (others == 0 || !build(max_bytes)) {
+      ax = Axis{};
       ax.too_big = true;
       return nullptr;
     }
-    if (bytes() + need_ > max_bytes)
-      for (Axis& a : axes_)
-        if (&a != &ax) a = Axis{};
   }
-  ax.slices.assign(size_t(nm), Slice{});
-  const int dims[3] = {vol.dims[0], vol.dims[1], vol.dims[2]};
-  std::atomic<size_t> used{rows};
-  parallel_tiles(1, nm, 4, threads, [&](int, int, int s0, int, int s1) {
-    for (int s = s0; s < s1 && used <= max_bytes; ++s) {
-      Slice& sl = ax.slices[size_t(s)];
-      sl.row_runs.assign(size_t(nw) + 1, 0);
-      for (int j = 0; j < nw; ++j) {
-        sl.row_runs[size_t(j)] = uint32_t(sl.runs.size());
-        const uint16_t* row = d + j * sw + s * sm;
-        int i = 0;
-        while (i < nu) {
-          while (i < nu && !in_run(row[i * su])) ++i;
-          if (i == nu) break;
-          const int i0 = i;
-          if (values_) {
-            while (i < nu && row[i * su] >= threshold_) ++i;
-            sl.runs.push_back(Run{uint16_t(i0), uint16_t(i)});
-            continue;
-          }
-          sl.run_voxel.push_back(uint32_t(sl.colour.size()));
-          for (; i < nu; ++i) {
-            const float v = row[i * su] * (1.0f / 65535.0f);
-            const float a = tab(opacity_, v);
-            if (a <= 0) break;
-            const float rgb[3] = {tab(r_, v), tab(g_, v), tab(b_, v)};
-            if (!shaded_) {  // the float shader's colour at f = 1, no specular: min(1, rgb)
-              sl.colour.push_back(
-                  F4{std::min(1.0f, rgb[0]) * a, std::min(1.0f, rgb[1]) * a, std::min(1.0f, rgb[2]) * a, a});
-              continue;
-            }
-            sl.colour.push_back(F4{rgb[0], rgb[1], rgb[2], a});
-            // Central differences, index space, zero outside the volume; then world units.
-            int idx[3];
-            idx[ax.u] = i, idx[ax.w] = j, idx[m] = s;
-            const int64_t at = idx[0] + idx[1] * st[1] + idx[2] * st[2];
-            double gr[3];
-            for (int q = 0; q < 3; ++q) {
-              const double hi = idx[q] + 1 < dims[q] ? d[at + st[q]] : 0.0;
-              const double lo = idx[q] > 0 ? d[at - st[q]] : 0.0;
-              gr[q] = (hi - lo) * 0.5 / vol.spacing[size_t(q)];
-            }
-            const double mag = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
-            sl.shading.push_back(
-                Shading{tab(ks_, v), mag > 0 ? encode_normal(-gr[0] / mag, -gr[1] / mag, -gr[2] / mag) : kZeroNormal});
-          }
-          sl.runs.push_back(Run{uint16_t(i0), uint16_t(i)});
-        }
-      }
-      sl.row_runs[size_t(nw)] = uint32_t(sl.runs.size());
-      if (values_) used += sl.runs.size() * sizeof(Run);
-    }
-  });
-  if (used > max_bytes) {  // value runs only: the classified axis's size was checked before
-    need_ = used;
-    ax = Axis{};
-    ax.too_big = true;
-    return nullptr;
-  }
-  if (values_ && bytes() > max_bytes)
-    for (Axis& a : axes_)
-      if (&a != &ax) a = Axis{};
   ax.built = true;
   build_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return &ax;
@@ -342,6 +326,8 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
   const int nu = g.n[0], nw = g.n[1], nm = g.n[2], Wd = g.width(), H = g.height();
   const bool flip_u = g.flip[0], flip_w = g.flip[1], flip_m = g.flip[2];
   const bool shading = cls.shaded();
+  const F4* colour = cls.colour();
+  const float* specular = cls.specular();
   // Per-frame light of every normal code (the float shader's own formula, fed
   // the decoded normal as a unit gradient in the traversal frame).
   std::vector<float> shade_f, shade_s;
@@ -435,17 +421,17 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
               if (!open(yy, lo, hi) && !open(yy - 1, lo, hi)) continue;
               b.runs.emplace_back(c0, c0 + n - 1);
               b.written.emplace_back(run.begin, run.end);
-              const F4* v = &sl.colour[sl.run_voxel[ri]];
+              const uint16_t* v = &sl.value[sl.run_voxel[ri]];
               F4* o = &b.px[size_t(run.begin) + 1];
               if (!shading) {
-                std::copy(v, v + n, o);
+                for (int q = 0; q < n; ++q) o[q] = colour[v[q]];
                 continue;
               }
-              const HybridClassified::Shading* h = &sl.shading[sl.run_voxel[ri]];
+              const uint32_t* h = &sl.normal[sl.run_voxel[ri]];
               const F4 one{1, 1, 1, 1};
               for (int q = 0; q < n; ++q) {
-                const F4 c = v[q];
-                const float f = shade_f[h[q].normal], sp = shade_s[h[q].normal] * h[q].ks;
+                const F4 c = colour[v[q]];
+                const float f = shade_f[h[q]], sp = shade_s[h[q]] * specular[v[q]];
                 F4 x = c * f + sp;  // the float shader's colour: min(1, rgb*f + ks*spec), then times alpha
                 x = (x < one ? x : one) * c[3];
                 x[3] = c[3];

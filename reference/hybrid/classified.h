@@ -8,9 +8,11 @@
 // values) for speed, since transparent voxels are never read again:
 //   - HybridClassified holds, per major axis, the voxels of non-zero opacity
 //     run-length encoded along the traversal's u axis, one list of runs per
-//     (slice, row), each voxel's TF opacity, colour and specular weight and,
-//     for shading, its unit normal (index-space central differences scaled by
-//     the spacing, octahedral code of kNormalBits per axis).
+//     (slice, row), each voxel's value and, for shading, its unit normal
+//     (index-space central differences scaled by the spacing, octahedral code
+//     of kNormalBits per axis). A voxel's TF opacity, colour and specular
+//     weight are functions of its value: one table of them per TF, over the
+//     65536 values (2 bytes a voxel to read, not a colour's 16).
 //   - A frame walks slices front to back; each thread owns a band of base-plane
 //     rows, whose rays read voxel rows r = b + floor(dw*t) and r + 1 of slice t
 //     (the hybrid's footprint at one sample per slice). Each voxel row is
@@ -49,24 +51,18 @@ class HybridClassified {
   static constexpr uint32_t kZeroNormal = 1u << (2 * kNormalBits);  // code of a zero gradient
   // Four floats in one SSE register (GCC/Clang vector extension).
   typedef float F4 __attribute__((vector_size(16)));
-  // Unshaded: the alpha-weighted colour (a*min(1, rgb), a); shaded: (rgb, a),
-  // with the specular weight and normal code beside it.
-  struct Shading {
-    float ks;
-    uint32_t normal;  // octahedral code, or kZeroNormal
-  };
   struct Run {
     uint16_t begin, end;  // volume columns begin .. end-1 along the axis's u
   };
   // One slice of an axis (volume order): row j's runs are runs[row_runs[j] ..
-  // row_runs[j + 1]), run i's voxels start at colour[run_voxel[i]] (and
-  // shading[...] when shaded). Value runs (prepare_values) hold the runs only:
-  // their values are read from the volume.
+  // row_runs[j + 1]), run i's voxels start at value[run_voxel[i]] (and
+  // normal[...], octahedral codes or kZeroNormal, when shaded). Value runs
+  // (prepare_values) hold the runs only: their values are read from the volume.
   struct Slice {
     std::vector<uint32_t> row_runs, run_voxel;
     std::vector<Run> runs;
-    std::vector<F4> colour;
-    std::vector<Shading> shading;
+    std::vector<uint16_t> value;
+    std::vector<uint32_t> normal;
   };
   // One major axis: slices along it, rows along w, runs along u (u < w, the
   // other two volume axes in increasing order, as the traversal frame).
@@ -85,6 +81,10 @@ class HybridClassified {
   // runs of the voxels whose value is at least `threshold`, with their values.
   void prepare_values(const Volume& vol, uint16_t threshold);
   bool shaded() const { return shaded_; }
+  // Per value (0 .. 65535), as the float shader's tables give it: unshaded the
+  // alpha-weighted colour (a*min(1, rgb), a), shaded (rgb, a); the specular weight.
+  const F4* colour() const { return colour_.data(); }
+  const float* specular() const { return specular_.data(); }
   // The axis m, run-length encoded on first use. At most max_bytes are kept:
   // the other axes are dropped to make room (and re-encoded when a view needs
   // them), and an axis larger than that alone is a param_error (try_axis: null).
@@ -108,9 +108,9 @@ class HybridClassified {
   bool values_ = false;  // value runs (prepare_values), not classified voxels
   uint16_t threshold_ = 0;
   std::vector<float> opacity_, r_, g_, b_, ks_;
+  std::vector<F4> colour_;
+  std::vector<float> specular_;
   std::array<Axis, 3> axes_;
-  long long count_ = -1;  // voxels of non-zero opacity (the same on every axis), once counted
-  size_t need_ = 0;       // what the last axis refused needed
 };
 
 // One frame of the pre-classified path: the base-plane image (g's width x

@@ -123,7 +123,8 @@ TEST(HybridClassified, EncodesExactlyTheVoxelsOfNonZeroOpacity) {
   for (int m = 0; m < 3; ++m) {
     const HybridClassified::Axis& ax = cls.axis(m, 2);
     long long n = 0;
-    for (const HybridClassified::Slice& s : ax.slices) {
+    for (size_t k = 0; k < ax.slices.size(); ++k) {
+      const HybridClassified::Slice& s = ax.slices[k];
       ASSERT_EQ(s.row_runs.size(), size_t(v.dims[size_t(ax.w)]) + 1);
       size_t in_slice = 0;
       for (size_t r = 0; r < s.runs.size(); ++r) {
@@ -132,8 +133,16 @@ TEST(HybridClassified, EncodesExactlyTheVoxelsOfNonZeroOpacity) {
         EXPECT_EQ(s.run_voxel[r], in_slice);
         in_slice += s.runs[r].end - s.runs[r].begin;
       }
-      EXPECT_EQ(in_slice, s.colour.size());
-      EXPECT_TRUE(s.shading.empty());  // unshaded: the alpha-weighted colour alone
+      // Each run holds its voxels' values, in order.
+      for (int j = 0; j < v.dims[size_t(ax.w)]; ++j)
+        for (uint32_t r = s.row_runs[size_t(j)]; r < s.row_runs[size_t(j) + 1]; ++r)
+          for (int i = s.runs[r].begin; i < s.runs[r].end; ++i) {
+            int at[3];
+            at[ax.u] = i, at[ax.w] = j, at[m] = int(k);
+            ASSERT_EQ(s.value[s.run_voxel[r] + size_t(i - s.runs[r].begin)], v.at(at[0], at[1], at[2]));
+          }
+      EXPECT_EQ(in_slice, s.value.size());
+      EXPECT_TRUE(s.normal.empty());  // unshaded: the value alone
       n += (long long)in_slice;
     }
     EXPECT_EQ(n, expect) << m;
