@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 
 #include "reference/error.h"
@@ -281,12 +282,59 @@ inline int find_open(int* next, int x) {
   return x;
 }
 
-// One base row's pixels against two decoded rows (top, bottom): pixel x reads
-// entries off + dir*x and off + dir*(x + 1) of each. A plain function of
-// values, so nothing in the loop is reloaded after the in-place stores.
+// The rows of an axis's slices along the traversal: a row's runs, and the
+// volume index of its voxel at traversal column 0 (columns c of row rr are
+// at start + c*step).
+struct AxisRows {
+  const HybridClassified::Axis& ax;
+  int nu, nw;
+  bool flip_u, flip_w;
+  ptrdiff_t step;
+  AxisRows(const HybridClassified::Axis& a, const HybridGeometry& g)
+      : ax(a), nu(g.n[0]), nw(g.n[1]), flip_u(g.flip[0]), flip_w(g.flip[1]), step((g.flip[0] ? -1 : 1) * a.su) {}
+  int j(int rr) const { return flip_w ? nw - 1 - rr : rr; }
+  EncodedRuns runs(const HybridClassified::Slice& sl, int rr) const {
+    EncodedRuns r;
+    if (rr < 0 || rr >= nw) return r;
+    const HybridClassified::Run* all = sl.runs.data();
+    r.lo = all + sl.row_runs[size_t(j(rr))], r.hi = all + sl.row_runs[size_t(j(rr)) + 1];
+    r.flip = flip_u, r.nu = nu;
+    return r;
+  }
+  ptrdiff_t start(int s, int rr) const { return s * ax.sm + j(rr) * ax.sw + (flip_u ? nu - 1 : 0) * ax.su; }
+  // Fetches ahead the voxels of pixels lo .. hi in row rr (the next base
+  // row's bottom row) of d, when rows run along the volume's x axis: the
+  // samples read a row a few voxels at a time, too sparsely for the
+  // hardware to fetch it ahead, and the rows come from memory.
+  void prefetch(const uint16_t* d, int s, int rr, ptrdiff_t col, int lo, int hi) const {
+    if (ax.su != 1 || rr < 0 || rr >= nw || lo > hi) return;
+    const ptrdiff_t at = start(s, rr) + col;
+    for (int x = lo; x < hi; x += 32) __builtin_prefetch(d + (at + x * step));
+    __builtin_prefetch(d + (at + hi * step));
+  }
+};
+
+// A row of (alpha*c, alpha) entries: decoded, or (unshaded) the volume's
+// voxels through the classification table, where a transparent voxel's entry
+// is (0, 0, 0, 0), as a decoded row's zero guards and cleared entries.
+struct DecodedRow {
+  const F4* px;
+  F4 operator[](ptrdiff_t i) const { return px[i]; }
+};
+struct TabledRow {
+  const uint16_t* d;
+  ptrdiff_t at;
+  const F4* colour;
+  F4 operator[](ptrdiff_t i) const { return colour[d[at + i]]; }
+};
+
+// One base row's pixels against two rows (top, bottom): pixel x reads entries
+// i = off + step*x and i + ustep of each. A plain function of values, so
+// nothing in the loop is reloaded after the in-place stores.
+template <class Row>
 struct RowPass {
-  const F4 *top, *bot;
-  ptrdiff_t off, dir;
+  Row top, bot;
+  ptrdiff_t off, step, ustep;
   float fu, fw, ert;
   const float* ratio;  // kCorrection + 2 entries
   int correction;
@@ -299,8 +347,9 @@ struct RowPass {
     for (int x = find_open(next, x0); x <= x1; x = find_open(next, x + 1)) {
       ++n;
       hit[x] = 1;
-      const ptrdiff_t i = off + dir * x, i1 = i + dir;
-      const F4 a0 = top[i] + (top[i1] - top[i]) * fu, a1 = bot[i] + (bot[i1] - bot[i]) * fu;
+      const ptrdiff_t i = off + step * x, i1 = i + ustep;
+      const F4 t0 = top[i], b0 = bot[i];
+      const F4 a0 = t0 + (top[i1] - t0) * fu, a1 = b0 + (bot[i1] - b0) * fu;
       const F4 smp = a0 + (a1 - a0) * fw;
       if (smp[3] <= 0) continue;
       const float ax = std::min(smp[3], 1.0f) * float(correction);
@@ -328,6 +377,8 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
   const bool shading = cls.shaded();
   const F4* colour = cls.colour();
   const float* specular = cls.specular();
+  const uint16_t* d = cls.volume().data.data();
+  const AxisRows rows_of(ax, g);
   // Per-frame light of every normal code (the float shader's own formula, fed
   // the decoded normal as a unit gradient in the traversal frame).
   std::vector<float> shade_f, shade_s;
@@ -445,29 +496,44 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
             const int y = yy - y0;
             if (live[size_t(y)] == 0) continue;
             const int rr = g.b_min + yy + cwt;
-            const RowBuffer& top = decode(rr);
-            const RowBuffer& bot = decode(rr + 1);
-            if (top.runs.empty() && bot.runs.empty()) continue;
-            auto listed = [](const RowBuffer& b) { return ListedRuns{b.runs.data(), b.runs.data() + b.runs.size()}; };
-            merge_spans(listed(top), listed(bot), cut + g.a_min, spans);
-            // Pixel x reads traversal columns c = a_min + x + cu and c + 1: the
-            // buffer entries off + dir*x and one further along dir.
-            const ptrdiff_t dir = flip_u ? -1 : 1, off = flip_u ? nu - g.a_min - cut : g.a_min + cut + 1;
-            const RowPass pass{top.px.data(),
-                               bot.px.data(),
-                               off,
-                               dir,
-                               fut,
-                               fwt,
-                               ert,
-                               ratio.data(),
-                               kCorrection,
-                               reinterpret_cast<F4u*>(base.px(0, yy)),  // composited in place
-                               &hit[size_t(y) * Wd],
-                               &next[size_t(y) * (Wd + 1)]};
             int stopped = 0;
-            for (const auto& sp : spans)
-              st.samples += pass.run(std::max(sp.first, x_lo), std::min(sp.second, x_hi), stopped);
+            auto sweep = [&](auto top, auto bot, ptrdiff_t off, ptrdiff_t step, ptrdiff_t ustep) {
+              const RowPass<decltype(top)> pass{top,
+                                                bot,
+                                                off,
+                                                step,
+                                                ustep,
+                                                fut,
+                                                fwt,
+                                                ert,
+                                                ratio.data(),
+                                                kCorrection,
+                                                reinterpret_cast<F4u*>(base.px(0, yy)),  // composited in place
+                                                &hit[size_t(y) * Wd],
+                                                &next[size_t(y) * (Wd + 1)]};
+              for (const auto& sp : spans)
+                st.samples += pass.run(std::max(sp.first, x_lo), std::min(sp.second, x_hi), stopped);
+            };
+            // Pixel x reads traversal columns c = a_min + x + cu and c + 1.
+            if (shading) {  // the buffer entries off + dir*x and one further along dir
+              const RowBuffer& top = decode(rr);
+              const RowBuffer& bot = decode(rr + 1);
+              if (top.runs.empty() && bot.runs.empty()) continue;
+              auto listed = [](const RowBuffer& b) { return ListedRuns{b.runs.data(), b.runs.data() + b.runs.size()}; };
+              merge_spans(listed(top), listed(bot), cut + g.a_min, spans);
+              const ptrdiff_t dir = flip_u ? -1 : 1, off = flip_u ? nu - g.a_min - cut : g.a_min + cut + 1;
+              sweep(DecodedRow{top.px.data()}, DecodedRow{bot.px.data()}, off, dir, dir);
+            } else {  // the volume's voxels, as the runs path reads them (render_hybrid_runs)
+              const EncodedRuns top = rows_of.runs(sl, rr), bot = rows_of.runs(sl, rr + 1);
+              if (top.empty() && bot.empty()) continue;
+              merge_spans(top, bot, cut + g.a_min, spans);
+              const ptrdiff_t step = rows_of.step, col = ptrdiff_t(g.a_min + cut) * step;
+              const ptrdiff_t tp = rows_of.start(s, rr) + col;
+              const ptrdiff_t bp = fwt == 0 || rr + 1 >= nw ? tp : rows_of.start(s, rr + 1) + col;
+              rows_of.prefetch(d, s, rr + 2, col, std::max(spans.front().first, x_lo),
+                               std::min(spans.back().second, x_hi));
+              sweep(TabledRow{d, tp, colour}, TabledRow{d, bp, colour}, 0, step, fut == 0 ? 0 : step);
+            }
             live[size_t(y)] -= stopped;
             st.early_terminated += stopped;
           }
@@ -493,8 +559,9 @@ bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
   if (!axp) return false;
   const HybridClassified::Axis& ax = *axp;
   const uint16_t* d = cls.volume().data.data();
-  const int nu = g.n[0], nw = g.n[1], nm = g.n[2], Wd = g.width(), H = g.height();
-  const bool flip_u = g.flip[0], flip_w = g.flip[1], flip_m = g.flip[2];
+  const AxisRows rows_of(ax, g);
+  const int nw = g.n[1], nm = g.n[2], Wd = g.width(), H = g.height();
+  const bool flip_m = g.flip[2];
   const float ert = float(rp.ert_threshold);
   std::mutex mu;
   const int bands = std::max(1, std::min(H / 8, threads * 8));
@@ -546,41 +613,29 @@ bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
           const double yu = g.du * t, cf = floor_inline(yu);
           const int cut = int(cf);
           const float fut = float(yu - cf);
-          // Row rr's runs at the threshold, in traversal columns, and where its
-          // values start in the volume (the voxel of traversal column 0).
-          auto runs = [&](int rr) {
-            EncodedRuns r;
-            if (rr < 0 || rr >= nw) return r;
-            const int j = flip_w ? nw - 1 - rr : rr;
-            const HybridClassified::Run* all = sl.runs.data();
-            r.lo = all + sl.row_runs[size_t(j)], r.hi = all + sl.row_runs[size_t(j) + 1];
-            r.flip = flip_u, r.nu = nu;
-            return r;
-          };
-          auto row_start = [&](int rr) {
-            const int j = flip_w ? nw - 1 - rr : rr;
-            return s * ax.sm + j * ax.sw + (flip_u ? nu - 1 : 0) * ax.su;
-          };
           // Pixel x reads traversal columns c = a_min + cut + x and c + 1: the
           // volume's voxels at x*step and one step further from the row's
           // column a_min + cut. At fraction 0 the data box lets c be n_u - 1,
           // and column c + 1, weighted 0, need not exist: it reads c again,
           // which gives the same value (v + (v' - v)*0 is v for finite v').
-          const ptrdiff_t step = (flip_u ? -1 : 1) * ax.su, ustep = fut == 0 ? 0 : step;
+          const ptrdiff_t step = rows_of.step, ustep = fut == 0 ? 0 : step;
           const ptrdiff_t col = ptrdiff_t(g.a_min + cut) * step;
           if (x_lo[size_t(t)] > x_hi[size_t(t)]) continue;
           for (int y = 0; y < bh; ++y) {
             if (live[size_t(y)] == 0 || t < kw0[size_t(y0 + y)] || t >= kw1[size_t(y0 + y)]) continue;
             float fwt;
             const int rr = trilin_row(g, g.b_min + y0 + y, t, fwt);  // as the post-classified path
-            const EncodedRuns top = runs(rr), bot = runs(rr + 1);
+            const EncodedRuns top = rows_of.runs(sl, rr), bot = rows_of.runs(sl, rr + 1);
             if (top.empty() && bot.empty()) continue;
             merge_spans(top, bot, cut + g.a_min, spans);
             // Rows rr and rr + 1 (rr again at fraction 0, as for the columns;
             // a row past the volume is then never read: the data box ends before).
-            const ptrdiff_t tp = row_start(rr) + col, bp = fwt == 0 || rr + 1 >= nw ? tp : row_start(rr + 1) + col;
+            const ptrdiff_t tp = rows_of.start(s, rr) + col;
+            const ptrdiff_t bp = fwt == 0 || rr + 1 >= nw ? tp : rows_of.start(s, rr + 1) + col;
+            rows_of.prefetch(d, s, rr + 2, col, std::max(spans.front().first, x_lo[size_t(t)]),
+                             std::min(spans.back().second, x_hi[size_t(t)]));
             int* nx = &next[size_t(y) * (Wd + 1)];
-            F4u* acc = reinterpret_cast<F4u*>(base.px(0, y0 + y));  // (C, A), composited in place
+            float* acc = base.px(0, y0 + y);  // (C, A), composited in place
             for (const auto& sp : spans)
               for (int x = find_open(nx, std::max(sp.first, x_lo[size_t(t)]));
                    x <= std::min(sp.second, x_hi[size_t(t)]); x = find_open(nx, x + 1)) {
@@ -599,10 +654,13 @@ bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
                 }
                 // sh.colour(cs, 1, 0): min(1, rgb*1 + ks*0) in double is min(1, rgb), exactly.
                 const F4 c{std::min(1.0f, cs.rgb[0]), std::min(1.0f, cs.rgb[1]), std::min(1.0f, cs.rgb[2]), 1.0f};
-                F4 o = acc[x];
+                // (Copied in and out: a float store, unlike a may_alias one,
+                // leaves the loop's ints and pointers in registers.)
+                F4 o;
+                std::memcpy(&o, acc + 4 * x, sizeof o);
                 const float w = (1.0f - o[3]) * cs.alpha;  // RpcFloatAccum::add
                 o += c * w;
-                acc[x] = o;
+                std::memcpy(acc + 4 * x, &o, sizeof o);
                 if (o[3] >= ert) state[p] = kPending;
               }
           }

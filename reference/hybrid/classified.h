@@ -15,11 +15,13 @@
 //     65536 values (2 bytes a voxel to read, not a colour's 16).
 //   - A frame walks slices front to back; each thread owns a band of base-plane
 //     rows, whose rays read voxel rows r = b + floor(dw*t) and r + 1 of slice t
-//     (the hybrid's footprint at one sample per slice). Each voxel row is
-//     decoded once per band and slice into opacity-weighted colour (shaded
-//     from a per-frame table of the normal codes), and only the pixels whose
+//     (the hybrid's footprint at one sample per slice). Only the pixels whose
 //     footprint holds a non-transparent voxel, inside the data box and not yet
 //     opaque (skip links, as shear-warp's opaque-pixel runs), are sampled.
+//     Unshaded, a sample reads its four voxels from the volume through the
+//     classification table (a transparent voxel's entry is 0); shaded, each
+//     voxel row is decoded once per band and slice into opacity-weighted
+//     colour, lit from a per-frame table of the normal codes.
 //   - A sample is the bilinear mix of its four voxels' (alpha*c, alpha), the
 //     opacity-weighted interpolation that keeps a transparent voxel's colour
 //     out; alpha is corrected for the sample length from a table of
