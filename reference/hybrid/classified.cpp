@@ -4,7 +4,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <mutex>
 
 #include "reference/error.h"
@@ -367,6 +366,47 @@ struct RowPass {
   }
 };
 
+// The post-classified path's samples of one base row (render_hybrid_runs):
+// pixel x reads the voxels at indices t + x*step and one ustep further in
+// the top (t) and bottom (b) rows of d. A plain function of values, as
+// RowPass.
+enum : uint8_t { kActive, kPending, kDone };  // kPending: stopped by ERT, is anything cut?
+struct ValuePass {
+  const uint16_t* d;
+  ptrdiff_t t, b, step, ustep;
+  float fu, fw, zero_below, ert;
+  const HybridShaderFloat* sh;
+  uint8_t* state;
+  int* next;
+  F4u* acc;
+  // Pixels x0 .. x1 not done; returns how many were sampled, adds the rays cut.
+  long long run(int x0, int x1, int& cut) const {
+    long long n = 0;
+    for (int x = find_open(next, x0); x <= x1; x = find_open(next, x + 1)) {
+      ++n;
+      const ptrdiff_t i = x * step;
+      // FloatPath's plain compositing of this sample (and its cut test once stopped).
+      const float v = mix_slice(d[t + i], d[t + i + ustep], d[b + i], d[b + i + ustep], fu, fw);
+      if (v < zero_below) continue;
+      const HybridShaderFloat::Sample cs = sh->sample(v);
+      if (cs.opacity <= 0 || cs.alpha <= 0) continue;
+      if (state[x] == kPending) {  // something after the stop is not transparent: a cut
+        ++cut;
+        state[x] = kDone, next[x] = x + 1;
+        continue;
+      }
+      // sh.colour(cs, 1, 0): min(1, rgb*1 + ks*0) in double is min(1, rgb), exactly.
+      const F4 c{std::min(1.0f, cs.rgb[0]), std::min(1.0f, cs.rgb[1]), std::min(1.0f, cs.rgb[2]), 1.0f};
+      F4 o = acc[x];
+      const float w = (1.0f - o[3]) * cs.alpha;  // RpcFloatAccum::add
+      o += c * w;
+      acc[x] = o;
+      if (o[3] >= ert) state[x] = kPending;
+    }
+    return n;
+  }
+};
+
 }  // namespace
 
 void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, const HybridShaderFloat& sh,
@@ -566,7 +606,6 @@ bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
   std::mutex mu;
   const int bands = std::max(1, std::min(H / 8, threads * 8));
   const int band_h = (H + bands - 1) / bands;
-  enum : uint8_t { kActive, kPending, kDone };  // kPending: stopped by ERT, is anything cut?
   // The data box of a parallel ray is its u-run (from a) met with its w-run
   // (from b): each is hybrid_data_box with the other axis held inside the box.
   // Each run is one interval of samples t, an interval of columns (rows) at
@@ -600,11 +639,6 @@ bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
             }
           }
         }
-        auto done = [&](int y, int x) {
-          state[size_t(y) * Wd + x] = kDone;
-          next[size_t(y) * (Wd + 1) + x] = x + 1;
-          --live[size_t(y)];
-        };
         std::vector<std::pair<int, int>> spans;
         for (int t = 0; t < nm; ++t) {
           const int s = flip_m ? nm - 1 - t : t;
@@ -634,35 +668,25 @@ bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
             const ptrdiff_t bp = fwt == 0 || rr + 1 >= nw ? tp : rows_of.start(s, rr + 1) + col;
             rows_of.prefetch(d, s, rr + 2, col, std::max(spans.front().first, x_lo[size_t(t)]),
                              std::min(spans.back().second, x_hi[size_t(t)]));
-            int* nx = &next[size_t(y) * (Wd + 1)];
-            float* acc = base.px(0, y0 + y);  // (C, A), composited in place
+            const ValuePass pass{d,
+                                 tp,
+                                 bp,
+                                 step,
+                                 ustep,
+                                 fut,
+                                 fwt,
+                                 sh.zero_below,
+                                 ert,
+                                 &sh,
+                                 &state[size_t(y) * Wd],
+                                 &next[size_t(y) * (Wd + 1)],
+                                 reinterpret_cast<F4u*>(base.px(0, y0 + y))};  // composited in place
+            int cut_rays = 0;
             for (const auto& sp : spans)
-              for (int x = find_open(nx, std::max(sp.first, x_lo[size_t(t)]));
-                   x <= std::min(sp.second, x_hi[size_t(t)]); x = find_open(nx, x + 1)) {
-                const size_t p = size_t(y) * Wd + x;
-                ++st.samples;
-                const ptrdiff_t i = x * step;
-                // FloatPath's plain compositing of this sample (and its cut test once stopped).
-                const float v = mix_slice(d[tp + i], d[tp + i + ustep], d[bp + i], d[bp + i + ustep], fut, fwt);
-                if (v < sh.zero_below) continue;
-                const HybridShaderFloat::Sample cs = sh.sample(v);
-                if (cs.opacity <= 0 || cs.alpha <= 0) continue;
-                if (state[p] == kPending) {  // something after the stop is not transparent: a cut
-                  ++st.early_terminated;
-                  done(y, x);
-                  continue;
-                }
-                // sh.colour(cs, 1, 0): min(1, rgb*1 + ks*0) in double is min(1, rgb), exactly.
-                const F4 c{std::min(1.0f, cs.rgb[0]), std::min(1.0f, cs.rgb[1]), std::min(1.0f, cs.rgb[2]), 1.0f};
-                // (Copied in and out: a float store, unlike a may_alias one,
-                // leaves the loop's ints and pointers in registers.)
-                F4 o;
-                std::memcpy(&o, acc + 4 * x, sizeof o);
-                const float w = (1.0f - o[3]) * cs.alpha;  // RpcFloatAccum::add
-                o += c * w;
-                std::memcpy(acc + 4 * x, &o, sizeof o);
-                if (o[3] >= ert) state[p] = kPending;
-              }
+              st.samples +=
+                  pass.run(std::max(sp.first, x_lo[size_t(t)]), std::min(sp.second, x_hi[size_t(t)]), cut_rays);
+            live[size_t(y)] -= cut_rays;
+            st.early_terminated += cut_rays;
           }
         }
         st.skipped -= st.samples;
