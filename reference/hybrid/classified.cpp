@@ -95,6 +95,19 @@ long long HybridClassified::voxels(int m) const {
   return n;
 }
 
+const std::vector<float>& HybridClassified::correction(double e) {
+  if (ratio_.empty() || ratio_e_ != e) {
+    ratio_.resize(kCorrection + 2);
+    for (int i = 0; i <= kCorrection; ++i) {
+      const double a = double(i) / kCorrection;
+      ratio_[size_t(i)] = float(e == 1.0 ? 1.0 : i == 0 ? e : HybridShaderFloat::step_alpha(a, e) / a);
+    }
+    ratio_[kCorrection + 1] = ratio_[kCorrection];
+    ratio_e_ = e;
+  }
+  return ratio_;
+}
+
 const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
   const Axis* a = try_axis(m, threads);
   if (a) return *a;
@@ -444,16 +457,8 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
         }
     });
   }
-  // (1 - (1 - a)^e)/a on kCorrection + 1 points, read linearly: the sample-length
-  // correction of an interpolated alpha (the limit e at a = 0).
-  constexpr int kCorrection = 4096;
-  const double e = sh.alpha_exp;
-  std::vector<float> ratio(kCorrection + 2);
-  for (int i = 0; i <= kCorrection; ++i) {
-    const double a = double(i) / kCorrection;
-    ratio[size_t(i)] = float(e == 1.0 ? 1.0 : i == 0 ? e : HybridShaderFloat::step_alpha(a, e) / a);
-  }
-  ratio[kCorrection + 1] = ratio[kCorrection];
+  constexpr int kCorrection = HybridClassified::kCorrection;
+  const std::vector<float>& ratio = cls.correction(sh.alpha_exp);
   const float ert = float(rp.ert_threshold);
   // Per slice: column and row offsets and fractions (one sample per slice, one ray per voxel).
   std::vector<int> cu(static_cast<size_t>(nm)), cw(static_cast<size_t>(nm));

@@ -87,6 +87,11 @@ class HybridClassified {
   // alpha-weighted colour (a*min(1, rgb), a), shaded (rgb, a); the specular weight.
   const F4* colour() const { return colour_.data(); }
   const float* specular() const { return specular_.data(); }
+  // (1 - (1 - a)^e)/a on kCorrection + 1 points (and the last again), read
+  // linearly: the sample-length correction of an interpolated alpha (the
+  // limit e at a = 0). Kept while the frames' sample length e is the same.
+  static constexpr int kCorrection = 4096;
+  const std::vector<float>& correction(double e);
   // The axis m, run-length encoded on first use. At most max_bytes are kept:
   // the other axes are dropped to make room (and re-encoded when a view needs
   // them), and an axis larger than that alone is a param_error (try_axis: null).
@@ -112,6 +117,8 @@ class HybridClassified {
   std::vector<float> opacity_, r_, g_, b_, ks_;
   std::vector<F4> colour_;
   std::vector<float> specular_;
+  std::vector<float> ratio_;
+  double ratio_e_ = 0;
   std::array<Axis, 3> axes_;
 };
 
