@@ -80,7 +80,7 @@ class HybridClassified {
   // Classifies for vol and sh (dropping what was there) unless it matches.
   void prepare(const Volume& vol, const HybridShaderFloat& sh, bool shaded);
   // Or, for the post-classified path's exact leaping (render_hybrid_runs):
-  // runs of the voxels whose value is at least `threshold`, with their values.
+  // runs of the voxels whose value is at least `threshold` (their values are read from the volume).
   void prepare_values(const Volume& vol, uint16_t threshold);
   bool shaded() const { return shaded_; }
   // Per value (0 .. 65535), as the float shader's tables give it: unshaded the
