@@ -112,7 +112,8 @@ const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
   const Axis* a = try_axis(m, threads);
   if (a) return *a;
   if (volume_->dims[size_t(m == 0 ? 1 : 0)] > 65535)
-    throw param_error("hybrid runs: volume axes are limited to 65535 voxels");
+    throw param_error(std::string(values_ ? "hybrid value runs" : "pre-classified hybrid") +
+                      ": volume axes are limited to 65535 voxels");
   if (values_)
     throw param_error("hybrid value runs: they need more than the " + std::to_string(max_bytes >> 20) + " MiB limit");
   throw param_error("pre-classified hybrid: the voxels of non-zero opacity need more than the " +

@@ -268,6 +268,29 @@ TEST(HybridClassified, ValueRunsOverTheMemoryLimitFallBackToTheFloatPath) {
   EXPECT_LT(a.stats.render.samples, b.stats.render.samples);  // the runs read fewer
 }
 
+TEST(HybridClassified, AxesOverTheRunsColumnRangeFallBackOrRefuse) {
+  // Runs hold 16-bit columns: along a longer u axis the value runs are not
+  // made (FloatPath draws the same image) and the pre-classified path says why.
+  Volume v;
+  v.dims = {65537, 2, 3};
+  v.data.assign(v.voxel_count(), 40000);
+  const HybridParams p = params("ramp", 0, 0, false, 32);
+  HybridClassified kept;
+  const HybridResult a = render_hybrid(v, p, nullptr, &kept), b = render_hybrid(v, p);
+  ASSERT_EQ(a.stats.base_width, 65537);  // the long axis is u
+  EXPECT_FALSE(kept.built(a.stats.major_axis));
+  EXPECT_EQ(a.image.rgba, b.image.rgba);
+  EXPECT_GT(b.stats.render.samples, 0);
+  try {
+    render_hybrid(v, pre(p), nullptr, &kept);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pre-classified hybrid: volume axes are limited to 65535 voxels"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(HybridClassified, NormalCodesRoundTripWithinACell) {
   std::mt19937 rng(7);
   std::normal_distribution<double> n01;
