@@ -342,6 +342,8 @@ struct FloatRenderer {
   std::vector<LightF> lights_f;
   float ambient_f, diffuse_f, gmax_f;
   float alpha_exp;                // step / reference length, for opacity correction
+  bool corrected;                 // composite_over's opacity needs no correction (decided once a frame)
+  float ert_f;                    // p.ert_threshold in the float compositing compares with
   bool grad_opacity_const;        // gradient factor is 1: opacity depends on the value only, use the corrected table
   std::vector<float> spec_table;  // x^n over [0,1], kSpec+2 entries, read with interpolation
   static constexpr int kSpec = 4096;
@@ -350,9 +352,15 @@ struct FloatRenderer {
   // offsets of a cell's 8 corners in it.
   const float* gcache = nullptr;
   ptrdiff_t gcorner[8] = {};
-  ptrdiff_t vcorner[8] = {};   // offsets of a cell's 8 corners in the voxels
-  bool simd = false;           // composite rays take run4() inside the volume
+  ptrdiff_t vcorner[8] = {};  // offsets of a cell's 8 corners in the voxels
+  bool simd = false;          // composite rays take run4() inside the volume
+#if VRW_IO_SIMD
+  i4 block_stride02, block_stride13;  // lanes 0, 2 and 1 of a 4^3 block's (1, bx, bx*by) index strides
+#endif
   bool need_gradient = false;  // p.needs_gradient()
+  // Pixels whose rays can reach the volume: [u_lo, u_hi) x [v_lo, v_hi); the
+  // others stay 0 without a ray (ray() would find an empty segment).
+  int u_lo = 0, u_hi = 0, v_lo = 0, v_hi = 0;
 
   FloatRenderer(const Volume& v, const RenderParams& prm, const T* data, const VolumeAccel& accel)
       : vol(v), p(prm), frame(v, prm), tables(prm.tf), blocks(v, tables, accel.block_lo, accel.block_hi), vx(v, data) {
@@ -367,6 +375,8 @@ struct FloatRenderer {
     alpha_exp = float(frame.step_world / r);
     tables.correct_for_step(alpha_exp);
     grad_opacity_const = p.tf.gradient_opacity.points().size() == 1 && p.tf.gradient_opacity.points()[0].second == 1.0;
+    corrected = grad_opacity_const || alpha_exp == 1.0f;
+    ert_f = float(p.ert_threshold);
     spec_table.resize(kSpec + 2);
     for (int i = 0; i <= kSpec; ++i) spec_table[size_t(i)] = float(std::pow(double(i) / kSpec, p.specular_power));
     spec_table[kSpec + 1] = spec_table[kSpec];
@@ -375,7 +385,12 @@ struct FloatRenderer {
     for (int n = 0; n < 8; ++n)
       vcorner[n] = ptrdiff_t(n & 1) + ptrdiff_t((n >> 1) & 1) * ptrdiff_t(vx.sy) + ptrdiff_t(n >> 2) * ptrdiff_t(vx.sz);
     simd = VRW_IO_SIMD && p.four_lanes && p.projection == Projection::kComposite;
+#if VRW_IO_SIMD
+    block_stride02 = _mm_setr_epi32(1, 0, blocks.bx * blocks.by, 0);
+    block_stride13 = _mm_setr_epi32(blocks.bx, 0, 0, 0);
+#endif
     need_gradient = p.needs_gradient();
+    hit_rect();
     if (std::is_same<T, uint8_t>::value && p.gradient_cache && !accel.grad4.empty() &&
         p.gradient == GradientMode::kCentral4) {
       gcache = accel.grad4.data();
@@ -383,6 +398,26 @@ struct FloatRenderer {
         gcorner[n] =
             4 * (ptrdiff_t(n & 1) + ptrdiff_t((n >> 1) & 1) * ptrdiff_t(vx.sy) + ptrdiff_t(n >> 2) * ptrdiff_t(vx.sz));
     }
+  }
+
+  // Orthographic: the bounding rectangle of the volume box's corners on the
+  // image plane, two pixels wider on every side than rounding could need;
+  // perspective: every pixel.
+  void hit_rect() {
+    const Camera& cam = frame.camera;
+    u_hi = cam.width(), v_hi = cam.height();
+    if (cam.perspective()) return;
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+    for (int n = 0; n < 8; ++n) {
+      Vec3 c;
+      for (int a = 0; a < 3; ++a) c[a] = (n >> a & 1) ? (vol.dims[a] - 1) * vol.spacing[a] : 0.0;
+      const double uv[2] = {dot(c - cam.eye(), cam.right()) / cam.pixel_size() + cam.width() / 2.0 - 0.5,
+                            dot(c - cam.eye(), cam.down()) / cam.pixel_size() + cam.height() / 2.0 - 0.5};
+      for (int i = 0; i < 2; ++i) lo[i] = std::min(lo[i], uv[i]), hi[i] = std::max(hi[i], uv[i]);
+    }
+    auto clamp = [](double x, int n) { return int(std::min(std::max(x, 0.0), double(n))); };
+    u_lo = clamp(std::floor(lo[0]) - 2, cam.width()), u_hi = clamp(std::ceil(hi[0]) + 3, cam.width());
+    v_lo = clamp(std::floor(lo[1]) - 2, cam.height()), v_hi = clamp(std::ceil(hi[1]) + 3, cam.height());
   }
 
   // Shaded colour of a classified sample (before compositing): g the gradient
@@ -440,11 +475,14 @@ struct FloatRenderer {
     float p0[3], dp[3];
     double inv_dp[3];
     int dir[3];  // sign of dp per axis
-    // The cell of sample k, as locate_k() finds it, for a sample inside the volume.
-    void cell_k(int k, int c[3]) const {
-      const float fk = float(k);
-      for (int a = 0; a < 3; ++a) c[a] = floor_above_minus1(p0[a] + dp[a] * fk);
-    }
+#if VRW_IO_SIMD
+    // For leap_inside: p0 and dp as (x, y, z, 0); per axis pair (x, y), (z, 0)
+    // the segment's p0, inv_dp and 0 (1e30 on an axis the ray never crosses);
+    // all ones on the axes where dp > 0.
+    f4 p0v, dpv;
+    __m128d sp0[2], sinv[2], sbias[2];
+    i4 ahead;
+#endif
     Cell locate_k(int k) const {
       const float fk = float(k);
       return locate(p0[0] + dp[0] * fk, p0[1] + dp[1] * fk, p0[2] + dp[2] * fk);
@@ -453,9 +491,23 @@ struct FloatRenderer {
   // Up to four samples for run4: their indices, and how many samples leaps
   // skipped before each (counted from the group's start).
   struct Lanes {
-    int k[4];
-    long long skipped_upto[4];  // skipped since the first lane's turn, up to this lane's
+    alignas(16) int k[4];
+    alignas(16) long long skipped_upto[4];  // skipped since the first lane's turn, up to this lane's
     int n = 0;
+#if VRW_IO_SIMD
+    // Samples k0 .. k0+3, the same skip count before each: whole vectors.
+    void four_from(int k0, long long skipped) {
+      _mm_store_si128(reinterpret_cast<i4*>(k), _mm_add_epi32(_mm_set1_epi32(k0), _mm_setr_epi32(0, 1, 2, 3)));
+      const i4 s = _mm_set1_epi64x(skipped);
+      _mm_store_si128(reinterpret_cast<i4*>(skipped_upto), s);
+      _mm_store_si128(reinterpret_cast<i4*>(skipped_upto + 2), s);
+      n = 4;
+    }
+    // Unused lanes repeat the last sample (safe reads, never composited).
+    void pad() {
+      for (int l = n; l < 4; ++l) k[l] = k[n - 1];
+    }
+#endif
   };
   // What a ray has gathered so far.
   struct RayAcc {
@@ -563,13 +615,11 @@ struct FloatRenderer {
   // when the gradient factor is constant), then front-to-back "over". True at
   // early ray termination.
   bool composite_over(RayAcc& acc, const float col[3], float a_or_corrected, RenderStats& st) const {
-    const float a = grad_opacity_const || alpha_exp == 1.0f
-                        ? a_or_corrected
-                        : 1.0f - std::pow(1.0f - std::min(a_or_corrected, 1.0f), alpha_exp);
+    const float a = corrected ? a_or_corrected : 1.0f - std::pow(1.0f - std::min(a_or_corrected, 1.0f), alpha_exp);
     const float w = (1.0f - acc.A) * a;
     for (int n = 0; n < 3; ++n) acc.C[n] += w * col[n];
     acc.A += w;
-    if (acc.A >= float(p.ert_threshold)) {
+    if (acc.A >= ert_f) {
       ++st.early_terminated;
       return true;
     }
@@ -590,10 +640,8 @@ struct FloatRenderer {
     const bool central4 = !cached && need_gradient && p.gradient == GradientMode::kCentral4;
     const bool cue = p.depth_cue > 0;
     const int lanes = q4.n;
-    // Unused lanes repeat the last sample: safe reads, never composited.
-    const int* kq = q4.k;
-    const f4 fk = _mm_setr_ps(float(kq[0]), float(kq[std::min(1, lanes - 1)]), float(kq[std::min(2, lanes - 1)]),
-                              float(kq[std::min(3, lanes - 1)]));
+    const int* kq = q4.k;  // all four set (Lanes::pad)
+    const f4 fk = _mm_cvtepi32_ps(_mm_load_si128(reinterpret_cast<const i4*>(kq)));
     const f4 x = splat(r.p0[0]) + splat(r.dp[0]) * fk;
     const f4 y = splat(r.p0[1]) + splat(r.dp[1]) * fk;
     const f4 z = splat(r.p0[2]) + splat(r.dp[2]) * fk;
@@ -645,7 +693,14 @@ struct FloatRenderer {
       auto pair = [&](ptrdiff_t o, f4& a, f4& b) {
         Pair w[4];
         for (int l = 0; l < 4; ++l) std::memcpy(&w[l], vx.d + off[l] + o, sizeof(Pair));
-        const i4 both = _mm_setr_epi32(int(w[0]), int(w[1]), int(w[2]), int(w[3]));
+        // 8-bit voxels: each lane's pair straight into its low word (pinsrw
+        // from memory), the other words zero; the same integers as setr below.
+        const i4 both =
+            sizeof(T) == 1
+                ? _mm_insert_epi16(
+                      _mm_insert_epi16(_mm_insert_epi16(_mm_cvtsi32_si128(int(w[0])), int(w[1]), 2), int(w[2]), 4),
+                      int(w[3]), 6)
+                : _mm_setr_epi32(int(w[0]), int(w[1]), int(w[2]), int(w[3]));
         a = _mm_cvtepi32_ps(_mm_and_si128(both, low));  // little-endian: the lower x first
         b = _mm_cvtepi32_ps(_mm_srli_epi32(both, 8 * int(sizeof(T))));
       };
@@ -771,17 +826,28 @@ struct FloatRenderer {
     // The lanes sample() would composite: a_value > 0 and a_raw > 0.
     int live = _mm_movemask_ps(_mm_and_ps(_mm_cmpgt_ps(a_value, splat(0.0f)), _mm_cmpgt_ps(a_raw, splat(0.0f)))) &
                ((1 << lanes) - 1);
+    // The colour and opacity sums in registers across the lanes (acc may
+    // alias the renderer's floats, so composite_over on it reloads them).
+    RayAcc sum;
+    std::copy(acc.C, acc.C + 3, sum.C);
+    sum.A = acc.A;
+    const auto keep = [&] {
+      std::copy(sum.C, sum.C + 3, acc.C);
+      acc.A = sum.A;
+    };
     while (live) {
       const int l = __builtin_ctz(unsigned(live));
       live &= live - 1;
       float c[3] = {col[0][l], col[1][l], col[2][l]};
       if (cue) apply_cue(sample_t(r, kq[l]), c);
-      if (composite_over(acc, c, ac[l], st)) {
+      if (composite_over(sum, c, ac[l], st)) {
+        keep();
         acc.samples += l + 1;
         acc.skipped += q4.skipped_upto[l];
         return true;
       }
     }
+    keep();
     acc.samples += lanes;
     acc.skipped += q4.skipped_upto[lanes - 1];
     return false;
@@ -882,22 +948,38 @@ struct FloatRenderer {
     return false;
   }
 
+#if VRW_IO_SIMD
   // leap_at() for a sample inside the volume (so inside the blocks): the
-  // same answer from the cell's indices alone.
+  // same answer from the cell's indices alone, the three axes in SSE2 lanes
+  // (the same float position as locate_k, the same double arithmetic as block_exit).
   bool leap_inside(const RayCtx& r, int& k, int& run_end, long long& skipped) const {
-    int c[3];
-    r.cell_k(k, c);
-    const Cell cell{c[0], c[1], c[2], 0, 0, 0};
-    const int level = blocks.level_inside(c[0], c[1], c[2]);
+    const i4 one = _mm_set1_epi32(1);
+    const i4 c = _mm_sub_epi32(_mm_cvttps_epi32(r.p0v + r.dpv * splat(float(k)) + splat(1.0f)), one);
+    // level_inside(): the 4^3 block's index, two 64-bit products at a time.
+    const i4 b = _mm_srai_epi32(c, BlockRange::kShift);
+    const i4 p = _mm_add_epi64(_mm_mul_epu32(b, block_stride02), _mm_mul_epu32(_mm_srli_epi64(b, 32), block_stride13));
+    const int level = blocks.level[size_t(_mm_cvtsi128_si64(_mm_add_epi64(p, _mm_unpackhi_epi64(p, p))))];
+    const int next = block_exit4(r, c, BlockRange::kShifts[std::max(level, 0)], k);
     if (level < 0) {
-      run_end = block_exit(r, cell, BlockRange::kShift, k);
+      run_end = next;
       return false;
     }
-    const int next = block_exit(r, cell, BlockRange::kShifts[level], k);
     skipped += next - k;
     k = next;
     return true;
   }
+  // block_exit() with the cell as (i, j, k, 0) lanes: faces as integers,
+  // then (face - p0) * inv_dp in double, two axes per register.
+  static int block_exit4(const RayCtx& r, i4 c, int sh, int k) {
+    const i4 size = _mm_set1_epi32(1 << sh);
+    const i4 face =
+        _mm_add_epi32(_mm_andnot_si128(_mm_sub_epi32(size, _mm_set1_epi32(1)), c), _mm_and_si128(r.ahead, size));
+    const __m128d xy = (_mm_cvtepi32_pd(face) - r.sp0[0]) * r.sinv[0] + r.sbias[0];
+    const __m128d z = (_mm_cvtepi32_pd(_mm_unpackhi_epi64(face, face)) - r.sp0[1]) * r.sinv[1] + r.sbias[1];
+    const double k_exit = _mm_cvtsd_f64(_mm_min_sd(_mm_min_sd(xy, _mm_unpackhi_pd(xy, xy)), z));
+    return std::max(k + 1, ceil_nonneg(std::min(k_exit, double(r.seg.count))));
+  }
+#endif
 
   // The ray's samples in order, until it ends or stops.
   void walk(const RayCtx& r, RayAcc& acc, RenderStats& st) const {
@@ -932,17 +1014,22 @@ struct FloatRenderer {
       // This sample and the rest of its non-empty block (all of the interior
       // without leaping).
       const int e = std::min(leap ? std::max(run_end, k + 1) : k_hi + 1, k_hi + 1);
-      for (; k < e; ++k) {
-        q4.k[q4.n] = k;
-        q4.skipped_upto[q4.n++] = skipped;
-        if (q4.n == 4) {
-          if (run4(r, q4, acc, st)) return;
-          q4.n = 0;
-          skipped = 0;
+      while (k < e) {
+        if (q4.n == 0 && e - k >= 4) {
+          q4.four_from(k, skipped);
+          k += 4;
+        } else {
+          q4.k[q4.n] = k++;
+          q4.skipped_upto[q4.n++] = skipped;
+          if (q4.n < 4) continue;
         }
+        if (run4(r, q4, acc, st)) return;
+        q4.n = 0;
+        skipped = 0;
       }
     }
     if (q4.n) {
+      q4.pad();
       if (run4(r, q4, acc, st)) return;
       skipped -= q4.skipped_upto[q4.n - 1];
     }
@@ -961,6 +1048,8 @@ struct FloatRenderer {
     RayCtx r;
     r.seg = setup_ray(vol, ray, frame.step_world);
     const RaySegment& seg = r.seg;
+    out[0] = out[1] = out[2] = out[3] = 0;
+    if (seg.count == 0) return;  // before the per-ray constants: most pixels of a frame miss the volume
     r.perspective = frame.camera.perspective();
     for (int a = 0; a < 3; ++a) {
       r.w0[a] = float(seg.p0[a] * vol.spacing[a]);
@@ -972,8 +1061,18 @@ struct FloatRenderer {
       r.inv_dp[a] = seg.dp[a] != 0 ? 1 / seg.dp[a] : 0;
       r.dir[a] = seg.dp[a] > 0 ? 1 : (seg.dp[a] < 0 ? -1 : 0);
     }
-    out[0] = out[1] = out[2] = out[3] = 0;
-    if (seg.count == 0) return;
+#if VRW_IO_SIMD
+    r.p0v = _mm_setr_ps(r.p0[0], r.p0[1], r.p0[2], 0.0f);
+    r.dpv = _mm_setr_ps(r.dp[0], r.dp[1], r.dp[2], 0.0f);
+    auto bias = [&](int a) { return a < 3 && r.dir[a] ? 0.0 : 1e30; };
+    for (int h = 0; h < 2; ++h) {
+      const int a = 2 * h, b = 2 * h + 1;
+      r.sp0[h] = _mm_setr_pd(seg.p0[a], b < 3 ? seg.p0[b] : 0.0);
+      r.sinv[h] = _mm_setr_pd(r.inv_dp[a], b < 3 ? r.inv_dp[b] : 0.0);
+      r.sbias[h] = _mm_setr_pd(bias(a), bias(b));
+    }
+    r.ahead = _mm_setr_epi32(-int(r.dir[0] > 0), -int(r.dir[1] > 0), -int(r.dir[2] > 0), 0);
+#endif
     ++st.rays;
     RayAcc acc;
     walk(r, acc, st);
@@ -1024,8 +1123,8 @@ Image render_with(const Volume& vol, const RenderParams& p, RenderStats* stats, 
   parallel_tiles(
       img.width, img.height, 16, threads,
       [&](int t, int x0, int y0, int x1, int y1) {
-        for (int y = y0; y < y1; ++y)
-          for (int x = x0; x < x1; ++x) r.ray(x, y, img.px(x, y), per[size_t(t)]);
+        for (int y = std::max(y0, r.v_lo); y < std::min(y1, r.v_hi); ++y)
+          for (int x = std::max(x0, r.u_lo); x < std::min(x1, r.u_hi); ++x) r.ray(x, y, img.px(x, y), per[size_t(t)]);
       },
       p.progress);
   if (stats) {
