@@ -358,6 +358,12 @@ struct FloatRenderer {
   i4 block_stride02, block_stride13;  // lanes 0, 2 and 1 of a 4^3 block's (1, bx, bx*by) index strides
 #endif
   bool need_gradient = false;  // p.needs_gradient()
+  // The frame configurations walk() is compiled for on their own, so that
+  // run4's per-frame choices fold away: kValueOnly (no gradient, a constant
+  // gradient factor of 1: the unshaded default), kCachedGradient (the
+  // gradient cache read; shading and the rest as the frame says), kAnyKind.
+  enum Kind { kAnyKind, kValueOnly, kCachedGradient };
+  Kind kind = kAnyKind;
   // Pixels whose rays can reach the volume: [u_lo, u_hi) x [v_lo, v_hi); the
   // others stay 0 without a ray (ray() would find an empty segment).
   int u_lo = 0, u_hi = 0, v_lo = 0, v_hi = 0;
@@ -398,6 +404,7 @@ struct FloatRenderer {
         gcorner[n] =
             4 * (ptrdiff_t(n & 1) + ptrdiff_t((n >> 1) & 1) * ptrdiff_t(vx.sy) + ptrdiff_t(n >> 2) * ptrdiff_t(vx.sz));
     }
+    kind = !need_gradient && grad_opacity_const ? kValueOnly : (gcache && need_gradient ? kCachedGradient : kAnyKind);
   }
 
   // Orthographic: the bounding rectangle of the volume box's corners on the
@@ -635,9 +642,14 @@ struct FloatRenderer {
   // accumulator see exactly the scalar sequence. Each lane computes the same
   // IEEE operations in the same order as sample() (no fused multiply-add on
   // this ISA), so the image is the same bit for bit. True when the ray stops.
+  template <Kind K>
   __attribute__((always_inline)) bool run4(const RayCtx& r, const Lanes& q4, RayAcc& acc, RenderStats& st) const {
-    const bool cached = gcache && need_gradient;
-    const bool central4 = !cached && need_gradient && p.gradient == GradientMode::kCentral4;
+    // The frame's choices, constants in kValueOnly and kCachedGradient.
+    const bool need_gradient = K == kCachedGradient || (K == kAnyKind && this->need_gradient);
+    const bool cached = K == kCachedGradient || (K == kAnyKind && gcache && need_gradient);
+    const bool central4 = K == kAnyKind && !cached && need_gradient && p.gradient == GradientMode::kCentral4;
+    const bool grad_opacity_const = K == kValueOnly || this->grad_opacity_const;
+    const bool shading = K != kValueOnly && p.shading;
     const bool cue = p.depth_cue > 0;
     const int lanes = q4.n;
     const int* kq = q4.k;  // all four set (Lanes::pad)
@@ -810,7 +822,7 @@ struct FloatRenderer {
     const f4 a_raw =
         grad_opacity_const ? a_value : a_value * lookup4(tables.grad_opacity, kGradTable, gmag / splat(gmax_f));
     f4 cr = lo[1] + (hi[1] - lo[1]) * qf, cg = lo[2] + (hi[2] - lo[2]) * qf, cb = lo[3] + (hi[3] - lo[3]) * qf;
-    if (p.shading) {
+    if (shading) {
       const f4 pw[3] = {splat(r.w0[0]) + splat(r.wd[0]) * fk, splat(r.w0[1]) + splat(r.wd[1]) * fk,
                         splat(r.w0[2]) + splat(r.wd[2]) * fk};
       f4 v[3] = {splat(r.to_eye[0]), splat(r.to_eye[1]), splat(r.to_eye[2])};
@@ -982,6 +994,7 @@ struct FloatRenderer {
 #endif
 
   // The ray's samples in order, until it ends or stops.
+  template <Kind K>
   void walk(const RayCtx& r, RayAcc& acc, RenderStats& st) const {
     // Samples before run_end lie in a 4^3 block already found non-empty, so
     // they skip the emptiness check. Rounding may put one of them just past
@@ -1023,14 +1036,14 @@ struct FloatRenderer {
           q4.skipped_upto[q4.n++] = skipped;
           if (q4.n < 4) continue;
         }
-        if (run4(r, q4, acc, st)) return;
+        if (run4<K>(r, q4, acc, st)) return;
         q4.n = 0;
         skipped = 0;
       }
     }
     if (q4.n) {
       q4.pad();
-      if (run4(r, q4, acc, st)) return;
+      if (run4<K>(r, q4, acc, st)) return;
       skipped -= q4.skipped_upto[q4.n - 1];
     }
     acc.skipped += skipped;
@@ -1075,7 +1088,16 @@ struct FloatRenderer {
 #endif
     ++st.rays;
     RayAcc acc;
-    walk(r, acc, st);
+    switch (kind) {
+      case kValueOnly:
+        walk<kValueOnly>(r, acc, st);
+        break;
+      case kCachedGradient:
+        walk<kCachedGradient>(r, acc, st);
+        break;
+      default:
+        walk<kAnyKind>(r, acc, st);
+    }
     st.samples += acc.samples;
     st.skipped += acc.skipped;
     if (p.projection == Projection::kMip) {
