@@ -489,6 +489,8 @@ struct FloatRenderer {
     f4 p0v, dpv;
     __m128d sp0[2], sinv[2], sbias[2];
     i4 ahead;
+    // For run4: p0, dp, w0, wd and to_eye of each axis in all four lanes.
+    f4 p0s[3], dps[3], w0s[3], wds[3], to_eye_s[3];
 #endif
     Cell locate_k(int k) const {
       const float fk = float(k);
@@ -654,9 +656,9 @@ struct FloatRenderer {
     const int lanes = q4.n;
     const int* kq = q4.k;  // all four set (Lanes::pad)
     const f4 fk = _mm_cvtepi32_ps(_mm_load_si128(reinterpret_cast<const i4*>(kq)));
-    const f4 x = splat(r.p0[0]) + splat(r.dp[0]) * fk;
-    const f4 y = splat(r.p0[1]) + splat(r.dp[1]) * fk;
-    const f4 z = splat(r.p0[2]) + splat(r.dp[2]) * fk;
+    const f4 x = r.p0s[0] + r.dps[0] * fk;
+    const f4 y = r.p0s[1] + r.dps[1] * fk;
+    const f4 z = r.p0s[2] + r.dps[2] * fk;
     const i4 one = _mm_set1_epi32(1);
     const i4 ci = _mm_sub_epi32(_mm_cvttps_epi32(x + splat(1.0f)), one);  // floor_above_minus1
     const i4 cj = _mm_sub_epi32(_mm_cvttps_epi32(y + splat(1.0f)), one);
@@ -823,9 +825,8 @@ struct FloatRenderer {
         grad_opacity_const ? a_value : a_value * lookup4(tables.grad_opacity, kGradTable, gmag / splat(gmax_f));
     f4 cr = lo[1] + (hi[1] - lo[1]) * qf, cg = lo[2] + (hi[2] - lo[2]) * qf, cb = lo[3] + (hi[3] - lo[3]) * qf;
     if (shading) {
-      const f4 pw[3] = {splat(r.w0[0]) + splat(r.wd[0]) * fk, splat(r.w0[1]) + splat(r.wd[1]) * fk,
-                        splat(r.w0[2]) + splat(r.wd[2]) * fk};
-      f4 v[3] = {splat(r.to_eye[0]), splat(r.to_eye[1]), splat(r.to_eye[2])};
+      const f4 pw[3] = {r.w0s[0] + r.wds[0] * fk, r.w0s[1] + r.wds[1] * fk, r.w0s[2] + r.wds[2] * fk};
+      f4 v[3] = {r.to_eye_s[0], r.to_eye_s[1], r.to_eye_s[2]};
       if (r.perspective) {
         for (int a = 0; a < 3; ++a) v[a] = splat(r.eye[a]) - pw[a];
         normalise_if_nonzero(v);
@@ -934,7 +935,8 @@ struct FloatRenderer {
     }
     if (!(lo <= hi)) return;
     // One sample in from each end against rounding in the divisions.
-    const int a = int(std::ceil(lo)) + 1, b = int(std::floor(hi)) - 1;
+    // 0 <= lo <= hi here: ceil_nonneg and truncation, not the library calls.
+    const int a = ceil_nonneg(lo) + 1, b = int(hi) - 1;
     if (a <= b) k_lo = a, k_hi = b;
   }
 #endif
@@ -1075,6 +1077,10 @@ struct FloatRenderer {
       r.dir[a] = seg.dp[a] > 0 ? 1 : (seg.dp[a] < 0 ? -1 : 0);
     }
 #if VRW_IO_SIMD
+    for (int a = 0; a < 3; ++a) {
+      r.p0s[a] = splat(r.p0[a]), r.dps[a] = splat(r.dp[a]);
+      r.w0s[a] = splat(r.w0[a]), r.wds[a] = splat(r.wd[a]), r.to_eye_s[a] = splat(r.to_eye[a]);
+    }
     r.p0v = _mm_setr_ps(r.p0[0], r.p0[1], r.p0[2], 0.0f);
     r.dpv = _mm_setr_ps(r.dp[0], r.dp[1], r.dp[2], 0.0f);
     auto bias = [&](int a) { return a < 3 && r.dir[a] ? 0.0 : 1e30; };
