@@ -484,11 +484,11 @@ struct FloatRenderer {
     int dir[3];  // sign of dp per axis
 #if VRW_IO_SIMD
     // For leap_inside: p0 and dp as (x, y, z, 0); per axis pair (x, y), (z, 0)
-    // the segment's p0, inv_dp and 0 (1e30 on an axis the ray never crosses);
-    // all ones on the axes where dp > 0.
+    // the segment's p0, inv_dp and 0 (1e30 on an axis the ray never crosses).
     f4 p0v, dpv;
     __m128d sp0[2], sinv[2], sbias[2];
-    i4 ahead;
+    i4 face_mask[BlockRange::kLevels], face_ahead[BlockRange::kLevels];  // per level: ~(size - 1), size where dp > 0
+    double count_d;                                                      // seg.count
     // For run4: p0, dp, w0, wd and to_eye of each axis in all four lanes.
     f4 p0s[3], dps[3], w0s[3], wds[3], to_eye_s[3];
 #endif
@@ -973,7 +973,7 @@ struct FloatRenderer {
     const i4 b = _mm_srai_epi32(c, BlockRange::kShift);
     const i4 p = _mm_add_epi64(_mm_mul_epu32(b, block_stride02), _mm_mul_epu32(_mm_srli_epi64(b, 32), block_stride13));
     const int level = blocks.level[size_t(_mm_cvtsi128_si64(_mm_add_epi64(p, _mm_unpackhi_epi64(p, p))))];
-    const int next = block_exit4(r, c, BlockRange::kShifts[std::max(level, 0)], k);
+    const int next = block_exit4(r, c, std::max(level, 0), k);
     if (level < 0) {
       run_end = next;
       return false;
@@ -984,14 +984,14 @@ struct FloatRenderer {
   }
   // block_exit() with the cell as (i, j, k, 0) lanes: faces as integers,
   // then (face - p0) * inv_dp in double, two axes per register.
-  static int block_exit4(const RayCtx& r, i4 c, int sh, int k) {
-    const i4 size = _mm_set1_epi32(1 << sh);
-    const i4 face =
-        _mm_add_epi32(_mm_andnot_si128(_mm_sub_epi32(size, _mm_set1_epi32(1)), c), _mm_and_si128(r.ahead, size));
+  // Level l's faces: the cell's indices with the low bits cleared, plus the
+  // block size on the axes the ray goes up.
+  static int block_exit4(const RayCtx& r, i4 c, int l, int k) {
+    const i4 face = _mm_add_epi32(_mm_and_si128(c, r.face_mask[l]), r.face_ahead[l]);
     const __m128d xy = (_mm_cvtepi32_pd(face) - r.sp0[0]) * r.sinv[0] + r.sbias[0];
     const __m128d z = (_mm_cvtepi32_pd(_mm_unpackhi_epi64(face, face)) - r.sp0[1]) * r.sinv[1] + r.sbias[1];
     const double k_exit = _mm_cvtsd_f64(_mm_min_sd(_mm_min_sd(xy, _mm_unpackhi_pd(xy, xy)), z));
-    return std::max(k + 1, ceil_nonneg(std::min(k_exit, double(r.seg.count))));
+    return std::max(k + 1, ceil_nonneg(std::min(k_exit, r.count_d)));
   }
 #endif
 
@@ -1090,7 +1090,13 @@ struct FloatRenderer {
       r.sinv[h] = _mm_setr_pd(r.inv_dp[a], b < 3 ? r.inv_dp[b] : 0.0);
       r.sbias[h] = _mm_setr_pd(bias(a), bias(b));
     }
-    r.ahead = _mm_setr_epi32(-int(r.dir[0] > 0), -int(r.dir[1] > 0), -int(r.dir[2] > 0), 0);
+    const i4 ahead = _mm_setr_epi32(-int(r.dir[0] > 0), -int(r.dir[1] > 0), -int(r.dir[2] > 0), 0);
+    for (int l = 0; l < BlockRange::kLevels; ++l) {
+      const int size = 1 << BlockRange::kShifts[l];
+      r.face_mask[l] = _mm_set1_epi32(~(size - 1));
+      r.face_ahead[l] = _mm_and_si128(ahead, _mm_set1_epi32(size));
+    }
+    r.count_d = double(seg.count);
 #endif
     ++st.rays;
     RayAcc acc;
