@@ -463,10 +463,13 @@ struct FloatRenderer {
   }
   void apply_cue(float t, float c[3]) const {
     if (p.depth_cue <= 0) return;
+    const float cue = cue_factor(t);
+    for (int k = 0; k < 3; ++k) c[k] *= cue;
+  }
+  float cue_factor(float t) const {
     float d = float((t - frame.cue_t_front) / (frame.cue_t_back - frame.cue_t_front));
     d = std::min(std::max(d, 0.0f), 1.0f);
-    const float cue = 1.0f - float(p.depth_cue) * d;
-    for (int k = 0; k < 3; ++k) c[k] *= cue;
+    return 1.0f - float(p.depth_cue) * d;
   }
 
   // One ray's constants: the segment, float positions of its samples, and
@@ -624,15 +627,20 @@ struct FloatRenderer {
   // when the gradient factor is constant), then front-to-back "over". True at
   // early ray termination.
   bool composite_over(RayAcc& acc, const float col[3], float a_or_corrected, RenderStats& st) const {
-    const float a = corrected ? a_or_corrected : 1.0f - std::pow(1.0f - std::min(a_or_corrected, 1.0f), alpha_exp);
-    const float w = (1.0f - acc.A) * a;
+    const float w = over_weight(acc.A, a_or_corrected);
     for (int n = 0; n < 3; ++n) acc.C[n] += w * col[n];
     acc.A += w;
-    if (acc.A >= ert_f) {
-      ++st.early_terminated;
-      return true;
-    }
-    return false;
+    return terminated(acc.A, st);
+  }
+  // composite_over()'s weight of a sample behind opacity A, and its ERT test.
+  float over_weight(float A, float a_or_corrected) const {
+    const float a = corrected ? a_or_corrected : 1.0f - std::pow(1.0f - std::min(a_or_corrected, 1.0f), alpha_exp);
+    return (1.0f - A) * a;
+  }
+  bool terminated(float A, RenderStats& st) const {
+    if (A < ert_f) return false;
+    ++st.early_terminated;
+    return true;
   }
 
 #if VRW_IO_SIMD
@@ -833,27 +841,36 @@ struct FloatRenderer {
       }
       shade4(g0, g1, g2, gmag, pw, v, ks_or_corrected(0), cr, cg, cb);
     }
-    alignas(16) float col[3][4], ac[4];
-    _mm_store_ps(col[0], cr), _mm_store_ps(col[1], cg), _mm_store_ps(col[2], cb);
+    if (cue) {  // apply_cue, each lane's factor times its colour
+      alignas(16) float f[4];
+      for (int l = 0; l < 4; ++l) f[l] = cue_factor(sample_t(r, kq[l]));
+      const f4 cf = _mm_load_ps(f);
+      cr = cr * cf, cg = cg * cf, cb = cb * cf;
+    }
+    alignas(16) float ac[4];
     _mm_store_ps(ac, grad_opacity_const ? ks_or_corrected(1) : a_raw);
     // The lanes sample() would composite: a_value > 0 and a_raw > 0.
     int live = _mm_movemask_ps(_mm_and_ps(_mm_cmpgt_ps(a_value, splat(0.0f)), _mm_cmpgt_ps(a_raw, splat(0.0f)))) &
                ((1 << lanes) - 1);
-    // The colour and opacity sums in registers across the lanes (acc may
-    // alias the renderer's floats, so composite_over on it reloads them).
-    RayAcc sum;
-    std::copy(acc.C, acc.C + 3, sum.C);
-    sum.A = acc.A;
+    // composite_over() lane by lane, each lane's (r, g, b, 0) one register:
+    // C[n] += w * col[n] in three lanes at once, the same float operations.
+    f4 col[4] = {cr, cg, cb, _mm_setzero_ps()};
+    _MM_TRANSPOSE4_PS(col[0], col[1], col[2], col[3]);
+    f4 C = _mm_setr_ps(acc.C[0], acc.C[1], acc.C[2], 0.0f);
+    float A = acc.A;
     const auto keep = [&] {
-      std::copy(sum.C, sum.C + 3, acc.C);
-      acc.A = sum.A;
+      alignas(16) float c4[4];
+      _mm_store_ps(c4, C);
+      std::copy(c4, c4 + 3, acc.C);
+      acc.A = A;
     };
     while (live) {
       const int l = __builtin_ctz(unsigned(live));
       live &= live - 1;
-      float c[3] = {col[0][l], col[1][l], col[2][l]};
-      if (cue) apply_cue(sample_t(r, kq[l]), c);
-      if (composite_over(sum, c, ac[l], st)) {
+      const float w = over_weight(A, ac[l]);
+      C = C + splat(w) * col[l];
+      A += w;
+      if (terminated(A, st)) {
         keep();
         acc.samples += l + 1;
         acc.skipped += q4.skipped_upto[l];
