@@ -64,6 +64,7 @@ void HybridClassified::prepare(const Volume& vol, const HybridShaderFloat& sh, b
       colour_[size_t(i)] = F4{std::min(1.0f, rgb[0]) * a, std::min(1.0f, rgb[1]) * a, std::min(1.0f, rgb[2]) * a, a};
     }
   }
+  factor_.clear();  // for the new colours
   for (Axis& a : axes_) a = Axis{};
 }
 
@@ -95,17 +96,23 @@ long long HybridClassified::voxels(int m) const {
   return n;
 }
 
-const std::vector<float>& HybridClassified::correction(double e) {
-  if (ratio_.empty() || ratio_e_ != e) {
-    ratio_.resize(kCorrection + 2);
-    for (int i = 0; i <= kCorrection; ++i) {
-      const double a = double(i) / kCorrection;
-      ratio_[size_t(i)] = float(e == 1.0 ? 1.0 : i == 0 ? e : HybridShaderFloat::step_alpha(a, e) / a);
-    }
-    ratio_[kCorrection + 1] = ratio_[kCorrection];
-    ratio_e_ = e;
+void HybridClassified::correct(double e) {
+  if (!factor_.empty() && corrected_e_ == e) return;
+  std::vector<float> ratio(kCorrection + 2);
+  for (int i = 0; i <= kCorrection; ++i) {
+    const double a = double(i) / kCorrection;
+    ratio[size_t(i)] = float(e == 1.0 ? 1.0 : i == 0 ? e : HybridShaderFloat::step_alpha(a, e) / a);
   }
-  return ratio_;
+  ratio[kCorrection + 1] = ratio[kCorrection];
+  factor_.resize(65536);
+  corrected_.resize(shaded_ ? 0 : 65536);
+  for (size_t v = 0; v < 65536; ++v) {
+    const float ax = std::min(colour_[v][3], 1.0f) * float(kCorrection);
+    const int ai = int(ax);
+    factor_[v] = ratio[size_t(ai)] + (ratio[size_t(ai) + 1] - ratio[size_t(ai)]) * (ax - float(ai));
+    if (!shaded_) corrected_[v] = colour_[v] * factor_[v];
+  }
+  corrected_e_ = e;
 }
 
 const HybridClassified::Axis& HybridClassified::axis(int m, int threads) {
@@ -349,8 +356,6 @@ struct RowPass {
   Row top, bot;
   ptrdiff_t off, step, ustep;
   float fu, fw, ert;
-  const float* ratio;  // kCorrection + 2 entries
-  int correction;
   F4u* acc;
   uint8_t* hit;
   int* next;
@@ -365,11 +370,8 @@ struct RowPass {
       const F4 a0 = t0 + (top[i1] - t0) * fu, a1 = b0 + (bot[i1] - b0) * fu;
       const F4 smp = a0 + (a1 - a0) * fw;
       if (smp[3] <= 0) continue;
-      const float ax = std::min(smp[3], 1.0f) * float(correction);
-      const int ai = int(ax);
-      const float rt = ratio[ai] + (ratio[ai + 1] - ratio[ai]) * (ax - float(ai));
       F4 o = acc[x];
-      o += smp * ((1.0f - o[3]) * rt);
+      o += smp * (1.0f - o[3]);
       acc[x] = o;
       if (o[3] >= ert) {
         next[x] = x + 1;
@@ -458,8 +460,8 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
         }
     });
   }
-  constexpr int kCorrection = HybridClassified::kCorrection;
-  const std::vector<float>& ratio = cls.correction(sh.alpha_exp);
+  cls.correct(sh.alpha_exp);
+  const float* factor = cls.factor();
   const float ert = float(rp.ert_threshold);
   // Per slice: column and row offsets and fractions (one sample per slice, one ray per voxel).
   std::vector<int> cu(static_cast<size_t>(nm)), cw(static_cast<size_t>(nm));
@@ -520,10 +522,6 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
               b.written.emplace_back(run.begin, run.end);
               const uint16_t* v = &sl.value[sl.run_voxel[ri]];
               F4* o = &b.px[size_t(run.begin) + 1];
-              if (!shading) {
-                for (int q = 0; q < n; ++q) o[q] = colour[v[q]];
-                continue;
-              }
               const uint32_t* h = &sl.normal[sl.run_voxel[ri]];
               const F4 one{1, 1, 1, 1};
               for (int q = 0; q < n; ++q) {
@@ -532,7 +530,7 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
                 F4 x = c * f + sp;  // the float shader's colour: min(1, rgb*f + ks*spec), then times alpha
                 x = (x < one ? x : one) * c[3];
                 x[3] = c[3];
-                o[q] = x;
+                o[q] = x * factor[v[q]];  // alpha and colour corrected for the sample length
               }
             }
             return b;
@@ -552,8 +550,6 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
                                                 fut,
                                                 fwt,
                                                 ert,
-                                                ratio.data(),
-                                                kCorrection,
                                                 reinterpret_cast<F4u*>(base.px(0, yy)),  // composited in place
                                                 &hit[size_t(y) * Wd],
                                                 &next[size_t(y) * (Wd + 1)]};
@@ -578,7 +574,7 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
               const ptrdiff_t bp = fwt == 0 || rr + 1 >= nw ? tp : rows_of.start(s, rr + 1) + col;
               rows_of.prefetch(d, s, rr + 2, col, std::max(spans.front().first, x_lo),
                                std::min(spans.back().second, x_hi));
-              sweep(TabledRow{d, tp, colour}, TabledRow{d, bp, colour}, 0, step, fut == 0 ? 0 : step);
+              sweep(TabledRow{d, tp, cls.corrected()}, TabledRow{d, bp, cls.corrected()}, 0, step, fut == 0 ? 0 : step);
             }
             live[size_t(y)] -= stopped;
             st.early_terminated += stopped;

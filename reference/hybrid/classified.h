@@ -24,9 +24,10 @@
 //     colour, lit from a per-frame table of the normal codes.
 //   - A sample is the bilinear mix of its four voxels' (alpha*c, alpha), the
 //     opacity-weighted interpolation that keeps a transparent voxel's colour
-//     out; alpha is corrected for the sample length from a table of
-//     (1 - (1 - a)^e)/a (linear, kCorrection entries), and composited front to
-//     back with early termination, as the post-classified path.
+//     out, each voxel's alpha corrected for the frame's sample length e
+//     (1 - (1 - a)^e) before the mix, as shear-warp corrects its classified
+//     voxels; composited front to back with early termination, as the
+//     post-classified path.
 // The same run-length encoding, of the voxels at a value threshold
 // (prepare_values), is the exact leaping of the post-classified float path
 // where no sample reads a gradient (render_hybrid_runs below): it is used
@@ -87,11 +88,14 @@ class HybridClassified {
   // alpha-weighted colour (a*min(1, rgb), a), shaded (rgb, a); the specular weight.
   const F4* colour() const { return colour_.data(); }
   const float* specular() const { return specular_.data(); }
-  // (1 - (1 - a)^e)/a on kCorrection + 1 points (and the last again), read
-  // linearly: the sample-length correction of an interpolated alpha (the
-  // limit e at a = 0). Kept while the frames' sample length e is the same.
+  // Per value, the sample-length correction of its voxel's alpha a, for the
+  // frames' sample length e: (1 - (1 - a)^e)/a, read linearly from
+  // kCorrection + 1 points (the limit e at a = 0); unshaded, colour() times
+  // it. Made for e, kept while the frames' e is the same.
   static constexpr int kCorrection = 4096;
-  const std::vector<float>& correction(double e);
+  void correct(double e);
+  const float* factor() const { return factor_.data(); }
+  const F4* corrected() const { return corrected_.data(); }
   // The axis m, run-length encoded on first use. At most max_bytes are kept:
   // the other axes are dropped to make room (and re-encoded when a view needs
   // them), and an axis larger than that alone is a param_error (try_axis: null).
@@ -117,8 +121,9 @@ class HybridClassified {
   std::vector<float> opacity_, r_, g_, b_, ks_;
   std::vector<F4> colour_;
   std::vector<float> specular_;
-  std::vector<float> ratio_;
-  double ratio_e_ = 0;
+  std::vector<float> factor_;
+  std::vector<F4> corrected_;
+  double corrected_e_ = 0;
   std::array<Axis, 3> axes_;
 };
 

@@ -73,11 +73,11 @@ TEST(HybridClassified, ObliqueViewsInEveryOctantCloseToPostClassification) {
     }
 }
 
-TEST(HybridClassified, SampleLengthCorrectionOfTheInterpolatedAlpha) {
+TEST(HybridClassified, SampleLengthCorrectionOfTheVoxelsAlpha) {
   // A uniform volume: every sample has the voxels' value, so the two paths
   // differ only in how they correct alpha for the sample length (the shader's
-  // corrected table against (1 - (1 - a)^e)/a read linearly), to 1e-5, on
-  // views whose sample length is up to sqrt(3) voxels.
+  // corrected table against each voxel's (1 - (1 - a)^e)/a read linearly), to
+  // 1e-5, on views whose sample length is up to sqrt(3) voxels.
   Volume v;
   v.dims = {24, 20, 28};
   v.data.assign(v.voxel_count(), 30000);
