@@ -460,8 +460,9 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
         }
     });
   }
-  cls.correct(sh.alpha_exp);
+  cls.correct(sh.alpha_exp);  // made once for the frames' sample length
   const float* factor = cls.factor();
+  const F4* corrected = cls.corrected();
   const float ert = float(rp.ert_threshold);
   // Per slice: column and row offsets and fractions (one sample per slice, one ray per voxel).
   std::vector<int> cu(static_cast<size_t>(nm)), cw(static_cast<size_t>(nm));
@@ -574,7 +575,7 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
               const ptrdiff_t bp = fwt == 0 || rr + 1 >= nw ? tp : rows_of.start(s, rr + 1) + col;
               rows_of.prefetch(d, s, rr + 2, col, std::max(spans.front().first, x_lo),
                                std::min(spans.back().second, x_hi));
-              sweep(TabledRow{d, tp, cls.corrected()}, TabledRow{d, bp, cls.corrected()}, 0, step, fut == 0 ? 0 : step);
+              sweep(TabledRow{d, tp, corrected}, TabledRow{d, bp, corrected}, 0, step, fut == 0 ? 0 : step);
             }
             live[size_t(y)] -= stopped;
             st.early_terminated += stopped;
