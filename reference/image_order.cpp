@@ -984,20 +984,178 @@ struct FloatRenderer {
   // same answer from the cell's indices alone, the three axes in SSE2 lanes
   // (the same float position as locate_k, the same double arithmetic as block_exit).
   bool leap_inside(const RayCtx& r, int& k, int& run_end, long long& skipped) const {
-    const i4 one = _mm_set1_epi32(1);
-    const i4 c = _mm_sub_epi32(_mm_cvttps_epi32(r.p0v + r.dpv * splat(float(k)) + splat(1.0f)), one);
-    // level_inside(): the 4^3 block's index, two 64-bit products at a time.
-    const i4 b = _mm_srai_epi32(c, BlockRange::kShift);
-    const i4 p = _mm_add_epi64(_mm_mul_epu32(b, block_stride02), _mm_mul_epu32(_mm_srli_epi64(b, 32), block_stride13));
-    const int level = blocks.level[size_t(_mm_cvtsi128_si64(_mm_add_epi64(p, _mm_unpackhi_epi64(p, p))))];
-    const int next = block_exit4(r, c, std::max(level, 0), k);
-    if (level < 0) {
+    bool empty;
+    const int next = decide_inside(r, k, empty);
+    if (!empty) {
       run_end = next;
       return false;
     }
     skipped += next - k;
     k = next;
     return true;
+  }
+  // The walk's decision at sample k inside the volume: the samples [k, next) lie in an
+  // empty block (leapt over) or in a non-empty 4^3 block (sampled without a check).
+  int decide_inside(const RayCtx& r, int k, bool& empty) const {
+    const i4 one = _mm_set1_epi32(1);
+    const i4 c = _mm_sub_epi32(_mm_cvttps_epi32(r.p0v + r.dpv * splat(float(k)) + splat(1.0f)), one);
+    // level_inside(): the 4^3 block's index, two 64-bit products at a time.
+    const i4 b = _mm_srai_epi32(c, BlockRange::kShift);
+    const i4 p = _mm_add_epi64(_mm_mul_epu32(b, block_stride02), _mm_mul_epu32(_mm_srli_epi64(b, 32), block_stride13));
+    const int level = blocks.level[size_t(_mm_cvtsi128_si64(_mm_add_epi64(p, _mm_unpackhi_epi64(p, p))))];
+    empty = level >= 0;
+    return block_exit4(r, c, std::max(level, 0), k);
+  }
+  // The same decision at a sample outside the interior (leap_at's): outside the blocks,
+  // [k, k + 1) is sampled and the next sample decides again.
+  int decide_outside(const RayCtx& r, int k, bool& empty) const {
+    const Cell c = r.locate_k(k);
+    const int level = blocks.empty_level(c.i, c.j, c.k);
+    empty = level >= 0;
+    if (empty) return block_exit(r, c, BlockRange::kShifts[level], k);
+    return blocks.in_blocks(c.i, c.j, c.k) ? block_exit(r, c, BlockRange::kShift, k) : k + 1;
+  }
+
+  // Planned walks. A ray's leaps depend only on the ray and the blocks, never on what it
+  // has composited, so they can be decided before it is sampled: its samples as a list of
+  // intervals, each either leapt over or sampled. One ray's decisions form a chain of
+  // dependent steps (position, cell, block, exit, next position: about 100 cycles), which
+  // a walk that samples as it goes waits for at every block, and which took about two
+  // thirds of an unshaded frame. row() decides kSlots rays at once, a step of each in turn,
+  // so their chains overlap; a ray whose decisions are done is sampled at once (walk_plan,
+  // which takes exactly the samples, lanes and counts walk() takes) and its slot starts
+  // the next pixel of the row.
+  struct Interval {
+    int a, e;        // samples [a, e) are sampled
+    long long skip;  // samples leapt over just before a
+  };
+  static constexpr int kSlots = 4;
+  struct PlanScratch {
+    std::vector<Interval> iv[kSlots];
+  };
+  struct Slot {
+    RayCtx r;
+    int x, k, k_lo, k_hi, n;
+    long long skip;  // leapt over since the last sampled interval
+    bool busy;
+  };
+
+  // One decision of slot s's ray, appended without a branch on its outcome (a mispredicted
+  // branch would discard the other slots' work in flight).
+  void plan_step(Slot& s, std::vector<Interval>& iv) const {
+    bool empty;
+    const int next = s.k >= s.k_lo && s.k <= s.k_hi ? decide_inside(s.r, s.k, empty) : decide_outside(s.r, s.k, empty);
+    if (size_t(s.n) == iv.size()) iv.resize(iv.size() * 2 + 16);
+    iv[size_t(s.n)] = {s.k, next, s.skip};
+    s.n += int(!empty);
+    s.skip = (s.skip + (next - s.k)) & -(long long)empty;
+    s.k = next;
+  }
+
+  // walk() over a planned ray: the same samples, the same groups of four lanes and the
+  // same counts (leaps are counted where walk() counts them: before the next sample that
+  // is composited, or at the end).
+  template <Kind K>
+  void walk_plan(const RayCtx& r, const Interval* iv, int n, long long tail_skip, int k_lo, int k_hi, RayAcc& acc,
+                 RenderStats& st) const {
+    Lanes q4;
+    long long skipped = 0;  // interior: leapt over since the current group began
+    bool tail = false;      // past the interior: the lanes are flushed
+    auto flush = [&]() -> bool {
+      if (q4.n) {
+        q4.pad();
+        if (run4<K>(r, q4, acc, st)) return true;
+        skipped -= q4.skipped_upto[q4.n - 1];
+        q4.n = 0;
+      }
+      acc.skipped += skipped;
+      skipped = 0;
+      return false;
+    };
+    for (int i = 0; i < n; ++i) {
+      long long sk = iv[i].skip;
+      const int e_iv = iv[i].e;
+      int k = iv[i].a;
+      while (k < e_iv) {
+        if (k < k_lo || tail) {  // before the interior, or after it: one at a time
+          acc.skipped += sk;
+          sk = 0;
+          if (sample(r, k, r.locate_k(k), acc, st)) return;
+          ++k;
+          continue;
+        }
+        if (k > k_hi) {
+          if (flush()) return;
+          tail = true;
+          continue;
+        }
+        skipped += sk;
+        sk = 0;
+        const int e = std::min(e_iv, k_hi + 1);
+        while (k < e) {
+          if (q4.n == 0 && e - k >= 4) {
+            q4.four_from(k, skipped);
+            k += 4;
+          } else {
+            q4.k[q4.n] = k++;
+            q4.skipped_upto[q4.n++] = skipped;
+            if (q4.n < 4) continue;
+          }
+          if (run4<K>(r, q4, acc, st)) return;
+          q4.n = 0;
+          skipped = 0;
+        }
+      }
+    }
+    if (!tail && flush()) return;
+    acc.skipped += tail_skip;
+  }
+
+  // Pixels [x0, x1) of row y, kSlots rays decided at a time (see Interval).
+  void row(int y, int x0, int x1, Image& img, RenderStats& st, PlanScratch& ps) const {
+    const int m = !gcache && need_gradient && p.gradient == GradientMode::kCentral4;
+    int next_x = x0;
+    Slot slots[kSlots];
+    auto start = [&](Slot& s) {
+      s.busy = false;
+      while (next_x < x1) {
+        const int x = next_x++;
+        if (!setup(x, y, s.r, img.px(x, y))) continue;
+        ++st.rays;
+        s.x = x;
+        s.k = 0;
+        s.n = 0;
+        s.skip = 0;
+        interior(s.r, m, s.k_lo, s.k_hi);
+        s.busy = true;
+        return;
+      }
+    };
+    for (Slot& s : slots) start(s);
+    for (bool any = true; any;) {
+      any = false;
+      for (int i = 0; i < kSlots; ++i) {
+        Slot& s = slots[i];
+        if (!s.busy) continue;
+        any = true;
+        plan_step(s, ps.iv[i]);
+        if (s.k < s.r.seg.count) continue;
+        RayAcc acc;
+        const Interval* iv = ps.iv[i].data();
+        switch (kind) {
+          case kValueOnly:
+            walk_plan<kValueOnly>(s.r, iv, s.n, s.skip, s.k_lo, s.k_hi, acc, st);
+            break;
+          case kCachedGradient:
+            walk_plan<kCachedGradient>(s.r, iv, s.n, s.skip, s.k_lo, s.k_hi, acc, st);
+            break;
+          default:
+            walk_plan<kAnyKind>(s.r, iv, s.n, s.skip, s.k_lo, s.k_hi, acc, st);
+        }
+        finish(s.r, acc, img.px(s.x, y), st);
+        start(s);
+      }
+    }
   }
   // block_exit() with the cell as (i, j, k, 0) lanes: faces as integers,
   // then (face - p0) * inv_dp in double, two axes per register.
@@ -1075,13 +1233,13 @@ struct FloatRenderer {
     }
   }
 
-  void ray(int u, int v, float* out, RenderStats& st) const {
+  // The constants of pixel (u, v)'s ray; false (and a zero pixel) when it misses the volume.
+  bool setup(int u, int v, RayCtx& r, float* out) const {
     const Ray ray = frame.camera.ray(u, v);
-    RayCtx r;
     r.seg = setup_ray(vol, ray, frame.step_world);
     const RaySegment& seg = r.seg;
     out[0] = out[1] = out[2] = out[3] = 0;
-    if (seg.count == 0) return;  // before the per-ray constants: most pixels of a frame miss the volume
+    if (seg.count == 0) return false;  // before the per-ray constants: most pixels of a frame miss the volume
     r.perspective = frame.camera.perspective();
     for (int a = 0; a < 3; ++a) {
       r.w0[a] = float(seg.p0[a] * vol.spacing[a]);
@@ -1115,6 +1273,12 @@ struct FloatRenderer {
     }
     r.count_d = double(seg.count);
 #endif
+    return true;
+  }
+
+  void ray(int u, int v, float* out, RenderStats& st) const {
+    RayCtx r;
+    if (!setup(u, v, r, out)) return;
     ++st.rays;
     RayAcc acc;
     switch (kind) {
@@ -1127,6 +1291,12 @@ struct FloatRenderer {
       default:
         walk<kAnyKind>(r, acc, st);
     }
+    finish(r, acc, out, st);
+  }
+
+  // The pixel from what its ray gathered.
+  void finish(const RayCtx& r, const RayAcc& acc, float* out, RenderStats& st) const {
+    const RaySegment& seg = r.seg;
     st.samples += acc.samples;
     st.skipped += acc.skipped;
     if (p.projection == Projection::kMip) {
@@ -1171,11 +1341,23 @@ Image render_with(const Volume& vol, const RenderParams& p, RenderStats* stats, 
   Image img(p.view.width, p.view.height);
   const int threads = resolve_threads(p.threads);
   std::vector<RenderStats> per(static_cast<size_t>(threads));
+#if VRW_IO_SIMD
+  const bool planned = r.simd && r.leap;  // row(): rays decided kSlots at a time
+  std::vector<typename FloatRenderer<T>::PlanScratch> scratch(planned ? size_t(threads) : 0);
+#endif
   parallel_tiles(
       img.width, img.height, 16, threads,
       [&](int t, int x0, int y0, int x1, int y1) {
-        for (int y = std::max(y0, r.v_lo); y < std::min(y1, r.v_hi); ++y)
-          for (int x = std::max(x0, r.u_lo); x < std::min(x1, r.u_hi); ++x) r.ray(x, y, img.px(x, y), per[size_t(t)]);
+        for (int y = std::max(y0, r.v_lo); y < std::min(y1, r.v_hi); ++y) {
+          const int u0 = std::max(x0, r.u_lo), u1 = std::min(x1, r.u_hi);
+#if VRW_IO_SIMD
+          if (planned) {
+            r.row(y, u0, u1, img, per[size_t(t)], scratch[size_t(t)]);
+            continue;
+          }
+#endif
+          for (int x = u0; x < u1; ++x) r.ray(x, y, img.px(x, y), per[size_t(t)]);
+        }
       },
       p.progress);
   if (stats) {
