@@ -1025,31 +1025,112 @@ struct FloatRenderer {
   // so their chains overlap; a ray whose decisions are done is sampled at once (walk_plan,
   // which takes exactly the samples, lanes and counts walk() takes) and its slot starts
   // the next pixel of the row.
-  struct Interval {
-    int a, e;        // samples [a, e) are sampled
-    long long skip;  // samples leapt over just before a
+  struct alignas(16) Interval {
+    int a, e;  // samples [a, e) are sampled
+    int skip;  // samples leapt over just before a
+    int pad;
   };
-  static constexpr int kSlots = 4;
+  // Rays are decided kLanes at a time, one per SSE2 lane (Planner), and kPlanners planners
+  // are stepped in turn.
+  static constexpr int kLanes = 4, kPlanners = 2, kSlots = kLanes * kPlanners;
+  // A tile's planned rays (their intervals side by side in PlanScratch::all), sampled
+  // after the whole tile is planned, so that nothing breaks the planners' overlap.
+  struct RayPlan {
+    int x, y, k_lo, k_hi;
+    size_t first;
+    int n;
+    int tail_skip;
+  };
   struct PlanScratch {
-    std::vector<Interval> iv[kSlots];
+    std::vector<Interval> iv[kSlots];  // per slot, the ray being planned
+    std::vector<Interval> all;
+    std::vector<RayPlan> rays;
   };
-  struct Slot {
-    RayCtx r;
-    int x, k, k_lo, k_hi, n;
-    long long skip;  // leapt over since the last sampled interval
-    bool busy;
+  // The rays of kLanes slots: per lane what decide_inside reads of its RayCtx (by axis),
+  // and where its decisions stand.
+  struct Planner {
+    alignas(16) float p0[3][kLanes], dp[3][kLanes];
+    alignas(16) int ahead[3][kLanes];  // -1 where the ray goes up the axis (RayCtx::face_ahead)
+    alignas(16) double sp0[3][kLanes], sinv[3][kLanes], sbias[3][kLanes], count_d[kLanes];
+    alignas(16) int k[kLanes], k_lo[kLanes], k_hi[kLanes], count[kLanes], busy[kLanes], next[kLanes];
+    alignas(16) int skip[kLanes];  // leapt over since the lane's last sampled interval
+    alignas(16) int n[kLanes];     // intervals so far
+    int x[kLanes], y[kLanes];
+    Interval* iv[kLanes];  // the lane's intervals (PlanScratch::iv, at least cap entries)
+    size_t cap;
+    RayCtx r[kLanes];
   };
 
-  // One decision of slot s's ray, appended without a branch on its outcome (a mispredicted
-  // branch would discard the other slots' work in flight).
-  void plan_step(Slot& s, std::vector<Interval>& iv) const {
-    bool empty;
-    const int next = s.k >= s.k_lo && s.k <= s.k_hi ? decide_inside(s.r, s.k, empty) : decide_outside(s.r, s.k, empty);
-    if (size_t(s.n) == iv.size()) iv.resize(iv.size() * 2 + 16);
-    iv[size_t(s.n)] = {s.k, next, s.skip};
-    s.n += int(!empty);
-    s.skip = (s.skip + (next - s.k)) & -(long long)empty;
-    s.k = next;
+  // decide_inside() for every lane of P at its k (exactly its operations, lane by lane);
+  // lanes outside their interior take decide_outside(). Sets P.next; returns the mask of
+  // lanes whose [k, next) is empty.
+  int decide4(Planner& P) const {
+    const i4 one = _mm_set1_epi32(1);
+    const i4 K = _mm_load_si128(reinterpret_cast<const i4*>(P.k));
+    const f4 fk = _mm_cvtepi32_ps(K);
+    i4 c[3], b[3];
+    for (int a = 0; a < 3; ++a) {
+      c[a] = _mm_sub_epi32(_mm_cvttps_epi32(_mm_load_ps(P.p0[a]) + _mm_load_ps(P.dp[a]) * fk + splat(1.0f)), one);
+      b[a] = _mm_srai_epi32(c[a], BlockRange::kShift);
+    }
+    // The 4^3 block's index b0 + b1 * bx + b2 * bx * by (32-bit products, lanes 0 and 2, then 1 and 3).
+    auto mul = [](i4 v, i4 m) {
+      const i4 even = _mm_mul_epu32(v, m), odd = _mm_mul_epu32(_mm_srli_epi64(v, 32), m);
+      return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(3, 1, 2, 0)),
+                                _mm_shuffle_epi32(odd, _MM_SHUFFLE(3, 1, 2, 0)));
+    };
+    const i4 K_lo = _mm_load_si128(reinterpret_cast<const i4*>(P.k_lo));
+    const i4 K_hi = _mm_load_si128(reinterpret_cast<const i4*>(P.k_hi));
+    const i4 inside = _mm_and_si128(
+        _mm_load_si128(reinterpret_cast<const i4*>(P.busy)),
+        _mm_andnot_si128(_mm_cmplt_epi32(K, K_lo), _mm_andnot_si128(_mm_cmpgt_epi32(K, K_hi), _mm_set1_epi32(-1))));
+    const i4 idx = _mm_and_si128(inside, _mm_add_epi32(_mm_add_epi32(b[0], mul(b[1], _mm_set1_epi32(blocks.bx))),
+                                                       mul(b[2], _mm_set1_epi32(blocks.bx * blocks.by))));
+    alignas(16) int ix[kLanes];
+    _mm_store_si128(reinterpret_cast<i4*>(ix), idx);
+    const int8_t* lv = blocks.level.data();
+    const i4 L = _mm_setr_epi32(lv[ix[0]], lv[ix[1]], lv[ix[2]], lv[ix[3]]);
+    // block_exit4 at level max(L, 0): sizes 4, 16, 64.
+    const i4 l0 = _mm_andnot_si128(_mm_srai_epi32(L, 31), L);
+    const i4 size = _mm_add_epi32(
+        _mm_set1_epi32(4), _mm_add_epi32(_mm_and_si128(_mm_cmpgt_epi32(l0, _mm_setzero_si128()), _mm_set1_epi32(12)),
+                                         _mm_and_si128(_mm_cmpgt_epi32(l0, one), _mm_set1_epi32(48))));
+    const i4 mask = _mm_sub_epi32(_mm_setzero_si128(), size);  // ~(size - 1)
+    __m128d lo = _mm_setzero_pd(), hi = lo;
+    for (int a = 0; a < 3; ++a) {
+      const i4 face = _mm_add_epi32(_mm_and_si128(c[a], mask),
+                                    _mm_and_si128(_mm_load_si128(reinterpret_cast<const i4*>(P.ahead[a])), size));
+      const __m128d el =
+          (_mm_cvtepi32_pd(face) - _mm_load_pd(P.sp0[a])) * _mm_load_pd(P.sinv[a]) + _mm_load_pd(P.sbias[a]);
+      const __m128d eh =
+          (_mm_cvtepi32_pd(_mm_unpackhi_epi64(face, face)) - _mm_load_pd(P.sp0[a] + 2)) * _mm_load_pd(P.sinv[a] + 2) +
+          _mm_load_pd(P.sbias[a] + 2);
+      lo = a == 0 ? el : _mm_min_pd(lo, el);  // min_sd(min_sd(x, y), z), lane by lane
+      hi = a == 0 ? eh : _mm_min_pd(hi, eh);
+    }
+    // ceil_nonneg(std::min(k_exit, count)), then std::max(k + 1, it).
+    auto ceil2 = [](__m128d x) {
+      const i4 i = _mm_cvttpd_epi32(x);
+      const __m128d below = _mm_cmplt_pd(_mm_cvtepi32_pd(i), x);
+      return _mm_sub_epi32(i, _mm_shuffle_epi32(_mm_castpd_si128(below), _MM_SHUFFLE(3, 3, 2, 0)));
+    };
+    lo = _mm_min_pd(_mm_load_pd(P.count_d), lo);
+    hi = _mm_min_pd(_mm_load_pd(P.count_d + 2), hi);
+    const i4 e = _mm_unpacklo_epi64(ceil2(lo), ceil2(hi));
+    const i4 k1 = _mm_add_epi32(K, one);
+    const i4 up = _mm_cmpgt_epi32(e, k1);
+    _mm_store_si128(reinterpret_cast<i4*>(P.next), _mm_or_si128(_mm_and_si128(up, e), _mm_andnot_si128(up, k1)));
+    const int in_bits = _mm_movemask_ps(_mm_castsi128_ps(inside));
+    int empty = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(L, _mm_set1_epi32(-1)))) & in_bits;
+    // The rare busy lanes outside their interior (at the volume's faces).
+    for (int out = _mm_movemask_ps(_mm_castsi128_ps(_mm_load_si128(reinterpret_cast<const i4*>(P.busy)))) & ~in_bits;
+         out; out &= out - 1) {
+      const int l = __builtin_ctz(unsigned(out));
+      bool em;
+      P.next[l] = decide_outside(P.r[l], P.k[l], em);
+      empty |= int(em) << l;
+    }
+    return empty;
   }
 
   // walk() over a planned ray: the same samples, the same groups of four lanes and the
@@ -1111,52 +1192,122 @@ struct FloatRenderer {
     acc.skipped += tail_skip;
   }
 
-  // Pixels [x0, x1) of row y, kSlots rays decided at a time (see Interval).
-  void row(int y, int x0, int x1, Image& img, RenderStats& st, PlanScratch& ps) const {
+  // The pixels of [x0, x1) x [y0, y1), in rows, kSlots rays decided at a time (see
+  // Interval): every planner decides a step of each of its rays; a ray whose decisions are
+  // done is sampled, and its lane takes the next pixel.
+  void tile(int x0, int y0, int x1, int y1, Image& img, RenderStats& st, PlanScratch& ps) const {
     const int m = !gcache && need_gradient && p.gradient == GradientMode::kCentral4;
-    int next_x = x0;
-    Slot slots[kSlots];
-    auto start = [&](Slot& s) {
-      s.busy = false;
-      while (next_x < x1) {
-        const int x = next_x++;
-        if (!setup(x, y, s.r, img.px(x, y))) continue;
+    int px = x0, py = y0;  // the next pixel
+    Planner planners[kPlanners];
+    auto start = [&](Planner& P, int l) {
+      P.busy[l] = 0;
+      while (py < y1) {
+        const int x = px, y = py;
+        if (++px == x1) px = x0, ++py;
+        RayCtx& r = P.r[l];
+        if (!setup(x, y, r, img.px(x, y))) continue;
         ++st.rays;
-        s.x = x;
-        s.k = 0;
-        s.n = 0;
-        s.skip = 0;
-        interior(s.r, m, s.k_lo, s.k_hi);
-        s.busy = true;
+        P.x[l] = x, P.y[l] = y;
+        P.k[l] = 0, P.n[l] = 0, P.skip[l] = 0;
+        interior(r, m, P.k_lo[l], P.k_hi[l]);
+        for (int a = 0; a < 3; ++a) {
+          P.p0[a][l] = r.p0[a], P.dp[a][l] = r.dp[a];
+          P.ahead[a][l] = -int(r.dir[a] > 0);
+          P.sp0[a][l] = r.seg.p0[a], P.sinv[a][l] = r.inv_dp[a], P.sbias[a][l] = r.dir[a] ? 0.0 : 1e30;
+        }
+        P.count[l] = r.seg.count;
+        P.count_d[l] = r.count_d;
+        P.busy[l] = -1;
         return;
       }
+      P.k[l] = 0, P.n[l] = 0, P.skip[l] = 0;  // an idle lane decides on harmless values
+      for (int a = 0; a < 3; ++a) P.p0[a][l] = P.dp[a][l] = 0, P.sinv[a][l] = 0, P.sp0[a][l] = 0, P.sbias[a][l] = 1e30;
+      P.count_d[l] = 1;
     };
-    for (Slot& s : slots) start(s);
-    for (bool any = true; any;) {
-      any = false;
-      for (int i = 0; i < kSlots; ++i) {
-        Slot& s = slots[i];
-        if (!s.busy) continue;
-        any = true;
-        plan_step(s, ps.iv[i]);
-        if (s.k < s.r.seg.count) continue;
-        RayAcc acc;
-        const Interval* iv = ps.iv[i].data();
-        switch (kind) {
-          case kValueOnly:
-            walk_plan<kValueOnly>(s.r, iv, s.n, s.skip, s.k_lo, s.k_hi, acc, st);
-            break;
-          case kCachedGradient:
-            walk_plan<kCachedGradient>(s.r, iv, s.n, s.skip, s.k_lo, s.k_hi, acc, st);
-            break;
-          default:
-            walk_plan<kAnyKind>(s.r, iv, s.n, s.skip, s.k_lo, s.k_hi, acc, st);
-        }
-        finish(s.r, acc, img.px(s.x, y), st);
-        start(s);
+    if (x0 >= x1) return;
+    ps.all.clear();
+    ps.rays.clear();
+    for (int q = 0; q < kPlanners; ++q) {
+      Planner& P = planners[q];
+      P.cap = std::max<size_t>(64, ps.iv[size_t(q * kLanes)].size());
+      for (int l = 0; l < kLanes; ++l) {
+        std::vector<Interval>& v = ps.iv[size_t(q * kLanes + l)];
+        if (v.size() < P.cap) v.resize(P.cap);
+        P.iv[l] = v.data();
+        start(P, l);
       }
     }
+    for (bool any = true; any;) {
+      any = false;
+      for (int q = 0; q < kPlanners; ++q) {
+        Planner& P = planners[q];
+        const i4 busy = _mm_load_si128(reinterpret_cast<const i4*>(P.busy));
+        const int busy_bits = _mm_movemask_ps(_mm_castsi128_ps(busy));
+        if (!busy_bits) continue;
+        any = true;
+        // Room for this step's intervals in every lane.
+        const int n_max = std::max(std::max(P.n[0], P.n[1]), std::max(P.n[2], P.n[3]));
+        if (size_t(n_max) >= P.cap) {
+          P.cap = P.cap * 2;
+          for (int l = 0; l < kLanes; ++l) {
+            std::vector<Interval>& v = ps.iv[size_t(q * kLanes + l)];
+            v.resize(P.cap);
+            P.iv[l] = v.data();
+          }
+        }
+        const int em_bits = decide4(P);
+        // Every lane's decision appended (idle lanes write into their own room), without a
+        // branch on its outcome: interval (k, next, skip) at n; n grows where [k, next) is
+        // sampled; skip grows where it is leapt over and restarts where it is not.
+        const i4 K = _mm_load_si128(reinterpret_cast<const i4*>(P.k));
+        const i4 next = _mm_load_si128(reinterpret_cast<const i4*>(P.next));
+        const i4 skip = _mm_load_si128(reinterpret_cast<const i4*>(P.skip));
+        const i4 N = _mm_load_si128(reinterpret_cast<const i4*>(P.n));
+        const i4 em =
+            _mm_cmpgt_epi32(_mm_and_si128(_mm_setr_epi32(em_bits & 1, em_bits & 2, em_bits & 4, em_bits & 8), busy),
+                            _mm_setzero_si128());
+        const i4 kn_lo = _mm_unpacklo_epi32(K, next), kn_hi = _mm_unpackhi_epi32(K, next);
+        const i4 s_lo = _mm_unpacklo_epi32(skip, _mm_setzero_si128()),
+                 s_hi = _mm_unpackhi_epi32(skip, _mm_setzero_si128());
+        _mm_store_si128(reinterpret_cast<i4*>(P.iv[0] + P.n[0]), _mm_unpacklo_epi64(kn_lo, s_lo));
+        _mm_store_si128(reinterpret_cast<i4*>(P.iv[1] + P.n[1]), _mm_unpackhi_epi64(kn_lo, s_lo));
+        _mm_store_si128(reinterpret_cast<i4*>(P.iv[2] + P.n[2]), _mm_unpacklo_epi64(kn_hi, s_hi));
+        _mm_store_si128(reinterpret_cast<i4*>(P.iv[3] + P.n[3]), _mm_unpackhi_epi64(kn_hi, s_hi));
+        _mm_store_si128(reinterpret_cast<i4*>(P.n), _mm_sub_epi32(N, _mm_andnot_si128(em, busy)));
+        _mm_store_si128(reinterpret_cast<i4*>(P.skip), _mm_and_si128(em, _mm_add_epi32(skip, _mm_sub_epi32(next, K))));
+        _mm_store_si128(reinterpret_cast<i4*>(P.k), next);
+        // Lanes whose ray is decided to its end.
+        int done = busy_bits & ~_mm_movemask_ps(_mm_castsi128_ps(
+                                   _mm_cmpgt_epi32(_mm_load_si128(reinterpret_cast<const i4*>(P.count)), next)));
+        for (; done; done &= done - 1) {
+          const int l = __builtin_ctz(unsigned(done));
+          ps.rays.push_back({P.x[l], P.y[l], P.k_lo[l], P.k_hi[l], ps.all.size(), P.n[l], P.skip[l]});
+          ps.all.insert(ps.all.end(), P.iv[l], P.iv[l] + P.n[l]);
+          start(P, l);
+        }
+      }
+    }
+    // The tile's rays sampled, their constants made again (the same values).
+    RayCtx r;
+    for (const RayPlan& rp : ps.rays) {
+      float* out = img.px(rp.x, rp.y);
+      setup(rp.x, rp.y, r, out);
+      RayAcc acc;
+      const Interval* iv = ps.all.data() + rp.first;
+      switch (kind) {
+        case kValueOnly:
+          walk_plan<kValueOnly>(r, iv, rp.n, rp.tail_skip, rp.k_lo, rp.k_hi, acc, st);
+          break;
+        case kCachedGradient:
+          walk_plan<kCachedGradient>(r, iv, rp.n, rp.tail_skip, rp.k_lo, rp.k_hi, acc, st);
+          break;
+        default:
+          walk_plan<kAnyKind>(r, iv, rp.n, rp.tail_skip, rp.k_lo, rp.k_hi, acc, st);
+      }
+      finish(r, acc, out, st);
+    }
   }
+
   // block_exit() with the cell as (i, j, k, 0) lanes: faces as integers,
   // then (face - p0) * inv_dp in double, two axes per register.
   // Level l's faces: the cell's indices with the low bits cleared, plus the
@@ -1342,22 +1493,23 @@ Image render_with(const Volume& vol, const RenderParams& p, RenderStats* stats, 
   const int threads = resolve_threads(p.threads);
   std::vector<RenderStats> per(static_cast<size_t>(threads));
 #if VRW_IO_SIMD
-  const bool planned = r.simd && r.leap;  // row(): rays decided kSlots at a time
+  // tile(): composite rays with leaping, their leaps decided kSlots rays at a time.
+  const bool planned = r.simd && r.leap;
   std::vector<typename FloatRenderer<T>::PlanScratch> scratch(planned ? size_t(threads) : 0);
 #endif
   parallel_tiles(
       img.width, img.height, 16, threads,
       [&](int t, int x0, int y0, int x1, int y1) {
-        for (int y = std::max(y0, r.v_lo); y < std::min(y1, r.v_hi); ++y) {
-          const int u0 = std::max(x0, r.u_lo), u1 = std::min(x1, r.u_hi);
+        const int u0 = std::max(x0, r.u_lo), u1 = std::min(x1, r.u_hi);
+        const int w0 = std::max(y0, r.v_lo), w1 = std::min(y1, r.v_hi);
 #if VRW_IO_SIMD
-          if (planned) {
-            r.row(y, u0, u1, img, per[size_t(t)], scratch[size_t(t)]);
-            continue;
-          }
-#endif
-          for (int x = u0; x < u1; ++x) r.ray(x, y, img.px(x, y), per[size_t(t)]);
+        if (planned) {
+          if (w0 < w1) r.tile(u0, w0, u1, w1, img, per[size_t(t)], scratch[size_t(t)]);
+          return;
         }
+#endif
+        for (int y = w0; y < w1; ++y)
+          for (int x = u0; x < u1; ++x) r.ray(x, y, img.px(x, y), per[size_t(t)]);
       },
       p.progress);
   if (stats) {
