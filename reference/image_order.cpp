@@ -1036,7 +1036,7 @@ struct FloatRenderer {
   // A tile's planned rays (their intervals side by side in PlanScratch::all), sampled
   // after the whole tile is planned, so that nothing breaks the planners' overlap.
   struct RayPlan {
-    int x, y, k_lo, k_hi;
+    int x, y, k_lo, k_hi, ctx;
     size_t first;
     int n;
     int tail_skip;
@@ -1045,6 +1045,7 @@ struct FloatRenderer {
     std::vector<Interval> iv[kSlots];  // per slot, the ray being planned
     std::vector<Interval> all;
     std::vector<RayPlan> rays;
+    std::vector<RayCtx> ctx;  // the tile's rays' constants
   };
   // The rays of kLanes slots: per lane what decide_inside reads of its RayCtx (by axis),
   // and where its decisions stand.
@@ -1055,10 +1056,10 @@ struct FloatRenderer {
     alignas(16) int k[kLanes], k_lo[kLanes], k_hi[kLanes], count[kLanes], busy[kLanes], next[kLanes];
     alignas(16) int skip[kLanes];  // leapt over since the lane's last sampled interval
     alignas(16) int n[kLanes];     // intervals so far
-    int x[kLanes], y[kLanes];
+    int x[kLanes], y[kLanes], ctx[kLanes];
     Interval* iv[kLanes];  // the lane's intervals (PlanScratch::iv, at least cap entries)
     size_t cap;
-    RayCtx r[kLanes];
+    const RayCtx* r[kLanes];  // in PlanScratch::ctx
   };
 
   // decide_inside() for every lane of P at its k (exactly its operations, lane by lane);
@@ -1127,7 +1128,7 @@ struct FloatRenderer {
          out; out &= out - 1) {
       const int l = __builtin_ctz(unsigned(out));
       bool em;
-      P.next[l] = decide_outside(P.r[l], P.k[l], em);
+      P.next[l] = decide_outside(*P.r[l], P.k[l], em);
       empty |= int(em) << l;
     }
     return empty;
@@ -1198,14 +1199,19 @@ struct FloatRenderer {
   void tile(int x0, int y0, int x1, int y1, Image& img, RenderStats& st, PlanScratch& ps) const {
     const int m = !gcache && need_gradient && p.gradient == GradientMode::kCentral4;
     int px = x0, py = y0;  // the next pixel
+    int n_ctx = 0;
+    if (x0 >= x1) return;
+    if (ps.ctx.size() < size_t(x1 - x0) * size_t(y1 - y0)) ps.ctx.resize(size_t(x1 - x0) * size_t(y1 - y0));
     Planner planners[kPlanners];
     auto start = [&](Planner& P, int l) {
       P.busy[l] = 0;
       while (py < y1) {
         const int x = px, y = py;
         if (++px == x1) px = x0, ++py;
-        RayCtx& r = P.r[l];
+        RayCtx& r = ps.ctx[size_t(n_ctx)];
         if (!setup(x, y, r, img.px(x, y))) continue;
+        P.r[l] = &r;
+        P.ctx[l] = n_ctx++;
         ++st.rays;
         P.x[l] = x, P.y[l] = y;
         P.k[l] = 0, P.n[l] = 0, P.skip[l] = 0;
@@ -1224,7 +1230,6 @@ struct FloatRenderer {
       for (int a = 0; a < 3; ++a) P.p0[a][l] = P.dp[a][l] = 0, P.sinv[a][l] = 0, P.sp0[a][l] = 0, P.sbias[a][l] = 1e30;
       P.count_d[l] = 1;
     };
-    if (x0 >= x1) return;
     ps.all.clear();
     ps.rays.clear();
     for (int q = 0; q < kPlanners; ++q) {
@@ -1281,17 +1286,16 @@ struct FloatRenderer {
                                    _mm_cmpgt_epi32(_mm_load_si128(reinterpret_cast<const i4*>(P.count)), next)));
         for (; done; done &= done - 1) {
           const int l = __builtin_ctz(unsigned(done));
-          ps.rays.push_back({P.x[l], P.y[l], P.k_lo[l], P.k_hi[l], ps.all.size(), P.n[l], P.skip[l]});
+          ps.rays.push_back({P.x[l], P.y[l], P.k_lo[l], P.k_hi[l], P.ctx[l], ps.all.size(), P.n[l], P.skip[l]});
           ps.all.insert(ps.all.end(), P.iv[l], P.iv[l] + P.n[l]);
           start(P, l);
         }
       }
     }
-    // The tile's rays sampled, their constants made again (the same values).
-    RayCtx r;
+    // The tile's rays sampled.
     for (const RayPlan& rp : ps.rays) {
       float* out = img.px(rp.x, rp.y);
-      setup(rp.x, rp.y, r, out);
+      const RayCtx& r = ps.ctx[size_t(rp.ctx)];
       RayAcc acc;
       const Interval* iv = ps.all.data() + rp.first;
       switch (kind) {
