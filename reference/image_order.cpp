@@ -1033,19 +1033,31 @@ struct FloatRenderer {
   // Rays are decided kLanes at a time, one per SSE2 lane (Planner), and kPlanners planners
   // are stepped in turn.
   static constexpr int kLanes = 4, kPlanners = 2, kSlots = kLanes * kPlanners;
+  // Where a planned ray's sampling stands between rounds of its plan (see tile()).
+  struct WalkState {
+    RayAcc acc;
+    Lanes q4;
+    long long skipped = 0;  // interior: leapt over since the current group began
+    bool tail = false;      // past the interior: the lanes are flushed
+    bool stopped = false;   // early ray termination
+  };
+
   // A tile's planned rays (their intervals side by side in PlanScratch::all), sampled
   // after the whole tile is planned, so that nothing breaks the planners' overlap.
   struct RayPlan {
     int x, y, k_lo, k_hi, ctx;
     size_t first;
     int n;
-    int tail_skip;
+    int k, skip;    // where the plan stopped (the ray's end, or a pause), and the leaps since its last interval
+    bool complete;  // the plan reaches the ray's end
   };
   struct PlanScratch {
     std::vector<Interval> iv[kSlots];  // per slot, the ray being planned
     std::vector<Interval> all;
     std::vector<RayPlan> rays;
     std::vector<RayCtx> ctx;  // the tile's rays' constants
+    std::vector<WalkState> walks;
+    std::vector<RayPlan> paused;  // rays to plan further in the next round
   };
   // The rays of kLanes slots: per lane what decide_inside reads of its RayCtx (by axis),
   // and where its decisions stand.
@@ -1134,15 +1146,16 @@ struct FloatRenderer {
     return empty;
   }
 
-  // walk() over a planned ray: the same samples, the same groups of four lanes and the
-  // same counts (leaps are counted where walk() counts them: before the next sample that
-  // is composited, or at the end).
+  // walk() over a planned ray's intervals iv[0, n) (the next part of its plan; last: the
+  // plan's end, leapt over by tail_skip after iv[n - 1]): the same samples, the same groups
+  // of four lanes and the same counts (leaps are counted where walk() counts them: before
+  // the next sample that is composited, or at the end).
   template <Kind K>
-  void walk_plan(const RayCtx& r, const Interval* iv, int n, long long tail_skip, int k_lo, int k_hi, RayAcc& acc,
-                 RenderStats& st) const {
-    Lanes q4;
-    long long skipped = 0;  // interior: leapt over since the current group began
-    bool tail = false;      // past the interior: the lanes are flushed
+  void walk_plan(const RayCtx& r, const Interval* iv, int n, bool last, long long tail_skip, int k_lo, int k_hi,
+                 WalkState& w, RenderStats& st) const {
+    RayAcc& acc = w.acc;
+    Lanes& q4 = w.q4;
+    long long& skipped = w.skipped;
     auto flush = [&]() -> bool {
       if (q4.n) {
         q4.pad();
@@ -1154,21 +1167,22 @@ struct FloatRenderer {
       skipped = 0;
       return false;
     };
+    auto stop = [&] { w.stopped = true; };
     for (int i = 0; i < n; ++i) {
       long long sk = iv[i].skip;
       const int e_iv = iv[i].e;
       int k = iv[i].a;
       while (k < e_iv) {
-        if (k < k_lo || tail) {  // before the interior, or after it: one at a time
+        if (k < k_lo || w.tail) {  // before the interior, or after it: one at a time
           acc.skipped += sk;
           sk = 0;
-          if (sample(r, k, r.locate_k(k), acc, st)) return;
+          if (sample(r, k, r.locate_k(k), acc, st)) return stop();
           ++k;
           continue;
         }
         if (k > k_hi) {
-          if (flush()) return;
-          tail = true;
+          if (flush()) return stop();
+          w.tail = true;
           continue;
         }
         skipped += sk;
@@ -1183,132 +1197,163 @@ struct FloatRenderer {
             q4.skipped_upto[q4.n++] = skipped;
             if (q4.n < 4) continue;
           }
-          if (run4<K>(r, q4, acc, st)) return;
+          if (run4<K>(r, q4, acc, st)) return stop();
           q4.n = 0;
           skipped = 0;
         }
       }
     }
-    if (!tail && flush()) return;
+    if (!last) return;
+    if (!w.tail && flush()) return stop();
     acc.skipped += tail_skip;
   }
 
   // The pixels of [x0, x1) x [y0, y1), in rows, kSlots rays decided at a time (see
-  // Interval): every planner decides a step of each of its rays; a ray whose decisions are
-  // done is sampled, and its lane takes the next pixel.
+  // Interval): every planner decides a step of each of its rays; a lane whose ray is
+  // decided takes the next ray. A tile's rays are planned, then sampled, in two rounds: the
+  // first plans kFirstRound sampled intervals of every ray, the second the rest of those
+  // that have not stopped (a ray stopped by early termination would waste the rest of its
+  // plan: about a third of an unshaded bonsai frame's decisions).
+  static constexpr int kFirstRound = 8;
   void tile(int x0, int y0, int x1, int y1, Image& img, RenderStats& st, PlanScratch& ps) const {
-    const int m = !gcache && need_gradient && p.gradient == GradientMode::kCentral4;
-    int px = x0, py = y0;  // the next pixel
-    int n_ctx = 0;
     if (x0 >= x1) return;
-    if (ps.ctx.size() < size_t(x1 - x0) * size_t(y1 - y0)) ps.ctx.resize(size_t(x1 - x0) * size_t(y1 - y0));
+    const int m = !gcache && need_gradient && p.gradient == GradientMode::kCentral4;
+    const size_t pixels = size_t(x1 - x0) * size_t(y1 - y0);
+    if (ps.ctx.size() < pixels) ps.ctx.resize(pixels), ps.walks.resize(pixels);
+    int px = x0, py = y0;  // round one: the next pixel
+    int n_ctx = 0;
+    size_t resume = 0;  // round two: the next paused ray
+    int round = 1;
     Planner planners[kPlanners];
+    auto load = [&](Planner& P, int l, const RayPlan& rp) {
+      const RayCtx& r = ps.ctx[size_t(rp.ctx)];
+      P.r[l] = &r;
+      P.ctx[l] = rp.ctx;
+      P.x[l] = rp.x, P.y[l] = rp.y;
+      P.k[l] = rp.k, P.n[l] = 0, P.skip[l] = rp.skip;
+      P.k_lo[l] = rp.k_lo, P.k_hi[l] = rp.k_hi;
+      for (int a = 0; a < 3; ++a) {
+        P.p0[a][l] = r.p0[a], P.dp[a][l] = r.dp[a];
+        P.ahead[a][l] = -int(r.dir[a] > 0);
+        P.sp0[a][l] = r.seg.p0[a], P.sinv[a][l] = r.inv_dp[a], P.sbias[a][l] = r.dir[a] ? 0.0 : 1e30;
+      }
+      P.count[l] = r.seg.count;
+      P.count_d[l] = r.count_d;
+      P.busy[l] = -1;
+    };
     auto start = [&](Planner& P, int l) {
       P.busy[l] = 0;
-      while (py < y1) {
-        const int x = px, y = py;
-        if (++px == x1) px = x0, ++py;
-        RayCtx& r = ps.ctx[size_t(n_ctx)];
-        if (!setup(x, y, r, img.px(x, y))) continue;
-        P.r[l] = &r;
-        P.ctx[l] = n_ctx++;
-        ++st.rays;
-        P.x[l] = x, P.y[l] = y;
-        P.k[l] = 0, P.n[l] = 0, P.skip[l] = 0;
-        interior(r, m, P.k_lo[l], P.k_hi[l]);
-        for (int a = 0; a < 3; ++a) {
-          P.p0[a][l] = r.p0[a], P.dp[a][l] = r.dp[a];
-          P.ahead[a][l] = -int(r.dir[a] > 0);
-          P.sp0[a][l] = r.seg.p0[a], P.sinv[a][l] = r.inv_dp[a], P.sbias[a][l] = r.dir[a] ? 0.0 : 1e30;
+      if (round == 1) {
+        while (py < y1) {
+          const int x = px, y = py;
+          if (++px == x1) px = x0, ++py;
+          RayCtx& r = ps.ctx[size_t(n_ctx)];
+          if (!setup(x, y, r, img.px(x, y))) continue;
+          ++st.rays;
+          ps.walks[size_t(n_ctx)] = WalkState{};
+          RayPlan rp{x, y, 0, -1, n_ctx++, 0, 0, 0, 0, false};
+          interior(r, m, rp.k_lo, rp.k_hi);
+          load(P, l, rp);
+          return;
         }
-        P.count[l] = r.seg.count;
-        P.count_d[l] = r.count_d;
-        P.busy[l] = -1;
+      } else if (resume < ps.paused.size()) {
+        load(P, l, ps.paused[resume++]);
         return;
       }
       P.k[l] = 0, P.n[l] = 0, P.skip[l] = 0;  // an idle lane decides on harmless values
       for (int a = 0; a < 3; ++a) P.p0[a][l] = P.dp[a][l] = 0, P.sinv[a][l] = 0, P.sp0[a][l] = 0, P.sbias[a][l] = 1e30;
       P.count_d[l] = 1;
     };
-    ps.all.clear();
-    ps.rays.clear();
-    for (int q = 0; q < kPlanners; ++q) {
-      Planner& P = planners[q];
-      P.cap = std::max<size_t>(64, ps.iv[size_t(q * kLanes)].size());
-      for (int l = 0; l < kLanes; ++l) {
-        std::vector<Interval>& v = ps.iv[size_t(q * kLanes + l)];
-        if (v.size() < P.cap) v.resize(P.cap);
-        P.iv[l] = v.data();
-        start(P, l);
-      }
-    }
-    for (bool any = true; any;) {
-      any = false;
+    ps.paused.clear();
+    for (; round <= 2; ++round) {
+      ps.all.clear();
+      ps.rays.clear();
+      const i4 cap_n = _mm_set1_epi32(round == 1 ? kFirstRound : std::numeric_limits<int>::max());
       for (int q = 0; q < kPlanners; ++q) {
         Planner& P = planners[q];
-        const i4 busy = _mm_load_si128(reinterpret_cast<const i4*>(P.busy));
-        const int busy_bits = _mm_movemask_ps(_mm_castsi128_ps(busy));
-        if (!busy_bits) continue;
-        any = true;
-        // Room for this step's intervals in every lane.
-        const int n_max = std::max(std::max(P.n[0], P.n[1]), std::max(P.n[2], P.n[3]));
-        if (size_t(n_max) >= P.cap) {
-          P.cap = P.cap * 2;
-          for (int l = 0; l < kLanes; ++l) {
-            std::vector<Interval>& v = ps.iv[size_t(q * kLanes + l)];
-            v.resize(P.cap);
-            P.iv[l] = v.data();
-          }
-        }
-        const int em_bits = decide4(P);
-        // Every lane's decision appended (idle lanes write into their own room), without a
-        // branch on its outcome: interval (k, next, skip) at n; n grows where [k, next) is
-        // sampled; skip grows where it is leapt over and restarts where it is not.
-        const i4 K = _mm_load_si128(reinterpret_cast<const i4*>(P.k));
-        const i4 next = _mm_load_si128(reinterpret_cast<const i4*>(P.next));
-        const i4 skip = _mm_load_si128(reinterpret_cast<const i4*>(P.skip));
-        const i4 N = _mm_load_si128(reinterpret_cast<const i4*>(P.n));
-        const i4 em =
-            _mm_cmpgt_epi32(_mm_and_si128(_mm_setr_epi32(em_bits & 1, em_bits & 2, em_bits & 4, em_bits & 8), busy),
-                            _mm_setzero_si128());
-        const i4 kn_lo = _mm_unpacklo_epi32(K, next), kn_hi = _mm_unpackhi_epi32(K, next);
-        const i4 s_lo = _mm_unpacklo_epi32(skip, _mm_setzero_si128()),
-                 s_hi = _mm_unpackhi_epi32(skip, _mm_setzero_si128());
-        _mm_store_si128(reinterpret_cast<i4*>(P.iv[0] + P.n[0]), _mm_unpacklo_epi64(kn_lo, s_lo));
-        _mm_store_si128(reinterpret_cast<i4*>(P.iv[1] + P.n[1]), _mm_unpackhi_epi64(kn_lo, s_lo));
-        _mm_store_si128(reinterpret_cast<i4*>(P.iv[2] + P.n[2]), _mm_unpacklo_epi64(kn_hi, s_hi));
-        _mm_store_si128(reinterpret_cast<i4*>(P.iv[3] + P.n[3]), _mm_unpackhi_epi64(kn_hi, s_hi));
-        _mm_store_si128(reinterpret_cast<i4*>(P.n), _mm_sub_epi32(N, _mm_andnot_si128(em, busy)));
-        _mm_store_si128(reinterpret_cast<i4*>(P.skip), _mm_and_si128(em, _mm_add_epi32(skip, _mm_sub_epi32(next, K))));
-        _mm_store_si128(reinterpret_cast<i4*>(P.k), next);
-        // Lanes whose ray is decided to its end.
-        int done = busy_bits & ~_mm_movemask_ps(_mm_castsi128_ps(
-                                   _mm_cmpgt_epi32(_mm_load_si128(reinterpret_cast<const i4*>(P.count)), next)));
-        for (; done; done &= done - 1) {
-          const int l = __builtin_ctz(unsigned(done));
-          ps.rays.push_back({P.x[l], P.y[l], P.k_lo[l], P.k_hi[l], P.ctx[l], ps.all.size(), P.n[l], P.skip[l]});
-          ps.all.insert(ps.all.end(), P.iv[l], P.iv[l] + P.n[l]);
+        P.cap = std::max<size_t>(64, ps.iv[size_t(q * kLanes)].size());
+        for (int l = 0; l < kLanes; ++l) {
+          std::vector<Interval>& v = ps.iv[size_t(q * kLanes + l)];
+          if (v.size() < P.cap) v.resize(P.cap);
+          P.iv[l] = v.data();
           start(P, l);
         }
       }
-    }
-    // The tile's rays sampled.
-    for (const RayPlan& rp : ps.rays) {
-      float* out = img.px(rp.x, rp.y);
-      const RayCtx& r = ps.ctx[size_t(rp.ctx)];
-      RayAcc acc;
-      const Interval* iv = ps.all.data() + rp.first;
-      switch (kind) {
-        case kValueOnly:
-          walk_plan<kValueOnly>(r, iv, rp.n, rp.tail_skip, rp.k_lo, rp.k_hi, acc, st);
-          break;
-        case kCachedGradient:
-          walk_plan<kCachedGradient>(r, iv, rp.n, rp.tail_skip, rp.k_lo, rp.k_hi, acc, st);
-          break;
-        default:
-          walk_plan<kAnyKind>(r, iv, rp.n, rp.tail_skip, rp.k_lo, rp.k_hi, acc, st);
+      for (bool any = true; any;) {
+        any = false;
+        for (int q = 0; q < kPlanners; ++q) {
+          Planner& P = planners[q];
+          const i4 busy = _mm_load_si128(reinterpret_cast<const i4*>(P.busy));
+          const int busy_bits = _mm_movemask_ps(_mm_castsi128_ps(busy));
+          if (!busy_bits) continue;
+          any = true;
+          // Room for this step's intervals in every lane.
+          const int n_max = std::max(std::max(P.n[0], P.n[1]), std::max(P.n[2], P.n[3]));
+          if (size_t(n_max) >= P.cap) {
+            P.cap = P.cap * 2;
+            for (int l = 0; l < kLanes; ++l) {
+              std::vector<Interval>& v = ps.iv[size_t(q * kLanes + l)];
+              v.resize(P.cap);
+              P.iv[l] = v.data();
+            }
+          }
+          const int em_bits = decide4(P);
+          // Every lane's decision appended (idle lanes write into their own room), without a
+          // branch on its outcome: interval (k, next, skip) at n; n grows where [k, next) is
+          // sampled; skip grows where it is leapt over and restarts where it is not.
+          const i4 K = _mm_load_si128(reinterpret_cast<const i4*>(P.k));
+          const i4 next = _mm_load_si128(reinterpret_cast<const i4*>(P.next));
+          const i4 skip = _mm_load_si128(reinterpret_cast<const i4*>(P.skip));
+          const i4 N = _mm_load_si128(reinterpret_cast<const i4*>(P.n));
+          const i4 em =
+              _mm_cmpgt_epi32(_mm_and_si128(_mm_setr_epi32(em_bits & 1, em_bits & 2, em_bits & 4, em_bits & 8), busy),
+                              _mm_setzero_si128());
+          const i4 kn_lo = _mm_unpacklo_epi32(K, next), kn_hi = _mm_unpackhi_epi32(K, next);
+          const i4 s_lo = _mm_unpacklo_epi32(skip, _mm_setzero_si128()),
+                   s_hi = _mm_unpackhi_epi32(skip, _mm_setzero_si128());
+          _mm_store_si128(reinterpret_cast<i4*>(P.iv[0] + P.n[0]), _mm_unpacklo_epi64(kn_lo, s_lo));
+          _mm_store_si128(reinterpret_cast<i4*>(P.iv[1] + P.n[1]), _mm_unpackhi_epi64(kn_lo, s_lo));
+          _mm_store_si128(reinterpret_cast<i4*>(P.iv[2] + P.n[2]), _mm_unpacklo_epi64(kn_hi, s_hi));
+          _mm_store_si128(reinterpret_cast<i4*>(P.iv[3] + P.n[3]), _mm_unpackhi_epi64(kn_hi, s_hi));
+          const i4 n_new = _mm_sub_epi32(N, _mm_andnot_si128(em, busy));
+          _mm_store_si128(reinterpret_cast<i4*>(P.n), n_new);
+          _mm_store_si128(reinterpret_cast<i4*>(P.skip),
+                          _mm_and_si128(em, _mm_add_epi32(skip, _mm_sub_epi32(next, K))));
+          _mm_store_si128(reinterpret_cast<i4*>(P.k), next);
+          // Lanes whose ray is decided to its end, or (round one) far enough for now.
+          const i4 more = _mm_and_si128(_mm_cmpgt_epi32(_mm_load_si128(reinterpret_cast<const i4*>(P.count)), next),
+                                        _mm_cmplt_epi32(n_new, cap_n));
+          for (int done = busy_bits & ~_mm_movemask_ps(_mm_castsi128_ps(more)); done; done &= done - 1) {
+            const int l = __builtin_ctz(unsigned(done));
+            ps.rays.push_back({P.x[l], P.y[l], P.k_lo[l], P.k_hi[l], P.ctx[l], ps.all.size(), P.n[l], P.k[l], P.skip[l],
+                               P.k[l] >= P.count[l]});
+            ps.all.insert(ps.all.end(), P.iv[l], P.iv[l] + P.n[l]);
+            start(P, l);
+          }
+        }
       }
-      finish(r, acc, out, st);
+      // The round's rays sampled; those not stopped and not at their end are paused.
+      if (round == 1) ps.paused.clear();
+      for (const RayPlan& rp : ps.rays) {
+        const RayCtx& r = ps.ctx[size_t(rp.ctx)];
+        WalkState& w = ps.walks[size_t(rp.ctx)];
+        const Interval* iv = ps.all.data() + rp.first;
+        switch (kind) {
+          case kValueOnly:
+            walk_plan<kValueOnly>(r, iv, rp.n, rp.complete, rp.skip, rp.k_lo, rp.k_hi, w, st);
+            break;
+          case kCachedGradient:
+            walk_plan<kCachedGradient>(r, iv, rp.n, rp.complete, rp.skip, rp.k_lo, rp.k_hi, w, st);
+            break;
+          default:
+            walk_plan<kAnyKind>(r, iv, rp.n, rp.complete, rp.skip, rp.k_lo, rp.k_hi, w, st);
+        }
+        if (rp.complete || w.stopped)
+          finish(r, w.acc, img.px(rp.x, rp.y), st);
+        else
+          ps.paused.push_back(rp);
+      }
+      if (ps.paused.empty()) break;
     }
   }
 
