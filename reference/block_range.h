@@ -34,6 +34,8 @@ class OpacityRanges {
     const int a = std::max(0, int(lo * float(n_)) - 1), b = std::min(n_ + 1, int(hi * float(n_)) + 2);
     return prefix_[size_t(b) + 1] - prefix_[size_t(a)] == 0;
   }
+  // The same answer for every range.
+  bool operator==(const OpacityRanges& o) const { return n_ == o.n_ && prefix_ == o.prefix_; }
 
  private:
   int n_ = 0;

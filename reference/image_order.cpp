@@ -143,12 +143,18 @@ struct BlockRange {
   std::vector<uint8_t> empty[kLevels];  // 1: every cell of the block is transparent
   std::vector<int8_t> level;            // per 4^3 block: the largest empty level holding it, or -1
   // Emptiness for this frame's transfer function, at every level.
+  // cache: the last frame's table (VolumeAccel::leap), reused when it was made for the same
+  // transparent values, and replaced otherwise.
   BlockRange(const Volume& vol, const FloatTables& t, const std::vector<uint16_t>& blo,
-             const std::vector<uint16_t>& bhi) {
+             const std::vector<uint16_t>& bhi, VolumeAccel::LeapTable* cache) {
     bx = block_count(vol.dims[0]);
     by = block_count(vol.dims[1]);
     bz = block_count(vol.dims[2]);
     n[0][0] = bx, n[0][1] = by, n[0][2] = bz;
+    if (cache && cache->level.size() == blo.size() && cache->ranges == t.ranges) {
+      level = cache->level;
+      return;
+    }
     empty[0].resize(blo.size());
     for (size_t b = 0; b < blo.size(); ++b) empty[0][b] = t.transparent(blo[b] / 65535.0f, bhi[b] / 65535.0f);
     for (int l = 1; l < kLevels; ++l) {
@@ -171,6 +177,7 @@ struct BlockRange {
           }
           level[(size_t(c) * by + b) * bx + a] = lv;
         }
+    if (cache) cache->ranges = t.ranges, cache->level = level;
   }
   bool in_blocks(int i, int j, int k) const {
     return i >= 0 && j >= 0 && k >= 0 && (i >> kShift) < bx && (j >> kShift) < by && (k >> kShift) < bz;
@@ -369,7 +376,12 @@ struct FloatRenderer {
   int u_lo = 0, u_hi = 0, v_lo = 0, v_hi = 0;
 
   FloatRenderer(const Volume& v, const RenderParams& prm, const T* data, const VolumeAccel& accel)
-      : vol(v), p(prm), frame(v, prm), tables(prm.tf), blocks(v, tables, accel.block_lo, accel.block_hi), vx(v, data) {
+      : vol(v),
+        p(prm),
+        frame(v, prm),
+        tables(prm.tf),
+        blocks(v, tables, accel.block_lo, accel.block_hi, &accel.leap),
+        vx(v, data) {
     const double r = frame.ref_length;
     for (int a = 0; a < 3; ++a) grad_scale[a] = float(r / v.spacing[a] * double(vx.scale));
     for (size_t l = 0; l < frame.light_world.size(); ++l)
@@ -1602,6 +1614,7 @@ void VolumeAccel::build(const Volume& vol, int threads) {
   block_min_max(vol, threads, block_lo, block_hi);
   if (!narrow_to_u8(vol, threads, u8)) u8.clear();
   grad4.clear();
+  leap = LeapTable{};
 }
 
 // Uninitialised (every entry is written by the build), in 2 MiB pages where

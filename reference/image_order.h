@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "reference/block_range.h"
 #include "reference/image.h"
 #include "reference/render_params.h"
 #include "reference/volume.h"
@@ -66,6 +67,15 @@ struct VolumeAccel {
     size_t size() const { return n; }
     float* data() const { return p.get(); }
   } grad4;
+  // The space-leaping table of the last frame (per 4^3 block, the largest empty level
+  // holding it), with the opacity ranges it was made for: a frame whose transfer function
+  // has the same transparent values reuses it instead of making it again (a serial 2 ms at
+  // 256^3, a twentieth of a frame on two cores).
+  struct LeapTable {
+    OpacityRanges ranges;
+    std::vector<int8_t> level;
+  };
+  mutable LeapTable leap;  // the frame's own cache: filled while the accelerator is otherwise const
   static constexpr size_t kGradCacheMaxBytes = size_t(1) << 30;
   void build(const Volume& vol, int threads);
   void build_gradient_cache(const Volume& vol, int threads);

@@ -476,6 +476,56 @@ TEST(ImageOrder, BlockMinMaxMatchesBruteForce) {
   }
 }
 
+// The space-leaping table an accelerator keeps across frames is reused only for a transfer
+// function with the same transparent values: a frame after a TF change leaps by its own
+// table (the same image and counts as a fresh accelerator's), and one after a change of
+// colour alone keeps the table it had.
+TEST(ImageOrder, LeapTableKeptAcrossFramesFollowsTheTransferFunction) {
+  const Volume neg = load_volume(std::string(VRW_DATA_DIR) + "/regular/neghip_64x64x64_uint8.nhdr");
+  RenderParams p = exactness_view(33.0);
+  p.shading = false;
+  const TransferFunction narrow = TransferFunction::preset("ramp");
+  TransferFunction wide_tf = narrow;  // opaque from much lower values: fewer empty blocks
+  wide_tf.opacity = PiecewiseLinear({{0.0, 0.0}, {0.05, 0.0}, {1.0, 0.8}}, "test opacity");
+  const TransferFunction& wide = wide_tf;
+  VolumeAccel kept;
+  p.tf = narrow;
+  RenderStats first;
+  render_image_order(neg, p, &first, &kept);
+  const std::vector<int8_t> narrow_table = kept.leap.level;
+  ASSERT_FALSE(narrow_table.empty());
+  for (const TransferFunction* tf : {&wide, &narrow}) {
+    p.tf = *tf;
+    RenderStats a, b;
+    VolumeAccel fresh;
+    const Image ia = render_image_order(neg, p, &a, &kept), ib = render_image_order(neg, p, &b, &fresh);
+    EXPECT_EQ(std::memcmp(ia.rgba.data(), ib.rgba.data(), ia.rgba.size() * sizeof(float)), 0);
+    EXPECT_EQ(a.samples, b.samples);
+    EXPECT_EQ(a.skipped, b.skipped);
+    EXPECT_EQ(kept.leap.level, fresh.leap.level);
+    if (tf == &wide) {
+      EXPECT_NE(kept.leap.level, narrow_table) << "the two TFs leap alike: no test";
+    }
+  }
+  EXPECT_EQ(kept.leap.level, narrow_table);
+  // A colour change alone keeps the table (the same transparent values): a table marked
+  // "nothing empty" is then used as it is, and the frame leaps over nothing.
+  std::fill(kept.leap.level.begin(), kept.leap.level.end(), int8_t(-1));
+  p.tf.color[0] = PiecewiseLinear({{0.0, 0.3}, {1.0, 0.9}}, "test red");
+  RenderStats reused;
+  render_image_order(neg, p, &reused, &kept);
+  EXPECT_EQ(reused.skipped, 0);
+  EXPECT_GT(first.skipped, 0);
+  // An opacity change makes it again.
+  p.tf.opacity = wide.opacity;
+  RenderStats remade, fresh_wide;
+  render_image_order(neg, p, &remade, &kept);
+  VolumeAccel fresh;
+  render_image_order(neg, p, &fresh_wide, &fresh);
+  EXPECT_EQ(remade.skipped, fresh_wide.skipped);
+  EXPECT_GT(remade.skipped, 0);
+}
+
 // The gradient cache holds the same central differences gradient_raw computes,
 // so shaded images (and gradient-opacity ones) are bit-identical with and
 // without it, at the volume's faces too (cells there take the uncached path).
