@@ -1045,6 +1045,27 @@ struct FloatRenderer {
   // Rays are decided kLanes at a time, one per SSE2 lane (Planner), and kPlanners planners
   // are stepped in turn.
   static constexpr int kLanes = 4, kPlanners = 2, kSlots = kLanes * kPlanners;
+  // Samples [k, e) of the interior into the lanes (q4), run4 whenever four are queued, the
+  // samples leapt over before each counted with it; true when the ray stops.
+  template <Kind K>
+  __attribute__((always_inline)) bool queue_run(const RayCtx& r, Lanes& q4, int& k, int e, long long& skipped,
+                                                RayAcc& acc, RenderStats& st) const {
+    while (k < e) {
+      if (q4.n == 0 && e - k >= 4) {
+        q4.four_from(k, skipped);
+        k += 4;
+      } else {
+        q4.k[q4.n] = k++;
+        q4.skipped_upto[q4.n++] = skipped;
+        if (q4.n < 4) continue;
+      }
+      if (run4<K>(r, q4, acc, st)) return true;
+      q4.n = 0;
+      skipped = 0;
+    }
+    return false;
+  }
+
   // Where a planned ray's sampling stands between rounds of its plan (see tile()).
   struct WalkState {
     RayAcc acc;
@@ -1199,20 +1220,7 @@ struct FloatRenderer {
         }
         skipped += sk;
         sk = 0;
-        const int e = std::min(e_iv, k_hi + 1);
-        while (k < e) {
-          if (q4.n == 0 && e - k >= 4) {
-            q4.four_from(k, skipped);
-            k += 4;
-          } else {
-            q4.k[q4.n] = k++;
-            q4.skipped_upto[q4.n++] = skipped;
-            if (q4.n < 4) continue;
-          }
-          if (run4<K>(r, q4, acc, st)) return stop();
-          q4.n = 0;
-          skipped = 0;
-        }
+        if (queue_run<K>(r, q4, k, std::min(e_iv, k_hi + 1), skipped, acc, st)) return stop();
       }
     }
     if (!last) return;
@@ -1416,19 +1424,7 @@ struct FloatRenderer {
       // This sample and the rest of its non-empty block (all of the interior
       // without leaping).
       const int e = std::min(leap ? std::max(run_end, k + 1) : k_hi + 1, k_hi + 1);
-      while (k < e) {
-        if (q4.n == 0 && e - k >= 4) {
-          q4.four_from(k, skipped);
-          k += 4;
-        } else {
-          q4.k[q4.n] = k++;
-          q4.skipped_upto[q4.n++] = skipped;
-          if (q4.n < 4) continue;
-        }
-        if (run4<K>(r, q4, acc, st)) return;
-        q4.n = 0;
-        skipped = 0;
-      }
+      if (queue_run<K>(r, q4, k, e, skipped, acc, st)) return;
     }
     if (q4.n) {
       q4.pad();
