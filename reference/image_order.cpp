@@ -704,23 +704,13 @@ struct FloatRenderer {
       off[1] = _mm_cvtsi128_si64(o13);
       off[3] = _mm_cvtsi128_si64(_mm_unpackhi_epi64(o13, o13));
     }
-    f4 vox[8], gc[3], value;
+    f4 vox[8], value;
     f4 gxc[8], gyc[8], gzc[8];  // central4 on the fly: each corner's halved differences
-    if (cached) {
-      // Each lane's eight cache entries (dx/2, dy/2, dz/2, value)
-      // interpolated at once, then transposed to a register per quantity.
-      alignas(16) float fxl[4], fyl[4], fzl[4];
-      _mm_store_ps(fxl, fx), _mm_store_ps(fyl, fy), _mm_store_ps(fzl, fz);
-      f4 e[4];
-      for (int l = 0; l < 4; ++l) {
-        const float* b = gcache + 4 * off[l];
-        f4 c[8];
-        for (int n = 0; n < 8; ++n) c[n] = _mm_loadu_ps(b + gcorner[n]);
-        e[l] = trilerp(c, splat(fxl[l]), splat(fyl[l]), splat(fzl[l]));
-      }
-      _MM_TRANSPOSE4_PS(e[0], e[1], e[2], e[3]);
-      gc[0] = e[0], gc[1] = e[1], gc[2] = e[2], value = e[3];
-    } else {
+    // The value from the voxels, also when the gradient comes from the cache: the cache's
+    // fourth entry is the same voxel, interpolated by the same operations, and a group whose
+    // samples are all transparent then never reads the cache (16 bytes a voxel, far beyond
+    // the caches: its loads were a quarter of a shaded frame).
+    {
       // Voxels o and o+1 (neighbours in x) of every lane, one load per lane.
       using Pair = typename std::conditional<sizeof(T) == 1, uint16_t, uint32_t>::type;
       const i4 low = _mm_set1_epi32(int(T(~T(0))));
@@ -813,7 +803,19 @@ struct FloatRenderer {
     if (need_gradient) {
       f4 gr[3];
       if (cached) {
-        gr[0] = gc[0], gr[1] = gc[1], gr[2] = gc[2];
+        // Each lane's eight cache entries (dx/2, dy/2, dz/2, value) interpolated at
+        // once, then transposed to a register per quantity.
+        alignas(16) float fxl[4], fyl[4], fzl[4];
+        _mm_store_ps(fxl, fx), _mm_store_ps(fyl, fy), _mm_store_ps(fzl, fz);
+        f4 e[4];
+        for (int l = 0; l < 4; ++l) {
+          const float* b = gcache + 4 * off[l];
+          f4 c[8];
+          for (int n = 0; n < 8; ++n) c[n] = _mm_loadu_ps(b + gcorner[n]);
+          e[l] = trilerp(c, splat(fxl[l]), splat(fyl[l]), splat(fzl[l]));
+        }
+        _MM_TRANSPOSE4_PS(e[0], e[1], e[2], e[3]);
+        gr[0] = e[0], gr[1] = e[1], gr[2] = e[2];
       } else if (central4) {
         gr[0] = trilerp(gxc, fx, fy, fz);
         gr[1] = trilerp(gyc, fx, fy, fz);
