@@ -160,7 +160,6 @@ inline float exact_sum(double x, double y) {
   const double hi = x + y, yv = hi - x, lo = (x - (hi - yv)) + (y - yv);
   return chop(hi, lo);
 }
-inline float add(float a, float b) { return exact_sum(a, b); }
 inline float sub(float a, float b) { return exact_sum(a, -static_cast<double>(b)); }
 inline float mul(float a, float b) { return chop(static_cast<double>(a) * b); }
 inline float fma(float a, float b, float c) { return exact_sum(static_cast<double>(a) * b, c); }
