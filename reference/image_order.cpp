@@ -709,7 +709,7 @@ struct FloatRenderer {
     // The value from the voxels, also when the gradient comes from the cache: the cache's
     // fourth entry is the same voxel, interpolated by the same operations, and a group whose
     // samples are all transparent then never reads the cache (16 bytes a voxel, far beyond
-    // the caches: its loads were a quarter of a shaded frame).
+    // the caches: its loads and their interpolation were a quarter of a shaded frame's sampling).
     {
       // Voxels o and o+1 (neighbours in x) of every lane, one load per lane.
       using Pair = typename std::conditional<sizeof(T) == 1, uint16_t, uint32_t>::type;
@@ -1035,10 +1035,9 @@ struct FloatRenderer {
   // intervals, each either leapt over or sampled. One ray's decisions form a chain of
   // dependent steps (position, cell, block, exit, next position: about 100 cycles), which
   // a walk that samples as it goes waits for at every block, and which took about two
-  // thirds of an unshaded frame. row() decides kSlots rays at once, a step of each in turn,
-  // so their chains overlap; a ray whose decisions are done is sampled at once (walk_plan,
-  // which takes exactly the samples, lanes and counts walk() takes) and its slot starts
-  // the next pixel of the row.
+  // thirds of an unshaded frame. tile() decides kSlots rays at once (decide4: four in SSE2
+  // lanes, two such planners stepped in turn), so their chains overlap, then samples the
+  // tile's rays (walk_plan, which takes exactly the samples, lanes and counts walk() takes).
   struct alignas(16) Interval {
     int a, e;  // samples [a, e) are sampled
     int skip;  // samples leapt over just before a
