@@ -861,11 +861,12 @@ struct FloatRenderer {
       const f4 cf = _mm_load_ps(f);
       cr = cr * cf, cg = cg * cf, cb = cb * cf;
     }
-    alignas(16) float ac[4];
-    _mm_store_ps(ac, grad_opacity_const ? ks_or_corrected(1) : a_raw);
     // The lanes sample() would composite: a_value > 0 and a_raw > 0.
-    int live = _mm_movemask_ps(_mm_and_ps(_mm_cmpgt_ps(a_value, splat(0.0f)), _mm_cmpgt_ps(a_raw, splat(0.0f)))) &
-               ((1 << lanes) - 1);
+    const f4 live4 = _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(a_value, splat(0.0f)), _mm_cmpgt_ps(a_raw, splat(0.0f))),
+                                _mm_castsi128_ps(_mm_cmpgt_epi32(_mm_set1_epi32(lanes), _mm_setr_epi32(0, 1, 2, 3))));
+    int live = _mm_movemask_ps(live4);
+    alignas(16) float ac[4];
+    _mm_store_ps(ac, _mm_and_ps(live4, grad_opacity_const ? ks_or_corrected(1) : a_raw));
     // composite_over() lane by lane, each lane's (r, g, b, 0) one register:
     // C[n] += w * col[n] in three lanes at once, the same float operations.
     f4 col[4] = {cr, cg, cb, _mm_setzero_ps()};
@@ -878,6 +879,25 @@ struct FloatRenderer {
       std::copy(c4, c4 + 3, acc.C);
       acc.A = A;
     };
+    if (corrected) {
+      // Every lane in turn, without a branch on which are live (the live count was the
+      // group's most mispredicted branch): a lane that is not live has weight +0 (ac is 0
+      // there and 1 - A > 0), so C + 0 * col and A + 0 leave C and A exactly as skipping
+      // it does (col is finite: table colours, shaded ones clamped by min), and A, unchanged,
+      // cannot newly terminate.
+      for (int l = 0; l < 4; ++l) {
+        const float w = (1.0f - A) * ac[l];
+        C = C + splat(w) * col[l];
+        A += w;
+        if (terminated(A, st)) {
+          keep();
+          acc.samples += l + 1;
+          acc.skipped += q4.skipped_upto[l];
+          return true;
+        }
+      }
+      live = 0;
+    }
     while (live) {
       const int l = __builtin_ctz(unsigned(live));
       live &= live - 1;
@@ -897,7 +917,8 @@ struct FloatRenderer {
     return false;
   }
   // shade(), lane by lane: base colour (r, g, b) in, shaded colour out.
-  void shade4(f4 g0, f4 g1, f4 g2, f4 gmag, const f4 pw[3], const f4 v[3], f4 ks, f4& r, f4& g, f4& b) const {
+  __attribute__((always_inline)) void shade4(f4 g0, f4 g1, f4 g2, f4 gmag, const f4 pw[3], const f4 v[3], f4 ks, f4& r,
+                                             f4& g, f4& b) const {
     const f4 zero = splat(0.0f);
     const f4 lit = _mm_cmpgt_ps(gmag, zero);
     const f4 inv = splat(1.0f) / gmag;
