@@ -1,7 +1,7 @@
 # The golden casters: plain C++17, no SystemC. The oracle every model is checked against.
 add_library(vrw_reference
   volume.cpp volume_io.cpp generators.cpp transfer_function.cpp histogram.cpp progress.cpp camera.cpp image.cpp
-  parallel.cpp render_params.cpp block_range.cpp image_order.cpp image_order_fixed.cpp)
+  parallel.cpp huge_pages.cpp render_params.cpp block_range.cpp image_order.cpp image_order_fixed.cpp)
 # Includes are paths from the repository root ("reference/image.h"), one rule for the whole tree.
 target_include_directories(vrw_reference PUBLIC ${PROJECT_SOURCE_DIR} ${TEEM_INCLUDE_DIR})
 target_link_libraries(vrw_reference PUBLIC nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS}

@@ -7,11 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
-#include <new>
 #include <type_traits>
-#ifdef __linux__
-#include <sys/mman.h>
-#endif
 #if defined(__SSE2__) && defined(__x86_64__)
 #include <emmintrin.h>
 #define VRW_IO_SIMD 1
@@ -21,6 +17,7 @@
 
 #include "reference/block_range.h"
 #include "reference/error.h"
+#include "reference/huge_pages.h"
 #include "reference/parallel.h"
 
 namespace vrw {
@@ -1635,17 +1632,10 @@ void VolumeAccel::build(const Volume& vol, int threads) {
   leap = LeapTable{};
 }
 
-// Uninitialised (every entry is written by the build), in 2 MiB pages where
-// the kernel offers them: faulting in 4 KiB pages cost more than the build.
+// Uninitialised (every entry is written by the build), in huge pages where the kernel offers
+// them: faulting in 4 KiB pages cost more than the build.
 void VolumeAccel::FloatBuffer::allocate(size_t count) {
-  constexpr size_t kPage = size_t(1) << 21;
-  const size_t bytes = (count * sizeof(float) + kPage - 1) / kPage * kPage;
-  void* q = std::aligned_alloc(kPage, bytes);
-  if (!q) throw std::bad_alloc();
-#ifdef MADV_HUGEPAGE
-  madvise(q, bytes, MADV_HUGEPAGE);  // advice only: without it the pages are small
-#endif
-  p.reset(static_cast<float*>(q));
+  p.reset(static_cast<float*>(huge_page_alloc(count * sizeof(float))));
   n = count;
 }
 void VolumeAccel::FloatBuffer::Free::operator()(float* q) const { std::free(q); }

@@ -10,28 +10,10 @@
 
 #include "models/virim/rtl_models/pipe_stage.h"
 #include "models/virim/rtl_models/types.h"
+#include "reference/huge_pages.h"
 #include "tlm/common/storage.h"
 
 namespace vrw::rtl::virim {
-
-// Simulator only: an allocator whose blocks of 2 MB and more are 2 MB aligned and advised as
-// transparent huge pages (Linux madvise; elsewhere, or when refused, ordinary pages).
-template <typename T>
-struct HugePageAllocator {
-  using value_type = T;
-  HugePageAllocator() = default;
-  template <typename U>
-  HugePageAllocator(const HugePageAllocator<U>&) {}
-  T* allocate(size_t n);
-  void deallocate(T* p, size_t) { std::free(p); }
-  bool operator==(const HugePageAllocator&) const { return true; }
-  bool operator!=(const HugePageAllocator&) const { return false; }
-};
-void* huge_page_alloc(size_t bytes);
-template <typename T>
-T* HugePageAllocator<T>::allocate(size_t n) {
-  return static_cast<T*>(huge_page_alloc(n * sizeof(T)));
-}
 
 class WeightMemory : public PipeStage<Cell, Weighted> {
  public:
