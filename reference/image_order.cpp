@@ -352,7 +352,7 @@ struct FloatRenderer {
   std::vector<float> spec_table;  // x^n over [0,1], kSpec+2 entries, read with interpolation
   static constexpr int kSpec = 4096;
   bool leap;
-  // The gradient cache (VolumeAccel::grad4) when this frame reads it, and the
+  // The gradient cache (VolumeAccel::grad3) when this frame reads it, and the
   // offsets of a cell's 8 corners in it.
   const float* gcache = nullptr;
   ptrdiff_t gcorner[8] = {};
@@ -406,12 +406,12 @@ struct FloatRenderer {
 #endif
     need_gradient = p.needs_gradient();
     hit_rect();
-    if (std::is_same<T, uint8_t>::value && p.gradient_cache && !accel.grad4.empty() &&
+    if (std::is_same<T, uint8_t>::value && p.gradient_cache && !accel.grad3.empty() &&
         p.gradient == GradientMode::kCentral4) {
-      gcache = accel.grad4.data();
+      gcache = accel.grad3.data();
       for (int n = 0; n < 8; ++n)
         gcorner[n] =
-            4 * (ptrdiff_t(n & 1) + ptrdiff_t((n >> 1) & 1) * ptrdiff_t(vx.sy) + ptrdiff_t(n >> 2) * ptrdiff_t(vx.sz));
+            3 * (ptrdiff_t(n & 1) + ptrdiff_t((n >> 1) & 1) * ptrdiff_t(vx.sy) + ptrdiff_t(n >> 2) * ptrdiff_t(vx.sz));
     }
     kind = !need_gradient && grad_opacity_const ? kValueOnly : (gcache && need_gradient ? kCachedGradient : kAnyKind);
   }
@@ -559,12 +559,9 @@ struct FloatRenderer {
     float vox[8];
     const bool in0 = vx.inside(c.i, c.j, c.k, 0);
     const float* gq = nullptr;
-    if (gcache && need_gradient && in0) {
-      gq = gcache + 4 * (ptrdiff_t(c.k) * ptrdiff_t(vx.sz) + ptrdiff_t(c.j) * ptrdiff_t(vx.sy) + c.i);
-      for (int n = 0; n < 8; ++n) vox[n] = gq[gcorner[n] + 3];
-    } else {
-      fetch8(vx, c, vox, in0);
-    }
+    if (gcache && need_gradient && in0)
+      gq = gcache + 3 * (ptrdiff_t(c.k) * ptrdiff_t(vx.sz) + ptrdiff_t(c.j) * ptrdiff_t(vx.sy) + c.i);
+    fetch8(vx, c, vox, in0);
     const float s = trilerp(vox, c.fx, c.fy, c.fz) * vx.scale;
     if (p.projection == Projection::kMip) {
       acc.vmax = std::max(acc.vmax, s);
@@ -705,7 +702,7 @@ struct FloatRenderer {
     f4 gxc[8], gyc[8], gzc[8];  // central4 on the fly: each corner's halved differences
     // The value from the voxels, also when the gradient comes from the cache: the cache's
     // fourth entry is the same voxel, interpolated by the same operations, and a group whose
-    // samples are all transparent then never reads the cache (16 bytes a voxel, far beyond
+    // samples are all transparent then never reads the cache (12 bytes a voxel, far beyond
     // the caches: its loads and their interpolation were a quarter of a shaded frame's sampling).
     {
       // Voxels o and o+1 (neighbours in x) of every lane, one load per lane.
@@ -800,13 +797,13 @@ struct FloatRenderer {
     if (need_gradient) {
       f4 gr[3];
       if (cached) {
-        // Each lane's eight cache entries (dx/2, dy/2, dz/2, value) interpolated at
-        // once, then transposed to a register per quantity.
+        // Each lane's eight cache entries (dx/2, dy/2, dz/2, and the next voxel's dx/2,
+        // unused) interpolated at once, then transposed to a register per quantity.
         alignas(16) float fxl[4], fyl[4], fzl[4];
         _mm_store_ps(fxl, fx), _mm_store_ps(fyl, fy), _mm_store_ps(fzl, fz);
         f4 e[4];
         for (int l = 0; l < 4; ++l) {
-          const float* b = gcache + 4 * off[l];
+          const float* b = gcache + 3 * off[l];
           f4 c[8];
           for (int n = 0; n < 8; ++n) c[n] = _mm_loadu_ps(b + gcorner[n]);
           e[l] = trilerp(c, splat(fxl[l]), splat(fyl[l]), splat(fzl[l]));
@@ -1628,7 +1625,7 @@ void VolumeAccel::build(const Volume& vol, int threads) {
   data_ptr = vol.data.data();
   block_min_max(vol, threads, block_lo, block_hi);
   if (!narrow_to_u8(vol, threads, u8)) u8.clear();
-  grad4.clear();
+  grad3.clear();
   leap = LeapTable{};
 }
 
@@ -1641,12 +1638,13 @@ void VolumeAccel::FloatBuffer::allocate(size_t count) {
 void VolumeAccel::FloatBuffer::Free::operator()(float* q) const { std::free(q); }
 
 void VolumeAccel::build_gradient_cache(const Volume& vol, int threads) {
-  if (u8.empty() || vol.voxel_count() * 4 * sizeof(float) > kGradCacheMaxBytes) return;
+  if (u8.empty() || vol.voxel_count() * 3 * sizeof(float) > kGradCacheMaxBytes) return;
   const int nx = vol.dims[0], ny = vol.dims[1], nz = vol.dims[2];
   const size_t sy = size_t(nx), sz = size_t(nx) * ny;
-  grad4.allocate(vol.voxel_count() * 4);
+  grad3.allocate(vol.voxel_count() * 3 + 1);
   const uint8_t* d = u8.data();
-  float* out = grad4.data();
+  float* out = grad3.data();
+  out[vol.voxel_count() * 3] = 0;                  // read by the last voxel's load, never used
   const std::vector<uint8_t> zero(size_t(nx), 0);  // the row beyond a face of the volume
   parallel_tiles(nz, 1, 1, threads, [&](int, int k0, int, int k1, int) {
     for (int k = k0; k < k1; ++k)
@@ -1656,19 +1654,19 @@ void VolumeAccel::build_gradient_cache(const Volume& vol, int threads) {
         const uint8_t* yp = j + 1 < ny ? r + sy : zero.data();
         const uint8_t* zm = k > 0 ? r - sz : zero.data();
         const uint8_t* zp = k + 1 < nz ? r + sz : zero.data();
-        float* e = out + (size_t(k) * sz + size_t(j) * sy) * 4;
+        float* e = out + (size_t(k) * sz + size_t(j) * sy) * 3;
         auto one = [&](int i) {
           const int xm = i > 0 ? r[i - 1] : 0, xp = i + 1 < nx ? r[i + 1] : 0;
-          e[4 * i + 0] = 0.5f * float(xp - xm);
-          e[4 * i + 1] = 0.5f * float(int(yp[i]) - int(ym[i]));
-          e[4 * i + 2] = 0.5f * float(int(zp[i]) - int(zm[i]));
-          e[4 * i + 3] = float(r[i]);
+          e[3 * i + 0] = 0.5f * float(xp - xm);
+          e[3 * i + 1] = 0.5f * float(int(yp[i]) - int(ym[i]));
+          e[3 * i + 2] = 0.5f * float(int(zp[i]) - int(zm[i]));
         };
         int i = 0;
 #if VRW_IO_SIMD
-        // Four voxels at a time away from the x faces, the same integers into
-        // the same float operations; streamed past the caches (the frame reads
-        // the entries back a few at a time, long after).
+        // Four voxels at a time away from the x faces, the same integers into the same
+        // float operations; each voxel's store of four floats writes the next voxel's first
+        // one too, which that voxel's own store then overwrites (the last, voxel i + 4 of the
+        // row, is written after the loop).
         one(i++);
         const i4 z = _mm_setzero_si128();
         auto load4 = [&](const uint8_t* q) {
@@ -1681,21 +1679,14 @@ void VolumeAccel::build_gradient_cache(const Volume& vol, int threads) {
           f4 dx = half * _mm_cvtepi32_ps(_mm_sub_epi32(load4(r + i + 1), load4(r + i - 1)));
           f4 dy = half * _mm_cvtepi32_ps(_mm_sub_epi32(load4(yp + i), load4(ym + i)));
           f4 dz = half * _mm_cvtepi32_ps(_mm_sub_epi32(load4(zp + i), load4(zm + i)));
-          f4 v = _mm_cvtepi32_ps(load4(r + i));
-          _MM_TRANSPOSE4_PS(dx, dy, dz, v);
-          float* q = e + 4 * i;
-          if ((reinterpret_cast<uintptr_t>(q) & 15) == 0) {
-            _mm_stream_ps(q, dx), _mm_stream_ps(q + 4, dy), _mm_stream_ps(q + 8, dz), _mm_stream_ps(q + 12, v);
-          } else {
-            _mm_storeu_ps(q, dx), _mm_storeu_ps(q + 4, dy), _mm_storeu_ps(q + 8, dz), _mm_storeu_ps(q + 12, v);
-          }
+          f4 unused = _mm_setzero_ps();
+          _MM_TRANSPOSE4_PS(dx, dy, dz, unused);
+          float* q = e + 3 * i;
+          _mm_storeu_ps(q, dx), _mm_storeu_ps(q + 3, dy), _mm_storeu_ps(q + 6, dz), _mm_storeu_ps(q + 9, unused);
         }
 #endif
         for (; i < nx; ++i) one(i);
       }
-#if VRW_IO_SIMD
-    _mm_sfence();  // the streamed stores are visible before the frame reads them
-#endif
   });
 }
 
@@ -1712,7 +1703,7 @@ Image render_image_order_float(const Volume& vol, const RenderParams& p, RenderS
   // The gradient cache only for a caller that keeps the accelerator across
   // frames: building it (fresh memory, 8 bytes a voxel) costs about what it
   // saves in one frame.
-  if (cache && p.gradient_cache && p.needs_gradient() && p.gradient == GradientMode::kCentral4 && accel.grad4.empty())
+  if (cache && p.gradient_cache && p.needs_gradient() && p.gradient == GradientMode::kCentral4 && accel.grad3.empty())
     accel.build_gradient_cache(vol, resolve_threads(p.threads));
   if (!accel.u8.empty()) return render_with(vol, p, stats, accel.u8.data(), accel, start);
   return render_with(vol, p, stats, vol.data.data(), accel, start);

@@ -51,10 +51,12 @@ struct VolumeAccel {
   std::vector<uint16_t> block_lo, block_hi;
   std::vector<uint8_t> u8;
   // Per voxel of the uint8 copy: half the central differences x, y, z ((v(i+1)-v(i-1))/2, zero
-  // outside the volume) and the value, as floats, so a sample reads each corner's four in one
-  // load with nothing to convert (16 bytes a voxel); built on first use by a frame that needs it
-  // (only when the caller keeps this accelerator: RenderParams::gradient_cache). Not a
-  // std::vector: zero-filling the memory before overwriting it cost as much as the build.
+  // outside the volume) as floats, 12 bytes a voxel and one float after the last, so a sample
+  // reads a corner's three in one 16-byte load with nothing to convert (the fourth float is
+  // the next voxel's, unused; the values come from the uint8 copy); built on first use by a
+  // frame that needs it (only when the caller keeps this accelerator:
+  // RenderParams::gradient_cache). Not a std::vector: zero-filling the memory before
+  // overwriting it cost as much as the build.
   struct FloatBuffer {
     struct Free {
       void operator()(float* q) const;
@@ -66,7 +68,7 @@ struct VolumeAccel {
     bool empty() const { return n == 0; }
     size_t size() const { return n; }
     float* data() const { return p.get(); }
-  } grad4;
+  } grad3;
   // The space-leaping table of the last frame (per 4^3 block, the largest empty level
   // holding it), with the opacity ranges it was made for: a frame whose transfer function
   // has the same transparent values reuses it instead of making it again (a serial 2 ms at

@@ -436,7 +436,7 @@ TEST(ImageOrder, FourLanesNeverChangeTheImage) {
     p.four_lanes = false;
     const Image b = render_image_order(*c.v, p, &without, &a2);
     const std::string what = "az " + std::to_string(c.az) + " shading " + std::to_string(c.shading);
-    EXPECT_EQ(c.cache, !a1.grad4.empty()) << what;
+    EXPECT_EQ(c.cache, !a1.grad3.empty()) << what;
     EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0) << what;
     EXPECT_EQ(with.samples, without.samples) << what;
     EXPECT_EQ(with.skipped, without.skipped) << what;
@@ -539,11 +539,11 @@ TEST(ImageOrder, GradientCacheNeverChangesTheImage) {
       if (!shading) p.tf.gradient_opacity = PiecewiseLinear({{0.0, 0.2}, {0.3, 1.0}}, "gradient opacity");
       VolumeAccel cached;
       const Image a = render_image_order(neg, p, nullptr, &cached);
-      ASSERT_EQ(cached.grad4.size(), neg.voxel_count() * 4) << "the frame built the cache";
+      ASSERT_EQ(cached.grad3.size(), neg.voxel_count() * 3 + 1) << "the frame built the cache (and its pad)";
       p.gradient_cache = false;
       VolumeAccel plain;
       const Image b = render_image_order(neg, p, nullptr, &plain);
-      EXPECT_TRUE(plain.grad4.empty());
+      EXPECT_TRUE(plain.grad3.empty());
       EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0) << az << shading;
     }
   }
