@@ -11,6 +11,7 @@ rounds="${2:-3}"
 size="${3:-512}"
 for mode in shaded unshaded; do
   ours_fast=() ours_c4=() vtk=()
+  load0=$(load)
   flag=""; shade=1
   [ "$mode" = unshaded ] && flag="--no-shading" && shade=0
   for r in $(seq "$rounds"); do
@@ -26,5 +27,5 @@ for mode in shaded unshaded; do
   # beside it. Unshaded they agree (about 38 dB on bonsai); shaded, the lighting models differ
   # (VTK's headlight on encoded normals against vrw's point lights), so the shaded PSNR is lower.
   psnr=$( ("$vrw" compare --json "$tmp/c.png" "$tmp/v.png" || true) | /usr/bin/python3 -c "import json,sys;print('%.1f' % json.load(sys.stdin)['psnr_db'])")
-  /usr/bin/python3 -c "print('$(basename "$vol" .nhdr) ${size}^2 %-9s vtk %.3f s | vrw fast %.3f s (%.2fx) | vrw central4 %.3f s (%.2fx) | PSNR vrw vs vtk %s dB' % ('$mode', $v, $f, $v/$f, $c, $v/$c, '$psnr'))"
+  /usr/bin/python3 -c "print('$(basename "$vol" .nhdr) ${size}^2 %-9s vtk %.3f s | vrw fast %.3f s (%.2fx) | vrw central4 %.3f s (%.2fx) | PSNR vrw vs vtk %s dB | load %s -> %s' % ('$mode', $v, $f, $v/$f, $c, $v/$c, '$psnr', '$load0', '$(load)'))"
 done
