@@ -528,25 +528,35 @@ TEST(ImageOrder, LeapTableKeptAcrossFramesFollowsTheTransferFunction) {
 
 // The gradient cache holds the same central differences gradient_raw computes,
 // so shaded images (and gradient-opacity ones) are bit-identical with and
-// without it, at the volume's faces too (cells there take the uncached path).
+// without it, at the volume's faces too (cells there take the uncached path), also on a
+// volume whose rows are no multiple of the cache build's four voxels.
 TEST(ImageOrder, GradientCacheNeverChangesTheImage) {
-  const Volume neg = load_volume(std::string(VRW_DATA_DIR) + "/regular/neghip_64x64x64_uint8.nhdr");
-  for (double az : {0.0, 33.0, 210.0}) {
-    for (bool shading : {true, false}) {
-      RenderParams p = exactness_view(az);
-      p.shading = shading;
-      p.tf = TransferFunction::preset("ramp");
-      if (!shading) p.tf.gradient_opacity = PiecewiseLinear({{0.0, 0.2}, {0.3, 1.0}}, "gradient opacity");
-      VolumeAccel cached;
-      const Image a = render_image_order(neg, p, nullptr, &cached);
-      ASSERT_EQ(cached.grad3.size(), neg.voxel_count() * 3 + 1) << "the frame built the cache (and its pad)";
-      p.gradient_cache = false;
-      VolumeAccel plain;
-      const Image b = render_image_order(neg, p, nullptr, &plain);
-      EXPECT_TRUE(plain.grad3.empty());
-      EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0) << az << shading;
+  const Volume whole = load_volume(std::string(VRW_DATA_DIR) + "/regular/neghip_64x64x64_uint8.nhdr");
+  Volume odd = whole;  // 61 x 62 x 59 of it
+  odd.dims = {61, 62, 59};
+  odd.data.clear();
+  for (int k = 0; k < 59; ++k)
+    for (int j = 0; j < 62; ++j)
+      for (int i = 0; i < 61; ++i) odd.data.push_back(whole.at(i, j, k));
+  for (const Volume* vol : {&whole, static_cast<const Volume*>(&odd)})
+    for (double az : {0.0, 33.0, 210.0}) {
+      const Volume& neg = *vol;
+      for (bool shading : {true, false}) {
+        RenderParams p = exactness_view(az);
+        p.shading = shading;
+        p.tf = TransferFunction::preset("ramp");
+        if (!shading) p.tf.gradient_opacity = PiecewiseLinear({{0.0, 0.2}, {0.3, 1.0}}, "gradient opacity");
+        VolumeAccel cached;
+        const Image a = render_image_order(neg, p, nullptr, &cached);
+        ASSERT_EQ(cached.grad3.size(), neg.voxel_count() * 3 + 1) << "the frame built the cache (and its pad)";
+        p.gradient_cache = false;
+        VolumeAccel plain;
+        const Image b = render_image_order(neg, p, nullptr, &plain);
+        EXPECT_TRUE(plain.grad3.empty());
+        EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0)
+            << neg.dims[0] << " " << az << shading;
+      }
     }
-  }
 }
 
 TEST(ImageOrder, IsqrtIsExact) {
