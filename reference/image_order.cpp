@@ -858,7 +858,6 @@ struct FloatRenderer {
     // The lanes sample() would composite: a_value > 0 and a_raw > 0.
     const f4 live4 = _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(a_value, splat(0.0f)), _mm_cmpgt_ps(a_raw, splat(0.0f))),
                                 _mm_castsi128_ps(_mm_cmpgt_epi32(_mm_set1_epi32(lanes), _mm_setr_epi32(0, 1, 2, 3))));
-    int live = _mm_movemask_ps(live4);
     alignas(16) float ac[4];
     _mm_store_ps(ac, _mm_and_ps(live4, grad_opacity_const ? ks_or_corrected(1) : a_raw));
     // composite_over() lane by lane, each lane's (r, g, b, 0) one register:
@@ -873,29 +872,13 @@ struct FloatRenderer {
       std::copy(c4, c4 + 3, acc.C);
       acc.A = A;
     };
-    if (corrected) {
-      // Every lane in turn, without a branch on which are live (the live count was the
-      // group's most mispredicted branch): a lane that is not live has weight +0 (ac is 0
-      // there and 1 - A > 0), so C + 0 * col and A + 0 leave C and A exactly as skipping
-      // it does (col is finite: table colours, shaded ones clamped by min), and A, unchanged,
-      // cannot newly terminate.
-      for (int l = 0; l < 4; ++l) {
-        const float w = (1.0f - A) * ac[l];
-        C = C + splat(w) * col[l];
-        A += w;
-        if (terminated(A, st)) {
-          keep();
-          acc.samples += l + 1;
-          acc.skipped += q4.skipped_upto[l];
-          return true;
-        }
-      }
-      live = 0;
-    }
-    while (live) {
-      const int l = __builtin_ctz(unsigned(live));
-      live &= live - 1;
-      const float w = over_weight(A, ac[l]);
+    // Every lane in turn, without a branch on which are live (the live count was the group's
+    // most mispredicted branch): a lane that is not live has weight +0 (ac is 0 there and
+    // 1 - A > 0), so C + 0 * col and A + 0 leave C and A exactly as skipping it does (col is
+    // finite: table colours, shaded ones clamped by min), and A, unchanged, cannot newly
+    // terminate. Uncorrected opacities take over_weight's pow, for live lanes only.
+    for (int l = 0; l < 4; ++l) {
+      const float w = corrected ? (1.0f - A) * ac[l] : (ac[l] > 0 ? over_weight(A, ac[l]) : 0.0f);
       C = C + splat(w) * col[l];
       A += w;
       if (terminated(A, st)) {
