@@ -19,6 +19,7 @@ ap.add_argument("--step", type=float, default=0.5)
 ap.add_argument("--shade", type=int, default=1)
 ap.add_argument("--repeat", type=int, default=5)
 ap.add_argument("--out", default="")
+ap.add_argument("--threads", type=int, default=2)
 a = ap.parse_args()
 
 # vtkNrrdReader fails on detached headers here, so read the NRRD header
@@ -93,7 +94,7 @@ mapper.SetAutoAdjustSampleDistances(0)
 mapper.SetLockSampleDistanceToInputSpacing(0)
 mapper.SetSampleDistance(a.step * min(img.GetSpacing()))
 mapper.SetImageSampleDistance(1.0)
-mapper.SetNumberOfThreads(2)
+mapper.SetNumberOfThreads(a.threads)
 
 volume = vtk.vtkVolume()
 volume.SetMapper(mapper)
