@@ -128,13 +128,17 @@ struct FloatTables {
 
 // Coarse min/max over blocks of cells, for exact empty-space leaping: a
 // sample whose cell lies in a block whose value range has zero TF opacity
-// would composite with alpha exactly 0, so it is skipped. Three levels: 4^3
-// cells, 16^3 and 64^3 (empty when all their children are), so large empty
-// regions cost a few jumps per ray.
+// would composite with alpha exactly 0, so it is skipped. Five levels: 4^3
+// cells, 8^3, 16^3, 32^3 and 64^3 (each empty when its eight children are), so
+// large empty regions cost a few jumps per ray. (Levels a factor 4 apart, 4^3,
+// 16^3 and 64^3, fitted the empty space near content less closely: 3-4 % more
+// instructions and 1-5 % more time a frame on bonsai and engine.) The samples
+// leapt over are the same either way: those whose 4^3 block is empty.
 struct BlockRange {
-  static constexpr int kLevels = 3;
+  static constexpr int kLevels = 5;
   static constexpr int kShift = kBlockShift;
-  static constexpr int kShifts[kLevels] = {kBlockShift, kBlockShift + 2, kBlockShift + 4};
+  static constexpr int kShifts[kLevels] = {kBlockShift, kBlockShift + 1, kBlockShift + 2, kBlockShift + 3,
+                                           kBlockShift + 4};
   int bx = 0, by = 0, bz = 0;
   int n[kLevels][3] = {};               // blocks per axis at each level
   std::vector<uint8_t> empty[kLevels];  // 1: every cell of the block is transparent
@@ -155,13 +159,13 @@ struct BlockRange {
     empty[0].resize(blo.size());
     for (size_t b = 0; b < blo.size(); ++b) empty[0][b] = t.transparent(blo[b] / 65535.0f, bhi[b] / 65535.0f);
     for (int l = 1; l < kLevels; ++l) {
-      for (int a = 0; a < 3; ++a) n[l][a] = (n[l - 1][a] + 3) / 4;
+      for (int a = 0; a < 3; ++a) n[l][a] = (n[l - 1][a] + 1) / 2;
       empty[l].assign(size_t(n[l][0]) * n[l][1] * n[l][2], 1);
       for (int c = 0; c < n[l - 1][2]; ++c)
         for (int b = 0; b < n[l - 1][1]; ++b)
           for (int a = 0; a < n[l - 1][0]; ++a)
             if (!empty[l - 1][(size_t(c) * n[l - 1][1] + b) * n[l - 1][0] + a])
-              empty[l][(size_t(c / 4) * n[l][1] + b / 4) * n[l][0] + a / 4] = 0;
+              empty[l][(size_t(c / 2) * n[l][1] + b / 2) * n[l][0] + a / 2] = 0;
     }
     level.resize(empty[0].size());
     for (int c = 0; c < bz; ++c)
@@ -169,7 +173,7 @@ struct BlockRange {
         for (int a = 0; a < bx; ++a) {
           int8_t lv = -1;
           for (int l = kLevels - 1; l >= 0 && lv < 0; --l) {
-            const int s = 2 * l;  // level l's block holds 4^l blocks of 4^3 per axis
+            const int s = l;  // level l's block holds 2^l blocks of 4^3 per axis
             if (empty[l][(size_t(c >> s) * n[l][1] + (b >> s)) * n[l][0] + (a >> s)]) lv = int8_t(l);
           }
           level[(size_t(c) * by + b) * bx + a] = lv;
@@ -179,7 +183,7 @@ struct BlockRange {
   bool in_blocks(int i, int j, int k) const {
     return i >= 0 && j >= 0 && k >= 0 && (i >> kShift) < bx && (j >> kShift) < by && (k >> kShift) < bz;
   }
-  // The level (2: 64^3, 1: 16^3, 0: 4^3) of the largest empty block holding
+  // The level (0: 4^3 ... 4: 64^3) of the largest empty block holding
   // cell (i,j,k), or -1. Cells outside the volume (partially outside samples)
   // are never skipped.
   int empty_level(int i, int j, int k) const { return in_blocks(i, j, k) ? level_inside(i, j, k) : -1; }
@@ -1135,11 +1139,14 @@ struct FloatRenderer {
     _mm_store_si128(reinterpret_cast<i4*>(ix), idx);
     const int8_t* lv = blocks.level.data();
     const i4 L = _mm_setr_epi32(lv[ix[0]], lv[ix[1]], lv[ix[2]], lv[ix[3]]);
-    // block_exit4 at level max(L, 0): sizes 4, 16, 64.
+    // block_exit4 at level max(L, 0): its block's size, 4 plus the steps up to that level
+    // (SSE2 has no per-lane shift).
     const i4 l0 = _mm_andnot_si128(_mm_srai_epi32(L, 31), L);
-    const i4 size = _mm_add_epi32(
-        _mm_set1_epi32(4), _mm_add_epi32(_mm_and_si128(_mm_cmpgt_epi32(l0, _mm_setzero_si128()), _mm_set1_epi32(12)),
-                                         _mm_and_si128(_mm_cmpgt_epi32(l0, one), _mm_set1_epi32(48))));
+    i4 size = _mm_set1_epi32(1 << BlockRange::kShifts[0]);
+    for (int q = 1; q < BlockRange::kLevels; ++q)
+      size = _mm_add_epi32(
+          size, _mm_and_si128(_mm_cmpgt_epi32(l0, _mm_set1_epi32(q - 1)),
+                              _mm_set1_epi32((1 << BlockRange::kShifts[q]) - (1 << BlockRange::kShifts[q - 1]))));
     const i4 mask = _mm_sub_epi32(_mm_setzero_si128(), size);  // ~(size - 1)
     __m128d lo = _mm_setzero_pd(), hi = lo;
     for (int a = 0; a < 3; ++a) {
