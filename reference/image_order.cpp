@@ -132,8 +132,8 @@ struct FloatTables {
 // cells, 8^3, 16^3, 32^3 and 64^3 (each empty when its eight children are), so
 // large empty regions cost a few jumps per ray. (Levels a factor 4 apart, 4^3,
 // 16^3 and 64^3, fitted the empty space near content less closely: 3-4 % more
-// instructions and 1-5 % more time a frame on bonsai and engine.) The samples
-// leapt over are the same either way: those whose 4^3 block is empty.
+// instructions and 1-5 % more time a frame on bonsai and engine.) Either way the
+// samples leapt over are those whose 4^3 block is empty (the counters agree).
 struct BlockRange {
   static constexpr int kLevels = 5;
   static constexpr int kShift = kBlockShift;
