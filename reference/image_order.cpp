@@ -704,10 +704,10 @@ struct FloatRenderer {
     }
     f4 vox[8], value;
     f4 gxc[8], gyc[8], gzc[8];  // central4 on the fly: each corner's halved differences
-    // The value from the voxels, also when the gradient comes from the cache: the cache's
-    // fourth entry is the same voxel, interpolated by the same operations, and a group whose
-    // samples are all transparent then never reads the cache (12 bytes a voxel, far beyond
-    // the caches: its loads and their interpolation were a quarter of a shaded frame's sampling).
+    // The value from the voxels, also when the gradient comes from the cache (which holds
+    // only the gradient): a group whose samples are all transparent then never reads the
+    // cache (12 bytes a voxel, far beyond the caches: its loads and their interpolation were
+    // a quarter of a shaded frame's sampling).
     {
       // Voxels o and o+1 (neighbours in x) of every lane, one load per lane.
       using Pair = typename std::conditional<sizeof(T) == 1, uint16_t, uint32_t>::type;
