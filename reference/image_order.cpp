@@ -140,22 +140,16 @@ struct BlockRange {
   static constexpr int kShifts[kLevels] = {kBlockShift, kBlockShift + 1, kBlockShift + 2, kBlockShift + 3,
                                            kBlockShift + 4};
   int bx = 0, by = 0, bz = 0;
-  int n[kLevels][3] = {};               // blocks per axis at each level
-  std::vector<uint8_t> empty[kLevels];  // 1: every cell of the block is transparent
-  std::vector<int8_t> level;            // per 4^3 block: the largest empty level holding it, or -1
-  // Emptiness for this frame's transfer function, at every level.
-  // cache: the last frame's table (VolumeAccel::leap), reused when it was made for the same
-  // transparent values, and replaced otherwise.
+  const std::vector<int8_t>& level;  // per 4^3 block: the largest empty level holding it, or -1
+  // Emptiness for this frame's transfer function, at every level, kept in `table`
+  // (VolumeAccel::leap): the last frame's table is read as it is when it was made for the
+  // same transparent values, and made again otherwise.
   BlockRange(const Volume& vol, const FloatTables& t, const std::vector<uint16_t>& blo,
-             const std::vector<uint16_t>& bhi, VolumeAccel::LeapTable* cache) {
-    bx = block_count(vol.dims[0]);
-    by = block_count(vol.dims[1]);
-    bz = block_count(vol.dims[2]);
-    n[0][0] = bx, n[0][1] = by, n[0][2] = bz;
-    if (cache && cache->level.size() == blo.size() && cache->ranges == t.ranges) {
-      level = cache->level;
-      return;
-    }
+             const std::vector<uint16_t>& bhi, VolumeAccel::LeapTable& table)
+      : bx(block_count(vol.dims[0])), by(block_count(vol.dims[1])), bz(block_count(vol.dims[2])), level(table.level) {
+    if (table.level.size() == blo.size() && table.ranges == t.ranges) return;
+    int n[kLevels][3] = {{bx, by, bz}};   // blocks per axis at each level
+    std::vector<uint8_t> empty[kLevels];  // 1: every cell of the block is transparent
     empty[0].resize(blo.size());
     for (size_t b = 0; b < blo.size(); ++b) empty[0][b] = t.transparent(blo[b] / 65535.0f, bhi[b] / 65535.0f);
     for (int l = 1; l < kLevels; ++l) {
@@ -167,7 +161,7 @@ struct BlockRange {
             if (!empty[l - 1][(size_t(c) * n[l - 1][1] + b) * n[l - 1][0] + a])
               empty[l][(size_t(c / 2) * n[l][1] + b / 2) * n[l][0] + a / 2] = 0;
     }
-    level.resize(empty[0].size());
+    table.level.resize(empty[0].size());
     for (int c = 0; c < bz; ++c)
       for (int b = 0; b < by; ++b)
         for (int a = 0; a < bx; ++a) {
@@ -176,9 +170,9 @@ struct BlockRange {
             const int s = l;  // level l's block holds 2^l blocks of 4^3 per axis
             if (empty[l][(size_t(c >> s) * n[l][1] + (b >> s)) * n[l][0] + (a >> s)]) lv = int8_t(l);
           }
-          level[(size_t(c) * by + b) * bx + a] = lv;
+          table.level[(size_t(c) * by + b) * bx + a] = lv;
         }
-    if (cache) cache->ranges = t.ranges, cache->level = level;
+    table.ranges = t.ranges;
   }
   bool in_blocks(int i, int j, int k) const {
     return i >= 0 && j >= 0 && k >= 0 && (i >> kShift) < bx && (j >> kShift) < by && (k >> kShift) < bz;
@@ -189,7 +183,7 @@ struct BlockRange {
   int empty_level(int i, int j, int k) const { return in_blocks(i, j, k) ? level_inside(i, j, k) : -1; }
   // empty_level() for a cell in the blocks: one read.
   int level_inside(int i, int j, int k) const {
-    return level[(size_t(k >> kShift) * n[0][1] + (j >> kShift)) * n[0][0] + (i >> kShift)];
+    return level[(size_t(k >> kShift) * by + (j >> kShift)) * bx + (i >> kShift)];
   }
 };
 
@@ -381,7 +375,7 @@ struct FloatRenderer {
         p(prm),
         frame(v, prm),
         tables(prm.tf),
-        blocks(v, tables, accel.block_lo, accel.block_hi, &accel.leap),
+        blocks(v, tables, accel.block_lo, accel.block_hi, accel.leap),
         vx(v, data) {
     const double r = frame.ref_length;
     for (int a = 0; a < 3; ++a) grad_scale[a] = float(r / v.spacing[a] * double(vx.scale));
