@@ -105,8 +105,9 @@ double repeat_median(int repeat, double first, const std::function<double()>& fr
   check_repeat(repeat);
   all = {first};
   for (int r = 1; r < repeat; ++r) all.push_back(frame());
-  std::sort(all.begin(), all.end());
-  return all[all.size() / 2];
+  std::vector<double> sorted = all;
+  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
+  return sorted[sorted.size() / 2];
 }
 
 void RenderOptions::add(CLI::App& app) {

@@ -64,7 +64,7 @@ TransferFunction transfer_function_for(const Volume& vol, const std::string& tf)
 // --repeat N for benchmarks. check_repeat refuses N outside [1, 1000] (before any frame);
 // repeat_median: `frame` renders once more and returns its seconds; it runs N-1 more times
 // after the first frame (`first` seconds). Returns the median of the N and fills `all` with
-// them, sorted.
+// them in frame order (the first frame is the cold one: it builds what later frames reuse).
 void check_repeat(int repeat);
 double repeat_median(int repeat, double first, const std::function<double()>& frame, std::vector<double>& all);
 

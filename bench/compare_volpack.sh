@@ -17,8 +17,8 @@ rounds="${1:-3}"
 nhdr="$data/regular/bonsai_256x256x256_uint8.nhdr" raw="$data/regular/bonsai_256x256x256_uint8.raw"
 cc -O2 -o "$tmp/volpack_render" "$here/bench/volpack_render.c" -lvolpack -lm
 size=512 az=30 el=20
-# The best of vrw's frames (seconds_all is sorted; the first frame, which classifies or builds
-# the block ranges, is the slowest).
+# The best of vrw's frames (seconds_all is in frame order; the first frame, which classifies or
+# builds the block ranges, is the slowest).
 best_frame() { /usr/bin/python3 -c "import json,sys;print(min(json.load(open(sys.argv[1]))['seconds_all']))" "$1"; }
 declare -A t
 for r in $(seq "$rounds"); do

@@ -3,7 +3,8 @@
 # vtkFixedPointVolumeRayCastMapper: same volume, SIZE x SIZE (default 512), sample distance 0.5,
 # "ramp" transfer function, orthographic, THREADS threads each (default 2), shaded and unshaded.
 # Runs are interleaved (ours, VTK, ours, VTK, ...) so machine noise hits both;
-# each figure is the minimum over rounds of a median of 3 renders.
+# each figure is the minimum over rounds of a median of 3 renders after one untimed warm-up render
+# on both sides (VTK's builds its encoded normals; vrw's its block ranges and gradient cache).
 # Usage: bench/compare_vtk.sh [VOLUME.nhdr] [ROUNDS] [SIZE] [THREADS]   (needs python3-vtk9, xvfb)
 source "$(dirname "$0")/common.sh"
 vol="${1:-$data/regular/bonsai_256x256x256_uint8.nhdr}"
@@ -16,10 +17,10 @@ for mode in shaded unshaded; do
   flag=""; shade=1
   [ "$mode" = unshaded ] && flag="--no-shading" && shade=0
   for r in $(seq "$rounds"); do
-    "$vrw" render "$vol" --size ${size}x${size} --step 0.5 --tf ramp --threads $threads --repeat 3 $flag --gradient fast -q -o "$tmp/f.png"
-    ours_fast+=("$(/usr/bin/python3 -c "import json;print(json.load(open('$tmp/f.json'))['stats']['seconds'])")")
-    "$vrw" render "$vol" --size ${size}x${size} --step 0.5 --tf ramp --threads $threads --repeat 3 $flag --gradient central4 -q -o "$tmp/c.png"
-    ours_c4+=("$(/usr/bin/python3 -c "import json;print(json.load(open('$tmp/c.json'))['stats']['seconds'])")")
+    "$vrw" render "$vol" --size ${size}x${size} --step 0.5 --tf ramp --threads $threads --repeat 4 $flag --gradient fast -q -o "$tmp/f.png"
+    ours_fast+=("$(warm_median "$tmp/f.json")")
+    "$vrw" render "$vol" --size ${size}x${size} --step 0.5 --tf ramp --threads $threads --repeat 4 $flag --gradient central4 -q -o "$tmp/c.png"
+    ours_c4+=("$(warm_median "$tmp/c.json")")
     vtk+=("$(xvfb-run -a /usr/bin/python3 "$here/bench/vtk_image_order.py" "$vol" --size $size --step 0.5 --shade $shade --threads $threads \
              --repeat 3 --out "$tmp/v.png" 2>/dev/null | tail -1 | /usr/bin/python3 -c "import json,sys;print(json.load(sys.stdin)['seconds'])")")
   done

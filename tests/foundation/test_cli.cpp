@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -146,7 +147,9 @@ TEST(Cli, RepeatReportsEveryFrame) {
     std::ifstream f(tmp(std::string("repeat_") + caster + ".json"));
     const auto j = nlohmann::json::parse(f);
     ASSERT_EQ(j["seconds_all"].size(), 3u) << caster;
-    EXPECT_EQ(j["stats"]["seconds"], j["seconds_all"][1]) << caster;  // the median
+    std::vector<double> all = j["seconds_all"];
+    std::sort(all.begin(), all.end());
+    EXPECT_EQ(j["stats"]["seconds"], all[1]) << caster;  // the median (seconds_all is in frame order)
   }
 }
 
