@@ -5,11 +5,13 @@
 //   vrw widths  [volume] [options]   what each datapath width costs (PSNR vs float)
 // Exit codes: 0 ok, 1 images differ, 2 bad command line or parameter,
 // 3 bad input file, 4 output not writable, 5 internal error.
+#include <malloc.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "app/options.h"
@@ -214,6 +216,13 @@ int cmd_widths(const cli::VolumeOptions& vo, const cli::RenderOptions& ro) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Keep freed memory mapped, as a viewer keeps its buffers: by default glibc gives a large block
+  // (a frame's image: 4 MiB at 512^2, 16 MiB at 1024^2) back to the kernel when it is freed, and
+  // the next frame faults it in again, 4 KiB at a time (4096 faults, 40-45 ms of a 1024^2 frame
+  // on a 2-core VM, in its serial zeroing). Blocks up to 32 MiB (glibc's largest threshold)
+  // now come from the heap, which is never trimmed; larger ones are still mapped on their own.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
   CLI::App app{
       "vrw - volume-rendering workbench: golden ray casters and hardware models.\n"
       "Start with:  vrw render                     (Marschner-Lobb 64^3 -> render.png, render.json)\n"

@@ -5,15 +5,11 @@
 #include <string>
 #include <vector>
 
-#include "reference/huge_pages.h"
-
 namespace vrw {
 
 struct Image {
   int width = 0, height = 0;
-  // 4 floats per pixel, row-major, row 0 at the top. In huge pages: a frame's fresh image
-  // (16 MiB at 1024^2) took 4096 page faults in 4 KiB pages, 40-45 ms on the 2-core VM.
-  HugeVector<float> rgba;
+  std::vector<float> rgba;  // 4 floats per pixel, row-major, row 0 at the top
   Image() = default;
   Image(int w, int h) : width(w), height(h), rgba(size_t(w) * h * 4, 0.0f) {}
   float* px(int x, int y) { return &rgba[(size_t(y) * width + x) * 4]; }

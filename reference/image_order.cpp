@@ -497,10 +497,11 @@ struct FloatRenderer {
     // the segment's p0, inv_dp and 0 (1e30 on an axis the ray never crosses).
     f4 p0v, dpv;
     __m128d sp0[2], sinv[2], sbias[2];
-    i4 face_mask[BlockRange::kLevels], face_ahead[BlockRange::kLevels];  // per level: ~(size - 1), size where dp > 0
-    double count_d;                                                      // seg.count
-    // For run4: p0, dp, w0, wd and to_eye of each axis in all four lanes.
-    f4 p0s[3], dps[3], w0s[3], wds[3], to_eye_s[3];
+    i4 ahead;        // (x, y, z, 0): -1 on the axes dp goes up, else 0
+    double count_d;  // seg.count
+                     // No per-lane copies (run4 splats p0, dp... as it goes): a tile's planned rays keep their
+                     // RayCtx from planning to sampling, and at 720 bytes each the tile's 256 took 184 KiB,
+                     // which missed L1 on every write and read (14 lines a ray on unshaded engine 1024^2).
 #endif
     Cell locate_k(int k) const {
       const float fk = float(k);
@@ -668,9 +669,9 @@ struct FloatRenderer {
     const int lanes = q4.n;
     const int* kq = q4.k;  // all four set (Lanes::pad)
     const f4 fk = _mm_cvtepi32_ps(_mm_load_si128(reinterpret_cast<const i4*>(kq)));
-    const f4 x = r.p0s[0] + r.dps[0] * fk;
-    const f4 y = r.p0s[1] + r.dps[1] * fk;
-    const f4 z = r.p0s[2] + r.dps[2] * fk;
+    const f4 x = splat(r.p0[0]) + splat(r.dp[0]) * fk;
+    const f4 y = splat(r.p0[1]) + splat(r.dp[1]) * fk;
+    const f4 z = splat(r.p0[2]) + splat(r.dp[2]) * fk;
     const i4 one = _mm_set1_epi32(1);
     const i4 ci = _mm_sub_epi32(_mm_cvttps_epi32(x + splat(1.0f)), one);  // floor_above_minus1
     const i4 cj = _mm_sub_epi32(_mm_cvttps_epi32(y + splat(1.0f)), one);
@@ -839,8 +840,9 @@ struct FloatRenderer {
         grad_opacity_const ? a_value : a_value * lookup4(tables.grad_opacity, kGradTable, gmag / splat(gmax_f));
     f4 cr = lo[1] + (hi[1] - lo[1]) * qf, cg = lo[2] + (hi[2] - lo[2]) * qf, cb = lo[3] + (hi[3] - lo[3]) * qf;
     if (shading) {
-      const f4 pw[3] = {r.w0s[0] + r.wds[0] * fk, r.w0s[1] + r.wds[1] * fk, r.w0s[2] + r.wds[2] * fk};
-      f4 v[3] = {r.to_eye_s[0], r.to_eye_s[1], r.to_eye_s[2]};
+      const f4 pw[3] = {splat(r.w0[0]) + splat(r.wd[0]) * fk, splat(r.w0[1]) + splat(r.wd[1]) * fk,
+                        splat(r.w0[2]) + splat(r.wd[2]) * fk};
+      f4 v[3] = {splat(r.to_eye[0]), splat(r.to_eye[1]), splat(r.to_eye[2])};
       if (r.perspective) {
         for (int a = 0; a < 3; ++a) v[a] = splat(r.eye[a]) - pw[a];
         normalise_if_nonzero(v);
@@ -1382,7 +1384,9 @@ struct FloatRenderer {
   // Level l's faces: the cell's indices with the low bits cleared, plus the
   // block size on the axes the ray goes up.
   static int block_exit4(const RayCtx& r, i4 c, int l, int k) {
-    const i4 face = _mm_add_epi32(_mm_and_si128(c, r.face_mask[l]), r.face_ahead[l]);
+    const int size = 1 << BlockRange::kShifts[l];
+    const i4 face =
+        _mm_add_epi32(_mm_and_si128(c, _mm_set1_epi32(-size)), _mm_and_si128(r.ahead, _mm_set1_epi32(size)));
     const __m128d xy = (_mm_cvtepi32_pd(face) - r.sp0[0]) * r.sinv[0] + r.sbias[0];
     const __m128d z = (_mm_cvtepi32_pd(_mm_unpackhi_epi64(face, face)) - r.sp0[1]) * r.sinv[1] + r.sbias[1];
     const double k_exit = _mm_cvtsd_f64(_mm_min_sd(_mm_min_sd(xy, _mm_unpackhi_pd(xy, xy)), z));
@@ -1460,10 +1464,6 @@ struct FloatRenderer {
       r.dir[a] = seg.dp[a] > 0 ? 1 : (seg.dp[a] < 0 ? -1 : 0);
     }
 #if VRW_IO_SIMD
-    for (int a = 0; a < 3; ++a) {
-      r.p0s[a] = splat(r.p0[a]), r.dps[a] = splat(r.dp[a]);
-      r.w0s[a] = splat(r.w0[a]), r.wds[a] = splat(r.wd[a]), r.to_eye_s[a] = splat(r.to_eye[a]);
-    }
     r.p0v = _mm_setr_ps(r.p0[0], r.p0[1], r.p0[2], 0.0f);
     r.dpv = _mm_setr_ps(r.dp[0], r.dp[1], r.dp[2], 0.0f);
     auto bias = [&](int a) { return a < 3 && r.dir[a] ? 0.0 : 1e30; };
@@ -1473,12 +1473,7 @@ struct FloatRenderer {
       r.sinv[h] = _mm_setr_pd(r.inv_dp[a], b < 3 ? r.inv_dp[b] : 0.0);
       r.sbias[h] = _mm_setr_pd(bias(a), bias(b));
     }
-    const i4 ahead = _mm_setr_epi32(-int(r.dir[0] > 0), -int(r.dir[1] > 0), -int(r.dir[2] > 0), 0);
-    for (int l = 0; l < BlockRange::kLevels; ++l) {
-      const int size = 1 << BlockRange::kShifts[l];
-      r.face_mask[l] = _mm_set1_epi32(~(size - 1));
-      r.face_ahead[l] = _mm_and_si128(ahead, _mm_set1_epi32(size));
-    }
+    r.ahead = _mm_setr_epi32(-int(r.dir[0] > 0), -int(r.dir[1] > 0), -int(r.dir[2] > 0), 0);
     r.count_d = double(seg.count);
 #endif
     return true;
