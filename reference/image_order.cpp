@@ -497,11 +497,11 @@ struct FloatRenderer {
     // the segment's p0, inv_dp and 0 (1e30 on an axis the ray never crosses).
     f4 p0v, dpv;
     __m128d sp0[2], sinv[2], sbias[2];
+    // No per-lane copies (run4 splats p0, dp... as it goes): a tile's planned rays keep their
+    // RayCtx from planning to sampling, and at 720 bytes each the tile's 256 took 184 KiB,
+    // which missed L1 on every write and read (14 lines a ray on unshaded engine 1024^2).
     i4 ahead;        // (x, y, z, 0): -1 on the axes dp goes up, else 0
     double count_d;  // seg.count
-                     // No per-lane copies (run4 splats p0, dp... as it goes): a tile's planned rays keep their
-                     // RayCtx from planning to sampling, and at 720 bytes each the tile's 256 took 184 KiB,
-                     // which missed L1 on every write and read (14 lines a ray on unshaded engine 1024^2).
 #endif
     Cell locate_k(int k) const {
       const float fk = float(k);

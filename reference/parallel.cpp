@@ -1,7 +1,6 @@
 #include "reference/parallel.h"
 
 #include <pthread.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -102,8 +101,6 @@ void parallel_tiles(int w, int h, int tile, int threads, const std::function<voi
   std::exception_ptr error;
   std::mutex error_mutex;
   auto worker = [&](int t) {
-    const bool outer = t_in_job;
-    t_in_job = true;
     for (;;) {
       const int i = next.fetch_add(1);
       if (i >= total) break;
@@ -118,13 +115,16 @@ void parallel_tiles(int w, int h, int tile, int threads, const std::function<voi
       const int d = done.fetch_add(1) + 1;
       if (t == 0) bar.update(double(d) / total);
     }
-    t_in_job = outer;
   };
   if (threads == 1) {
     worker(0);
   } else {
     const std::lock_guard<std::mutex> lock(g_job);
-    pool().run(threads, worker);
+    pool().run(threads, [&](int t) {
+      t_in_job = true;  // the pool is busy with this job: a call from its tiles runs serially
+      worker(t);
+      t_in_job = false;
+    });
   }
   if (error) std::rethrow_exception(error);
 }
