@@ -135,7 +135,6 @@ int run(const VfrayOptions& o) {
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return times[a] < times[b]; });
   const vfray::VfrayStats& med = frames[order[order.size() / 2]];
-  std::sort(times.begin(), times.end());
   const size_t rss_rendered = vfray::peak_rss_bytes();
   json j = {{"caster", "vfray"},
             {"mesh", mesh.to_json()},

@@ -59,6 +59,7 @@ int cmd_render(const cli::VolumeOptions& vo, const cli::RenderOptions& ro, const
       repeat, st.seconds,
       [&] {
         RenderStats again;
+        img = Image();  // release the previous frame first: its memory is the next frame's
         img = render_image_order(vol, p, &again, &accel);
         return again.seconds;
       },
