@@ -74,7 +74,7 @@ for mesh in $meshes; do
       o_cpu+=("$(/usr/bin/python3 -c "print($ms / 1000)")")
       "$vrw" vfray "$off" --size "${n}x${n}" "${opts[@]}" --threads 1 --repeat 3 -q -o "$tmp/v.png" --stats "$tmp/v.json"
       v_cpu+=("$(/usr/bin/python3 -c "import json;print(json.load(open('$tmp/v.json'))['stats']['cpu_seconds'])")")
-      v_wall+=("$(/usr/bin/python3 -c "import json;print(min(json.load(open('$tmp/v.json'))['seconds_all']))")")
+      v_wall+=("$(best_frame "$tmp/v.json")")
     done
     o=$(printf '%s\n' "${o_cpu[@]}" | best); c=$(printf '%s\n' "${v_cpu[@]}" | best); w=$(printf '%s\n' "${v_wall[@]}" | best)
     psnr=$(/usr/bin/python3 "$helper" psnr "$orig/run/${name}_cpu_img.ppm" "$tmp/v.png")

@@ -17,9 +17,8 @@ rounds="${1:-3}"
 nhdr="$data/regular/bonsai_256x256x256_uint8.nhdr" raw="$data/regular/bonsai_256x256x256_uint8.raw"
 cc -O2 -o "$tmp/volpack_render" "$here/bench/volpack_render.c" -lvolpack -lm
 size=512 az=30 el=20
-# The best of vrw's frames (seconds_all is in frame order; the first frame, which classifies or
-# builds the block ranges, is the slowest).
-best_frame() { /usr/bin/python3 -c "import json,sys;print(min(json.load(open(sys.argv[1]))['seconds_all']))" "$1"; }
+# vrw's figure is its best frame (best_frame: the first, which classifies or builds the block
+# ranges, is the slowest).
 declare -A t
 for r in $(seq "$rounds"); do
   for th in 1 2; do

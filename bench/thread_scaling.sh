@@ -19,7 +19,6 @@ declare -A cmd=(
   [vfray]="vfray $data/tetra/bluntfin_q0density.off"
 )
 order=(render render-engine hybrid hybrid-pre object-order vfray)
-secs() { /usr/bin/python3 -c "import json,sys;print(min(json.load(open(sys.argv[1]))['seconds_all']))" "$1"; }
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 declare -A t
 for r in $(seq "$rounds"); do
@@ -27,7 +26,7 @@ for r in $(seq "$rounds"); do
     for th in 1 2; do
       # shellcheck disable=SC2086
       "$vrw" ${cmd[$c]} "${view[@]}" --threads $th --repeat 5 -q -o "$tmp/$c.$th.png"
-      t[$c.$th]+="$(secs "$tmp/$c.$th.json") "
+      t[$c.$th]+="$(best_frame "$tmp/$c.$th.json") "
     done
   done
 done
