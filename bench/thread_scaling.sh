@@ -5,6 +5,9 @@
 # (the fastest of 5 frames). Run it on an idle machine: with another job on the
 # second core the ratio measures the neighbour, not the caster (the script prints the load average
 # before and after). The images at 1 and 2 threads are compared too: they must be identical.
+# Before and after the runs it prints what build/core_share measures: how much a compute-bound loop
+# slows down when the second CPU runs one too. A VM's two vCPUs may share one core's units (this
+# host's did at times, 1.5-1.6x, and at other times 1.06-1.1x), and then no caster can scale to 2x.
 # Usage: bench/thread_scaling.sh [ROUNDS]
 source "$(dirname "$0")/common.sh"
 rounds="${1:-3}"
@@ -19,7 +22,11 @@ declare -A cmd=(
   [vfray]="vfray $data/tetra/bluntfin_q0density.off"
 )
 order=(render render-engine hybrid hybrid-pre object-order vfray)
+share() {
+  [ -x "$here/build/core_share" ] && echo "core share $1: $("$here/build/core_share" 1)" || true
+}
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+share before
 declare -A t
 for r in $(seq "$rounds"); do
   for c in "${order[@]}"; do
@@ -31,6 +38,7 @@ for r in $(seq "$rounds"); do
   done
 done
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+share after
 for c in "${order[@]}"; do
   a=$(printf '%s\n' ${t[$c.1]} | best) b=$(printf '%s\n' ${t[$c.2]} | best)
   same=identical; "$vrw" compare "$tmp/$c.1.png" "$tmp/$c.2.png" >/dev/null || same=DIFFERENT
