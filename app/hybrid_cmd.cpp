@@ -1,5 +1,6 @@
 // vrw hybrid: render with the golden hybrid (Cube-3) caster; writes the final
 // image, the base-plane image and a stats JSON.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -81,15 +82,22 @@ struct HybridCmd {
     VolumeAccel accel;            // the block ranges for space leaping, kept across --repeat frames
     HybridClassified classified;  // --preclassified: the classified volume, kept the same way
     HybridResult res = render_hybrid(vol, p, &accel, &classified);
-    std::vector<double> times;
+    std::vector<double> times, warps = {res.stats.warp_seconds};
     res.stats.render.seconds = repeat_median(
         repeat, res.stats.render.seconds,
         [&] {
           HybridParams q = p;
           q.render.progress = false;
-          return render_hybrid(vol, q, &accel, &classified).stats.render.seconds;
+          const HybridStats s = render_hybrid(vol, q, &accel, &classified).stats;
+          warps.push_back(s.warp_seconds);
+          return s.render.seconds;
         },
         times);
+    // The frame times are the median frame's, as every caster's (the first, cold frame faults
+    // its images in: its warp took 9-12 ms of a 512^2 frame against 2 ms warm). The counts are
+    // every frame's; classify_seconds stays the first frame's, the one that classified.
+    res.stats.warp_seconds =
+        warps[size_t(std::find(times.begin(), times.end(), res.stats.render.seconds) - times.begin())];
     nlohmann::json j = {
         {"caster", "hybrid"},
         {"volume", {{"name", vol.name}, {"dims", vol.dims}, {"spacing", vol.spacing}, {"checksum", vol.checksum()}}},
