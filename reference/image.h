@@ -2,16 +2,45 @@
 // for viewing) through libpng; EXR (float data), other formats and comparison
 // through OpenImageIO, loaded on first use (image_oiio.h).
 #pragma once
+#include <memory>
+#include <new>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace vrw {
 
+// std::allocator, but an element made without a value is default-initialised (a float is left
+// as it is) where std::allocator value-initialises it (zeroes it): a vector sized without a
+// value then skips the zeroing pass. Copies and explicit values are as with std::allocator.
+template <typename T>
+struct DefaultInitAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  DefaultInitAllocator() = default;
+  template <typename U>
+  DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+};
+
 struct Image {
   int width = 0, height = 0;
-  std::vector<float> rgba;  // 4 floats per pixel, row-major, row 0 at the top
+  std::vector<float, DefaultInitAllocator<float>> rgba;  // 4 floats per pixel, row-major, row 0 at the top
   Image() = default;
   Image(int w, int h) : width(w), height(h), rgba(size_t(w) * h * 4, 0.0f) {}
+  // Pixels left unset, for a renderer that writes every one of them itself, in its own threads:
+  // zeroing a 1024^2 image first took 5 ms of a frame, in the calling thread alone.
+  struct Unset {};
+  Image(int w, int h, Unset) : width(w), height(h), rgba(size_t(w) * h * 4) {}
   float* px(int x, int y) { return &rgba[(size_t(y) * width + x) * 4]; }
   const float* px(int x, int y) const { return &rgba[(size_t(y) * width + x) * 4]; }
 };

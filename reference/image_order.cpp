@@ -22,11 +22,34 @@
 
 namespace vrw {
 
+namespace {
+// Ray setup divides a lot (two quotients per axis and two more for the first and last
+// sample): with two threads on the two hardware threads of one core, as a VM's vCPUs may be,
+// they share that core's one divider. Quotients are made two at a time where there is SSE2
+// (the same correctly rounded results), and a division by a spacing of 1 is not made.
+inline void div2(double a, double b, double c, double& qa, double& qb) {
+#if VRW_IO_SIMD
+  const __m128d q = _mm_div_pd(_mm_setr_pd(a, b), _mm_set1_pd(c));
+  qa = _mm_cvtsd_f64(q);
+  qb = _mm_cvtsd_f64(_mm_unpackhi_pd(q, q));
+#else
+  qa = a / c;
+  qb = b / c;
+#endif
+}
+inline double div_spacing(double x, double s) { return s == 1.0 ? x : x / s; }  // x / 1 is x, bit for bit
+Vec3 to_index(const Volume& vol, const Vec3& w) {
+  return {div_spacing(w.x, vol.spacing[0]), div_spacing(w.y, vol.spacing[1]), div_spacing(w.z, vol.spacing[2])};
+}
+}  // namespace
+
 RaySegment setup_ray(const Volume& vol, const Ray& ray, double step_world) {
-  RaySegment seg;
   // Index-space origin and direction; t stays the world distance.
-  Vec3 o{ray.origin.x / vol.spacing[0], ray.origin.y / vol.spacing[1], ray.origin.z / vol.spacing[2]};
-  Vec3 d{ray.direction.x / vol.spacing[0], ray.direction.y / vol.spacing[1], ray.direction.z / vol.spacing[2]};
+  return setup_ray_index(vol, to_index(vol, ray.origin), to_index(vol, ray.direction), step_world);
+}
+
+RaySegment setup_ray_index(const Volume& vol, const Vec3& o, const Vec3& d, double step_world) {
+  RaySegment seg;
   double t_near = -std::numeric_limits<double>::infinity(), t_far = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {
     const double hi = vol.dims[a] - 1;
@@ -34,14 +57,17 @@ RaySegment setup_ray(const Volume& vol, const Ray& ray, double step_world) {
       if (o[a] < 0 || o[a] > hi) return seg;
       continue;
     }
-    double t1 = (0 - o[a]) / d[a], t2 = (hi - o[a]) / d[a];
+    double t1, t2;
+    div2(0 - o[a], hi - o[a], d[a], t1, t2);
     if (t1 > t2) std::swap(t1, t2);
     t_near = std::max(t_near, t1);
     t_far = std::min(t_far, t2);
   }
   t_near = std::max(t_near, 0.0);
   if (!(t_near <= t_far)) return seg;
-  const double k0 = std::ceil(t_near / step_world), k1 = std::floor(t_far / step_world);
+  double q0, q1;
+  div2(t_near, t_far, step_world, q0, q1);
+  const double k0 = std::ceil(q0), k1 = std::floor(q1);
   if (k1 < k0) return seg;
   seg.count = int(k1 - k0) + 1;
   seg.t0 = k0 * step_world;
@@ -404,6 +430,13 @@ struct FloatRenderer {
 #endif
     need_gradient = p.needs_gradient();
     hit_rect();
+    ortho = !frame.camera.perspective();
+    if (ortho) {
+      const Ray ray = frame.camera.ray(0, 0);
+      ortho_d = to_index(vol, ray.direction);
+      ortho_dir.seg.dp = ortho_d * frame.step_world;  // as setup_ray_index sets seg.dp
+      set_direction(ray, ortho_dir);
+    }
     if (std::is_same<T, uint8_t>::value && p.gradient_cache && !accel.grad3.empty() &&
         p.gradient == GradientMode::kCentral4) {
       gcache = accel.grad3.data();
@@ -508,6 +541,10 @@ struct FloatRenderer {
       return locate(p0[0] + dp[0] * fk, p0[1] + dp[1] * fk, p0[2] + dp[2] * fk);
     }
   };
+  // Orthographic: the rays' one direction in index space and its RayCtx fields (see setup()).
+  bool ortho = false;
+  Vec3 ortho_d;
+  RayCtx ortho_dir;
   // Up to four samples for run4: their indices, and how many samples leaps
   // skipped before each (counted from the group's start).
   struct Lanes {
@@ -957,7 +994,8 @@ struct FloatRenderer {
         if (p0 < a_lo || p0 > a_hi) return;
         continue;
       }
-      double t1 = (a_lo - p0) / dp, t2 = (a_hi - p0) / dp;
+      double t1, t2;
+      div2(a_lo - p0, a_hi - p0, dp, t1, t2);
       if (t1 > t2) std::swap(t1, t2);
       lo = std::max(lo, t1);
       hi = std::min(hi, t2);
@@ -1446,37 +1484,69 @@ struct FloatRenderer {
   }
 
   // The constants of pixel (u, v)'s ray; false (and a zero pixel) when it misses the volume.
+  // An orthographic frame's rays share their direction: its division by the spacing and the
+  // fields that follow from it alone are made once a frame (ortho_d, ortho_dir), by the same
+  // operations, so every ray gets the same values as its own setup would give it.
   bool setup(int u, int v, RayCtx& r, float* out) const {
     const Ray ray = frame.camera.ray(u, v);
-    r.seg = setup_ray(vol, ray, frame.step_world);
-    const RaySegment& seg = r.seg;
+    r.seg = ortho ? setup_ray_index(vol, to_index(vol, ray.origin), ortho_d, frame.step_world)
+                  : setup_ray(vol, ray, frame.step_world);
     out[0] = out[1] = out[2] = out[3] = 0;
-    if (seg.count == 0) return false;  // before the per-ray constants: most pixels of a frame miss the volume
-    r.perspective = frame.camera.perspective();
+    if (r.seg.count == 0) return false;  // before the per-ray constants: most pixels of a frame miss the volume
+    if (ortho)
+      copy_direction(ortho_dir, r);
+    else
+      set_direction(ray, r);
+    const RaySegment& seg = r.seg;
     for (int a = 0; a < 3; ++a) {
       r.w0[a] = float(seg.p0[a] * vol.spacing[a]);
-      r.wd[a] = float(seg.dp[a] * vol.spacing[a]);
-      r.to_eye[a] = float(-ray.direction[a]);
       r.eye[a] = float(ray.origin[a]);
       r.p0[a] = float(seg.p0[a]);
+    }
+#if VRW_IO_SIMD
+    r.p0v = _mm_setr_ps(r.p0[0], r.p0[1], r.p0[2], 0.0f);
+    r.sp0[0] = _mm_setr_pd(seg.p0[0], seg.p0[1]);
+    r.sp0[1] = _mm_setr_pd(seg.p0[2], 0.0);
+    r.count_d = double(seg.count);
+#endif
+    return true;
+  }
+  // The fields of r that follow from the ray's direction and r.seg.dp alone.
+  void set_direction(const Ray& ray, RayCtx& r) const {
+    const RaySegment& seg = r.seg;
+    r.perspective = frame.camera.perspective();
+    for (int a = 0; a < 3; ++a) {
+      r.wd[a] = float(seg.dp[a] * vol.spacing[a]);
+      r.to_eye[a] = float(-ray.direction[a]);
       r.dp[a] = float(seg.dp[a]);
       r.inv_dp[a] = seg.dp[a] != 0 ? 1 / seg.dp[a] : 0;
       r.dir[a] = seg.dp[a] > 0 ? 1 : (seg.dp[a] < 0 ? -1 : 0);
     }
 #if VRW_IO_SIMD
-    r.p0v = _mm_setr_ps(r.p0[0], r.p0[1], r.p0[2], 0.0f);
     r.dpv = _mm_setr_ps(r.dp[0], r.dp[1], r.dp[2], 0.0f);
     auto bias = [&](int a) { return a < 3 && r.dir[a] ? 0.0 : 1e30; };
-    for (int h = 0; h < 2; ++h) {
-      const int a = 2 * h, b = 2 * h + 1;
-      r.sp0[h] = _mm_setr_pd(seg.p0[a], b < 3 ? seg.p0[b] : 0.0);
-      r.sinv[h] = _mm_setr_pd(r.inv_dp[a], b < 3 ? r.inv_dp[b] : 0.0);
-      r.sbias[h] = _mm_setr_pd(bias(a), bias(b));
-    }
+    r.sinv[0] = _mm_setr_pd(r.inv_dp[0], r.inv_dp[1]);
+    r.sinv[1] = _mm_setr_pd(r.inv_dp[2], 0.0);
+    r.sbias[0] = _mm_setr_pd(bias(0), bias(1));
+    r.sbias[1] = _mm_setr_pd(bias(2), bias(3));
     r.ahead = _mm_setr_epi32(-int(r.dir[0] > 0), -int(r.dir[1] > 0), -int(r.dir[2] > 0), 0);
-    r.count_d = double(seg.count);
 #endif
-    return true;
+  }
+  static void copy_direction(const RayCtx& from, RayCtx& r) {
+    r.perspective = from.perspective;
+    for (int a = 0; a < 3; ++a) {
+      r.wd[a] = from.wd[a];
+      r.to_eye[a] = from.to_eye[a];
+      r.dp[a] = from.dp[a];
+      r.inv_dp[a] = from.inv_dp[a];
+      r.dir[a] = from.dir[a];
+    }
+#if VRW_IO_SIMD
+    r.dpv = from.dpv;
+    r.sinv[0] = from.sinv[0], r.sinv[1] = from.sinv[1];
+    r.sbias[0] = from.sbias[0], r.sbias[1] = from.sbias[1];
+    r.ahead = from.ahead;
+#endif
   }
 
   void ray(int u, int v, float* out, RenderStats& st) const {
@@ -1541,7 +1611,7 @@ template <typename T>
 Image render_with(const Volume& vol, const RenderParams& p, RenderStats* stats, const T* data, const VolumeAccel& accel,
                   std::chrono::steady_clock::time_point start) {
   const FloatRenderer<T> r(vol, p, data, accel);
-  Image img(p.view.width, p.view.height);
+  Image img(p.view.width, p.view.height, Image::Unset{});  // each tile zeroes its own pixels (below)
   const int threads = resolve_threads(p.threads);
   std::vector<RenderStats> per(static_cast<size_t>(threads));
 #if VRW_IO_SIMD
@@ -1554,6 +1624,11 @@ Image render_with(const Volume& vol, const RenderParams& p, RenderStats* stats, 
       [&](int t, int x0, int y0, int x1, int y1) {
         const int u0 = std::max(x0, r.u_lo), u1 = std::min(x1, r.u_hi);
         const int w0 = std::max(y0, r.v_lo), w1 = std::min(y1, r.v_hi);
+        // The tile's pixels zeroed first, in its own thread (where no ray can reach the volume
+        // they stay 0): the tile's lines come in together, just before its rays write them.
+        // Zeroing only the pixels no ray writes made shaded engine 1024^2 at 2 threads 10 %
+        // slower: each ray's write then missed on its own, between the gradient-cache reads.
+        for (int y = y0; y < y1; ++y) std::fill(img.px(x0, y), img.px(x1 - 1, y) + 4, 0.0f);
 #if VRW_IO_SIMD
         if (planned) {
           if (w0 < w1) r.tile(u0, w0, u1, w1, img, per[size_t(t)], scratch[size_t(t)]);

@@ -30,6 +30,9 @@ struct RaySegment {
   double dt = 0;  // world step
 };
 RaySegment setup_ray(const Volume& vol, const Ray& ray, double step_world);
+// The same from the ray already in index space (o = origin / spacing, d = direction / spacing,
+// as setup_ray divides them): a frame of parallel rays divides its one direction once.
+RaySegment setup_ray_index(const Volume& vol, const Vec3& o, const Vec3& d, double step_world);
 
 // Frame-level quantities both paths derive from the parameters.
 struct FrameSetup {

@@ -41,7 +41,8 @@ struct FloatCorners {
 }  // namespace
 
 Image warp_float(const Image& base, const double warp[2][3], int width, int height, int threads) {
-  Image out(width, height);
+  Image out(width, height, Image::Unset{});  // every pixel written below, in the tiles' threads
+  static const float kZero[4] = {0, 0, 0, 0};
   const FloatCorners px{base};
   const double a_hi = base.width + 1, b_hi = base.height + 1;
   parallel_tiles(width, height, 32, threads, [&](int, int x0, int y0, int x1, int y1) {
@@ -51,7 +52,10 @@ Image warp_float(const Image& base, const double warp[2][3], int width, int heig
         const double pa = warp[0][0] + warp[0][1] * x + warp[0][2] * y;
         const double pb = warp[1][0] + warp[1][1] * x + warp[1][2] * y;
         const double fa0 = floor_inline(pa), fb0 = floor_inline(pb);
-        if (fa0 < -2 || fb0 < -2 || fa0 > a_hi || fb0 > b_hi) continue;
+        if (fa0 < -2 || fb0 < -2 || fa0 > a_hi || fb0 > b_hi) {
+          std::memcpy(o + size_t(x) * 4, kZero, sizeof kZero);
+          continue;
+        }
         px.mix(int(fa0), int(fb0), float(pa - fa0), float(pb - fb0), o + size_t(x) * 4);
       }
     }
@@ -89,11 +93,12 @@ BaseImageFixed warp_fixed(const BaseImageFixed& base, const double warp[2][3], i
 }
 
 Image warp_float_projective(const Image& base, const double h[3][3], int width, int height, int threads) {
-  Image out(width, height);
+  Image out(width, height, Image::Unset{});  // every pixel zeroed or written below, in the tiles' threads
   const FloatCorners px{base};
   parallel_tiles(width, height, 32, threads, [&](int, int x0, int y0, int x1, int y1) {
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x) {
+        std::fill(out.px(x, y), out.px(x, y) + 4, 0.0f);
         const double den = h[2][0] + h[2][1] * x + h[2][2] * y;
         if (!(den > 0)) continue;
         const double pa = (h[0][0] + h[0][1] * x + h[0][2] * y) / den;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <malloc.h>
+
 #include "reference/block_range.h"
 #include "reference/error.h"
 #include "reference/generators.h"
@@ -565,4 +567,34 @@ TEST(ImageOrder, IsqrtIsExact) {
     EXPECT_LE(r * r, x);
     EXPECT_GT((r + 1) * (r + 1), x);
   }
+}
+
+// The float path renders into an image it does not zero first (Image::Unset): each tile
+// writes every one of its pixels, zeros where no ray can reach the volume. With glibc's
+// M_PERTURB every allocation starts filled with a non-zero byte, so a pixel the renderer
+// skipped would read as that pattern instead of 0 (the border rows and columns lie outside
+// the volume's footprint at this zoom), in the leaping four-lane path (composite) and in the
+// one-ray-at-a-time one (mip), orthographic and perspective.
+TEST(ImageOrder, EveryPixelIsWrittenWhateverTheMemoryHeld) {
+  ASSERT_EQ(mallopt(M_PERTURB, 0x5a), 1);
+  const Volume v = make_sphere(32, 12);
+  for (const Projection pr : {Projection::kComposite, Projection::kMip})
+    for (const bool persp : {false, true}) {
+      RenderParams p = unshaded(72, 56);
+      p.tf = TransferFunction::preset("ramp");
+      p.projection = pr;
+      p.view.zoom = 0.4;
+      p.view.perspective = persp;
+      const Image img = render_image_order(v, p);
+      double inside = 0;
+      for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+          const float* q = img.px(x, y);
+          if (x == 0 || y == 0 || x == img.width - 1 || y == img.height - 1) {
+            for (int c = 0; c < 4; ++c) ASSERT_EQ(q[c], 0.0f) << x << "," << y << " " << to_string(pr) << persp;
+          }
+          inside += q[3];
+        }
+      EXPECT_GT(inside, 10.0) << to_string(pr) << persp;  // the sphere is there
+    }
 }

@@ -9,12 +9,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include <malloc.h>
+
 #include "reference/camera.h"
 #include "reference/error.h"
 #include "reference/generators.h"
 #include "reference/hybrid/hybrid.h"
 #include "reference/hybrid/shader.h"
 #include "reference/hybrid/templates.h"
+#include "reference/hybrid/warp.h"
 #include "reference/image.h"
 #include "reference/image_order.h"
 #include "reference/volume_io.h"
@@ -291,6 +294,36 @@ TEST(HybridCaster, RejectsWhatCube3DoesNot) {
   p = params("ramp", 0, 0, 32);
   p.fixed.tau_bits = 10;
   EXPECT_THROW(render_hybrid(v, p), Error);
+}
+
+// The float warps write into an image they do not zero first (Image::Unset): every output
+// pixel is written, 0 where it falls off the base plane. With glibc's M_PERTURB every
+// allocation starts filled with a non-zero byte, so a skipped pixel would read as that pattern.
+TEST(HybridCaster, WarpWritesEveryPixelWhateverTheMemoryHeld) {
+  ASSERT_EQ(mallopt(M_PERTURB, 0x5a), 1);
+  Image base(8, 8);
+  for (float& x : base.rgba) x = 1.0f;
+  const double affine[2][3] = {{-20, 1, 0}, {-20, 0, 1}};                 // base (a, b) = (x - 20, y - 20)
+  const double projective[3][3] = {{-20, 1, 0}, {-20, 0, 1}, {1, 0, 0}};  // the same as a homography
+  for (int threads : {1, 2}) {
+    const Image images[2] = {warp_float(base, affine, 64, 48, threads),
+                             warp_float_projective(base, projective, 64, 48, threads)};
+    for (const Image& w : images) {
+      for (int y = 0; y < w.height; ++y)
+        for (int x = 0; x < w.width; ++x) {
+          const bool on = x >= 20 && x <= 27 && y >= 20 && y <= 27;  // on the base plane, away from its edge
+          const bool off = x < 18 || x > 29 || y < 18 || y > 29;     // beyond the bilinear's reach
+          for (int c = 0; c < 4; ++c) {
+            if (on) {
+              ASSERT_FLOAT_EQ(w.px(x, y)[c], 1.0f) << x << "," << y;
+            }
+            if (off) {
+              ASSERT_EQ(w.px(x, y)[c], 0.0f) << x << "," << y;
+            }
+          }
+        }
+    }
+  }
 }
 
 }  // namespace
