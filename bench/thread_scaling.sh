@@ -5,9 +5,11 @@
 # (the fastest of 5 frames). Run it on an idle machine: with another job on the
 # second core the ratio measures the neighbour, not the caster (the script prints the load average
 # before and after). The images at 1 and 2 threads are compared too: they must be identical.
-# Before and after the runs it prints what build/core_share measures: how much a compute-bound loop
-# slows down when the second CPU runs one too. A VM's two vCPUs may share one core's units (this
-# host's did at times, 1.5-1.6x, and at other times 1.06-1.1x), and then no caster can scale to 2x.
+# Before and after the runs it prints what build/core_share measures: how much a compute-bound and
+# a memory-bound loop slow down when the second CPU runs one too. A VM's two vCPUs may share one
+# core's units or its memory bandwidth with each other and with other guests (on this host the
+# compute loop's slowdown was 1.5-1.6x at times and 1.0-1.1x at others, the memory loop's 1.0-1.36x),
+# and then no caster can scale to 2x.
 # Usage: bench/thread_scaling.sh [ROUNDS]
 source "$(dirname "$0")/common.sh"
 rounds="${1:-3}"
