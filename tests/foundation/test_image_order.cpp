@@ -576,7 +576,8 @@ TEST(ImageOrder, IsqrtIsExact) {
 // the volume's footprint at this zoom), in the leaping four-lane path (composite) and in the
 // one-ray-at-a-time one (mip), orthographic and perspective.
 TEST(ImageOrder, EveryPixelIsWrittenWhateverTheMemoryHeld) {
-  ASSERT_EQ(mallopt(M_PERTURB, 0x5a), 1);
+  // Under AddressSanitizer the allocator is its own and mallopt does nothing (it returns 0).
+  if (mallopt(M_PERTURB, 0x5a) != 1) GTEST_SKIP() << "mallopt(M_PERTURB) is not available (a sanitizer's allocator)";
   const Volume v = make_sphere(32, 12);
   for (const Projection pr : {Projection::kComposite, Projection::kMip})
     for (const bool persp : {false, true}) {

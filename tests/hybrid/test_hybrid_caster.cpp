@@ -300,7 +300,8 @@ TEST(HybridCaster, RejectsWhatCube3DoesNot) {
 // pixel is written, 0 where it falls off the base plane. With glibc's M_PERTURB every
 // allocation starts filled with a non-zero byte, so a skipped pixel would read as that pattern.
 TEST(HybridCaster, WarpWritesEveryPixelWhateverTheMemoryHeld) {
-  ASSERT_EQ(mallopt(M_PERTURB, 0x5a), 1);
+  // Under AddressSanitizer the allocator is its own and mallopt does nothing (it returns 0).
+  if (mallopt(M_PERTURB, 0x5a) != 1) GTEST_SKIP() << "mallopt(M_PERTURB) is not available (a sanitizer's allocator)";
   Image base(8, 8);
   for (float& x : base.rgba) x = 1.0f;
   const double affine[2][3] = {{-20, 1, 0}, {-20, 0, 1}};                 // base (a, b) = (x - 20, y - 20)
