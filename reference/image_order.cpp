@@ -24,9 +24,10 @@ namespace vrw {
 
 namespace {
 // Ray setup divides a lot (two quotients per axis and two more for the first and last
-// sample): with two threads on the two hardware threads of one core, as a VM's vCPUs may be,
-// they share that core's one divider. Quotients are made two at a time where there is SSE2
-// (the same correctly rounded results), and a division by a spacing of 1 is not made.
+// sample): quotients are made two at a time where there is SSE2 (the same correctly rounded
+// results), and a division by a spacing of 1 is not made. With the orthographic direction
+// divided once a frame (setup()), a ray's 23 divisions became 7-10: engine 1024^2 unshaded
+// 1.00-1.01x at one thread, 1.01-1.09x at two (the gain at two threads varied with the VM's state).
 inline void div2(double a, double b, double c, double& qa, double& qb) {
 #if VRW_IO_SIMD
   const __m128d q = _mm_div_pd(_mm_setr_pd(a, b), _mm_set1_pd(c));
