@@ -58,23 +58,10 @@ __attribute__((noinline)) long memory_loop(std::vector<long>& buf, int passes) {
 volatile float g_sink_f;
 volatile long g_sink_l;
 
-// Wall time of `copies` concurrent copies of f, copy i pinned to CPU i.
+// Run `copies` concurrent copies of f, copy i pinned to CPU i; each copy times its own work
+// (f returns its seconds), and the slower copy's time is returned.
 template <typename F>
 double run(F f, int copies) {
-  const auto t0 = std::chrono::steady_clock::now();
-  std::thread t[2];
-  for (int i = 0; i < copies; ++i)
-    t[i] = std::thread([&f, i] {
-      pin(i);
-      f();
-    });
-  for (int i = 0; i < copies; ++i) t[i].join();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// The slower copy's time of its timed passes (each copy times its own, after faulting its buffer in).
-template <typename F>
-double memory_time(F f, int copies) {
   double t[2] = {0, 0};
   std::thread th[2];
   for (int i = 0; i < copies; ++i)
@@ -84,6 +71,14 @@ double memory_time(F f, int copies) {
     });
   for (int i = 0; i < copies; ++i) th[i].join();
   return std::max(t[0], t[1]);
+}
+
+// The seconds f() takes.
+template <typename F>
+double timed(F f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace
@@ -98,14 +93,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "core_share: this machine has one CPU\n");
     return 2;
   }
-  auto thr = [] { g_sink_f = throughput_loop(60000000); };
-  auto lat = [] { g_sink_l = latency_loop(300000000); };
+  auto thr = [] { return timed([] { g_sink_f = throughput_loop(60000000); }); };
+  auto lat = [] { return timed([] { g_sink_l = latency_loop(300000000); }); };
   auto mem = [] {
     std::vector<long> buf(size_t(64) << 20 >> 3, 1);  // 64 MiB, its pages faulted in before the timed passes
     g_sink_l = memory_loop(buf, 1);
-    const auto t0 = std::chrono::steady_clock::now();
-    g_sink_l = memory_loop(buf, 30);
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return timed([&] { g_sink_l = memory_loop(buf, 30); });
   };
   double t1 = 1e30, t2 = 1e30, l1 = 1e30, l2 = 1e30, m1 = 1e30, m2 = 1e30;
   for (int r = 0; r < rounds; ++r) {  // interleaved: noise hits alone and both alike
@@ -113,8 +106,8 @@ int main(int argc, char** argv) {
     t2 = std::min(t2, run(thr, 2));
     l1 = std::min(l1, run(lat, 1));
     l2 = std::min(l2, run(lat, 2));
-    m1 = std::min(m1, memory_time(mem, 1));
-    m2 = std::min(m2, memory_time(mem, 2));
+    m1 = std::min(m1, run(mem, 1));
+    m2 = std::min(m2, run(mem, 2));
   }
   std::printf(
       "{\"throughput_alone_s\": %.4f, \"throughput_both_s\": %.4f, \"throughput_slowdown\": %.3f, "

@@ -23,7 +23,5 @@ struct HugePageAllocator {
   bool operator==(const HugePageAllocator&) const { return true; }
   bool operator!=(const HugePageAllocator&) const { return false; }
 };
-template <typename T>
-using HugeVector = std::vector<T, HugePageAllocator<T>>;
 
 }  // namespace vrw

@@ -1,5 +1,6 @@
 #include "reference/hybrid/warp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -42,7 +43,6 @@ struct FloatCorners {
 
 Image warp_float(const Image& base, const double warp[2][3], int width, int height, int threads) {
   Image out(width, height, Image::Unset{});  // every pixel written below, in the tiles' threads
-  static const float kZero[4] = {0, 0, 0, 0};
   const FloatCorners px{base};
   const double a_hi = base.width + 1, b_hi = base.height + 1;
   parallel_tiles(width, height, 32, threads, [&](int, int x0, int y0, int x1, int y1) {
@@ -53,7 +53,7 @@ Image warp_float(const Image& base, const double warp[2][3], int width, int heig
         const double pb = warp[1][0] + warp[1][1] * x + warp[1][2] * y;
         const double fa0 = floor_inline(pa), fb0 = floor_inline(pb);
         if (fa0 < -2 || fb0 < -2 || fa0 > a_hi || fb0 > b_hi) {
-          std::memcpy(o + size_t(x) * 4, kZero, sizeof kZero);
+          std::fill(o + size_t(x) * 4, o + size_t(x) * 4 + 4, 0.0f);
           continue;
         }
         px.mix(int(fa0), int(fb0), float(pa - fa0), float(pb - fb0), o + size_t(x) * 4);
