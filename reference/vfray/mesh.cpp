@@ -17,20 +17,21 @@ double TetMesh::normalize(double v) const {
 }
 
 nlohmann::json TetMesh::to_json() const {
-  return {{"name", name},
-          {"scalar", scalar_name},
-          {"vertices", lv.size()},
-          {"cells", lc.size()},
-          {"external_faces", lext.size()},
-          {"interior_faces", interior_faces},
-          {"zero_volume_cells", zero_volume_cells},
-          {"negative_cells", negative_cells},
-          {"window", {window_lo, window_hi}},
-          {"bbox_min", bbox_min},
-          {"bbox_max", bbox_max},
-          {"unit_length", unit_length},
-          {"preprocess_seconds", preprocess_seconds},
-          {"bytes", {{"L_v", bytes_lv()}, {"L_c", bytes_lc()}, {"L_ext", bytes_lext()}}}};
+  return {
+      {"name", name},
+      {"scalar", scalar_name},
+      {"vertices", lv.size()},
+      {"cells", lc.size()},
+      {"external_faces", lext.size()},
+      {"interior_faces", interior_faces},
+      {"zero_volume_cells", zero_volume_cells},
+      {"negative_cells", negative_cells},
+      {"window", {window_lo, window_hi}},
+      {"bbox_min", bbox_min},
+      {"bbox_max", bbox_max},
+      {"unit_length", unit_length},
+      {"preprocess_seconds", preprocess_seconds},
+      {"bytes", {{"L_v", bytes_lv()}, {"L_c", bytes_lc()}, {"L_c_slots", bytes_lc_slots()}, {"L_ext", bytes_lext()}}}};
 }
 
 double signed_volume6(const TetMesh& m, const Cell& c) {
@@ -163,6 +164,18 @@ void build_connectivity(TetMesh& m) {
   }
   m.lext.clear();
   m.interior_faces = 0;
+  m.lc_slots.assign(4 * nt, 0);
+  // Face f0 of one cell is face f1 of the other: each slot of the first cell's face vertices in
+  // the second, and the second's off-face vertex (slot f1) in the first's off-face slot f0.
+  auto link = [&](uint32_t f0, uint32_t f1) {
+    const Cell &a = m.lc[f0 >> 2], &b = m.lc[f1 >> 2];
+    uint32_t code = (f1 & 3) << (2 * (f0 & 3));
+    for (uint32_t s = 0; s < 4; ++s) {
+      const int32_t x = a.v[s];  // one of b's slots holds it (s != f0): no branch needed to find which
+      if (s != (f0 & 3)) code |= uint32_t((b.v[1] == x) | (b.v[2] == x) * 2 | (b.v[3] == x) * 3) << (2 * s);
+    }
+    m.lc_slots[f0] = uint8_t(code);
+  };
   std::vector<std::pair<uint64_t, uint32_t>> keyed;  // (other two vertices, face), one bucket at a time
   for (size_t v = 0; v < nv; ++v) {
     const uint32_t b0 = start[v], b1 = start[v + 1];
@@ -191,6 +204,8 @@ void build_connectivity(TetMesh& m) {
         const uint32_t f1 = keyed[i + 1].second;
         m.lc[f0 >> 2].n[f0 & 3] = int32_t(f1 >> 2);
         m.lc[f1 >> 2].n[f1 & 3] = int32_t(f0 >> 2);
+        link(f0, f1);
+        link(f1, f0);
         ++m.interior_faces;
       } else {
         m.lc[f0 >> 2].n[f0 & 3] = -1;

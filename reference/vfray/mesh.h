@@ -27,7 +27,9 @@ namespace vrw::vfray {
 struct Vertex {
   float x, y, z, s;  // s: normalised scalar in [0,1]
 };
-struct Cell {
+// 32-byte aligned, so every cell sits in one cache line (at the 16-byte alignment of a plain
+// allocation, every other cell straddled two, and a walk's step touched both).
+struct alignas(32) Cell {
   std::array<int32_t, 4> v;  // vertex indices
   std::array<int32_t, 4> n;  // n[j]: neighbour across the face opposite v[j]; -1 = boundary
 };
@@ -51,9 +53,15 @@ inline constexpr int kFaceVerts[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2,
 inline constexpr size_t kMaxCells = (size_t(1) << 29) - 1;
 
 struct TetMesh {
-  std::vector<Vertex> lv;               // L_v
-  std::vector<Cell> lc;                 // L_c
-  std::vector<ExtFace> lext;            // L_ext
+  std::vector<Vertex> lv;     // L_v
+  std::vector<Cell> lc;       // L_c
+  std::vector<ExtFace> lext;  // L_ext
+  // L_c's neighbour slots, one byte per face, filled by build_connectivity(): for face f of
+  // cell c with neighbour n = lc[c].n[f], bits 2s..2s+1 hold the slot in lc[n] of vertex
+  // lc[c].v[s] for each s != f, and bits 2f..2f+1 the slot of lc[n]'s vertex off the shared
+  // face (its face index for that face); 0 on the boundary. A walk stepping into n reads the
+  // slots of the face's vertices here instead of searching n's four vertices for them.
+  std::vector<uint8_t> lc_slots;
   std::string name;                     // file name or generator spec, for messages
   std::string scalar_name;              // which scalar the mesh carries
   double window_lo = 0, window_hi = 1;  // native scalar values mapped to 0 and 1
@@ -69,6 +77,7 @@ struct TetMesh {
 
   size_t bytes_lv() const { return lv.capacity() * sizeof(Vertex); }
   size_t bytes_lc() const { return lc.capacity() * sizeof(Cell); }
+  size_t bytes_lc_slots() const { return lc_slots.capacity(); }
   size_t bytes_lext() const { return lext.capacity() * sizeof(ExtFace); }
   double native(float s) const { return window_lo + s * (window_hi - window_lo); }
   // Native data value -> normalised TF domain [0,1] (clamped), like Volume::normalize.

@@ -64,6 +64,7 @@ nlohmann::json VfrayStats::to_json() const {
   j["walk_seconds"] = walk_seconds;
   j["bytes"] = {{"L_v", bytes_lv},
                 {"L_c", bytes_lc},
+                {"L_c_slots", bytes_lc_slots},
                 {"L_ext", bytes_lext},
                 {"projected_vertices", bytes_projected},
                 {"visible_faces", bytes_visible},
@@ -133,13 +134,43 @@ constexpr std::array<int8_t, 64> make_exit_table() {
   return t;
 }
 constexpr std::array<int8_t, 64> kExitTable = make_exit_table();
-// i + 1 and i - 1 modulo 3 by lookup: the exit index is data-dependent, and a
-// branch on it mispredicts on a third of the cells.
-constexpr int8_t kNext3[3] = {1, 2, 0}, kPrev3[3] = {2, 0, 1};
-// For a 4-bit mask of a cell's vertex slots: the sum of the set slots' indices
-// and how many are set (the neighbour step's local indices and hit count).
-constexpr int8_t kMaskSum[16] = {0, 0, 1, 1, 2, 2, 3, 3, 3, 3, 4, 4, 5, 5, 6, 6};
-constexpr int8_t kMaskCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+// The walk keeps the slots of its three face vertices P[0..2] in the current cell packed two
+// bits each (lp: P[q]'s slot at bit 2q), and turns an exit index i into what it selects with
+// one lookup instead of variable shifts (x86-64's baseline shifts by cl only) or a branch on i
+// (data-dependent: it mispredicted on a third of the cells). kExitOf[lp * 4 + i] holds
+// i | (i + 1) % 3 << 2 | the slots of P[i] << 4, of P[i + 1] << 6 and of P[i - 1] << 8 (the
+// vertex opposite the exit face); kExitOfNeg[lp * 8 + neg] is the same for the exit index of
+// the sign bits neg when no side is zero (code neg | (neg ^ 7) << 3), -1 where there is none.
+constexpr std::array<int16_t, 256> make_exit_of() {
+  std::array<int16_t, 256> t{};
+  for (int lp = 0; lp < 64; ++lp)
+    for (int i = 0; i < 3; ++i) {
+      const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+      t[size_t(lp * 4 + i)] =
+          int16_t(i | i1 << 2 | (lp >> (2 * i) & 3) << 4 | (lp >> (2 * i1) & 3) << 6 | (lp >> (2 * i2) & 3) << 8);
+    }
+  return t;
+}
+constexpr std::array<int16_t, 256> kExitOf = make_exit_of();
+constexpr std::array<int16_t, 512> make_exit_of_neg() {
+  std::array<int16_t, 512> t{};
+  for (size_t lp = 0; lp < 64; ++lp)
+    for (size_t neg = 0; neg < 8; ++neg) {
+      const int i = kExitTable[neg | (neg ^ 7) << 3];
+      t[lp * 8 + neg] = int16_t(i < 0 ? -1 : kExitOf[lp * 4 + size_t(i)]);
+    }
+  return t;
+}
+constexpr std::array<int16_t, 512> kExitOfNeg = make_exit_of_neg();
+// kSlotOf[code * 4 + s]: two-bit field s of a TetMesh::lc_slots code (the slot in the neighbour
+// of the current cell's slot s), by lookup for the same reason.
+constexpr std::array<uint8_t, 1024> make_slot_of() {
+  std::array<uint8_t, 1024> t{};
+  for (size_t c = 0; c < 256; ++c)
+    for (size_t q = 0; q < 4; ++q) t[c * 4 + q] = uint8_t(c >> (2 * q) & 3);
+  return t;
+}
+constexpr std::array<uint8_t, 1024> kSlotOf = make_slot_of();
 
 // SPU single precision (FloatMode::kSpe): results rounded toward zero, denormals flushed.
 // Each operation is evaluated exactly as hi + lo in double (a float product is exact in
@@ -216,7 +247,7 @@ inline int side(const PV<Real>& a, const PV<Real>& b, i64 px, i64 py) {
 // 1/z and s/z, which are linear on the screen).
 template <typename Real>
 struct FaceCoef {
-  uint32_t key, stamp;
+  uint64_t tag;  // the face buffer's stamp << 32 | key: one compare finds a hit
   int32_t X0, Y0;
   Real z0, s0, zx, sx, zy, sy;  // (z, s) pairs side by side: eval() does each pair in one SSE2 step
 };
@@ -254,6 +285,19 @@ FaceCoef<Real> face_coef(int32_t ia, const PV<Real>& a, int32_t ib, const PV<Rea
   }
   const Real det = dx1 * dy2 - dy1 * dx2;
   const Real inv = det != 0 ? Real(1) / det : Real(0);
+  if constexpr (std::is_same_v<Real, float> && !Persp) {
+    // The z and s planes as the two low lanes of one register: per lane the operations of
+    // the scalar plane() below, in its order (the same bits). (z0, s0), (zx, sx) and
+    // (zy, sy) sit side by side in FaceCoef as (z, s) do in PV.
+    auto pair = [](const float* q) { return _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(q))); };
+    auto store = [](float* q, __m128 x) { _mm_storel_epi64(reinterpret_cast<__m128i*>(q), _mm_castps_si128(x)); };
+    const __m128 f0 = pair(&v[0]->z), d1 = _mm_sub_ps(pair(&v[1]->z), f0), d2 = _mm_sub_ps(pair(&v[2]->z), f0);
+    const __m128 vinv = _mm_set1_ps(inv);
+    store(&f.z0, f0);
+    store(&f.zx, _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(d1, _mm_set1_ps(dy2)), _mm_mul_ps(d2, _mm_set1_ps(dy1))), vinv));
+    store(&f.zy, _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(d2, _mm_set1_ps(dx1)), _mm_mul_ps(d1, _mm_set1_ps(dx2))), vinv));
+    return f;
+  }
   auto plane = [&](Real f0, Real f1, Real f2, Real& c0, Real& cx, Real& cy) {
     const Real d1 = f1 - f0, d2 = f2 - f0;
     c0 = f0;
@@ -274,16 +318,16 @@ template <typename Real>
 struct FaceBuffer {
   std::vector<FaceCoef<Real>> e;
   uint32_t stamp = 1, shift = 32;
-  long long hits = 0, misses = 0;
+  long long lookups = 0, misses = 0;  // hits = lookups - misses (no count on the hit path)
   explicit FaceBuffer(int n) : e(size_t(n)) {
-    for (auto& x : e) x.stamp = 0;
+    for (auto& x : e) x.tag = 0;
     int b = 0;
     while ((1 << b) < n) ++b;
     shift = uint32_t(32 - b);
   }
   void clear() {
     if (++stamp == 0) {
-      for (auto& x : e) x.stamp = 0;
+      for (auto& x : e) x.tag = 0;
       stamp = 1;
     }
   }
@@ -451,19 +495,19 @@ struct CellLightSse {
 inline CellLightSse integrate_cell_sse(const Tables<float>& tb, float s0, float s1, float len_units) {
   constexpr float kN = float(kTableBins);
   const int i0 = std::min(kTableBins - 1, int(s0 * kN)), i1 = std::min(kTableBins - 1, int(s1 * kN));
-  __m128 d;
-  if (i0 == i1) {
-    d = _mm_loadu_ps(tb.bin[size_t(i0)].slope);
-  } else {
-    const bool up = s0 < s1;
-    const float slo = up ? s0 : s1, shi = up ? s1 : s0;
-    const int ilo = up ? i0 : i1, ihi = up ? i1 : i0;
-    const Bin<float>&bl = tb.bin[size_t(ilo)], &bn = tb.bin[size_t(ilo) + 1], &bh = tb.bin[size_t(ihi)];
-    const float wlo = float(ilo + 1) / kN - slo, whi = shi - float(ihi) / kN, inv = 1.0f / (shi - slo);
-    const __m128 t = _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(bl.slope), _mm_set1_ps(wlo)),
-                                _mm_sub_ps(_mm_loadu_ps(bh.node), _mm_loadu_ps(bn.node)));
-    d = _mm_mul_ps(_mm_add_ps(t, _mm_mul_ps(_mm_loadu_ps(bh.slope), _mm_set1_ps(whi))), _mm_set1_ps(inv));
-  }
+  // Both cases computed and one selected, no branch: which one a cell takes is data-dependent
+  // (one bin on one cell in six) and the branch mispredicted on most of those. The two-bin
+  // value of a one-bin cell (possibly 0/0) is discarded. Where the bins differ, s0 != s1, so
+  // min / max give the ordered pair however they treat ties.
+  const float slo = std::min(s0, s1), shi = std::max(s0, s1);
+  const int ilo = std::min(i0, i1), ihi = std::max(i0, i1);
+  const Bin<float>&bl = tb.bin[size_t(ilo)], &bn = tb.bin[size_t(ilo) + 1], &bh = tb.bin[size_t(ihi)];
+  const float wlo = float(ilo + 1) / kN - slo, whi = shi - float(ihi) / kN, inv = 1.0f / (shi - slo);
+  const __m128 t = _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(bl.slope), _mm_set1_ps(wlo)),
+                              _mm_sub_ps(_mm_loadu_ps(bh.node), _mm_loadu_ps(bn.node)));
+  const __m128 two = _mm_mul_ps(_mm_add_ps(t, _mm_mul_ps(_mm_loadu_ps(bh.slope), _mm_set1_ps(whi))), _mm_set1_ps(inv));
+  const __m128 one = _mm_castsi128_ps(_mm_set1_epi32(-int(i0 == i1)));
+  const __m128 d = _mm_or_ps(_mm_and_ps(one, _mm_loadu_ps(bl.slope)), _mm_andnot_ps(one, two));
   CellLightSse r;
   r.kappa = len_units * _mm_cvtss_f32(d);
   const float phi = emission_factor(r.kappa, r.alpha);
@@ -503,6 +547,9 @@ class Renderer {
                         vrw::to_string(p.projection));
     if (Spe && (Persp || p.projection != Projection::kComposite))
       throw param_error("vfray: the spe float mode renders the composite projection of an orthographic view");
+    if (m.lc_slots.size() != 4 * m.lc.size())
+      throw param_error("vfray: mesh " + m.name + " has no neighbour slots (build it with finish_mesh)");
+    slots_ = m.lc_slots.data();
     inv_unit_ = 1.0 / m.unit_length;
     W_ = p.view.width;
     H_ = p.view.height;
@@ -628,7 +675,7 @@ class Renderer {
         s.visible_set_pixels += t.st.visible_set_pixels;
         s.segments += t.st.segments;
         s.multi_segment_pixels += t.st.multi_segment_pixels;
-        s.face_buffer_hits += t.fb.hits;
+        s.face_buffer_hits += t.fb.lookups - t.fb.misses;
         s.face_buffer_misses += t.fb.misses;
         s.walk_failures += t.st.walk_failures;
         s.max_cells_per_segment = std::max(s.max_cells_per_segment, t.st.max_cells_per_segment);
@@ -642,6 +689,7 @@ class Renderer {
       s.walk_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       s.bytes_lv = m_.bytes_lv();
       s.bytes_lc = m_.bytes_lc();
+      s.bytes_lc_slots = m_.bytes_lc_slots();
       s.bytes_lext = m_.bytes_lext();
       s.bytes_projected = pv_.capacity() * sizeof(PV<Real>);
       s.bytes_visible =
@@ -809,11 +857,11 @@ class Renderer {
     const Cell* cell = &m_.lc[size_t(t)];
     // The entry face (outward order) as three slots: global vertex, local
     // index in the current cell, projected vertex; j = the opposite vertex.
-    int32_t g[3] = {v.va, v.vb, v.vc};
-    int l[3] = {0, 0, 0};
+    const int32_t g[3] = {v.va, v.vb, v.vc};
+    uint32_t lp = 0;  // the slots of P[0..2] in the current cell, two bits each
     for (int i = 0; i < 4; ++i)
       for (int q = 0; q < 3; ++q)
-        if (cell->v[size_t(i)] == g[q]) l[q] = i;
+        if (cell->v[size_t(i)] == g[q]) lp |= uint32_t(i) << (2 * q);
     int j = ef.face();
     PV<Real> P[3] = {pv_[size_t(g[0])], pv_[size_t(g[1])], pv_[size_t(g[2])]};
     // Entry point on the visible face.
@@ -856,19 +904,20 @@ class Renderer {
       const i64 o2 = (i64(P[2].X) - K.X) * qy - (i64(P[2].Y) - K.Y) * qx;
       // Sign bits; with no zero among them "positive" is "not negative".
       const int neg = int(uint64_t(o0) >> 63) | int(uint64_t(o1) >> 63) << 1 | int(uint64_t(o2) >> 63) << 2;
-      int code = neg | (neg ^ 7) << 3;
+      int ex = kExitOfNeg[lp * 8 + uint32_t(neg)];
       if (__builtin_expect((o0 == 0) | (o1 == 0) | (o2 == 0), 0)) {
         const int s0 = side(K, P[0], px, py), s1 = side(K, P[1], px, py), s2 = side(K, P[2], px, py);
-        code = (s0 < 0) | (s1 < 0) << 1 | (s2 < 0) << 2 | (s0 > 0) << 3 | (s1 > 0) << 4 | (s2 > 0) << 5;
+        const int ie = kExitTable[size_t((s0 < 0) | (s1 < 0) << 1 | (s2 < 0) << 2 | (s0 > 0) << 3 | (s1 > 0) << 4 |
+                                         (s2 > 0) << 5)];
+        ex = ie < 0 ? -1 : kExitOf[lp * 4 + uint32_t(ie)];
       }
-      const int i = kExitTable[size_t(code)];
-      if (i < 0) {
+      if (ex < 0) {
         failed = true;  // impossible with exact sides on a valid mesh; counted, never hidden
         break;
       }
-      const int i1 = kNext3[i], i2 = kPrev3[i];
-      const int lopp = l[i2];  // the vertex opposite the exit face
-      const int32_t gx = g[i], gy = g[i1];
+      const int i = ex & 3, i1 = ex >> 2 & 3;
+      const int lx = ex >> 4 & 3, ly = ex >> 6 & 3, lopp = ex >> 8;  // lopp: the vertex opposite the exit face
+      const int32_t gx = cell->v[size_t(lx)], gy = cell->v[size_t(ly)];
       const PV<Real> X = P[i], Y = P[i1];
       const int32_t next = cell->n[size_t(lopp)];
       if (next >= 0) __builtin_prefetch(&m_.lc[size_t(next)]);  // the next step's first load
@@ -887,7 +936,10 @@ class Renderer {
           const Real w = Real(1) - Aa;
           Cv = _mm_add_ps(Cv, _mm_mul_ps(_mm_set1_ps(w), L.e));  // Cc[c] += w * L.e[c]
           Aa += w * L.alpha;
-          bound += w * L.kappa * L.alpha * std::min(Real(1), std::fabs(s_out - s_in) * lip);
+          // std::min(1, x) as minss(x, 1), the same value without a branch (which mispredicted on
+          // one cell in eight: with a steep TF x lands on either side of 1).
+          bound += w * L.kappa * L.alpha *
+                   _mm_cvtss_f32(_mm_min_ss(_mm_set_ss(std::fabs(s_out - s_in) * lip), _mm_set_ss(1.0f)));
           alpha = L.alpha;
         } else {
           const CellLight<Real> L = integrate_cell<Real, Spe>(tables_, s_in, s_out, op_mul<Spe>(len, inv_unit));
@@ -930,30 +982,22 @@ class Renderer {
         failed = true;
         break;
       }
-      // Enter the neighbour through face (k, x, y); find the local indices
-      // of those three and of the new opposite vertex (0+1+2+3 = 6).
+      // Enter the neighbour through face (k, x, y): the slots there of those three and of
+      // the new opposite vertex, from L_c's neighbour slots (TetMesh::lc_slots).
+      const uint32_t code8 = slots_[size_t(t) * 4 + size_t(lopp)];
+      const uint8_t* slot = &kSlotOf[code8 * 4];
+      lp = uint32_t(slot[j]) | uint32_t(slot[lx]) << 2 | uint32_t(slot[ly]) << 4;
+      j = slot[lopp];
       t = next;
       cell = &m_.lc[size_t(t)];
-      // Which slots hold k, x and y: one compare of the four slots each.
-      const __m128i cv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cell->v.data()));
-      const int mk = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(cv, _mm_set1_epi32(gk))));
-      const int mx = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(cv, _mm_set1_epi32(gx))));
-      const int my = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(cv, _mm_set1_epi32(gy))));
-      const int nk = kMaskSum[mk], nx = kMaskSum[mx], ny = kMaskSum[my];
-      if (kMaskCount[mk] + kMaskCount[mx] + kMaskCount[my] != 3) {
-        failed = true;
-        break;
-      }
-      g[0] = gk, P[0] = K, l[0] = nk;
-      g[1] = gx, P[1] = X, l[1] = nx;
-      g[2] = gy, P[2] = Y, l[2] = ny;
-      j = 6 - nk - nx - ny;
+      P[0] = K, P[1] = X, P[2] = Y;
       z_in = z_out;
       s_in = s_out;
     }
     (void)x, (void)y;
     ts.st.base.samples += cells;
     ts.st.base.skipped += skipped;
+    if (vp_.face_buffer > 0) ts.fb.lookups += cells + 1;  // the entry face's and one exit face's a cell
     ts.st.max_cells_per_segment = std::max(ts.st.max_cells_per_segment, cells);
     if (failed) ++ts.st.walk_failures;
     if (kTrace) tr->failed = failed;
@@ -977,14 +1021,11 @@ class Renderer {
                              const PV<Real>& b, int32_t ic, const PV<Real>& c) {
     if (vp_.face_buffer == 0) return ts.scratch = face_coef<Real, Persp, Spe>(ia, a, ib, b, ic, c);
     FaceCoef<Real>& e = ts.fb.e[(key * 2654435761u) >> ts.fb.shift];
-    if (e.stamp == ts.fb.stamp && e.key == key) {
-      ++ts.fb.hits;
-      return e;
-    }
+    const uint64_t tag = uint64_t(ts.fb.stamp) << 32 | key;
+    if (e.tag == tag) return e;
     ++ts.fb.misses;
     e = face_coef<Real, Persp, Spe>(ia, a, ib, b, ic, c);
-    e.key = key;
-    e.stamp = ts.fb.stamp;
+    e.tag = tag;
     return e;
   }
 
@@ -1029,6 +1070,7 @@ class Renderer {
   Tables<Real> tables_;
   double inv_unit_ = 1, ortho_depth0_ = 0, persp_sp_ = 1;
   int W_ = 0, H_ = 0, tiles_x_ = 0, tiles_y_ = 0;
+  const uint8_t* slots_ = nullptr;  // m_.lc_slots
   std::vector<PV<Real>> pv_;
   std::vector<Visible> vis_;
   std::vector<uint32_t> bin_start_, bins_;
