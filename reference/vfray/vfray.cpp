@@ -492,9 +492,11 @@ struct CellLightSse {
   float alpha, kappa;
   __m128 e;
 };
-inline CellLightSse integrate_cell_sse(const Tables<float>& tb, float s0, float s1, float len_units) {
+// The table bin of a scalar, as integrate_cell computes it.
+inline int table_bin(float s) { return std::min(kTableBins - 1, int(s * float(kTableBins))); }
+// i0, i1: table_bin(s0), table_bin(s1) (a walk carries a cell's exit bin to the next cell).
+inline CellLightSse integrate_cell_sse(const Tables<float>& tb, float s0, float s1, int i0, int i1, float len_units) {
   constexpr float kN = float(kTableBins);
-  const int i0 = std::min(kTableBins - 1, int(s0 * kN)), i1 = std::min(kTableBins - 1, int(s1 * kN));
   // Both cases computed and one selected, no branch: which one a cell takes is data-dependent
   // (one bin on one cell in six) and the branch mispredicted on most of those. The two-bin
   // value of a one-bin cell (possibly 0/0) is discarded. Where the bins differ, s0 != s1, so
@@ -864,10 +866,11 @@ class Renderer {
         if (cell->v[size_t(i)] == g[q]) lp |= uint32_t(i) << (2 * q);
     int j = ef.face();
     PV<Real> P[3] = {pv_[size_t(g[0])], pv_[size_t(g[1])], pv_[size_t(g[2])]};
+    FaceLookup fl(ts, vp_.face_buffer > 0);
     // Entry point on the visible face.
     Real z_in, s_in;
     {
-      const FaceCoef<Real> f = coef(ts, uint32_t(t) * 4 + uint32_t(j), g[0], P[0], g[1], P[1], g[2], P[2]);
+      const FaceCoef<Real> f = coef(fl, uint32_t(t) * 4 + uint32_t(j), g[0], P[0], g[1], P[1], g[2], P[2]);
       eval(f, P[0], P[1], P[2], px, py, z_in, s_in);
     }
     Real tfac = 1;
@@ -888,6 +891,7 @@ class Renderer {
     long long cells = 0;
     const long long max_cells = (long long)m_.lc.size();
     bool failed = false;
+    int bin_in = kSse ? table_bin(float(s_in)) : 0;  // kSse: s_in's table bin, carried from cell to cell
     for (;;) {
       const int32_t gk = cell->v[size_t(j)];
       const PV<Real> K = pv_[size_t(gk)];
@@ -921,7 +925,7 @@ class Renderer {
       const PV<Real> X = P[i], Y = P[i1];
       const int32_t next = cell->n[size_t(lopp)];
       if (next >= 0) __builtin_prefetch(&m_.lc[size_t(next)]);  // the next step's first load
-      const FaceCoef<Real>& f = coef(ts, uint32_t(t) * 4 + uint32_t(lopp), gk, K, gx, X, gy, Y);
+      const FaceCoef<Real>& f = coef(fl, uint32_t(t) * 4 + uint32_t(lopp), gk, K, gx, X, gy, Y);
       Real z_out, s_out;
       eval(f, K, X, Y, px, py, z_out, s_out);
       Real len = Persp ? (Real(1) / z_out - Real(1) / z_in) * tfac : op_sub<Spe>(z_out, z_in);
@@ -930,9 +934,12 @@ class Renderer {
       Real alpha = 0;
       if (composite && s_in < zero_below && s_out < zero_below) {
         ++skipped;  // transparent: alpha = 0, no emission (Tables::zero_below)
+        if constexpr (kSse) bin_in = table_bin(s_out);
       } else if (composite) {
         if constexpr (kSse) {
-          const CellLightSse L = integrate_cell_sse(tables_, s_in, s_out, len * inv_unit);
+          const int bin_out = table_bin(s_out);
+          const CellLightSse L = integrate_cell_sse(tables_, s_in, s_out, bin_in, bin_out, len * inv_unit);
+          bin_in = bin_out;
           const Real w = Real(1) - Aa;
           Cv = _mm_add_ps(Cv, _mm_mul_ps(_mm_set1_ps(w), L.e));  // Cc[c] += w * L.e[c]
           Aa += w * L.alpha;
@@ -997,7 +1004,8 @@ class Renderer {
     (void)x, (void)y;
     ts.st.base.samples += cells;
     ts.st.base.skipped += skipped;
-    if (vp_.face_buffer > 0) ts.fb.lookups += cells + 1;  // the entry face's and one exit face's a cell
+    if (fl.on) ts.fb.lookups += cells + 1;  // the entry face's and one exit face's a cell
+    ts.fb.misses += fl.misses;
     ts.st.max_cells_per_segment = std::max(ts.st.max_cells_per_segment, cells);
     if (failed) ++ts.st.walk_failures;
     if (kTrace) tr->failed = failed;
@@ -1016,14 +1024,31 @@ class Renderer {
     rec.bound = bound;
   }
 
+  // A walk's view of its thread's face buffer, in locals: the buffer's fields are not read
+  // again through the thread state at every cell. Misses go back to the buffer at the walk's end.
+  struct FaceLookup {
+    FaceCoef<Real>* e;
+    FaceCoef<Real>* scratch;  // no buffer: every face computed into this
+    uint64_t stamp_hi;        // the buffer's stamp << 32
+    uint32_t shift;
+    bool on;
+    long long misses = 0;
+    explicit FaceLookup(ThreadState& ts, bool buffered)
+        : e(ts.fb.e.data()),
+          scratch(&ts.scratch),
+          stamp_hi(uint64_t(ts.fb.stamp) << 32),
+          shift(ts.fb.shift),
+          on(buffered) {}
+  };
+
   // A reference to the buffer entry (no buffer: to the thread's scratch entry), valid until the next call.
-  const FaceCoef<Real>& coef(ThreadState& ts, uint32_t key, int32_t ia, const PV<Real>& a, int32_t ib,
-                             const PV<Real>& b, int32_t ic, const PV<Real>& c) {
-    if (vp_.face_buffer == 0) return ts.scratch = face_coef<Real, Persp, Spe>(ia, a, ib, b, ic, c);
-    FaceCoef<Real>& e = ts.fb.e[(key * 2654435761u) >> ts.fb.shift];
-    const uint64_t tag = uint64_t(ts.fb.stamp) << 32 | key;
+  static const FaceCoef<Real>& coef(FaceLookup& fl, uint32_t key, int32_t ia, const PV<Real>& a, int32_t ib,
+                                    const PV<Real>& b, int32_t ic, const PV<Real>& c) {
+    if (!fl.on) return *fl.scratch = face_coef<Real, Persp, Spe>(ia, a, ib, b, ic, c);
+    FaceCoef<Real>& e = fl.e[(key * 2654435761u) >> fl.shift];
+    const uint64_t tag = fl.stamp_hi | key;
     if (e.tag == tag) return e;
-    ++ts.fb.misses;
+    ++fl.misses;
     e = face_coef<Real, Persp, Spe>(ia, a, ib, b, ic, c);
     e.tag = tag;
     return e;
