@@ -478,6 +478,8 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
   parallel_tiles(
       1, H, band_h, threads,
       [&](int, int, int y0, int, int y1) {
+        // The caller left the plane unset (render_hybrid): each band zeroes its rows first.
+        std::fill(base.px(0, y0), base.px(0, y0) + size_t(y1 - y0) * size_t(Wd) * 4, 0.0f);
         const int bh = y1 - y0;
         std::vector<int> next(size_t(bh) * (Wd + 1));  // skip links over opaque pixels, per row (+ sentinel)
         for (int y = 0; y < bh; ++y)
@@ -625,6 +627,8 @@ bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
   parallel_tiles(
       1, H, band_h, threads,
       [&](int, int, int y0, int, int y1) {
+        // The caller left the plane unset (render_hybrid): each band zeroes its rows first.
+        std::fill(base.px(0, y0), base.px(0, y0) + size_t(y1 - y0) * size_t(Wd) * 4, 0.0f);
         const int bh = y1 - y0;
         RenderStats st;
         // Per pixel its state; per row skip links over the pixels cut.

@@ -128,7 +128,8 @@ class HybridClassified {
 };
 
 // One frame of the pre-classified path: the base-plane image (g's width x
-// height) from cls.axis(g.major()); st gets rays (pixels given a sample),
+// height; base is sized so, its contents need not be set: every pixel is
+// written) from cls.axis(g.major()); st gets rays (pixels given a sample),
 // samples, skipped (data-box samples never read) and early_terminated.
 void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, const HybridShaderFloat& sh,
                               const RenderParams& rp, int threads, Image& base, RenderStats& st);
@@ -143,7 +144,8 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
 // Those samples read their four voxels from the volume itself.
 // st: rays (in the data box) and early_terminated (rays cut) as FloatPath's;
 // samples read, and skipped (the data-box samples not read). False, with
-// nothing drawn, when the runs need more than cls.max_bytes.
+// nothing drawn, when the runs need more than cls.max_bytes; otherwise every
+// pixel of base is written, as render_hybrid_classified does.
 bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const HybridShaderFloat& sh,
                         const RenderParams& rp, int threads, Image& base, RenderStats& st);
 // The threshold render_hybrid_runs needs for sh (0: none, every voxel may count).

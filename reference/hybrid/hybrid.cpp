@@ -536,7 +536,10 @@ HybridResult render_hybrid(const Volume& vol, const HybridParams& p, VolumeAccel
     run(path, res.base_fixed);
   } else {
     HybridShaderFloat sh(vol, p, g, fr.cam);
-    res.base = Image(Wd, H);
+    // Unset: a FloatPath band writes every pixel of its rows, and the two classified paths'
+    // bands zero their rows first, each in its own thread (zeroing the whole plane here ran
+    // serially, before the bands started).
+    res.base = Image(Wd, H, Image::Unset{});
     RenderStats rs;  // of the two run-length paths (classified.h)
     const Projection pr = p.render.projection;
     const bool runs = !p.preclassified && classified && p.render.space_leaping && pr == Projection::kComposite &&

@@ -14,6 +14,7 @@
 #include "reference/camera.h"
 #include "reference/error.h"
 #include "reference/generators.h"
+#include "reference/hybrid/classified.h"
 #include "reference/hybrid/hybrid.h"
 #include "reference/hybrid/shader.h"
 #include "reference/hybrid/templates.h"
@@ -325,6 +326,32 @@ TEST(HybridCaster, WarpWritesEveryPixelWhateverTheMemoryHeld) {
         }
     }
   }
+}
+
+TEST(HybridCaster, BasePlaneIsWrittenWhateverTheMemoryHeld) {
+  // render_hybrid leaves the float base plane unset: FloatPath's bands write every pixel of
+  // their rows, the pre-classified path's and the value runs' zero their rows first. With every
+  // fresh allocation filled with a non-zero byte, the base plane and image are those of a render
+  // whose memory was not (without the zeroing, paths 1 and 2 fail).
+  if (mallopt(M_PERTURB, 0) != 1) GTEST_SKIP() << "mallopt(M_PERTURB) is not available (a sanitizer's allocator)";
+  for (int path = 0; path < 3; ++path)
+    for (int threads : {1, 2}) {
+      HybridParams p = params("ramp", 30, 20, 96);
+      p.render.threads = threads;
+      p.preclassified = path == 1;
+      p.render.shading = path != 2;  // path 2: unshaded, with a kept classification: the value runs
+      auto render = [&] {
+        HybridClassified kept;
+        return render_hybrid(neghip(), p, nullptr, path == 2 ? &kept : nullptr);
+      };
+      const HybridResult clean = render();
+      mallopt(M_PERTURB, 0x5a);
+      const HybridResult dirty = render();
+      mallopt(M_PERTURB, 0);
+      const std::string what = "path " + std::to_string(path) + ", " + std::to_string(threads) + " threads";
+      EXPECT_EQ(dirty.base.rgba, clean.base.rgba) << what;
+      EXPECT_EQ(dirty.image.rgba, clean.image.rgba) << what;
+    }
 }
 
 }  // namespace
