@@ -178,9 +178,12 @@ int run(const VfrayOptions& o) {
         "preprocessing)\n",
         vfray::to_string(vp.precision), mesh.name.c_str(), mesh.lc.size(), img.width, img.height, med.base.rays,
         med.base.samples, med.base.seconds, med.cpu_seconds, o.repeat, mesh.preprocess_seconds);
-    std::printf("memory: data structures %.2f MiB (L_v %.2f, L_c %.2f, L_ext %.2f, image %.2f), peak RSS %.2f MiB\n",
-                med.bytes_total() / 1048576.0, med.bytes_lv / 1048576.0, med.bytes_lc / 1048576.0,
-                med.bytes_lext / 1048576.0, med.bytes_image / 1048576.0, rss_rendered / 1048576.0);
+    std::printf(
+        "memory: data structures %.2f MiB (L_v %.2f, L_c %.2f and its links %.2f, L_ext %.2f, image %.2f), peak RSS "
+        "%.2f MiB\n",
+        med.bytes_total() / 1048576.0, med.bytes_lv / 1048576.0, med.bytes_lc / 1048576.0,
+        med.bytes_lc_links / 1048576.0, med.bytes_lext / 1048576.0, med.bytes_image / 1048576.0,
+        rss_rendered / 1048576.0);
     if (med.walk_failures) std::printf("WARNING: %lld ray walks failed\n", med.walk_failures);
     if (j.contains("vs_double"))
       std::printf("float vs double: PSNR %.2f dB\n", j["vs_double"]["psnr_db"].get<double>());

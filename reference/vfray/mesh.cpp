@@ -31,7 +31,7 @@ nlohmann::json TetMesh::to_json() const {
       {"bbox_max", bbox_max},
       {"unit_length", unit_length},
       {"preprocess_seconds", preprocess_seconds},
-      {"bytes", {{"L_v", bytes_lv()}, {"L_c", bytes_lc()}, {"L_c_slots", bytes_lc_slots()}, {"L_ext", bytes_lext()}}}};
+      {"bytes", {{"L_v", bytes_lv()}, {"L_c", bytes_lc()}, {"L_c_links", bytes_lc_links()}, {"L_ext", bytes_lext()}}}};
 }
 
 double signed_volume6(const TetMesh& m, const Cell& c) {
@@ -164,9 +164,10 @@ void build_connectivity(TetMesh& m) {
   }
   m.lext.clear();
   m.interior_faces = 0;
-  m.lc_slots.assign(4 * nt, 0);
+  m.lc_links.assign(4 * nt, 0);
   // Face f0 of one cell is face f1 of the other: each slot of the first cell's face vertices in
-  // the second, and the second's off-face vertex (slot f1) in the first's off-face slot f0.
+  // the second, the second's off-face slot (f1) in the first's off-face slot f0, and the
+  // second's off-face vertex.
   auto link = [&](uint32_t f0, uint32_t f1) {
     const Cell &a = m.lc[f0 >> 2], &b = m.lc[f1 >> 2];
     uint32_t code = (f1 & 3) << (2 * (f0 & 3));
@@ -174,7 +175,7 @@ void build_connectivity(TetMesh& m) {
       const int32_t x = a.v[s];  // one of b's slots holds it (s != f0): no branch needed to find which
       if (s != (f0 & 3)) code |= uint32_t((b.v[1] == x) | (b.v[2] == x) * 2 | (b.v[3] == x) * 3) << (2 * s);
     }
-    m.lc_slots[f0] = uint8_t(code);
+    m.lc_links[f0] = code | uint64_t(uint32_t(b.v[f1 & 3])) << 32;
   };
   std::vector<std::pair<uint64_t, uint32_t>> keyed;  // (other two vertices, face), one bucket at a time
   for (size_t v = 0; v < nv; ++v) {

@@ -64,7 +64,7 @@ nlohmann::json VfrayStats::to_json() const {
   j["walk_seconds"] = walk_seconds;
   j["bytes"] = {{"L_v", bytes_lv},
                 {"L_c", bytes_lc},
-                {"L_c_slots", bytes_lc_slots},
+                {"L_c_links", bytes_lc_links},
                 {"L_ext", bytes_lext},
                 {"projected_vertices", bytes_projected},
                 {"visible_faces", bytes_visible},
@@ -162,7 +162,7 @@ constexpr std::array<int16_t, 512> make_exit_of_neg() {
   return t;
 }
 constexpr std::array<int16_t, 512> kExitOfNeg = make_exit_of_neg();
-// kSlotOf[code * 4 + s]: two-bit field s of a TetMesh::lc_slots code (the slot in the neighbour
+// kSlotOf[code * 4 + s]: two-bit field s of a TetMesh::lc_links code (the slot in the neighbour
 // of the current cell's slot s), by lookup for the same reason.
 constexpr std::array<uint8_t, 1024> make_slot_of() {
   std::array<uint8_t, 1024> t{};
@@ -549,9 +549,9 @@ class Renderer {
                         vrw::to_string(p.projection));
     if (Spe && (Persp || p.projection != Projection::kComposite))
       throw param_error("vfray: the spe float mode renders the composite projection of an orthographic view");
-    if (m.lc_slots.size() != 4 * m.lc.size())
-      throw param_error("vfray: mesh " + m.name + " has no neighbour slots (build it with finish_mesh)");
-    slots_ = m.lc_slots.data();
+    if (m.lc_links.size() != 4 * m.lc.size())
+      throw param_error("vfray: mesh " + m.name + " has no cell links (build it with finish_mesh)");
+    links_ = m.lc_links.data();
     inv_unit_ = 1.0 / m.unit_length;
     W_ = p.view.width;
     H_ = p.view.height;
@@ -691,7 +691,7 @@ class Renderer {
       s.walk_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       s.bytes_lv = m_.bytes_lv();
       s.bytes_lc = m_.bytes_lc();
-      s.bytes_lc_slots = m_.bytes_lc_slots();
+      s.bytes_lc_links = m_.bytes_lc_links();
       s.bytes_lext = m_.bytes_lext();
       s.bytes_projected = pv_.capacity() * sizeof(PV<Real>);
       s.bytes_visible =
@@ -892,9 +892,14 @@ class Renderer {
     const long long max_cells = (long long)m_.lc.size();
     bool failed = false;
     int bin_in = kSse ? table_bin(float(s_in)) : 0;  // kSse: s_in's table bin, carried from cell to cell
+    int32_t gk = cell->v[size_t(j)];
     for (;;) {
-      const int32_t gk = cell->v[size_t(j)];
       const PV<Real> K = pv_[size_t(gk)];
+      {  // The next cell's opposite vertex, whichever face the ray leaves by (TetMesh::lc_links):
+         // its projection is fetched while this cell is worked on, off the cell-to-cell chain.
+        const uint64_t* ln = &links_[size_t(t) * 4];
+        for (int q = 0; q < 4; ++q) __builtin_prefetch(&pv_[size_t(ln[q] >> 32)]);
+      }
       // FindNextFace: the exit face is the one among the three faces at the
       // opposite vertex k whose two edges from k the ray passes on opposite
       // sides. The entry face runs with all sides -1, so face (k, P[i],
@@ -990,8 +995,10 @@ class Renderer {
         break;
       }
       // Enter the neighbour through face (k, x, y): the slots there of those three and of
-      // the new opposite vertex, from L_c's neighbour slots (TetMesh::lc_slots).
-      const uint32_t code8 = slots_[size_t(t) * 4 + size_t(lopp)];
+      // the new opposite vertex, from L_c's links (TetMesh::lc_links).
+      const uint64_t link = links_[size_t(t) * 4 + size_t(lopp)];
+      const uint32_t code8 = uint32_t(link) & 255;
+      gk = int32_t(link >> 32);
       const uint8_t* slot = &kSlotOf[code8 * 4];
       lp = uint32_t(slot[j]) | uint32_t(slot[lx]) << 2 | uint32_t(slot[ly]) << 4;
       j = slot[lopp];
@@ -1095,7 +1102,7 @@ class Renderer {
   Tables<Real> tables_;
   double inv_unit_ = 1, ortho_depth0_ = 0, persp_sp_ = 1;
   int W_ = 0, H_ = 0, tiles_x_ = 0, tiles_y_ = 0;
-  const uint8_t* slots_ = nullptr;  // m_.lc_slots
+  const uint64_t* links_ = nullptr;  // m_.lc_links
   std::vector<PV<Real>> pv_;
   std::vector<Visible> vis_;
   std::vector<uint32_t> bin_start_, bins_;

@@ -95,10 +95,10 @@ struct VfrayStats {
   double cpu_seconds = 0;           // process CPU time of the frame (all threads): robust on a loaded machine
   double project_seconds = 0, visible_seconds = 0, walk_seconds = 0;
   // Bytes of every data structure of the frame (the mesh lists included).
-  size_t bytes_lv = 0, bytes_lc = 0, bytes_lc_slots = 0, bytes_lext = 0, bytes_projected = 0, bytes_visible = 0,
+  size_t bytes_lv = 0, bytes_lc = 0, bytes_lc_links = 0, bytes_lext = 0, bytes_projected = 0, bytes_visible = 0,
          bytes_face_buffer = 0, bytes_tables = 0, bytes_segments = 0, bytes_image = 0;
   size_t bytes_total() const {
-    return bytes_lv + bytes_lc + bytes_lc_slots + bytes_lext + bytes_projected + bytes_visible + bytes_face_buffer +
+    return bytes_lv + bytes_lc + bytes_lc_links + bytes_lext + bytes_projected + bytes_visible + bytes_face_buffer +
            bytes_tables + bytes_segments + bytes_image;
   }
   nlohmann::json to_json() const;

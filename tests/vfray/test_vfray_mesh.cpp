@@ -35,14 +35,16 @@ void expect_consistent(const TetMesh& m) {
         }
       ASSERT_EQ(back, 1) << "cell " << c << " face " << j;
       // The neighbour slots: each face vertex's slot in the neighbour, and its off-face slot.
-      ASSERT_EQ(m.lc_slots.size(), 4 * m.lc.size());
-      const uint32_t code = m.lc_slots[4 * c + size_t(j)];
+      ASSERT_EQ(m.lc_links.size(), 4 * m.lc.size());
+      const uint32_t code = uint32_t(m.lc_links[4 * c + size_t(j)] & 255);
       for (int s = 0; s < 4; ++s) {
         const int q = int(code >> (2 * s) & 3);
         if (s != j)
           EXPECT_EQ(m.lc[size_t(nb)].v[size_t(q)], m.lc[c].v[size_t(s)]) << "cell " << c << " face " << j;
-        else
+        else {
           EXPECT_EQ(m.lc[size_t(nb)].n[size_t(q)], int32_t(c)) << "cell " << c << " face " << j;
+          EXPECT_EQ(m.lc_links[4 * c + size_t(j)] >> 32, uint64_t(m.lc[size_t(nb)].v[size_t(q)]));
+        }
       }
     }
   EXPECT_EQ(boundary, m.lext.size());
@@ -133,7 +135,7 @@ TEST(VfrayMesh, BluntFinPreprocessing) {
   EXPECT_NEAR(enclosed_volume6(m) / total_volume6(m), 1.0, 1e-6);
   EXPECT_EQ(m.bytes_lv(), 16u * 40960);
   EXPECT_EQ(m.bytes_lc(), 32u * 187395);
-  EXPECT_EQ(m.bytes_lc_slots(), 4u * 187395);
+  EXPECT_EQ(m.bytes_lc_links(), 32u * 187395);
   EXPECT_EQ(m.bytes_lext(), 4u * m.lext.size());
 }
 

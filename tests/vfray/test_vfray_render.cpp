@@ -415,12 +415,12 @@ TEST(VfrayRender, MemoryAccountingAndRefusedOptions) {
     EXPECT_GT(sb.face_buffer_hits, 2 * sb.face_buffer_misses);
   }
   EXPECT_EQ(st.bytes_lc, 32u * 8750);
-  EXPECT_EQ(st.bytes_lc_slots, 4u * 8750);
+  EXPECT_EQ(st.bytes_lc_links, 32u * 8750);
   EXPECT_EQ(st.bytes_lv, 16u * 2288);
   EXPECT_EQ(st.bytes_image, 16u * 50 * 30);
   EXPECT_EQ(st.bytes_projected, 16u * 2288);
   EXPECT_GT(st.bytes_face_buffer, 0u);
-  EXPECT_EQ(st.bytes_total(), st.bytes_lv + st.bytes_lc + st.bytes_lc_slots + st.bytes_lext + st.bytes_projected +
+  EXPECT_EQ(st.bytes_total(), st.bytes_lv + st.bytes_lc + st.bytes_lc_links + st.bytes_lext + st.bytes_projected +
                                   st.bytes_visible + st.bytes_face_buffer + st.bytes_tables + st.bytes_segments +
                                   st.bytes_image);
   RenderParams q = p;
