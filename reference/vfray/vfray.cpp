@@ -255,9 +255,9 @@ struct FaceCoef {
 constexpr int8_t kSort3[8][3] = {{0, 1, 2}, {1, 0, 2}, {0, 2, 1}, {0, 1, 2},
                                  {0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
 
-template <typename Real, bool Persp, bool Spe = false>
 // Always inlined into the face-buffer miss path: as a call it took its six arguments and its
 // 40-byte result through the stack (the walk ran 1.03-1.06x faster inlined).
+template <typename Real, bool Persp, bool Spe = false>
 __attribute__((always_inline)) inline FaceCoef<Real> face_coef(int32_t ia, const PV<Real>& a, int32_t ib,
                                                                const PV<Real>& b, int32_t ic, const PV<Real>& c) {
   // Sorted by vertex number, so the coefficients are a function of the face
