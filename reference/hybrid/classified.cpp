@@ -213,6 +213,12 @@ const HybridClassified::Axis* HybridClassified::try_axis(int m, int threads) {
 
 namespace {
 
+// Rows [y0, y1) of the base plane set to zero. render_hybrid leaves the plane unset, and each
+// band of the two paths below zeroes its own rows first, in its own thread.
+void zero_rows(Image& base, int y0, int y1) {
+  std::fill(base.px(0, y0), base.px(0, y0) + size_t(y1 - y0) * size_t(base.width) * 4, 0.0f);
+}
+
 using F4 = HybridClassified::F4;
 // A base-image pixel's four floats in place (unaligned, may alias the floats).
 typedef float F4u __attribute__((vector_size(16), aligned(4), may_alias));
@@ -478,8 +484,7 @@ void render_hybrid_classified(HybridClassified& cls, const HybridGeometry& g, co
   parallel_tiles(
       1, H, band_h, threads,
       [&](int, int, int y0, int, int y1) {
-        // The caller left the plane unset (render_hybrid): each band zeroes its rows first.
-        std::fill(base.px(0, y0), base.px(0, y0) + size_t(y1 - y0) * size_t(Wd) * 4, 0.0f);
+        zero_rows(base, y0, y1);
         const int bh = y1 - y0;
         std::vector<int> next(size_t(bh) * (Wd + 1));  // skip links over opaque pixels, per row (+ sentinel)
         for (int y = 0; y < bh; ++y)
@@ -627,8 +632,7 @@ bool render_hybrid_runs(HybridClassified& cls, const HybridGeometry& g, const Hy
   parallel_tiles(
       1, H, band_h, threads,
       [&](int, int, int y0, int, int y1) {
-        // The caller left the plane unset (render_hybrid): each band zeroes its rows first.
-        std::fill(base.px(0, y0), base.px(0, y0) + size_t(y1 - y0) * size_t(Wd) * 4, 0.0f);
+        zero_rows(base, y0, y1);
         const int bh = y1 - y0;
         RenderStats st;
         // Per pixel its state; per row skip links over the pixels cut.
