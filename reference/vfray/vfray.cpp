@@ -849,12 +849,16 @@ class Renderer {
 
   // Algorithm 1, lines 3-11, for the ray through pixel (x, y) entering the
   // mesh through visible face v: FindNextFace, exit point from the face
-  // buffer, lighting integral, repeat until the ray leaves the mesh (or is opaque).
+  // buffer, lighting integral, repeat until the ray leaves the mesh (or is opaque); the
+  // integrals in batches of kLightBatch cells behind the walk (see pending below).
   // One ray at a time on purpose: 2-8 rays walked at once per thread (a state each, stepped in
   // turn, the next cell entered half a round ahead so its line and vertex are prefetched) ran
   // slower, Blunt Fin 512^2 0.44 -> 0.49-0.52 s CPU: the states live in memory (+17-31 %
   // instructions), and the cell-to-cell chain is short, its data in L2 (a simulated 32 KiB L1
   // and 512 KiB L2: 1.8 and 0.02 misses per cell), so there is little to overlap.
+  // Batches of 4, 8, 16 and 32 cells ran within 1 % of each other (Blunt Fin 512^2); 8 bounds
+  // what a ray that turns opaque walks in vain.
+  static constexpr int kLightBatch = 8;
   template <bool kTrace, bool kComposite>  // kComposite: p_.projection is composite (a constant in the walk)
   void walk(ThreadState& ts, const Visible& v, int x, int y, i64 px, i64 py, SegRec<Real>& rec, TraceSegment* tr) {
     const ExtFace ef = m_.lext[v.ext];
@@ -894,7 +898,76 @@ class Renderer {
     long long cells = 0;
     const long long max_cells = (long long)m_.lc.size();
     bool failed = false;
-    int bin_in = kSse ? table_bin(float(s_in)) : 0;  // kSse: s_in's table bin, carried from cell to cell
+    long long walked = 0;  // cells walked; cells: those integrated (fewer when the ray turns opaque)
+    // The lighting integrals run in batches behind the walk, over the cells it has left
+    // (their exit scalar and length; a cell's entry scalar is the previous cell's exit).
+    // Each integral is a long chain (a divide, then the series or exp) that the walk does
+    // not need; done in the walk, the in-order retirement of each cell's chain held the
+    // walk back (batched: 1.06-1.08x, Blunt Fin and Oxygen Post 512^2). Moving the exit
+    // point's face-buffer lookup and plane evaluation into the batches as well ran 0.83x.
+    // The integrals, accumulation, early termination and counts are those of integrating
+    // each cell as it is left: the same operations in the same order. A ray that turns
+    // opaque has walked up to kLightBatch - 1 cells further than it integrates (counted
+    // as face-buffer lookups, never as samples).
+    struct Pending {
+      Real s_out, len;
+    };
+    Pending pending[kLightBatch];
+    int n_pending = 0;
+    Real s_light = s_in;                                  // the entry scalar of pending[0]
+    int bin_in = kSse ? table_bin(float(s_in)) : 0;       // kSse: s_light's table bin
+    const size_t trace0 = kTrace ? tr->steps.size() : 0;  // this walk's first trace step
+    // Integrates the pending cells; true when the ray turns opaque (the rest are dropped).
+    // last: the final pending cell is where the ray leaves the mesh (no early termination there).
+    auto light = [&](bool last) {
+      for (int q = 0; q < n_pending; ++q) {
+        const Real s0 = s_light, s1 = pending[q].s_out, len = pending[q].len;
+        s_light = s1;
+        ++cells;
+        Real alpha = 0;
+        if (s0 < zero_below && s1 < zero_below) {
+          ++skipped;  // transparent: alpha = 0, no emission (Tables::zero_below)
+          if constexpr (kSse) bin_in = table_bin(s1);
+        } else if constexpr (kSse) {
+          const int bin_out = table_bin(s1);
+          const CellLightSse L = integrate_cell_sse(tables_, s0, s1, bin_in, bin_out, len * inv_unit);
+          bin_in = bin_out;
+          const Real w = Real(1) - Aa;
+          Cv = _mm_add_ps(Cv, _mm_mul_ps(_mm_set1_ps(w), L.e));  // Cc[c] += w * L.e[c]
+          Aa += w * L.alpha;
+          // std::min(1, x) as minss(x, 1), the same value without a branch (which mispredicted on
+          // one cell in eight: with a steep TF x lands on either side of 1).
+          bound +=
+              w * L.kappa * L.alpha * _mm_cvtss_f32(_mm_min_ss(_mm_set_ss(std::fabs(s1 - s0) * lip), _mm_set_ss(1.0f)));
+          alpha = L.alpha;
+        } else {
+          const CellLight<Real> L = integrate_cell<Real, Spe>(tables_, s0, s1, op_mul<Spe>(len, inv_unit));
+          const Real w = Real(1) - Aa;  // the error bound's weight (and the IEEE path's)
+          if constexpr (Spe) {          // fma: the products are not rounded
+            const float ws = spu::sub(1.0f, Aa);
+            for (int c = 0; c < 3; ++c) Cc[c] = spu::fma(ws, L.e[c], Cc[c]);
+            Aa = spu::fma(ws, L.alpha, Aa);
+          } else {
+            for (int c = 0; c < 3; ++c) Cc[c] += w * L.e[c];
+            Aa += w * L.alpha;
+          }
+          bound += w * L.kappa * L.alpha * std::min(Real(1), std::fabs(s1 - s0) * lip);
+          alpha = L.alpha;
+        }
+        if (kTrace) {
+          TraceStep& st = tr->steps[trace0 + size_t(cells) - 1];
+          st.alpha = double(alpha);
+          st.accumulated = double(Aa);
+        }
+        if (Aa >= ert && !(last && q == n_pending - 1)) {
+          ++ts.st.base.early_terminated;
+          if (kTrace) tr->steps.resize(trace0 + size_t(cells));
+          return true;
+        }
+      }
+      n_pending = 0;
+      return false;
+    };
     int32_t gk = cell->v[size_t(j)];
     for (;;) {
       const PV<Real> K = pv_[size_t(gk)];
@@ -923,8 +996,8 @@ class Renderer {
                                          (s2 > 0) << 5)];
         ex = ie < 0 ? -1 : kExitOf[lp * 4 + uint32_t(ie)];
       }
-      if (ex < 0) {
-        failed = true;  // impossible with exact sides on a valid mesh; counted, never hidden
+      if (ex < 0) {  // impossible with exact sides on a valid mesh; counted, never hidden
+        if (!(composite && light(false))) failed = true;
         break;
       }
       const int i = ex & 3, i1 = ex >> 2 & 3;
@@ -938,38 +1011,9 @@ class Renderer {
       eval(f, K, X, Y, px, py, z_out, s_out);
       Real len = Persp ? (Real(1) / z_out - Real(1) / z_in) * tfac : op_sub<Spe>(z_out, z_in);
       len = std::max(len, Real(0));  // negative only by rounding: the topology says the ray goes forward
-      ++cells;
-      Real alpha = 0;
-      if (composite && s_in < zero_below && s_out < zero_below) {
-        ++skipped;  // transparent: alpha = 0, no emission (Tables::zero_below)
-        if constexpr (kSse) bin_in = table_bin(s_out);
-      } else if (composite) {
-        if constexpr (kSse) {
-          const int bin_out = table_bin(s_out);
-          const CellLightSse L = integrate_cell_sse(tables_, s_in, s_out, bin_in, bin_out, len * inv_unit);
-          bin_in = bin_out;
-          const Real w = Real(1) - Aa;
-          Cv = _mm_add_ps(Cv, _mm_mul_ps(_mm_set1_ps(w), L.e));  // Cc[c] += w * L.e[c]
-          Aa += w * L.alpha;
-          // std::min(1, x) as minss(x, 1), the same value without a branch (which mispredicted on
-          // one cell in eight: with a steep TF x lands on either side of 1).
-          bound += w * L.kappa * L.alpha *
-                   _mm_cvtss_f32(_mm_min_ss(_mm_set_ss(std::fabs(s_out - s_in) * lip), _mm_set_ss(1.0f)));
-          alpha = L.alpha;
-        } else {
-          const CellLight<Real> L = integrate_cell<Real, Spe>(tables_, s_in, s_out, op_mul<Spe>(len, inv_unit));
-          const Real w = Real(1) - Aa;  // the error bound's weight (and the IEEE path's)
-          if constexpr (Spe) {          // fma: the products are not rounded
-            const float ws = spu::sub(1.0f, Aa);
-            for (int c = 0; c < 3; ++c) Cc[c] = spu::fma(ws, L.e[c], Cc[c]);
-            Aa = spu::fma(ws, L.alpha, Aa);
-          } else {
-            for (int c = 0; c < 3; ++c) Cc[c] += w * L.e[c];
-            Aa += w * L.alpha;
-          }
-          bound += w * L.kappa * L.alpha * std::min(Real(1), std::fabs(s_out - s_in) * lip);
-          alpha = L.alpha;
-        }
+      ++walked;
+      if (composite) {
+        pending[n_pending++] = {s_out, len};
       } else if (p_.projection == Projection::kMip) {
         vmax = std::max(vmax, s_out);
       } else {
@@ -984,17 +1028,17 @@ class Renderer {
         st.t_out = Persp ? double(tfac) / double(z_out) : double(z_out) + ortho_depth0_;
         st.s_in = double(s_in);
         st.s_out = double(s_out);
-        st.alpha = double(alpha);
-        st.accumulated = double(Aa);
+        st.alpha = 0;
+        st.accumulated = 0;
         tr->steps.push_back(st);
       }
-      if (next < 0) break;  // left the mesh
-      if (composite && Aa >= ert) {
-        ++ts.st.base.early_terminated;
+      if (next < 0) {  // left the mesh
+        if (composite) light(true);
         break;
       }
-      if (cells > max_cells) {  // unreachable (the walk is a simple path); a guard, counted
-        failed = true;
+      if (composite && n_pending == kLightBatch && light(false)) break;
+      if (walked > max_cells) {  // unreachable (the walk is a simple path); a guard, counted
+        if (!(composite && light(false))) failed = true;
         break;
       }
       // Enter the neighbour through face (k, x, y): the slots there of those three and of
@@ -1012,9 +1056,10 @@ class Renderer {
       s_in = s_out;
     }
     (void)x, (void)y;
+    if (!composite) cells = walked;  // every cell walked is sampled
     ts.st.base.samples += cells;
     ts.st.base.skipped += skipped;
-    if (fl.on) ts.fb.lookups += cells + 1;  // the entry face's and one exit face's a cell
+    if (fl.on) ts.fb.lookups += walked + 1;  // the entry face's and one exit face's a cell walked
     ts.fb.misses += fl.misses;
     ts.st.max_cells_per_segment = std::max(ts.st.max_cells_per_segment, cells);
     if (failed) ++ts.st.walk_failures;
