@@ -969,7 +969,16 @@ class Renderer {
       return false;
     };
     int32_t gk = cell->v[size_t(j)];
+    // The walk ends (done) where the ray leaves the mesh (left) or on a failure (fail), after
+    // the pending integrals, which may find the ray opaque first (then it did not fail). One
+    // call of light(), at the top of the loop: called from each exit, it was not inlined.
+    bool done = false, left = false, fail = false;
     for (;;) {
+      if (composite && (n_pending == kLightBatch || done) && light(left)) break;  // opaque
+      if (done) {
+        failed = fail;
+        break;
+      }
       const PV<Real> K = pv_[size_t(gk)];
       {  // The next cell's opposite vertex, whichever face the ray leaves by (TetMesh::lc_links):
          // its projection is fetched while this cell is worked on, off the cell-to-cell chain.
@@ -997,8 +1006,8 @@ class Renderer {
         ex = ie < 0 ? -1 : kExitOf[lp * 4 + uint32_t(ie)];
       }
       if (ex < 0) {  // impossible with exact sides on a valid mesh; counted, never hidden
-        if (!(composite && light(false))) failed = true;
-        break;
+        done = fail = true;
+        continue;
       }
       const int i = ex & 3, i1 = ex >> 2 & 3;
       const int lx = ex >> 4 & 3, ly = ex >> 6 & 3, lopp = ex >> 8;  // lopp: the vertex opposite the exit face
@@ -1033,13 +1042,12 @@ class Renderer {
         tr->steps.push_back(st);
       }
       if (next < 0) {  // left the mesh
-        if (composite) light(true);
-        break;
+        done = left = true;
+        continue;
       }
-      if (composite && n_pending == kLightBatch && light(false)) break;
       if (walked > max_cells) {  // unreachable (the walk is a simple path); a guard, counted
-        if (!(composite && light(false))) failed = true;
-        break;
+        done = fail = true;
+        continue;
       }
       // Enter the neighbour through face (k, x, y): the slots there of those three and of
       // the new opposite vertex, from L_c's links (TetMesh::lc_links).

@@ -401,6 +401,38 @@ TEST(VfrayRender, PixelTraceChainsCells) {
   EXPECT_THROW(trace_pixel(mesh, p, {}, 64, 0), vrw::Error);
 }
 
+// Early termination with the lighting integrals batched behind the walk: with an opaque TF
+// every traced segment stops at its first cell whose accumulated opacity reaches the
+// threshold (or where the ray leaves the mesh), whichever batch position that cell has, the
+// trace reproduces the pixel, and the samples counted are the cells the traces integrated.
+TEST(VfrayRender, EarlyTerminationStopsAtTheFirstOpaqueCell) {
+  const TetMesh mesh = read_off(data("bluntfin_q0density.off"));
+  RenderParams p = params(40, 40, 35, 25, tf_linear(0.9));
+  p.view.zoom = 1.6;
+  p.ert_threshold = 0.95;
+  VfrayStats st;
+  const Image img = render_vfray(mesh, p, {}, &st);
+  ASSERT_GT(st.base.early_terminated, 100);
+  long long steps = 0;
+  std::vector<size_t> stop_at(16, 0);  // the stopping cell's index mod 16: every batch position
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x) {
+      const Trace tr = trace_pixel(mesh, p, {}, x, y);
+      for (int c = 0; c < 4; ++c) ASSERT_EQ(tr.rgba[c], img.px(x, y)[c]) << x << "," << y;
+      for (const auto& s : tr.segments) {
+        ASSERT_FALSE(s.steps.empty());
+        steps += (long long)s.steps.size();
+        for (size_t i = 0; i + 1 < s.steps.size(); ++i) ASSERT_LT(s.steps[i].accumulated, p.ert_threshold);
+        if (s.steps.back().next_cell >= 0) {
+          EXPECT_GE(s.steps.back().accumulated, p.ert_threshold) << x << "," << y;
+          ++stop_at[(s.steps.size() - 1) % 16];
+        }
+      }
+    }
+  EXPECT_EQ(steps, st.base.samples);
+  for (size_t r = 0; r < stop_at.size(); ++r) EXPECT_GT(stop_at[r], 0u) << r;
+}
+
 TEST(VfrayRender, MemoryAccountingAndRefusedOptions) {
   const TetMesh mesh = read_vtk(data("post.vtk"));
   RenderParams p = params(50, 30, 10, 10, tf_linear(0.3));
