@@ -15,7 +15,8 @@ diagonal / zoom, and VTK's homogeneous ray integrator (see run_vtk). The PSNR
 between the two images is printed beside the timing. VTK's first render includes its preprocessing; the timed
 renders are the following ones (each after marking the volume modified).
 Our time is `vrw vfray --repeat`'s best frame (its preprocessing is reported
-apart). Both sides' CPU times are printed too (VTK: the process CPU time of a
+apart). With --rounds N the two sides take turns N times (vrw, VTK, vrw, ...), so a
+slow spell of the machine hits both; each side's figure is its best over all rounds. Both sides' CPU times are printed too (VTK: the process CPU time of a
 render, all threads; vrw: its frame's), and their ratio, which a shared machine
 disturbs less than the wall-time ratio. Peak memory: the VTK process's peak RSS growth from just before
 the mesh is built; vrw reports the bytes of its data structures and its peak
@@ -44,7 +45,7 @@ def rss_mib():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def run_vtk(args, stats):
+def run_vtk(args, stats, between=lambda: None):
     import vtk
     base = rss_mib()
     t0 = time.perf_counter()
@@ -128,13 +129,16 @@ def run_vtk(args, stats):
     win.Render()
     first_s = time.perf_counter() - t0
     times, cpu = [], []
-    for _ in range(args.repeat):
-        volume.Modified()
-        mapper.Modified()
-        t0, c0 = time.perf_counter(), time.process_time()
-        win.Render()
-        times.append(time.perf_counter() - t0)
-        cpu.append(time.process_time() - c0)  # all the process's threads: robust on a shared machine
+    for r in range(args.rounds):
+        if r > 0:
+            between()  # the other side's next round: the two interleave
+        for _ in range(args.repeat):
+            volume.Modified()
+            mapper.Modified()
+            t0, c0 = time.perf_counter(), time.process_time()
+            win.Render()
+            times.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)  # all the process's threads: robust on a shared machine
     png = os.path.join(args.out, "vtk_%dx%d.png" % (args.size, args.size))
     w2i = vtk.vtkWindowToImageFilter()
     w2i.SetInput(win)
@@ -165,16 +169,22 @@ def main():
     ap.add_argument("--mesh", required=True, help=".off or .vtk mesh")
     ap.add_argument("--size", type=int, default=512)
     ap.add_argument("--threads", type=int, default=1)
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=3, help="frames per round on each side")
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="rounds, interleaved (vrw, VTK, vrw, VTK, ...); each side's best frame over all of them")
     ap.add_argument("--azimuth", type=float, default=0)
     ap.add_argument("--elevation", type=float, default=0)
     ap.add_argument("--zoom", type=float, default=1)
     ap.add_argument("--out", default=tempfile.gettempdir())
     ap.add_argument("--json", help="write the figures here")
     args = ap.parse_args()
+    if args.rounds < 1 or args.repeat < 1:
+        sys.exit("vfray_vtk.py: --rounds and --repeat must be at least 1")
     ours, cmd = run_vrw(args)  # first: its stats give the window and unit length VTK must use
-    theirs = run_vtk(args, ours)
-    ours_best = min(ours["seconds_all"])
+    rounds = [ours]
+    theirs = run_vtk(args, ours, lambda: rounds.append(run_vrw(args)[0]))
+    ours_best = min(min(r["seconds_all"]) for r in rounds)
+    ours_cpu = min(r["stats"]["cpu_seconds"] for r in rounds)
     # A timing counts only when the images agree: the PSNR between the two is printed beside it.
     cmp = subprocess.run([args.vrw, "compare", "--json", ours["image"], theirs["image"]], capture_output=True, text=True)
     psnr = json.loads(cmp.stdout)["psnr_db"]
@@ -182,7 +192,7 @@ def main():
     row = {
         "mesh": os.path.basename(args.mesh), "size": args.size, "threads": args.threads,
         "view": [args.azimuth, args.elevation, args.zoom],
-        "vfray_best_seconds": ours_best, "vfray_cpu_seconds": ours["stats"]["cpu_seconds"],
+        "vfray_best_seconds": ours_best, "vfray_cpu_seconds": ours_cpu, "rounds": args.rounds,
         "vfray_preprocess_seconds": ours["mesh"]["preprocess_seconds"],
         "vfray_data_structures_mib": mem["data_structures_bytes"] / 2**20,
         "vfray_peak_rss_growth_mib": (mem["peak_rss_bytes"] - mem["rss_before_load_bytes"]) / 2**20,
@@ -190,7 +200,7 @@ def main():
         "vtk_peak_rss_growth_mib": theirs["peak_rss_growth_mib"],
         "speedup_vs_vtk": theirs["best_seconds"] / ours_best, "psnr_vrw_vs_vtk_db": psnr,
         "vtk_best_cpu_seconds": theirs["best_cpu_seconds"],
-        "cpu_speedup_vs_vtk": theirs["best_cpu_seconds"] / ours["stats"]["cpu_seconds"],
+        "cpu_speedup_vs_vtk": theirs["best_cpu_seconds"] / ours_cpu,
         "vfray_command": " ".join(cmd), "images": [ours["image"], theirs["image"]],
     }
     print("%-28s %5dx%-5d threads %d: VF-Ray %.3f s (CPU %.3f s, %.1f MiB structures, %.1f MiB RSS growth), "
