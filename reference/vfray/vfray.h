@@ -84,8 +84,10 @@ struct VfrayParams {
 };
 
 struct VfrayStats {
-  // rays = pixels with at least one segment; samples = cells walked;
-  // skipped = cells of them whose lighting integral was skipped (transparent).
+  // rays = pixels with at least one segment; samples = cells integrated (walked, up to
+  // where a ray turns opaque); skipped = cells of them whose lighting integral was skipped
+  // (transparent); face-buffer hits + misses = lookups: one a segment and one a cell walked
+  // (a ray turning opaque may walk up to 7 cells past its last sample).
   RenderStats base;
   long long visible_faces = 0, visible_set_pixels = 0, segments = 0, multi_segment_pixels = 0;
   long long face_buffer_hits = 0, face_buffer_misses = 0;
