@@ -856,7 +856,7 @@ class Renderer {
   // slower, Blunt Fin 512^2 0.44 -> 0.49-0.52 s CPU: the states live in memory (+17-31 %
   // instructions), and the cell-to-cell chain is short, its data in L2 (a simulated 32 KiB L1
   // and 512 KiB L2: 1.8 and 0.02 misses per cell), so there is little to overlap.
-  // Batches of 4, 8, 16 and 32 cells ran within 1 % of each other (Blunt Fin 512^2); 8 bounds
+  // Batches of 4, 8, 16 and 32 cells ran within 1.5 % of each other (Blunt Fin 512^2); 8 bounds
   // what a ray that turns opaque walks in vain.
   static constexpr int kLightBatch = 8;
   template <bool kTrace, bool kComposite>  // kComposite: p_.projection is composite (a constant in the walk)
