@@ -44,5 +44,10 @@ share after
 for c in "${order[@]}"; do
   a=$(printf '%s\n' ${t[$c.1]} | best) b=$(printf '%s\n' ${t[$c.2]} | best)
   same=identical; "$vrw" compare "$tmp/$c.1.png" "$tmp/$c.2.png" >/dev/null || same=DIFFERENT
-  /usr/bin/python3 -c "print('%-13s 1 thread %.3f s, 2 threads %.3f s: %.2fx (images %s)' % ('$c', $a, $b, $a/$b, '$same'))"
+  # Beside the ratio of the bests, each round's own ratio (its 1- and 2-thread runs are adjacent
+  # in time, so they share the machine's state): a spread across rounds is the host's, not the caster's.
+  /usr/bin/python3 -c "
+one, two = [float(v) for v in '${t[$c.1]}'.split()], [float(v) for v in '${t[$c.2]}'.split()]
+rounds = ' '.join('%.2f' % (a / b) for a, b in zip(one, two))
+print('%-13s 1 thread %.3f s, 2 threads %.3f s: %.2fx (rounds: %s; images %s)' % ('$c', $a, $b, $a / $b, rounds, '$same'))"
 done
