@@ -15,8 +15,9 @@ diagonal / zoom, and VTK's homogeneous ray integrator (see run_vtk). The PSNR
 between the two images is printed beside the timing. VTK's first render includes its preprocessing; the timed
 renders are the following ones (each after marking the volume modified).
 Our time is `vrw vfray --repeat`'s best frame (its preprocessing is reported
-apart). With --rounds N the two sides take turns N times (vrw, VTK, vrw, ...), so a
-slow spell of the machine hits both; each side's figure is its best over all rounds. Both sides' CPU times are printed too (VTK: the process CPU time of a
+apart). With --rounds N the two sides take turns N times (vrw, VTK, vrw, ...),
+so a slow spell of the machine hits both; each side's figure is its best over
+all rounds. Both sides' CPU times are printed too (VTK: the process CPU time of a
 render, all threads; vrw: its frame's), and their ratio, which a shared machine
 disturbs less than the wall-time ratio. Peak memory: the VTK process's peak RSS growth from just before
 the mesh is built; vrw reports the bytes of its data structures and its peak
